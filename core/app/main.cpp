@@ -1,0 +1,2 @@
+// The `wisp` command (being assembled: see core/src/cli.cpp once it lands).
+int main() { return 0; }

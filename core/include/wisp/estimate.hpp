@@ -1,0 +1,30 @@
+#pragma once
+// What estimators answer: poses over time and landmark (access point) estimates.
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "wisp/geometry.hpp"
+
+namespace wisp {
+
+struct StampedPose {
+  double t = 0;
+  Pose3 pose;
+};
+using Trajectory = std::vector<StampedPose>;
+
+/// A landmark: an access point (with its path-loss parameters) or a range beacon.
+struct LandmarkEstimate {
+  std::string id;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  /// Position covariance; NaN-filled when the estimator could not compute it.
+  Eigen::Matrix3d covariance =
+      Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double p0_dbm = std::numeric_limits<double>::quiet_NaN();  ///< P(d0), NaN when not an AP
+  double eta = std::numeric_limits<double>::quiet_NaN();     ///< path-loss exponent
+  double sigma_db = std::numeric_limits<double>::quiet_NaN();  ///< residual spread of its RSSI
+  int observations = 0;
+};
+
+}  // namespace wisp

@@ -1,0 +1,93 @@
+#pragma once
+// Trajectory evaluation as evo and the TUM RGB-D benchmark scripts do it: absolute trajectory
+// error (ATE) after alignment and relative pose error (RPE), plus TUM and KITTI file I/O.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "wisp/estimate.hpp"
+
+namespace wisp {
+
+/// Reads a TUM trajectory ("t tx ty tz qx qy qz qw" a line; '#' comments and blank lines
+/// skipped). Malformed lines are a DataError naming file:line and what was found.
+Trajectory read_tum(const std::string& path);
+/// Writes TUM format with full precision (%.9f time, %.9g values), one pose a line.
+void write_tum(const Trajectory& trajectory, const std::string& path);
+/// Reads KITTI poses (12 numbers a line: 3×4 row-major); times are the line indices 0, 1, 2…
+Trajectory read_kitti(const std::string& path);
+
+enum class Alignment {
+  kNone,
+  kSE3,     ///< rotation + translation (Umeyama without scale)
+  kSim3,    ///< with scale
+  kOrigin,  ///< moves the estimate so its first pose equals the reference's first pose
+};
+/// Parses "none|se3|sim3|origin"; throws ConfigError otherwise.
+Alignment parse_alignment(const std::string& text);
+const char* to_string(Alignment alignment);
+
+/// Index pairs (reference, estimate) matched by timestamp as evo does: for each estimate
+/// stamp (shifted by `offset_s`) the nearest reference stamp, kept when within `max_diff_s`.
+std::vector<std::pair<size_t, size_t>> associate(const Trajectory& reference,
+                                                 const Trajectory& estimate, double max_diff_s,
+                                                 double offset_s = 0.0);
+
+/// rmse, mean, median, std (population), min, max of a set of errors.
+struct ErrorStats {
+  size_t count = 0;
+  double rmse = 0, mean = 0, median = 0, std = 0, min = 0, max = 0;
+};
+ErrorStats error_stats(const std::vector<double>& errors);
+
+/// A similarity transform x ↦ s·R·x + t.
+struct Similarity3 {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  double scale = 1.0;
+  Pose3 apply(const Pose3& p) const;
+};
+
+struct AteOptions {
+  Alignment alignment = Alignment::kSE3;
+  double max_time_diff_s = 0.02;  ///< association tolerance (TUM format only)
+  bool match_by_index = false;    ///< KITTI: pose i pairs with pose i
+};
+
+struct AteResult {
+  ErrorStats stats;
+  Similarity3 alignment;             ///< applied to the estimate
+  std::vector<double> times;         ///< estimate time of each matched pair
+  std::vector<double> errors;        ///< translation error of each pair, metres
+  Trajectory reference;              ///< matched reference poses
+  Trajectory aligned_estimate;       ///< matched estimate poses after alignment
+};
+/// Aligns and computes the translation ATE. Throws DataError when fewer than 2 poses match
+/// (3 for se3/sim3).
+AteResult compute_ate(const Trajectory& reference, const Trajectory& estimate,
+                      const AteOptions& options);
+
+enum class DeltaUnit { kFrames, kMetres, kSeconds };
+/// Parses "f|m|s"; throws ConfigError otherwise.
+DeltaUnit parse_delta_unit(const std::string& text);
+
+struct RpeOptions {
+  double delta = 1.0;
+  DeltaUnit unit = DeltaUnit::kFrames;
+  Alignment alignment = Alignment::kNone;  ///< applied to the matched estimate first
+  double max_time_diff_s = 0.02;
+  bool match_by_index = false;
+};
+struct RpeResult {
+  ErrorStats stats;                               ///< translation part, metres
+  std::vector<std::pair<size_t, size_t>> pairs;   ///< indices into the matched poses
+  std::vector<double> errors;
+};
+/// Translation RPE with evo's consecutive pair selection: frames, every delta-th matched pose;
+/// metres (seconds), each time the distance travelled (time elapsed) along the estimate since
+/// the last selected pose reaches delta. Error of pair (i, j): the translation norm of
+/// (Q_i⁻¹ Q_j)⁻¹ (P_i⁻¹ P_j), Q reference, P estimate.
+RpeResult compute_rpe(const Trajectory& reference, const Trajectory& estimate,
+                      const RpeOptions& options);
+
+}  // namespace wisp

@@ -1,0 +1,100 @@
+#pragma once
+// Samples: what sources yield, raw sensor data with a timestamp and a stream name. The runtime
+// merges all sources by time and hands each sample to the sensors that listen to its stream.
+#include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "wisp/geometry.hpp"
+#include "wisp/image.hpp"
+
+namespace wisp {
+
+/// Wheel (or any) odometry: the robot's pose in its odometry frame, as integrated by the robot.
+/// Sensors turn successive samples into relative-pose measurements.
+struct OdometrySample {
+  Pose3 pose;
+};
+
+/// One range to one identified target (a beacon, a UWB anchor), metres.
+struct RangeReading {
+  std::string target_id;
+  double range_m = 0;
+};
+struct RangeScan {
+  std::vector<RangeReading> readings;
+};
+
+/// One access point heard in a WiFi scan.
+struct WifiReading {
+  std::string bssid;          ///< AP identity (MAC address as text)
+  std::string ssid;           ///< network name, may be empty
+  double rssi_dbm = 0;        ///< received signal strength
+  double frequency_mhz = 0;   ///< channel centre frequency; 0 when unknown
+  double age_s = 0;           ///< how long before the scan time this AP was last seen
+};
+struct WifiScan {
+  std::vector<WifiReading> readings;
+};
+
+/// Pinhole intrinsics of a camera, pixels.
+struct CameraIntrinsics {
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  int width = 0, height = 0;
+};
+
+/// A colour image and a depth image taken together (depth may be empty for a mono camera).
+struct RgbdFrame {
+  Image color;
+  Image depth;
+  CameraIntrinsics intrinsics;
+};
+
+/// Ground-truth pose of the robot (body to world), for evaluation only: estimators never see it
+/// unless a sensor is configured to use it (e.g. WiFi mapping from ground-truth poses).
+struct GroundTruthSample {
+  Pose3 pose;
+};
+
+using SamplePayload =
+    std::variant<OdometrySample, RangeScan, WifiScan, RgbdFrame, GroundTruthSample>;
+
+struct Sample {
+  double t = 0;        ///< seconds, on the common clock of the run
+  std::string stream;  ///< stream name, unique across the sources of a run (e.g. "odom")
+  SamplePayload payload;
+
+  template <typename T>
+  const T* as() const { return std::get_if<T>(&payload); }
+};
+
+/// What a source declares about each stream it will yield.
+struct StreamInfo {
+  std::string name;
+  /// Index of the payload alternative in SamplePayload (e.g. variant index of WifiScan).
+  size_t payload_index = 0;
+  double rate_hz = 0;  ///< nominal rate, 0 when irregular or unknown
+};
+
+namespace detail {
+template <typename T, typename Variant>
+struct VariantIndex;
+template <typename T, typename... Ts>
+struct VariantIndex<T, std::variant<Ts...>> {
+  static constexpr size_t value() {
+    size_t i = 0;
+    bool found = false;
+    ((found = found || std::is_same_v<T, Ts>, i += found ? 0 : 1), ...);
+    return i;
+  }
+};
+}  // namespace detail
+
+/// Variant index of a payload type, for StreamInfo::payload_index.
+template <typename T>
+constexpr size_t payload_index_of() {
+  return detail::VariantIndex<T, SamplePayload>::value();
+}
+
+}  // namespace wisp

@@ -1,0 +1,32 @@
+#pragma once
+// Sensor plugins (front ends) turn samples into measurements for the estimator.
+#include <vector>
+
+#include "wisp/measurement.hpp"
+#include "wisp/plugin.hpp"
+#include "wisp/sample.hpp"
+
+namespace wisp {
+
+class Estimator;
+
+/// What a sensor produces for one sample.
+struct SensorOutput {
+  std::vector<Measurement> measurements;
+  std::vector<HealthReport> health;
+};
+
+class Sensor : public Plugin {
+ public:
+  PluginKind kind() const final { return PluginKind::kSensor; }
+  /// Whether this sensor wants a sample. The runtime first filters by the `inputs:` streams
+  /// of the sensor's YAML section when it has one, then asks this.
+  virtual bool accepts(const Sample& sample) const = 0;
+  /// Processes one sample. `estimator` is the current state, read-only (e.g. the poses WiFi
+  /// mapping uses). Appends measurements and health reports to `out`.
+  virtual void process(const Sample& sample, const Estimator& estimator, SensorOutput& out) = 0;
+  /// Called once after the last sample, before the estimator's finish().
+  virtual void finish(const Estimator& /*estimator*/, SensorOutput& /*out*/) {}
+};
+
+}  // namespace wisp

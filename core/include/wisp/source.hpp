@@ -1,0 +1,26 @@
+#pragma once
+// Source plugins yield samples (sensor data and ground truth) in time order.
+#include <optional>
+#include <vector>
+
+#include "wisp/estimate.hpp"
+#include "wisp/plugin.hpp"
+#include "wisp/sample.hpp"
+
+namespace wisp {
+
+class Source : public Plugin {
+ public:
+  PluginKind kind() const final { return PluginKind::kSource; }
+  /// The streams this source yields; names must be unique across the sources of a run.
+  virtual std::vector<StreamInfo> streams() const = 0;
+  /// The next sample, with a time not earlier than the previous one's; nullopt at the end.
+  /// Malformed input is a DataError naming the file and line.
+  virtual std::optional<Sample> next() = 0;
+  /// Total number of samples when known in advance (for progress and ETA).
+  virtual std::optional<size_t> size_hint() const { return std::nullopt; }
+  /// Ground-truth landmark (access point, beacon) positions when the source knows them.
+  virtual std::vector<LandmarkEstimate> groundtruth_landmarks() const { return {}; }
+};
+
+}  // namespace wisp

@@ -1,0 +1,57 @@
+# Test suites: unit/ (core pieces), plugins/ (loader and plugin behaviour, with fixture
+# plugins built here), e2e/ (the `wisp` command end to end).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(WISP_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
+get_filename_component(WISP_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
+
+function(wisp_add_test_suite name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE wisp_core GTest::gtest_main GTest::gmock
+                                        nlohmann_json::nlohmann_json yaml-cpp ${ARG_LIBRARIES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/core/src
+                                             ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    WISP_EXE="$<TARGET_FILE:wisp>"
+    WISP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    WISP_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    WISP_DATA_DIR="${WISP_DATA_DIR}"
+    WISP_TEST_PLUGIN_DIR="${WISP_TEST_PLUGIN_DIR}"
+    WISP_BUILD_PLUGIN_DIR="${WISP_BUILD_PLUGIN_DIR}")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600)
+endfunction()
+
+# Fixture plugins: one shared library per file in plugins/fixtures/, for loader tests
+# (wrong API version, wrong kind, missing symbol, a codec for the decode path, ...).
+file(GLOB _fixtures CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plugins/fixtures/*.cpp)
+set(_fixture_targets)
+foreach(_src ${_fixtures})
+  get_filename_component(_name ${_src} NAME_WE)
+  add_library(wisp_plugin_${_name} MODULE ${_src})
+  target_link_libraries(wisp_plugin_${_name} PRIVATE wisp_core)
+  set_target_properties(wisp_plugin_${_name} PROPERTIES PREFIX "" OUTPUT_NAME wisp_plugin_${_name}
+                        LIBRARY_OUTPUT_DIRECTORY ${WISP_TEST_PLUGIN_DIR})
+  list(APPEND _fixture_targets wisp_plugin_${_name})
+endforeach()
+
+file(GLOB _unit CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+if(_unit)
+  wisp_add_test_suite(wisp_unit_tests SOURCES ${_unit})
+endif()
+
+file(GLOB _plugin_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plugins/*.cpp)
+if(_plugin_tests)
+  wisp_add_test_suite(wisp_plugin_tests SOURCES ${_plugin_tests})
+  if(_fixture_targets)
+    add_dependencies(wisp_plugin_tests ${_fixture_targets})
+  endif()
+endif()
+
+file(GLOB _e2e CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp)
+if(_e2e)
+  wisp_add_test_suite(wisp_e2e_tests SOURCES ${_e2e})
+  add_dependencies(wisp_e2e_tests wisp ${_fixture_targets})
+endif()
