@@ -55,3 +55,9 @@ if(_e2e)
   wisp_add_test_suite(wisp_e2e_tests SOURCES ${_e2e})
   add_dependencies(wisp_e2e_tests wisp ${_fixture_targets})
 endif()
+
+# A plugin built out of tree against the installed package, loaded by YAML.
+add_test(NAME OutOfTreePlugin
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/run_test.sh ${CMAKE_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(OutOfTreePlugin PROPERTIES TIMEOUT 600)

@@ -1,2 +1,67 @@
-// The `wisp` command (being assembled: see core/src/cli.cpp once it lands).
-int main() { return 0; }
+// The `wisp` command: a thin dispatcher over libwisp_core. Every error ends here as a message
+// and a distinct exit code (see wisp/error.hpp), never as an uncaught exception.
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "wisp/error.hpp"
+#include "wisp/version.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: wisp <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  run CONFIG [--set key=value]... [--output DIR] [--quiet]\n"
+    "                         run the experiment a YAML file describes\n"
+    "  eval --ref REF --est EST [--format tum|kitti] [--align none|se3|sim3|origin]\n"
+    "       [--max-diff S] [--rpe-delta D --rpe-unit f|m|s] [--json]\n"
+    "                         ATE and RPE of a trajectory against a reference\n"
+    "  plugins [--json] [--plugin-path DIR]...\n"
+    "                         list the plugins found and where\n"
+    "  config explain PLUGIN  every key of a plugin (or `run` for the run file) with type,\n"
+    "                         unit, default and doc\n"
+    "  config show CONFIG [--set key=value]...\n"
+    "                         the effective configuration after includes and overrides\n"
+    "  --version              print the version\n"
+    "\n"
+    "exit codes: 0 ok, 1 other failure, 2 usage or config error, 3 input-data error,\n"
+    "            4 plugin-load error\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+  try {
+    if (args.empty() || args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
+      (args.empty() ? std::cerr : std::cout) << kUsage;
+      return args.empty() ? wisp::kExitUsage : wisp::kExitOk;
+    }
+    if (args[0] == "--version" || args[0] == "version") {
+      std::cout << "wisp " << WISP_VERSION_STRING << " (plugin API " << WISP_API_VERSION << ")\n";
+      return wisp::kExitOk;
+    }
+    const std::string command = args[0];
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (command == "run") return wisp::run_command(rest, command_line, std::cout, std::cerr);
+    if (command == "eval") return wisp::eval_command(rest, std::cout, std::cerr);
+    if (command == "plugins") return wisp::plugins_command(rest, std::cout, std::cerr);
+    if (command == "config") return wisp::config_command(rest, std::cout, std::cerr);
+    std::cerr << "wisp: unknown command '" << command << "'\n\n" << kUsage;
+    return wisp::kExitUsage;
+  } catch (const wisp::Error& e) {
+    std::cerr << "wisp: error: " << e.what() << "\n";
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    std::cerr << "wisp: internal error: " << e.what() << "\n";
+    return wisp::kExitFailure;
+  } catch (...) {
+    std::cerr << "wisp: internal error: unknown exception\n";
+    return wisp::kExitFailure;
+  }
+}

@@ -2,13 +2,12 @@
 // Sensor plugins (front ends) turn samples into measurements for the estimator.
 #include <vector>
 
+#include "wisp/estimator.hpp"
 #include "wisp/measurement.hpp"
 #include "wisp/plugin.hpp"
 #include "wisp/sample.hpp"
 
 namespace wisp {
-
-class Estimator;
 
 /// What a sensor produces for one sample.
 struct SensorOutput {

@@ -1,0 +1,51 @@
+#pragma once
+// A run: one YAML file's worth of plugins, the time-ordered stream of samples through them,
+// and the record of what came out. A run is an object; nothing in it is global.
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "run_record.hpp"
+#include "wisp/config.hpp"
+
+namespace wisp {
+
+struct RunOptions {
+  std::string config_path;
+  std::vector<std::string> overrides;  ///< "a.b.c=value", applied in order after loading
+  std::string output_dir;              ///< empty: the config's run.output
+  bool quiet = false;                  ///< no progress output
+  std::string command_line;            ///< for provenance
+};
+
+/// The schema of the run file itself (everything but the plugins' own sections).
+Schema run_schema();
+
+/// Loads, overrides and validates a run configuration: the top level against run_schema().
+/// Plugin sections are validated when the Run loads the plugins.
+std::shared_ptr<ConfigNode> load_run_config(const std::string& path,
+                                            const std::vector<std::string>& overrides);
+
+class Run {
+ public:
+  /// Loads the config and every plugin, validates every section against its plugin's schema
+  /// and creates the instances: all config and plugin errors surface here, before any work.
+  explicit Run(const RunOptions& options);
+  ~Run();
+  Run(const Run&) = delete;
+  Run& operator=(const Run&) = delete;
+
+  /// Streams every sample through the sensors into the estimator; returns what came out.
+  /// `log` receives progress and log lines.
+  RunRecord execute(std::ostream& log);
+
+  /// Where outputs go: RunOptions::output_dir, or run.output.
+  const std::string& output_dir() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace wisp

@@ -1,0 +1,1 @@
+wisp_add_plugin(odometry SOURCES odometry_sensor.cpp)

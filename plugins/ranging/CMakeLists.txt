@@ -1,0 +1,1 @@
+wisp_add_plugin(ranging SOURCES ranging_sensor.cpp)

@@ -1,0 +1,1 @@
+wisp_add_plugin(sim SOURCES sim_source.cpp trajectory.cpp)

@@ -1,0 +1,126 @@
+// `wisp run` end to end: the shipped simulator config runs, writes every output, is accurate
+// and reproducible; bad configs and plugins fail with the right exit code and message.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "wisp_cli.hpp"
+
+namespace wisp::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(RunE2E, SimRangeWritesEveryOutputAndMeetsTheAccuracyBound) {
+  TempDir out;
+  const CliResult r = run_wisp("run config/sim_range.yaml --quiet --output " + out.str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"trajectory.tum", "trajectory_online.tum", "groundtruth.tum", "aps.csv",
+                        "metrics.json", "report.md", "trajectory.svg", "error.svg", "eigen.svg",
+                        "provenance.json"})
+    EXPECT_TRUE(fs::exists(out.file(f))) << f << "\n" << r.output;
+  const auto metrics = nlohmann::json::parse(read_file(out.file("metrics.json")));
+  // Two laps of a 60 m loop with 2 %/sqrt(m) odometry: dead reckoning drifts by metres; with
+  // ranges to six beacons the graph keeps the whole trajectory within centimetres to
+  // decimetres. The bound leaves a margin over the 0.0x m measured at several seeds.
+  const double rmse = metrics.at("ate_rmse_m").get<double>();
+  EXPECT_LT(rmse, 0.25) << r.output;
+  EXPECT_GT(metrics.at("frames").get<int>(), 100);
+  EXPECT_EQ(metrics.at("landmarks").at("count").get<int>(), 6);
+  EXPECT_LT(metrics.at("landmarks").at("position_rmse_m").get<double>(), 0.3);
+  EXPECT_TRUE(metrics.contains("per_step_ms"));
+  EXPECT_TRUE(metrics.at("per_step_ms").contains("median"));
+  EXPECT_TRUE(metrics.at("per_step_ms").contains("p90"));
+  EXPECT_TRUE(metrics.contains("sensors"));
+  EXPECT_NE(r.output.find("ATE (se3): rmse"), std::string::npos) << r.output;
+}
+
+TEST(RunE2E, SameConfigGivesByteIdenticalOutputs) {
+  TempDir a, b;
+  ASSERT_EQ(run_wisp("run config/sim_range.yaml --quiet --output " + a.str()).exit_code, 0);
+  ASSERT_EQ(run_wisp("run config/sim_range.yaml --quiet --output " + b.str()).exit_code, 0);
+  for (const char* f : {"trajectory.tum", "groundtruth.tum", "aps.csv", "trajectory.svg"})
+    EXPECT_EQ(read_file(a.file(f)), read_file(b.file(f))) << f;
+}
+
+TEST(RunE2E, SeedOverrideChangesTheDraws) {
+  TempDir a, b;
+  ASSERT_EQ(run_wisp("run config/sim_range.yaml --quiet --output " + a.str()).exit_code, 0);
+  const CliResult r =
+      run_wisp("run config/sim_range.yaml --quiet --set run.seed=2 --output " + b.str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(read_file(a.file("groundtruth.tum")), "");
+  EXPECT_NE(read_file(a.file("trajectory.tum")), read_file(b.file("trajectory.tum")));
+  const auto prov = nlohmann::json::parse(read_file(b.file("provenance.json")));
+  EXPECT_NE(prov.dump().find("run.seed=2"), std::string::npos);
+}
+
+TEST(RunE2E, MalformedYamlIsAConfigErrorWithFileAndLine) {
+  TempDir dir;
+  const std::string path = dir.write("bad.yaml", "run:\n  seed: 1\nsources: [\n  - type: sim\n");
+  const CliResult r = run_wisp("run " + path);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(path + ":"), std::string::npos) << r.output;
+}
+
+TEST(RunE2E, UnknownKeyGetsADidYouMean) {
+  const CliResult r = run_wisp("run config/sim_range.yaml --set sources.0.robot.sped_mps=1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'robot.speed_mps'"), std::string::npos) << r.output;
+}
+
+TEST(RunE2E, OutOfRangeValueNamesTheKeyAndTheRange) {
+  const CliResult r = run_wisp("run config/sim_range.yaml --set sources.0.range.dropout=2");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("range.dropout"), std::string::npos) << r.output;
+}
+
+TEST(RunE2E, UnknownPluginIsAPluginLoadError) {
+  const CliResult r = run_wisp("run config/sim_range.yaml --set estimator.type=nosuch");
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("plugin 'nosuch' (estimator) not found; searched:"), std::string::npos)
+      << r.output;
+}
+
+TEST(RunE2E, PluginOfAnotherApiVersionIsRefused) {
+  TempDir dir;
+  const std::string path = dir.write(
+      "wrong_api.yaml", std::string("plugin_path: [") + WISP_TEST_PLUGIN_DIR +
+                            "]\nsources:\n  - type: wrong_api\nestimator:\n  type: graph\n");
+  const CliResult r = run_wisp("run " + path);
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("wisp_plugin_wrong_api.so"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("API version"), std::string::npos) << r.output;
+}
+
+TEST(RunE2E, PluginOfTheWrongKindIsRefused) {
+  const CliResult r = run_wisp("run config/sim_range.yaml --set estimator.type=odometry");
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("is a sensor plugin"), std::string::npos) << r.output;
+}
+
+TEST(RunE2E, MissingConfigFileIsAUsageError) {
+  const CliResult r = run_wisp("run config/does_not_exist.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("does_not_exist.yaml"), std::string::npos) << r.output;
+}
+
+TEST(RunE2E, SensorInputThatNoSourceYieldsIsAConfigError) {
+  const CliResult r = run_wisp("run config/sim_range.yaml --set sensors.0.inputs=[odometry]");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no source yields a stream 'odometry'"), std::string::npos)
+      << r.output;
+}
+
+TEST(RunE2E, SlidingWindowModeRunsAndStaysAccurate) {
+  TempDir out;
+  const CliResult r = run_wisp("run config/sim_range.yaml --quiet --set estimator.mode=sliding_window"
+                               " --output " + out.str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto metrics = nlohmann::json::parse(read_file(out.file("metrics.json")));
+  EXPECT_LT(metrics.at("ate_rmse_m").get<double>(), 0.5);
+}
+
+}  // namespace
+}  // namespace wisp::test

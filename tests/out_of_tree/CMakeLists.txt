@@ -1,0 +1,6 @@
+# An out-of-tree wisp plugin, built against the installed wisp package: the three lines a
+# plugin author writes (plus the project line).
+cmake_minimum_required(VERSION 3.16)
+project(dead_reckoning_plugin LANGUAGES CXX)
+find_package(wisp REQUIRED)
+wisp_add_plugin(dead_reckoning SOURCES dead_reckoning.cpp)
