@@ -1,0 +1,391 @@
+// ATE and RPE as evo computes them (evo/core/sync.py, filters.py, geometry.py, metrics.py),
+// so that numbers from `wisp eval` and `evo_ape` / `evo_rpe` can be compared directly.
+//
+// Association (evo's associate_trajectories): the SHORTER trajectory is iterated (the
+// estimate when both have the same length); each of its stamps takes the nearest stamp of
+// the other, the first one on a tie, and the pair is kept when the difference is at most
+// max_diff. A stamp of the longer trajectory may therefore be used by several pairs; evo does
+// not de-duplicate and neither do we. Pairs come out in the order of the iterated trajectory.
+// The offset is added to the estimate's stamps, or subtracted from the reference's when the
+// reference is the longer one, exactly as evo applies it.
+//
+// RPE pair selection (evo's consecutive pairs, computed on the aligned estimate):
+//  - frames: indices 0, d, 2d, ...; pairs join successive indices.
+//  - metres: the distance between successive estimate positions is summed; each time the
+//    sum reaches delta that index is recorded and the sum restarts at 0. Pairs join
+//    successive recorded indices. As in evo's filter_pairs_by_path, index 0 is not recorded
+//    (the first pair starts where the first delta is reached).
+//  - seconds: the same rule with the time elapsed between successive matched poses (evo has
+//    no time unit for RPE; this is its path rule with time in place of distance).
+#include "wisp/evaluation.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "wisp/error.hpp"
+
+namespace wisp {
+namespace {
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// --- association ----------------------------------------------------------------------------
+
+// Index of the first element of `stamps` nearest to `x`, as numpy's argmin(|stamps - x|).
+size_t nearest_brute_force(const std::vector<double>& stamps, double x) {
+  size_t best = 0;
+  for (size_t j = 1; j < stamps.size(); ++j) {
+    if (std::abs(stamps[j] - x) < std::abs(stamps[best] - x)) best = j;
+  }
+  return best;
+}
+
+// The same answer in O(log n) for non-decreasing stamps: |s - x| falls up to the first
+// s >= x and rises after it, so the candidates are that element and the first element
+// equal to its predecessor; on equal distance the earlier index wins, as argmin's does.
+size_t nearest_sorted(const std::vector<double>& stamps, double x) {
+  const auto right = std::lower_bound(stamps.begin(), stamps.end(), x);
+  if (right == stamps.begin()) return 0;
+  const auto left = std::lower_bound(stamps.begin(), right, *(right - 1));
+  const size_t l = static_cast<size_t>(left - stamps.begin());
+  if (right == stamps.end()) return l;
+  return std::abs(*left - x) <= std::abs(*right - x) ? l
+                                                     : static_cast<size_t>(right - stamps.begin());
+}
+
+std::vector<double> stamps_of(const Trajectory& trajectory, double offset) {
+  std::vector<double> stamps;
+  stamps.reserve(trajectory.size());
+  for (const StampedPose& s : trajectory) stamps.push_back(s.t + offset);
+  return stamps;
+}
+
+// --- matching and alignment -------------------------------------------------------------------
+
+struct Matched {
+  Trajectory reference, estimate;
+};
+
+Matched match_poses(const Trajectory& reference, const Trajectory& estimate, double max_time_diff_s,
+                    bool match_by_index) {
+  Matched m;
+  if (match_by_index) {
+    if (reference.size() != estimate.size()) {
+      throw DataError("matching by index needs trajectories of equal length, found " +
+                      std::to_string(reference.size()) + " reference and " +
+                      std::to_string(estimate.size()) + " estimate poses");
+    }
+    m.reference = reference;
+    m.estimate = estimate;
+    return m;
+  }
+  for (const auto& [r, e] : associate(reference, estimate, max_time_diff_s)) {
+    m.reference.push_back(reference[r]);
+    m.estimate.push_back(estimate[e]);
+  }
+  return m;
+}
+
+void require_matches(size_t matched, Alignment alignment, double max_time_diff_s,
+                     bool match_by_index) {
+  const size_t needed = (alignment == Alignment::kSE3 || alignment == Alignment::kSim3) ? 3 : 2;
+  if (matched >= needed) return;
+  std::string how = match_by_index ? "by index" : "within " + number(max_time_diff_s) + " s";
+  throw DataError("expected at least " + std::to_string(needed) + " poses matched " + how +
+                  " for alignment '" + to_string(alignment) + "', found " +
+                  std::to_string(matched));
+}
+
+Eigen::Matrix3Xd positions(const Trajectory& trajectory) {
+  Eigen::Matrix3Xd p(3, trajectory.size());
+  for (size_t i = 0; i < trajectory.size(); ++i)
+    p.col(static_cast<Eigen::Index>(i)) = trajectory[i].pose.t;
+  return p;
+}
+
+// evo refuses Umeyama when the cross-covariance has rank < 2 (all points on a line or in
+// one spot): the rotation is then not determined. Same test, same threshold.
+void require_non_degenerate(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst) {
+  const Eigen::Matrix3Xd src_c = src.colwise() - src.rowwise().mean();
+  const Eigen::Matrix3Xd dst_c = dst.colwise() - dst.rowwise().mean();
+  const Eigen::Matrix3d sigma = dst_c * src_c.transpose() / static_cast<double>(src.cols());
+  const Eigen::Vector3d d = Eigen::JacobiSVD<Eigen::Matrix3d>(sigma).singularValues();
+  const auto rank = (d.array() > std::numeric_limits<double>::epsilon()).count();
+  if (rank < 2) {
+    throw DataError(
+        "expected matched positions that are not all on one line for Umeyama "
+        "alignment, found a position cross-covariance of rank " +
+        std::to_string(rank));
+  }
+}
+
+Similarity3 umeyama_alignment(const Trajectory& reference, const Trajectory& estimate,
+                              bool with_scale) {
+  const Eigen::Matrix3Xd src = positions(estimate), dst = positions(reference);
+  require_non_degenerate(src, dst);
+  const Eigen::Matrix4d T = Eigen::umeyama(src, dst, with_scale);
+  Similarity3 s;
+  s.scale = with_scale ? T.block<3, 1>(0, 0).norm() : 1.0;
+  s.rotation = T.topLeftCorner<3, 3>() / s.scale;
+  s.translation = T.topRightCorner<3, 1>();
+  return s;
+}
+
+// T = Q_0 · P_0⁻¹: the rigid motion that puts the estimate's first pose on the reference's.
+Similarity3 origin_alignment(const Trajectory& reference, const Trajectory& estimate) {
+  const Pose3 T = reference.front().pose.compose(estimate.front().pose.inverse());
+  Similarity3 s;
+  s.rotation = T.q.toRotationMatrix();
+  s.translation = T.t;
+  return s;
+}
+
+Similarity3 estimate_alignment(const Matched& m, Alignment alignment) {
+  switch (alignment) {
+    case Alignment::kNone:
+      return Similarity3{};
+    case Alignment::kSE3:
+      return umeyama_alignment(m.reference, m.estimate, false);
+    case Alignment::kSim3:
+      return umeyama_alignment(m.reference, m.estimate, true);
+    case Alignment::kOrigin:
+      return origin_alignment(m.reference, m.estimate);
+  }
+  return Similarity3{};
+}
+
+Trajectory aligned(const Similarity3& s, const Trajectory& trajectory) {
+  Trajectory out = trajectory;
+  for (StampedPose& p : out) p.pose = s.apply(p.pose);
+  return out;
+}
+
+// --- RPE pair selection -----------------------------------------------------------------------
+
+std::vector<std::pair<size_t, size_t>> consecutive(const std::vector<size_t>& ids) {
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t k = 1; k < ids.size(); ++k) pairs.emplace_back(ids[k - 1], ids[k]);
+  return pairs;
+}
+
+std::vector<size_t> ids_by_frames(size_t n, size_t delta) {
+  std::vector<size_t> ids;
+  for (size_t i = 0; i < n; i += delta) ids.push_back(i);
+  return ids;
+}
+
+// steps[i]: the increment from pose i-1 to pose i (steps[0] = 0), see the file comment.
+std::vector<size_t> ids_by_accumulation(const std::vector<double>& steps, double delta) {
+  std::vector<size_t> ids;
+  double sum = 0.0;
+  for (size_t i = 0; i < steps.size(); ++i) {
+    sum += steps[i];
+    if (sum >= delta) {
+      ids.push_back(i);
+      sum = 0.0;
+    }
+  }
+  return ids;
+}
+
+std::vector<double> path_steps(const Trajectory& t) {
+  std::vector<double> steps(t.size(), 0.0);
+  for (size_t i = 1; i < t.size(); ++i) steps[i] = (t[i].pose.t - t[i - 1].pose.t).norm();
+  return steps;
+}
+
+std::vector<double> time_steps(const Trajectory& t) {
+  std::vector<double> steps(t.size(), 0.0);
+  for (size_t i = 1; i < t.size(); ++i) steps[i] = t[i].t - t[i - 1].t;
+  return steps;
+}
+
+const char* unit_name(DeltaUnit unit) {
+  switch (unit) {
+    case DeltaUnit::kFrames:
+      return "frames";
+    case DeltaUnit::kMetres:
+      return "m";
+    case DeltaUnit::kSeconds:
+      return "s";
+  }
+  return "?";
+}
+
+void validate(const RpeOptions& o) {
+  if (!std::isfinite(o.delta) || o.delta <= 0) {
+    throw ConfigError("expected a positive RPE delta, found " + number(o.delta));
+  }
+  if (o.unit == DeltaUnit::kFrames && o.delta != std::floor(o.delta)) {
+    throw ConfigError("expected a whole number of frames for the RPE delta, found " +
+                      number(o.delta));
+  }
+}
+
+void validate_max_diff(double max_time_diff_s) {
+  if (!std::isfinite(max_time_diff_s) || max_time_diff_s < 0) {
+    throw ConfigError("expected a non-negative association tolerance in seconds, found " +
+                      number(max_time_diff_s));
+  }
+}
+
+std::vector<std::pair<size_t, size_t>> select_pairs(const Trajectory& estimate,
+                                                    const RpeOptions& o) {
+  switch (o.unit) {
+    case DeltaUnit::kFrames:
+      return consecutive(ids_by_frames(estimate.size(), static_cast<size_t>(o.delta)));
+    case DeltaUnit::kMetres:
+      return consecutive(ids_by_accumulation(path_steps(estimate), o.delta));
+    case DeltaUnit::kSeconds:
+      return consecutive(ids_by_accumulation(time_steps(estimate), o.delta));
+  }
+  return {};
+}
+
+// Translation norm of (Q_i⁻¹ Q_j)⁻¹ (P_i⁻¹ P_j).
+double relative_error(const Pose3& qi, const Pose3& qj, const Pose3& pi, const Pose3& pj) {
+  return qi.between(qj).between(pi.between(pj)).t.norm();
+}
+
+}  // namespace
+
+Alignment parse_alignment(const std::string& text) {
+  if (text == "none") return Alignment::kNone;
+  if (text == "se3") return Alignment::kSE3;
+  if (text == "sim3") return Alignment::kSim3;
+  if (text == "origin") return Alignment::kOrigin;
+  throw ConfigError("expected an alignment of none, se3, sim3 or origin, found '" + text + "'");
+}
+
+const char* to_string(Alignment alignment) {
+  switch (alignment) {
+    case Alignment::kNone:
+      return "none";
+    case Alignment::kSE3:
+      return "se3";
+    case Alignment::kSim3:
+      return "sim3";
+    case Alignment::kOrigin:
+      return "origin";
+  }
+  return "?";
+}
+
+DeltaUnit parse_delta_unit(const std::string& text) {
+  if (text == "f") return DeltaUnit::kFrames;
+  if (text == "m") return DeltaUnit::kMetres;
+  if (text == "s") return DeltaUnit::kSeconds;
+  throw ConfigError(
+      "expected an RPE delta unit of f (frames), m (metres) or s (seconds), "
+      "found '" +
+      text + "'");
+}
+
+std::vector<std::pair<size_t, size_t>> associate(const Trajectory& reference,
+                                                 const Trajectory& estimate, double max_diff_s,
+                                                 double offset_s) {
+  validate_max_diff(max_diff_s);
+  std::vector<std::pair<size_t, size_t>> pairs;
+  if (reference.empty() || estimate.empty()) return pairs;
+  // evo iterates the shorter trajectory and shifts the longer one's stamps (see the top).
+  const bool estimate_longer = estimate.size() > reference.size();
+  const std::vector<double> shorter =
+      estimate_longer ? stamps_of(reference, 0.0) : stamps_of(estimate, 0.0);
+  const std::vector<double> longer =
+      estimate_longer ? stamps_of(estimate, offset_s) : stamps_of(reference, -offset_s);
+  const bool sorted = std::is_sorted(longer.begin(), longer.end());
+  for (size_t i = 0; i < shorter.size(); ++i) {
+    const size_t j =
+        sorted ? nearest_sorted(longer, shorter[i]) : nearest_brute_force(longer, shorter[i]);
+    if (std::abs(longer[j] - shorter[i]) <= max_diff_s) {
+      pairs.emplace_back(estimate_longer ? i : j, estimate_longer ? j : i);
+    }
+  }
+  return pairs;
+}
+
+ErrorStats error_stats(const std::vector<double>& errors) {
+  ErrorStats s;
+  s.count = errors.size();
+  if (errors.empty()) return s;
+  const double n = static_cast<double>(errors.size());
+  double sum = 0, sum_sq = 0;
+  for (double e : errors) {
+    sum += e;
+    sum_sq += e * e;
+  }
+  s.mean = sum / n;
+  s.rmse = std::sqrt(sum_sq / n);
+  double var = 0;
+  for (double e : errors) var += (e - s.mean) * (e - s.mean);
+  s.std = std::sqrt(var / n);  // population, as numpy.std
+  const auto [lo, hi] = std::minmax_element(errors.begin(), errors.end());
+  s.min = *lo;
+  s.max = *hi;
+  std::vector<double> sorted = errors;
+  std::sort(sorted.begin(), sorted.end());
+  const size_t mid = sorted.size() / 2;
+  s.median = sorted.size() % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+  return s;
+}
+
+Pose3 Similarity3::apply(const Pose3& p) const {
+  const Eigen::Quaterniond q(rotation);
+  return Pose3(scale * (rotation * p.t) + translation, q * p.q);
+}
+
+AteResult compute_ate(const Trajectory& reference, const Trajectory& estimate,
+                      const AteOptions& options) {
+  if (!options.match_by_index) validate_max_diff(options.max_time_diff_s);
+  const Matched m =
+      match_poses(reference, estimate, options.max_time_diff_s, options.match_by_index);
+  require_matches(m.estimate.size(), options.alignment, options.max_time_diff_s,
+                  options.match_by_index);
+  AteResult r;
+  r.alignment = estimate_alignment(m, options.alignment);
+  r.reference = m.reference;
+  r.aligned_estimate = aligned(r.alignment, m.estimate);
+  for (size_t i = 0; i < r.reference.size(); ++i) {
+    r.times.push_back(m.estimate[i].t);
+    r.errors.push_back((r.aligned_estimate[i].pose.t - r.reference[i].pose.t).norm());
+  }
+  r.stats = error_stats(r.errors);
+  return r;
+}
+
+RpeResult compute_rpe(const Trajectory& reference, const Trajectory& estimate,
+                      const RpeOptions& options) {
+  validate(options);
+  if (!options.match_by_index) validate_max_diff(options.max_time_diff_s);
+  const Matched m =
+      match_poses(reference, estimate, options.max_time_diff_s, options.match_by_index);
+  require_matches(m.estimate.size(), options.alignment, options.max_time_diff_s,
+                  options.match_by_index);
+  const Trajectory& Q = m.reference;
+  const Trajectory P = aligned(estimate_alignment(m, options.alignment), m.estimate);
+  RpeResult r;
+  r.pairs = select_pairs(P, options);
+  if (r.pairs.empty()) {
+    throw DataError("RPE delta " + number(options.delta) + " " + unit_name(options.unit) +
+                    " selected no pose pairs among " + std::to_string(P.size()) +
+                    " matched poses; expected a smaller delta");
+  }
+  for (const auto& [i, j] : r.pairs) {
+    r.errors.push_back(relative_error(Q[i].pose, Q[j].pose, P[i].pose, P[j].pose));
+  }
+  r.stats = error_stats(r.errors);
+  return r;
+}
+
+}  // namespace wisp

@@ -1,0 +1,165 @@
+// TUM and KITTI trajectory files. Both are read line by line; every malformed line is a
+// DataError that names file:line, what was expected and what was found, so a user can fix
+// the file without guessing.
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "wisp/error.hpp"
+#include "wisp/evaluation.hpp"
+
+namespace wisp {
+namespace {
+
+constexpr size_t kMaxQuotedChars = 80;  // long lines are cut in messages
+
+std::string quoted(const std::string& text) {
+  if (text.size() <= kMaxQuotedChars) return "'" + text + "'";
+  return "'" + text.substr(0, kMaxQuotedChars) + "...'";
+}
+
+std::string location(const std::string& path, size_t line) {
+  return path + ":" + std::to_string(line) + ": ";
+}
+
+std::vector<std::string> split_whitespace(const std::string& line) {
+  std::vector<std::string> fields;
+  std::istringstream stream(line);
+  for (std::string field; stream >> field;) fields.push_back(field);
+  return fields;
+}
+
+// A line is data unless it is blank or a '#' comment (leading whitespace allowed).
+bool is_data_line(const std::string& line) {
+  const size_t first = line.find_first_not_of(" \t\r");
+  return first != std::string::npos && line[first] != '#';
+}
+
+// Parses `count` numbers named by `names`; the whole field must be a finite number.
+std::vector<double> parse_numbers(const std::string& line, size_t count, const char* layout,
+                                  const char* const* names, const std::string& where) {
+  const std::vector<std::string> fields = split_whitespace(line);
+  if (fields.size() != count) {
+    throw DataError(where + "expected " + std::to_string(count) + " numbers (" + layout +
+                    "), found " + std::to_string(fields.size()) + " in " + quoted(line));
+  }
+  std::vector<double> values(count);
+  for (size_t i = 0; i < count; ++i) {
+    const char* begin = fields[i].c_str();
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(begin, &end);
+    if (end == begin || *end != '\0') {
+      throw DataError(where + "expected a number for " + names[i] + " (field " +
+                      std::to_string(i + 1) + "), found " + quoted(fields[i]));
+    }
+    if (!std::isfinite(v)) {
+      throw DataError(where + "expected a finite number for " + names[i] + " (field " +
+                      std::to_string(i + 1) + "), found " + quoted(fields[i]));
+    }
+    values[i] = v;
+  }
+  return values;
+}
+
+// Calls `parse(line, where)` for every data line; a final line without '\n' counts too.
+template <typename ParseLine>
+void for_each_data_line(const std::string& path, ParseLine parse) {
+  std::ifstream file(path);
+  if (!file) {
+    throw DataError("cannot open trajectory file '" + path + "': " + std::strerror(errno));
+  }
+  std::string line;
+  for (size_t number = 1; std::getline(file, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
+    if (is_data_line(line)) parse(line, location(path, number));
+  }
+  if (file.bad()) throw DataError("error while reading trajectory file '" + path + "'");
+}
+
+void require_poses(const Trajectory& trajectory, const std::string& path, const char* layout) {
+  if (trajectory.empty()) {
+    throw DataError("trajectory file '" + path + "' has no poses (expected lines of '" + layout +
+                    "')");
+  }
+}
+
+constexpr const char* kTumLayout = "t tx ty tz qx qy qz qw";
+constexpr const char* kTumNames[] = {"t", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
+constexpr const char* kKittiLayout = "r11 r12 r13 tx r21 r22 r23 ty r31 r32 r33 tz";
+constexpr const char* kKittiNames[] = {"r11", "r12", "r13", "tx",  "r21", "r22",
+                                       "r23", "ty",  "r31", "r32", "r33", "tz"};
+// Quaternions are normalised on reading (as evo does); only a vanishing one has no direction.
+constexpr double kMinQuaternionNorm = 1e-9;
+// KITTI files print rotations with ~7 digits, so they are orthonormal only to ~1e-7; this
+// catches a wrong layout (a 4x4 row, a transposed file with scale) rather than rounding.
+constexpr double kMaxRotationDefect = 1e-2;
+
+Pose3 tum_pose(const std::vector<double>& v, const std::string& where, const std::string& line) {
+  const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);  // file order is x y z w
+  if (q.norm() < kMinQuaternionNorm) {
+    throw DataError(where + "expected a non-zero quaternion (qx qy qz qw), found " + quoted(line));
+  }
+  return Pose3(Eigen::Vector3d(v[1], v[2], v[3]), q);
+}
+
+Pose3 kitti_pose(const std::vector<double>& v, const std::string& where) {
+  Eigen::Matrix3d R;
+  R << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
+  const double defect = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (defect > kMaxRotationDefect || R.determinant() <= 0) {
+    std::ostringstream found;
+    found << "R^T R - I up to " << defect << ", det " << R.determinant();
+    throw DataError(where + "expected a rotation matrix in the 3x4 pose, found " + found.str());
+  }
+  // Eigen's quaternion of a nearly orthonormal matrix, normalised by Pose3.
+  return Pose3(Eigen::Vector3d(v[3], v[7], v[11]), Eigen::Quaterniond(R));
+}
+
+}  // namespace
+
+Trajectory read_tum(const std::string& path) {
+  Trajectory trajectory;
+  for_each_data_line(path, [&](const std::string& line, const std::string& where) {
+    const std::vector<double> v = parse_numbers(line, 8, kTumLayout, kTumNames, where);
+    trajectory.push_back({v[0], tum_pose(v, where, line)});
+  });
+  require_poses(trajectory, path, kTumLayout);
+  return trajectory;
+}
+
+Trajectory read_kitti(const std::string& path) {
+  Trajectory trajectory;
+  for_each_data_line(path, [&](const std::string& line, const std::string& where) {
+    const std::vector<double> v = parse_numbers(line, 12, kKittiLayout, kKittiNames, where);
+    trajectory.push_back({static_cast<double>(trajectory.size()), kitti_pose(v, where)});
+  });
+  require_poses(trajectory, path, kKittiLayout);
+  return trajectory;
+}
+
+void write_tum(const Trajectory& trajectory, const std::string& path) {
+  std::FILE* file = std::fopen(path.c_str(), "w");
+  if (file == nullptr) {
+    throw Error("cannot write trajectory file '" + path + "': " + std::strerror(errno),
+                kExitFailure);
+  }
+  for (const StampedPose& s : trajectory) {
+    const Eigen::Vector3d& t = s.pose.t;
+    const Eigen::Quaterniond& q = s.pose.q;
+    std::fprintf(file, "%.9f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", s.t, t.x(), t.y(), t.z(), q.x(),
+                 q.y(), q.z(), q.w());
+  }
+  const bool failed = std::ferror(file) != 0;
+  if (std::fclose(file) != 0 || failed) {
+    throw Error("error while writing trajectory file '" + path + "'", kExitFailure);
+  }
+}
+
+}  // namespace wisp
