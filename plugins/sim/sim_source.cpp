@@ -56,7 +56,9 @@ class SimSource : public Source {
         .range(0, 1e6);
     s.add("range.dropout", ValueType::kDouble, "0", "", "Probability that a reading is lost.")
         .range(0, 1);
-    s.add("groundtruth.rate_hz", ValueType::kDouble, "10", "Hz", "Rate of ground-truth samples.")
+    s.add("groundtruth.rate_hz", ValueType::kDouble, "50", "Hz",
+          "Rate of ground-truth samples (at most the odometry rate; they are taken at odometry "
+          "times, so every pose of the estimate has a ground-truth match).")
         .range(0.01, 1000);
     s.add("stream_prefix", ValueType::kString, "", "",
           "Prefix of the stream names (odom, range, groundtruth), to run two simulators.");

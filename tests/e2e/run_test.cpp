@@ -67,7 +67,7 @@ TEST(RunE2E, MalformedYamlIsAConfigErrorWithFileAndLine) {
 TEST(RunE2E, UnknownKeyGetsADidYouMean) {
   const CliResult r = run_wisp("run config/sim_range.yaml --set sources.0.robot.sped_mps=1");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("did you mean 'robot.speed_mps'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("sources[0] (sim).robot.sped_mps: unknown key; did you mean 'speed_mps'?"), std::string::npos) << r.output;
 }
 
 TEST(RunE2E, OutOfRangeValueNamesTheKeyAndTheRange) {

@@ -1,0 +1,165 @@
+#include "commands.hpp"
+
+#include <iomanip>
+#include <iostream>
+#include <ostream>
+
+#include <nlohmann/json.hpp>
+
+#include "eval_command.hpp"
+#include "loader.hpp"
+#include "outputs/write_outputs.hpp"
+#include "runtime.hpp"
+#include "wisp/error.hpp"
+
+namespace wisp {
+namespace {
+
+// Takes the value of a flag given as "--flag value" or "--flag=value".
+bool take_value(const std::vector<std::string>& args, size_t& i, const std::string& flag,
+                std::string& value) {
+  const std::string& a = args[i];
+  if (a == flag) {
+    if (i + 1 >= args.size()) throw ConfigError(flag + ": expected a value after it");
+    value = args[++i];
+    return true;
+  }
+  if (a.rfind(flag + "=", 0) == 0) {
+    value = a.substr(flag.size() + 1);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int run_command(const std::vector<std::string>& args, const std::string& command_line,
+                std::ostream& out, std::ostream& err) {
+  RunOptions options;
+  options.command_line = command_line;
+  for (size_t i = 0; i < args.size(); ++i) {
+    std::string v;
+    if (take_value(args, i, "--set", v)) {
+      options.overrides.push_back(v);
+    } else if (take_value(args, i, "--output", v) || take_value(args, i, "-o", v)) {
+      options.output_dir = v;
+    } else if (args[i] == "--quiet" || args[i] == "-q") {
+      options.quiet = true;
+    } else if (args[i] == "-h" || args[i] == "--help") {
+      out << "usage: wisp run CONFIG [--set key=value]... [--output DIR] [--quiet]\n";
+      return kExitOk;
+    } else if (!args[i].empty() && args[i][0] == '-') {
+      throw ConfigError("wisp run: unknown option '" + args[i] +
+                        "' (expected --set, --output or --quiet)");
+    } else if (options.config_path.empty()) {
+      options.config_path = args[i];
+    } else {
+      throw ConfigError("wisp run: one CONFIG expected, found a second: '" + args[i] + "'");
+    }
+  }
+  if (options.config_path.empty())
+    throw ConfigError("wisp run: expected a CONFIG file (usage: wisp run CONFIG [--set k=v]...)");
+
+  Run run(options);
+  const RunRecord record = run.execute(err);
+  const OutputSummary summary = write_outputs(record, run.output_dir());
+  out << "run '" << record.name << "': " << record.samples << " samples, "
+      << record.estimate.size() << " poses, " << record.landmarks.size() << " landmarks, "
+      << std::fixed << std::setprecision(2) << record.runtime_s << " s\n";
+  if (summary.has_ate) {
+    out << std::setprecision(4) << "ATE (" << to_string(record.ate_options.alignment)
+        << "): rmse " << summary.ate.stats.rmse << " m, median " << summary.ate.stats.median
+        << " m, max " << summary.ate.stats.max << " m over " << summary.ate.stats.count
+        << " poses\n";
+  } else {
+    out << "ATE: no ground truth to compare with\n";
+  }
+  out << "outputs: " << run.output_dir() << "/\n";
+  return kExitOk;
+}
+
+int eval_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  return run_eval_command(args, out, err);
+}
+
+int plugins_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  bool json = false;
+  std::vector<std::string> paths;
+  for (size_t i = 0; i < args.size(); ++i) {
+    std::string v;
+    if (args[i] == "--json") {
+      json = true;
+    } else if (take_value(args, i, "--plugin-path", v)) {
+      paths.push_back(v);
+    } else {
+      throw ConfigError("wisp plugins: unknown argument '" + args[i] +
+                        "' (expected --json or --plugin-path DIR)");
+    }
+  }
+  PluginLoader loader(paths);
+  std::vector<std::string> errors;
+  const auto found = loader.discover(&errors);
+  if (json) {
+    nlohmann::json j;
+    j["search_paths"] = loader.search_paths();
+    j["plugins"] = nlohmann::json::array();
+    for (const auto& p : found)
+      j["plugins"].push_back({{"name", p.descriptor->name},
+                              {"kind", to_string(p.descriptor->kind)},
+                              {"version", p.descriptor->version},
+                              {"summary", p.descriptor->summary ? p.descriptor->summary : ""},
+                              {"file", p.file}});
+    j["errors"] = errors;
+    out << j.dump(2) << "\n";
+  } else {
+    out << "search paths:\n";
+    for (const auto& p : loader.search_paths()) out << "  " << p << "\n";
+    out << "plugins:\n";
+    for (const auto& p : found)
+      out << "  " << std::left << std::setw(16) << p.descriptor->name << std::setw(10)
+          << to_string(p.descriptor->kind) << std::setw(8) << p.descriptor->version << " "
+          << (p.descriptor->summary ? p.descriptor->summary : "") << "\n      " << p.file
+          << "\n";
+    for (const auto& e : errors) err << "wisp plugins: skipped: " << e << "\n";
+  }
+  return kExitOk;
+}
+
+int config_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  (void)err;
+  const char* usage = "usage: wisp config explain PLUGIN | wisp config show CONFIG [--set k=v]...";
+  if (args.empty()) throw ConfigError(std::string("wisp config: ") + usage);
+  if (args[0] == "explain") {
+    if (args.size() != 2) throw ConfigError(std::string("wisp config explain: ") + usage);
+    if (args[1] == "run") {
+      out << run_schema().explain("run file (top level)");
+      return kExitOk;
+    }
+    PluginLoader loader;
+    for (const auto& p : loader.discover())
+      if (args[1] == p.descriptor->name) {
+        out << p.descriptor->schema().explain(std::string(p.descriptor->name) + " (" +
+                                              to_string(p.descriptor->kind) + " plugin " +
+                                              p.descriptor->version + ")");
+        return kExitOk;
+      }
+    throw PluginError("wisp config explain: no plugin named '" + args[1] +
+                      "' found (`wisp plugins` lists them; `run` explains the run file)");
+  }
+  if (args[0] == "show") {
+    std::string path;
+    std::vector<std::string> overrides;
+    for (size_t i = 1; i < args.size(); ++i) {
+      std::string v;
+      if (take_value(args, i, "--set", v)) overrides.push_back(v);
+      else if (path.empty()) path = args[i];
+      else throw ConfigError(std::string("wisp config show: ") + usage);
+    }
+    if (path.empty()) throw ConfigError(std::string("wisp config show: ") + usage);
+    out << to_yaml(*load_run_config(path, overrides));
+    return kExitOk;
+  }
+  throw ConfigError("wisp config: unknown subcommand '" + args[0] + "'; " + usage);
+}
+
+}  // namespace wisp

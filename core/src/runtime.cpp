@@ -1,0 +1,455 @@
+#include "runtime.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <ostream>
+#include <queue>
+#include <set>
+#include <sstream>
+
+#include "loader.hpp"
+#include "progress.hpp"
+#include "wisp/codec.hpp"
+#include "wisp/error.hpp"
+#include "wisp/estimator.hpp"
+#include "wisp/sensor.hpp"
+#include "wisp/source.hpp"
+
+namespace wisp {
+namespace fs = std::filesystem;
+
+Schema run_schema() {
+  Schema s;
+  s.optional("description", ValueType::kString, "", "What this run is for (free text).");
+  s.optional("run.name", ValueType::kString, "",
+             "Name of the run; default: the config file's name without extension.");
+  s.add("run.seed", ValueType::kInt, "0", "",
+        "Seed of every random choice; each plugin instance gets its own seed derived from it "
+        "and its name.")
+      .range(0, 9.2e18);
+  s.optional("run.output", ValueType::kString, "",
+             "Output folder, relative to the current directory; default out/<run.name>. "
+             "`--output` overrides it.");
+  s.add("run.max_samples", ValueType::kInt, "0", "samples",
+        "Stop after this many samples (0: all).")
+      .range(0, 9.2e18);
+  s.add("plugin_path", ValueType::kStringList, "[]", "",
+        "Extra folders searched first for plugins, relative to this file.");
+  s.require("sources", ValueType::kList, "",
+            "Sources: a list of {type: <plugin>, name: <instance>, ...plugin keys}.");
+  s.add("sensors", ValueType::kList, "[]", "",
+        "Sensors: a list of {type, name, inputs: [streams], ...plugin keys}; without inputs a "
+        "sensor gets every sample it accepts.");
+  s.add("codecs", ValueType::kList, "[]", "",
+        "Codecs that decode encoded image streams: a list of {type, name, ...}.");
+  s.require("estimator", ValueType::kMap, "",
+            "The estimator: {type: graph|<plugin>, ...plugin keys}.");
+  s.add("evaluation.align", ValueType::kEnum, "se3", "",
+        "Alignment of the estimate to ground truth before the ATE.")
+      .one_of({"none", "se3", "sim3", "origin"});
+  s.add("evaluation.max_time_diff_s", ValueType::kDouble, "0.02", "s",
+        "Largest time difference for associating estimate and ground-truth poses.")
+      .range(0, 1e9);
+  s.add("evaluation.rpe_delta", ValueType::kDouble, "0", "",
+        "RPE pair spacing in rpe_unit (0: no RPE).")
+      .range(0, 1e12);
+  s.add("evaluation.rpe_unit", ValueType::kEnum, "m", "", "Unit of rpe_delta: frames, metres, seconds.")
+      .one_of({"f", "m", "s"});
+  s.add("outputs.plots", ValueType::kBool, "true", "", "Write the SVG plots.");
+  return s;
+}
+
+std::shared_ptr<ConfigNode> load_run_config(const std::string& path,
+                                            const std::vector<std::string>& overrides) {
+  auto root = std::make_shared<ConfigNode>(load_config_file(path));
+  for (const auto& o : overrides) apply_override(*root, o);
+  if (!root->is_map()) {
+    throw ConfigError(root->location.str() +
+                      ": expected a map of run settings at the top of the file, found " +
+                      (root->is_null() ? std::string("an empty document")
+                                       : std::string("a scalar or a list")));
+  }
+  run_schema().validate(*root, "");
+  return root;
+}
+
+namespace {
+
+const std::vector<std::string> kReservedPluginKeys{"type", "name", "inputs"};
+
+struct SensorSlot {
+  std::string instance;
+  PluginHandle<Sensor> sensor;
+  std::set<std::string> inputs;  // empty: every sample the sensor accepts
+  size_t samples = 0, measurements = 0;
+};
+
+struct SourceSlot {
+  std::string instance;
+  PluginHandle<Source> source;
+};
+
+struct CodecSlot {
+  std::string instance;
+  PluginHandle<Codec> codec;
+};
+
+// An entry of the time-ordered merge: ties break by source order, then arrival order, so the
+// merge is deterministic.
+struct Pending {
+  double t;
+  size_t source;
+  uint64_t seq;
+  bool operator>(const Pending& o) const {
+    if (t != o.t) return t > o.t;
+    if (source != o.source) return source > o.source;
+    return seq > o.seq;
+  }
+};
+
+std::string stem_of(const std::string& path) { return fs::path(path).stem().string(); }
+
+}  // namespace
+
+struct Run::Impl {
+  RunOptions options;
+  std::shared_ptr<ConfigNode> root;
+  PluginLoader loader;
+  RunRecord record;
+  std::string output_dir;
+  size_t max_samples = 0;
+
+  // Declared after the loader: destroyed before it (each handle also keeps its library).
+  std::vector<SourceSlot> sources;
+  std::vector<SensorSlot> sensors;
+  std::vector<CodecSlot> codecs;
+  std::map<std::string, const Codec*> codec_by_encoding;
+  PluginHandle<Estimator> estimator;
+  std::string estimator_instance;
+
+  explicit Impl(const RunOptions& o)
+      : options(o), root(load_run_config(o.config_path, o.overrides)),
+        loader(plugin_paths(*root)) {}
+
+  static std::vector<std::string> plugin_paths(const ConfigNode& root) {
+    std::vector<std::string> out;
+    const ConfigNode* list = root.find("plugin_path");
+    if (!list) return out;
+    for (const auto& item : list->items) {
+      fs::path p(item.scalar);
+      if (p.is_relative() && item.location.line > 0)
+        p = fs::path(item.location.file).parent_path() / p;
+      out.push_back(p.lexically_normal().string());
+    }
+    return out;
+  }
+
+  // Validates one plugin section and creates its instance; config errors are collected so
+  // that one run reports every bad section at once.
+  template <typename T>
+  PluginHandle<T> make(ConfigNode& section, const std::string& path, PluginKind kind,
+                       std::string& instance, std::vector<std::string>& errors) {
+    const ConfigNode* type = section.find("type");
+    if (!section.is_map() || !type || !type->is_scalar() || type->scalar.empty()) {
+      errors.push_back(section.location.str() + ": " + path +
+                       ": expected a map with a `type:` naming the " + to_string(kind) +
+                       " plugin");
+      return {};
+    }
+    const FoundPlugin& plugin = loader.find(type->scalar, kind);
+    const ConfigNode* name = section.find("name");
+    instance = name && name->is_scalar() && !name->scalar.empty() ? name->scalar : type->scalar;
+    const std::string label = path + " (" + type->scalar + ")";
+    try {
+      plugin.descriptor->schema().validate(section, label, kReservedPluginKeys);
+    } catch (const ConfigError& e) {
+      errors.push_back(e.what());
+      return {};
+    }
+    const uint64_t seed = derive_seed(record.seed, instance);
+    record.plugins.push_back(
+        {instance, plugin.descriptor->name, plugin.descriptor->version, kind, plugin.file});
+    return loader.create<T>(plugin, Config(root, &section, path, seed));
+  }
+
+  void build() {
+    const Config run(root, root.get(), "", 0);
+    record.config_path = options.config_path;
+    record.overrides = options.overrides;
+    record.command_line = options.command_line;
+    record.name = run.has("run.name") ? run.get_string("run.name") : stem_of(options.config_path);
+    record.seed = static_cast<uint64_t>(run.get_int("run.seed"));
+    max_samples = static_cast<size_t>(run.get_int("run.max_samples"));
+    output_dir = !options.output_dir.empty()
+                     ? options.output_dir
+                     : (run.has("run.output") ? run.get_string("run.output")
+                                              : "out/" + record.name);
+
+    record.ate_options.alignment = parse_alignment(run.get_string("evaluation.align"));
+    record.ate_options.max_time_diff_s = run.get_double("evaluation.max_time_diff_s");
+    record.rpe_options.delta = run.get_double("evaluation.rpe_delta");
+    record.rpe_options.unit = parse_delta_unit(run.get_string("evaluation.rpe_unit"));
+    record.rpe_options.max_time_diff_s = record.ate_options.max_time_diff_s;
+    record.rpe_enabled = record.rpe_options.delta > 0;
+    record.plots = run.get_bool("outputs.plots");
+
+    std::vector<std::string> errors;
+    std::set<std::string> instances;
+    auto unique_instance = [&](const std::string& instance, const ConfigNode& section,
+                               const std::string& path) {
+      if (!instance.empty() && !instances.insert(instance).second)
+        errors.push_back(section.location.str() + ": " + path + ": instance name '" + instance +
+                         "' is used twice; give one of them another `name:`");
+    };
+
+    ConfigNode* list = root->find("sources");
+    if (list->items.empty())
+      errors.push_back(list->location.str() + ": sources: expected at least one source");
+    for (size_t i = 0; i < list->items.size(); ++i) {
+      const std::string path = "sources[" + std::to_string(i) + "]";
+      SourceSlot slot;
+      slot.source = make<Source>(list->items[i], path, PluginKind::kSource, slot.instance, errors);
+      unique_instance(slot.instance, list->items[i], path);
+      if (slot.source) sources.push_back(std::move(slot));
+    }
+    list = root->find("codecs");
+    for (size_t i = 0; i < list->items.size(); ++i) {
+      const std::string path = "codecs[" + std::to_string(i) + "]";
+      CodecSlot slot;
+      slot.codec = make<Codec>(list->items[i], path, PluginKind::kCodec, slot.instance, errors);
+      unique_instance(slot.instance, list->items[i], path);
+      if (slot.codec) {
+        codec_by_encoding[slot.codec->encoding()] = slot.codec.get();
+        codecs.push_back(std::move(slot));
+      }
+    }
+    list = root->find("sensors");
+    for (size_t i = 0; i < list->items.size(); ++i) {
+      const std::string path = "sensors[" + std::to_string(i) + "]";
+      SensorSlot slot;
+      ConfigNode& section = list->items[i];
+      slot.sensor = make<Sensor>(section, path, PluginKind::kSensor, slot.instance, errors);
+      unique_instance(slot.instance, section, path);
+      if (!slot.sensor) continue;
+      if (const ConfigNode* inputs = section.find("inputs")) {
+        if (inputs->is_scalar()) {
+          slot.inputs.insert(inputs->scalar);
+        } else if (inputs->is_sequence()) {
+          for (const auto& s : inputs->items) slot.inputs.insert(s.scalar);
+        } else {
+          errors.push_back(inputs->location.str() + ": " + path +
+                           ".inputs: expected a stream name or a list of stream names");
+        }
+      }
+      sensors.push_back(std::move(slot));
+    }
+    estimator = make<Estimator>(*root->find("estimator"), "estimator", PluginKind::kEstimator,
+                                estimator_instance, errors);
+    unique_instance(estimator_instance, *root->find("estimator"), "estimator");
+    // Stream names can only be checked when every source was created.
+    if (sources.size() == root->find("sources")->items.size()) check_streams(errors);
+    if (!errors.empty()) {
+      std::ostringstream msg;
+      for (size_t i = 0; i < errors.size(); ++i) msg << (i ? "\n" : "") << errors[i];
+      throw ConfigError(msg.str());
+    }
+    record.config_yaml = to_yaml(*root);
+  }
+
+  // Stream names must be unique, and every sensor input must name a stream that exists.
+  void check_streams(std::vector<std::string>& errors) {
+    std::map<std::string, std::string> owner;
+    for (const auto& s : sources)
+      for (const auto& info : s.source->streams()) {
+        auto [it, fresh] = owner.emplace(info.name, s.instance);
+        if (!fresh)
+          errors.push_back("sources: stream '" + info.name + "' is yielded by both '" +
+                           it->second + "' and '" + s.instance + "'; rename one");
+      }
+    ConfigNode* list = root->find("sensors");
+    for (size_t i = 0; i < sensors.size() && i < list->items.size(); ++i)
+      for (const auto& in : sensors[i].inputs)
+        if (!owner.count(in)) {
+          std::string known;
+          for (const auto& [name, src] : owner) known += (known.empty() ? "" : ", ") + name;
+          const ConfigNode* inputs = list->items[i].find("inputs");
+          errors.push_back((inputs ? inputs->location.str() : list->location.str()) +
+                           ": sensors[" + std::to_string(i) + "].inputs: no source yields a " +
+                           "stream '" + in + "'; the streams are: " + known);
+        }
+  }
+
+  void decode_images(Sample& sample) {
+    auto* frame = std::get_if<RgbdFrame>(&sample.payload);
+    if (!frame) return;
+    for (Image* image : {&frame->color, &frame->depth}) {
+      if (!image->encoded()) continue;
+      auto it = codec_by_encoding.find(image->encoding);
+      if (it == codec_by_encoding.end()) {
+        throw ConfigError("stream '" + sample.stream + "' carries '" + image->encoding +
+                          "'-encoded images, but no codec for '" + image->encoding +
+                          "' is configured: add it under `codecs:`");
+      }
+      *image = it->second->decode(*image);
+    }
+  }
+
+  void dispatch(const Sample& sample, SensorOutput& out) {
+    for (auto& slot : sensors) {
+      if (!slot.inputs.empty() && !slot.inputs.count(sample.stream)) continue;
+      if (!slot.sensor->accepts(sample)) continue;
+      const size_t before = out.measurements.size();
+      const size_t health_before = out.health.size();
+      slot.sensor->process(sample, *estimator, out);
+      ++slot.samples;
+      slot.measurements += out.measurements.size() - before;
+      auto& health = record.health[slot.instance];
+      health.insert(health.end(), out.health.begin() + health_before, out.health.end());
+    }
+  }
+
+  void feed(SensorOutput& out) {
+    if (out.measurements.empty()) return;
+    // Sensors may emit out of order within one step; the estimator wants time order.
+    std::stable_sort(out.measurements.begin(), out.measurements.end(),
+                     [](const Measurement& a, const Measurement& b) {
+                       return measurement_time(a) < measurement_time(b);
+                     });
+    for (const auto& m : out.measurements) estimator->add(m);
+    estimator->update();
+    const double ev = estimator->smallest_eigenvalue();
+    if (std::isfinite(ev))
+      record.estimator_eigenvalues.emplace_back(measurement_time(out.measurements.back()), ev);
+  }
+
+  void execute(std::ostream& log) {
+    using Clock = std::chrono::steady_clock;
+    const auto t_start = Clock::now();
+    std::optional<size_t> total;
+    size_t known = 0;
+    bool all_known = true;
+    for (auto& s : sources) {
+      const auto hint = s.source->size_hint();
+      if (hint) known += *hint; else all_known = false;
+    }
+    if (all_known) total = known;
+    if (max_samples > 0) total = total ? std::min(*total, max_samples) : max_samples;
+    const bool tty = ::isatty(STDERR_FILENO) == 1 && &log == &std::cerr;
+    Progress progress(log, options.quiet, tty, total);
+
+    std::priority_queue<Pending, std::vector<Pending>, std::greater<>> queue;
+    std::vector<std::optional<Sample>> head(sources.size());
+    std::vector<double> last_t(sources.size(), -std::numeric_limits<double>::infinity());
+    uint64_t seq = 0;
+    auto pull = [&](size_t i) {
+      head[i] = sources[i].source->next();
+      if (!head[i]) return;
+      if (!std::isfinite(head[i]->t))
+        throw DataError("source '" + sources[i].instance + "' yielded a sample with time " +
+                        std::to_string(head[i]->t) + " on stream '" + head[i]->stream + "'");
+      if (head[i]->t < last_t[i])
+        throw DataError("source '" + sources[i].instance + "' yielded t=" +
+                        std::to_string(head[i]->t) + " after t=" + std::to_string(last_t[i]) +
+                        ": samples of a source must be in time order");
+      last_t[i] = head[i]->t;
+      queue.push({head[i]->t, i, seq++});
+    };
+    for (size_t i = 0; i < sources.size(); ++i) pull(i);
+
+    while (!queue.empty() && (max_samples == 0 || record.samples < max_samples)) {
+      const Pending p = queue.top();
+      queue.pop();
+      Sample sample = std::move(*head[p.source]);
+      const auto t0 = Clock::now();
+      decode_images(sample);
+      if (const auto* gt = sample.as<GroundTruthSample>())
+        record.groundtruth.push_back({sample.t, gt->pose});
+      SensorOutput out;
+      dispatch(sample, out);
+      feed(out);
+      if (!out.measurements.empty())
+        if (auto pose = estimator->latest_pose())
+          if (record.online.empty() || pose->t > record.online.back().t)
+            record.online.push_back(*pose);
+      record.step_ms.push_back(
+          std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      ++record.samples;
+      progress.update(record.samples, sample.t);
+      pull(p.source);
+    }
+    SensorOutput out;
+    for (auto& slot : sensors) {
+      const size_t before = out.measurements.size();
+      slot.sensor->finish(*estimator, out);
+      slot.measurements += out.measurements.size() - before;
+    }
+    feed(out);
+    estimator->finish();
+    progress.finish();
+
+    record.estimate = estimator->trajectory();
+    record.landmarks = estimator->landmarks();
+    for (auto& s : sources) {
+      auto gt = s.source->groundtruth_landmarks();
+      record.groundtruth_landmarks.insert(record.groundtruth_landmarks.end(), gt.begin(),
+                                          gt.end());
+      record.plugin_metrics[s.instance] = s.source->metrics();
+    }
+    for (auto& s : sensors) {
+      record.plugin_metrics[s.instance] = s.sensor->metrics();
+      record.sensor_counts[s.instance] = {s.samples, s.measurements};
+    }
+    for (auto& c : codecs) record.plugin_metrics[c.instance] = c.codec->metrics();
+    record.plugin_metrics[estimator_instance] = estimator->metrics();
+    record.runtime_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  }
+
+  // start() every plugin, and stop() the started ones in reverse order whatever happens.
+  void with_lifecycle(const std::function<void()>& body) {
+    std::vector<Plugin*> started;
+    auto stop_all = [&] {
+      for (auto it = started.rbegin(); it != started.rend(); ++it) (*it)->stop();
+    };
+    try {
+      auto start = [&](Plugin* p) {
+        p->start();
+        started.push_back(p);
+      };
+      start(estimator.get());
+      for (auto& c : codecs) start(c.codec.get());
+      for (auto& s : sensors) start(s.sensor.get());
+      for (auto& s : sources) start(s.source.get());
+      body();
+    } catch (...) {
+      try {
+        stop_all();
+      } catch (...) {
+        // The original error is the one to report.
+      }
+      throw;
+    }
+    stop_all();
+  }
+};
+
+Run::Run(const RunOptions& options) : impl_(std::make_unique<Impl>(options)) { impl_->build(); }
+
+Run::~Run() = default;
+
+RunRecord Run::execute(std::ostream& log) {
+  impl_->with_lifecycle([&] { impl_->execute(log); });
+  return impl_->record;
+}
+
+const std::string& Run::output_dir() const { return impl_->output_dir; }
+
+}  // namespace wisp
