@@ -1,6 +1,8 @@
 #include "commands.hpp"
 
+#include <cmath>
 #include <iomanip>
+#include <sstream>
 #include <iostream>
 #include <ostream>
 
@@ -125,22 +127,53 @@ int plugins_command(const std::vector<std::string>& args, std::ostream& out, std
   return kExitOk;
 }
 
+namespace {
+
+// A Markdown table of a schema, for the plugin READMEs (so they cannot drift from the code).
+std::string markdown_table(const Schema& schema) {
+  std::ostringstream md;
+  md << "| key | type | unit | default | range / choices | what it does |\n"
+     << "|---|---|---|---|---|---|\n";
+  for (const KeySpec& k : schema.keys()) {
+    std::string range = "";
+    if (k.type == ValueType::kEnum) {
+      for (const auto& c : k.choices) range += (range.empty() ? "" : ", ") + c;
+    } else if (std::isfinite(k.min) || std::isfinite(k.max)) {
+      std::ostringstream r;
+      r << "[" << k.min << ", " << k.max << "]";
+      range = r.str();
+    }
+    const std::string def = k.required ? "required" : (k.has_default ? k.default_value : "-");
+    md << "| `" << k.key << "` | " << to_string(k.type) << " | " << k.unit << " | `" << def
+       << "` | " << range << " | " << k.doc << " |\n";
+  }
+  return md.str();
+}
+
+}  // namespace
+
 int config_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   (void)err;
-  const char* usage = "usage: wisp config explain PLUGIN | wisp config show CONFIG [--set k=v]...";
+  const char* usage =
+      "usage: wisp config explain PLUGIN [--markdown] | wisp config show CONFIG [--set k=v]...";
   if (args.empty()) throw ConfigError(std::string("wisp config: ") + usage);
   if (args[0] == "explain") {
-    if (args.size() != 2) throw ConfigError(std::string("wisp config explain: ") + usage);
+    const bool markdown = args.size() == 3 && args[2] == "--markdown";
+    if (args.size() != 2 && !markdown)
+      throw ConfigError(std::string("wisp config explain: ") + usage);
     if (args[1] == "run") {
-      out << run_schema().explain("run file (top level)");
+      out << (markdown ? markdown_table(run_schema())
+                       : run_schema().explain("run file (top level)"));
       return kExitOk;
     }
     PluginLoader loader;
     for (const auto& p : loader.discover())
       if (args[1] == p.descriptor->name) {
-        out << p.descriptor->schema().explain(std::string(p.descriptor->name) + " (" +
-                                              to_string(p.descriptor->kind) + " plugin " +
-                                              p.descriptor->version + ")");
+        const Schema schema = p.descriptor->schema();
+        out << (markdown ? markdown_table(schema)
+                         : schema.explain(std::string(p.descriptor->name) + " (" +
+                                          to_string(p.descriptor->kind) + " plugin " +
+                                          p.descriptor->version + ")"));
         return kExitOk;
       }
     throw PluginError("wisp config explain: no plugin named '" + args[1] +
