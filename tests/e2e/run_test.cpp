@@ -21,14 +21,15 @@ TEST(RunE2E, SimRangeWritesEveryOutputAndMeetsTheAccuracyBound) {
                         "provenance.json"})
     EXPECT_TRUE(fs::exists(out.file(f))) << f << "\n" << r.output;
   const auto metrics = nlohmann::json::parse(read_file(out.file("metrics.json")));
-  // Two laps of a 60 m loop with 2 %/sqrt(m) odometry: dead reckoning drifts by metres; with
-  // ranges to six beacons the graph keeps the whole trajectory within centimetres to
-  // decimetres. The bound leaves a margin over the 0.0x m measured at several seeds.
+  // Two laps of a 60 m loop with 0.02 m/sqrt(m) odometry noise: dead reckoning drifts by
+  // decimetres to metres; with ranges to six beacons the graph holds the trajectory to
+  // 0.022-0.027 m RMSE (seeds 1-8, measured). The bound leaves a 3x margin.
   const double rmse = metrics.at("ate_rmse_m").get<double>();
-  EXPECT_LT(rmse, 0.25) << r.output;
+  EXPECT_LT(rmse, 0.08) << r.output;
   EXPECT_GT(metrics.at("frames").get<int>(), 100);
   EXPECT_EQ(metrics.at("landmarks").at("count").get<int>(), 6);
   EXPECT_LT(metrics.at("landmarks").at("position_rmse_m").get<double>(), 0.3);
+  EXPECT_LT(metrics.at("landmarks").at("aligned_position_rmse_m").get<double>(), 0.05);
   EXPECT_TRUE(metrics.contains("per_step_ms"));
   EXPECT_TRUE(metrics.at("per_step_ms").contains("median"));
   EXPECT_TRUE(metrics.at("per_step_ms").contains("p90"));
@@ -118,8 +119,10 @@ TEST(RunE2E, SlidingWindowModeRunsAndStaysAccurate) {
   const CliResult r = run_wisp("run config/sim_range.yaml --quiet --set estimator.mode=sliding_window"
                                " --output " + out.str());
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Measured 0.025-0.040 m over seeds 1-8; a fixed lag of 10 s loses little here because
+  // the beacons, once initialised, anchor every new pose.
   const auto metrics = nlohmann::json::parse(read_file(out.file("metrics.json")));
-  EXPECT_LT(metrics.at("ate_rmse_m").get<double>(), 0.5);
+  EXPECT_LT(metrics.at("ate_rmse_m").get<double>(), 0.1);
 }
 
 }  // namespace

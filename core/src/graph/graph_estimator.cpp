@@ -94,6 +94,7 @@ struct GraphEstimator::Impl {
     init.min_observations = o.landmark_min_observations;
     init.min_baseline_m = o.landmark_min_baseline_m;
     init.max_dop = o.landmark_max_init_dop;
+    init.min_spread_m = o.landmark_min_spread_m;
     init.max_buffered = o.landmark_max_buffered;
     init.path_loss = o.path_loss;
     init.min_distance_m = o.path_loss_min_distance_m;
@@ -342,7 +343,13 @@ struct GraphEstimator::Impl {
       return;
     }
     lm.pending.push_back(r);
-    if (lm.pending.size() > kMaxPendingReadings) lm.pending.erase(lm.pending.begin());
+    if (lm.pending.size() > kMaxPendingReadings) {
+      // Keep every other reading rather than dropping the oldest: the spread of positions is
+      // what makes the geometry good enough to initialise.
+      std::vector<Reading> kept;
+      for (size_t i = 0; i < lm.pending.size(); i += 2) kept.push_back(lm.pending[i]);
+      lm.pending = std::move(kept);
+    }
     try_initialise(lm);
   }
 

@@ -100,12 +100,17 @@ Schema GraphOptions::schema() {
   s.add("landmark.min_baseline_m", ValueType::kDouble, number(d.landmark_min_baseline_m), "m",
         "Spread (bounding-box diagonal) of the positions the buffered readings come from.")
       .range(0, kInf);
+  s.add("landmark.min_spread_m", ValueType::kDouble, number(d.landmark_min_spread_m), "m",
+        "Standard deviation of the reading positions across their main direction: readings "
+        "from a straight line cannot tell a landmark from its mirror image.")
+      .range(0, kInf);
   s.add("landmark.max_init_dop", ValueType::kDouble, number(d.landmark_max_init_dop), "",
         "Largest dilution of precision (position σ / range σ) accepted from trilateration.")
       .range(0, kInf);
   s.add("landmark.max_buffered", ValueType::kInt, std::to_string(d.landmark_max_buffered), "",
         "With this many readings buffered, initialise at the best-effort point even if the "
-        "geometry is poor (0 = wait forever).")
+        "geometry is poor (0 = wait for good geometry: a forced start from collinear "
+        "positions can pick the mirror image, which a sliding window never undoes).")
       .range(0, 1e9);
   s.add("path_loss.p0_dbm", ValueType::kDouble, number(d.path_loss.p0_dbm), "dBm",
         "P(d0), received power at the reference distance (global value / prior mean).");
@@ -156,6 +161,7 @@ GraphOptions GraphOptions::from_config(const Config& c) {
   }
   o.landmark_min_observations = static_cast<int>(c.get_int("landmark.min_observations"));
   o.landmark_min_baseline_m = c.get_double("landmark.min_baseline_m");
+  o.landmark_min_spread_m = c.get_double("landmark.min_spread_m");
   o.landmark_max_init_dop = c.get_double("landmark.max_init_dop");
   o.landmark_max_buffered = static_cast<int>(c.get_int("landmark.max_buffered"));
   o.path_loss.p0_dbm = c.get_double("path_loss.p0_dbm");

@@ -54,10 +54,13 @@ struct GraphOptions {
   /// precision (position σ / range σ) of at most max_init_dop.
   int landmark_min_observations = 5;
   double landmark_min_baseline_m = 1.0;
+  /// Reading positions must also spread this much (standard deviation) across their main
+  /// direction, or a landmark could start at its mirror image.
+  double landmark_min_spread_m = 1.0;
   double landmark_max_init_dop = 3.0;
   /// With this many readings buffered and the geometry still poor, the landmark is initialised
   /// at the best-effort least-squares point anyway (0: wait forever).
-  int landmark_max_buffered = 50;
+  int landmark_max_buffered = 0;
 
   /// Global path-loss model: the value of every AP when not estimated, the prior mean when so.
   PathLoss path_loss{};

@@ -20,6 +20,26 @@ void rssi_to_range(double rssi_dbm, double sigma_db, const LandmarkInitOptions& 
   *sigma_m = std::max(slant * std::log(10.0) / (10.0 * o.path_loss.eta) * sigma_db, 1e-3);
 }
 
+namespace {
+
+// Standard deviation of the positions along the second principal axis of their planar
+// scatter: near 0 when they lie on a line.
+double planar_spread(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : points) mean += p.head<2>();
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const auto& p : points) {
+    const Eigen::Vector2d d = p.head<2>() - mean;
+    scatter += d * d.transpose();
+  }
+  scatter /= static_cast<double>(points.size());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
+  return std::sqrt(std::max(eig.eigenvalues()(0), 0.0));
+}
+
+}  // namespace
+
 std::optional<LandmarkInit> initialise_landmark(const std::vector<BufferedReading>& readings,
                                                 bool rssi, const LandmarkInitOptions& o) {
   const size_t n = readings.size();
@@ -45,7 +65,7 @@ std::optional<LandmarkInit> initialise_landmark(const std::vector<BufferedReadin
   const bool forced = o.max_buffered > 0 && n >= static_cast<size_t>(o.max_buffered);
 
   const TrilaterationResult tri = trilaterate(anchors, ranges, sigmas, o.dim);
-  if (tri.ok) {
+  if (tri.ok && planar_spread(anchors) >= o.min_spread_m) {
     // Dilution of precision: the largest position σ per unit (RMS) range σ.
     double sum_sq = 0;
     for (double s : sigmas) sum_sq += s * s;

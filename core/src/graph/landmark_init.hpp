@@ -14,6 +14,9 @@ struct LandmarkInitOptions {
   int dim = 2;
   int min_observations = 5;  ///< at least dim + 1 are used regardless
   double min_baseline_m = 1.0;
+  /// Standard deviation of the reading positions across their main direction: from positions
+  /// on a line a landmark and its mirror image fit the ranges equally well.
+  double min_spread_m = 1.0;
   double max_dop = 3.0;   ///< position σ / range σ accepted from trilateration
   int max_buffered = 50;  ///< force a best-effort position at this many (0: never)
   // RSSI -> range (Rssi readings only).
