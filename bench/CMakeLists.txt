@@ -1,0 +1,16 @@
+# Benchmarks (Google Benchmark). Each bench/<name>.cpp is one program, build/bench/bench_<name>;
+# they load plugins by name through the loader, as a run does, and compare ratios measured in
+# one run (ours vs a baseline on the same input) because the machines are shared and noisy.
+find_package(benchmark REQUIRED)
+get_filename_component(WISP_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
+file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(_src ${_benches})
+  get_filename_component(_name ${_src} NAME_WE)
+  add_executable(bench_${_name} ${_src})
+  target_link_libraries(bench_${_name} PRIVATE wisp_core benchmark::benchmark
+                                               nlohmann_json::nlohmann_json)
+  target_include_directories(bench_${_name} PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+  target_compile_definitions(bench_${_name} PRIVATE
+    WISP_DATA_DIR="${WISP_DATA_DIR}" WISP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    WISP_BUILD_PLUGIN_DIR="${WISP_BUILD_PLUGIN_DIR}")
+endforeach()
