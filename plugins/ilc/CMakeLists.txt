@@ -1,0 +1,1 @@
+wisp_add_plugin(ilc SOURCES ilc_source.cpp path_file.cpp walk_selection.cpp)

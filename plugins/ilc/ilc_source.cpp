@@ -1,0 +1,208 @@
+// Source of Indoor Location Competition 2.0 path files: one folder of walks on one floor. Each
+// scan is yielded on `wifi`, preceded by the walker's interpolated position, on `survey_pose`
+// for a mapping walk and on `groundtruth` for a test walk. The walks are laid end to end in
+// time (mapping walks first) so one run maps and then tracks.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "path_file.hpp"
+#include "walk_selection.hpp"
+#include "wisp/error.hpp"
+#include "wisp/source.hpp"
+
+namespace wisp::ilc {
+namespace fs = std::filesystem;
+namespace {
+
+// The sorted .txt file names of `folder`; a missing or empty folder is a DataError.
+std::vector<std::string> list_walks(const std::string& folder) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    throw DataError(folder + ": expected a folder of ILC path files (*.txt), found " +
+                    (fs::exists(folder, ec) ? "a file" : "nothing"));
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(folder))
+    if (e.is_regular_file() && e.path().extension() == ".txt")
+      files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw DataError(folder + ": no path files (*.txt) in the folder");
+  return files;
+}
+
+// Reads "width" and "height" of floor_info.json ({"map_info": {"height": H, "width": W}}).
+bool read_floor_size(const std::string& path, double& width, double& height) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  auto number = [&](const char* key, double& out) {
+    std::smatch m;
+    const std::regex re(std::string("\"") + key + "\"\\s*:\\s*([-+0-9.eE]+)");
+    if (!std::regex_search(text, m, re)) return false;
+    out = std::stod(m[1].str());
+    return true;
+  };
+  if (!number("width", width) || !number("height", height))
+    throw DataError(path + ": expected {\"map_info\": {\"height\": H, \"width\": W}}");
+  return true;
+}
+
+}  // namespace
+
+class IlcSource : public Source {
+ public:
+  static Schema schema() {
+    Schema s;
+    s.require("path", ValueType::kPath, "",
+              "Folder of ILC path files (*.txt), one walk a file, e.g. "
+              "../shared/data/wifi/ilc-site2-F4/path_data_files.");
+    s.add("map_walks", ValueType::kStringList, "[]", "",
+          "Walks to map from (file names or 0-based indices in sorted file-name order), in run "
+          "order; empty: every walk not in test_walks.");
+    s.add("test_walks", ValueType::kStringList, "[]", "",
+          "Walks to evaluate on (names or indices); their poses go to `groundtruth`.");
+    s.add("leave_out", ValueType::kInt, "-1", "",
+          "Index of the single test walk, the rest map (leave-one-walk-out); -1: off. Not "
+          "with map_walks/test_walks.")
+        .range(-1, 1e6);
+    s.add("exclude", ValueType::kStringList, "[]", "", "Walks left out of the run entirely.");
+    s.add("walk_gap_s", ValueType::kDouble, "10", "s",
+          "Each walk after the first is shifted in time to start this long after the previous "
+          "one ends.")
+        .range(0, 1e6);
+    s.add("max_age_s", ValueType::kDouble, "5", "s",
+          "Readings whose AP was last seen longer than this before the scan are cached results "
+          "(about a third are older than 10 s) and are dropped; a large value keeps them all.")
+        .range(0, 1e12);
+    s.optional("floor_info", ValueType::kPath, "",
+               "floor_info.json of the floor, for floor_width_m/floor_height_m in metrics; "
+               "default: <path>/../floor_info.json when it exists.");
+    s.add("stream_prefix", ValueType::kString, "", "",
+          "Prefix of the stream names (wifi, survey_pose, groundtruth), to run two sources.");
+    return s;
+  }
+
+  explicit IlcSource(const Config& config) {
+    const std::string folder = config.get_path("path");
+    const std::string prefix = config.get_string("stream_prefix");
+    wifi_ = prefix + "wifi";
+    survey_ = prefix + "survey_pose";
+    gt_ = prefix + "groundtruth";
+    const std::vector<std::string> files = list_walks(folder);
+    const WalkSelection sel = select_walks(config, files);
+    PathFileOptions options;
+    options.max_age_s = config.get_double("max_age_s");
+    gap_s_ = config.get_double("walk_gap_s");
+    metrics_["walks_available"] = static_cast<double>(files.size());
+    for (size_t i : sel.map) add_walk(read(folder, files[i], options), i, false);
+    for (size_t i : sel.test) add_walk(read(folder, files[i], options), i, true);
+    metrics_["walks_map"] = static_cast<double>(sel.map.size());
+    metrics_["walks_test"] = static_cast<double>(sel.test.size());
+    read_floor_info(config, folder);
+    finish_metrics();
+  }
+
+  std::vector<StreamInfo> streams() const override {
+    return {{survey_, payload_index_of<GroundTruthSample>(), 0},
+            {gt_, payload_index_of<GroundTruthSample>(), 0},
+            {wifi_, payload_index_of<WifiScan>(), 0}};
+  }
+
+  std::optional<Sample> next() override {
+    if (next_ >= samples_.size()) return std::nullopt;
+    return std::move(samples_[next_++]);
+  }
+  std::optional<size_t> size_hint() const override { return samples_.size(); }
+  Metrics metrics() const override { return metrics_; }
+
+ private:
+  PathFile read(const std::string& folder, const std::string& file,
+                const PathFileOptions& options) {
+    PathFile p = read_path_file((fs::path(folder) / file).string(), options, counts_);
+    stale_ += p.stale_readings;
+    empty_ += p.empty_scans;
+    ignored_ += p.ignored_lines;
+    return p;
+  }
+
+  // Appends one walk's samples, shifted to start walk_gap_s after the previous walk's end.
+  void add_walk(const PathFile& walk, size_t file_index, bool test) {
+    const std::string key = "walk." + std::to_string(walks_);
+    size_t kept = 0;
+    double offset_s = 0;
+    for (const RawScan& s : walk.scans) {
+      double x = 0, y = 0;
+      if (!interpolate_waypoints(walk.waypoints, s.t_ms, x, y)) {
+        ++outside_;
+        continue;
+      }
+      const double t_orig = s.t_ms / 1000.0;
+      if (kept == 0) {
+        offset_s = walks_ == 0 || !has_end_ ? 0.0 : end_s_ + gap_s_ - t_orig;
+        metrics_[key + ".start_unix_s"] = t_orig;
+      }
+      const double t = t_orig + offset_s;
+      GroundTruthSample pose{Pose3(Eigen::Vector3d(x, y, 0), Eigen::Quaterniond::Identity())};
+      samples_.push_back({t, test ? gt_ : survey_, pose});
+      samples_.push_back({t, wifi_, s.scan});
+      readings_ += s.scan.readings.size();
+      end_s_ = t;
+      has_end_ = true;
+      ++kept;
+    }
+    metrics_[key + ".file_index"] = static_cast<double>(file_index);
+    metrics_[key + ".test"] = test ? 1.0 : 0.0;
+    metrics_[key + ".scans"] = static_cast<double>(kept);
+    metrics_[key + ".offset_s"] = offset_s;
+    scans_ += kept;
+    ++walks_;
+  }
+
+  void read_floor_info(const Config& config, const std::string& folder) {
+    const bool given = config.has("floor_info");
+    const std::string path = given ? config.get_path("floor_info")
+                                   : (fs::path(folder).parent_path() / "floor_info.json").string();
+    if (given && !fs::exists(path)) throw DataError(path + ": cannot open floor_info file");
+    double w = 0, h = 0;
+    if (read_floor_size(path, w, h)) {
+      metrics_["floor_width_m"] = w;
+      metrics_["floor_height_m"] = h;
+    }
+  }
+
+  void finish_metrics() {
+    metrics_["walks"] = static_cast<double>(walks_);
+    metrics_["scans"] = static_cast<double>(scans_);
+    metrics_["readings"] = static_cast<double>(readings_);
+    metrics_["dropped.readings_stale"] = static_cast<double>(stale_);
+    metrics_["dropped.readings_rssi_out_of_range"] =
+        static_cast<double>(counts_.rssi_out_of_range);
+    metrics_["dropped.readings_duplicate_bssid"] = static_cast<double>(counts_.duplicate_bssid);
+    metrics_["dropped.scans_outside_waypoints"] = static_cast<double>(outside_);
+    metrics_["dropped.scans_empty"] = static_cast<double>(empty_);
+    metrics_["ignored_lines"] = static_cast<double>(ignored_);
+    // Anomalies of the data itself (not choices of the config): non-zero is a warning.
+    metrics_["warnings"] =
+        static_cast<double>(counts_.rssi_out_of_range + counts_.duplicate_bssid);
+  }
+
+  std::string wifi_, survey_, gt_;
+  double gap_s_ = 10;
+  std::vector<Sample> samples_;
+  size_t next_ = 0;
+  WifiScanCounts counts_;
+  size_t walks_ = 0, scans_ = 0, readings_ = 0, stale_ = 0, empty_ = 0, ignored_ = 0,
+         outside_ = 0;
+  double end_s_ = 0;
+  bool has_end_ = false;
+  Metrics metrics_;
+};
+
+}  // namespace wisp::ilc
+
+WISP_PLUGIN(wisp::ilc::IlcSource, wisp::PluginKind::kSource, "ilc", "0.1.0",
+            "Indoor Location Competition 2.0 path files: WiFi scans and waypoint ground truth")

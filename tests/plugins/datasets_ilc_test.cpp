@@ -1,0 +1,211 @@
+// The ilc source: counts, interpolation and walk splits on the real F4 floor, and a DataError
+// naming file:line for every kind of bad path file.
+#include <filesystem>
+
+#include "datasets_support.hpp"
+
+namespace wisp::test {
+namespace {
+
+const char* const kIlc = "wifi/ilc-site2-F4/path_data_files";
+
+std::string wifi_line(const std::string& t, const std::string& bssid, const std::string& rssi,
+                      const std::string& last_seen = "1500") {
+  return t + "\tTYPE_WIFI\tnet\t" + bssid + "\t" + rssi + "\t2437\t" + last_seen + "\n";
+}
+
+// A folder with one walk: line 1 a header, line 2 a waypoint at 1000 ms (0, 0), then `body`
+// (from line 3), then a waypoint at 3000 ms (10, 20).
+std::string one_walk(const TempDir& dir, const std::string& body) {
+  std::filesystem::create_directories(dir.file("walks"));
+  dir.write("walks/w.txt",
+            "#\tstartTime:1000\n1000\tTYPE_WAYPOINT\t0\t0\n" + body + "3000\tTYPE_WAYPOINT\t10\t20\n");
+  return dir.file("walks");
+}
+
+std::string error_for(const std::string& folder) {
+  return data_error_of([&] { make_source("ilc", "path: " + folder + "\n"); });
+}
+
+TEST(DatasetsIlc, RealFloorHas26WalksAnd406Scans) {
+  WISP_REQUIRE_DATA(dir, kIlc);
+  auto src = make_source("ilc", "path: " + dir + "\nmax_age_s: 1e9\n");
+  const auto m = src->metrics();
+  EXPECT_EQ(m.at("walks"), 26);
+  EXPECT_EQ(m.at("walks_map"), 26);
+  EXPECT_EQ(m.at("walks_test"), 0);
+  EXPECT_EQ(m.at("scans"), 406);
+  EXPECT_EQ(m.at("dropped.readings_stale"), 0);
+  EXPECT_NEAR(m.at("floor_width_m"), 236.71, 0.01);
+  EXPECT_EQ(*src->size_hint(), 812u);
+  const auto samples = drain(*src.source);
+  EXPECT_EQ(count_stream(samples, "survey_pose"), 406u);
+  EXPECT_EQ(count_stream(samples, "groundtruth"), 0u);
+  EXPECT_EQ(count_stream(samples, "wifi"), 406u);
+  expect_time_order(samples);
+}
+
+TEST(DatasetsIlc, DefaultMaxAgeDropsCachedReadings) {
+  WISP_REQUIRE_DATA(dir, kIlc);
+  auto src = make_source("ilc", "path: " + dir + "\n");
+  const auto m = src->metrics();
+  EXPECT_GT(m.at("dropped.readings_stale"), 30000);  // about half are older than 5 s
+  for (const auto& s : drain(*src.source))
+    if (const auto* scan = s.as<WifiScan>())
+      for (const auto& r : scan->readings) ASSERT_LE(r.age_s, 5.0);
+}
+
+TEST(DatasetsIlc, PoseIsInterpolatedBetweenWaypoints) {
+  WISP_REQUIRE_DATA(dir, kIlc);
+  // Walk 0 (5dd3a325...): first scan at 1574149354259 ms, between the waypoints
+  // 1574149352225 (179.1952, 98.15773) and 1574149354842 (181.40802, 102.090324).
+  auto src = make_source("ilc", "path: " + dir + "\nmap_walks: [5dd3a32544333f00067aa5ab]\n");
+  const auto samples = drain(*src.source);
+  ASSERT_GE(samples.size(), 2u);
+  const auto* pose = samples[0].as<GroundTruthSample>();
+  ASSERT_TRUE(pose);
+  EXPECT_EQ(samples[0].stream, "survey_pose");
+  const double u = (1574149354259.0 - 1574149352225.0) / (1574149354842.0 - 1574149352225.0);
+  EXPECT_NEAR(pose->pose.t.x(), 179.1952 + u * (181.40802 - 179.1952), 1e-9);
+  EXPECT_NEAR(pose->pose.t.y(), 98.15773 + u * (102.090324 - 98.15773), 1e-9);
+  EXPECT_EQ(pose->pose.t.z(), 0.0);
+  EXPECT_DOUBLE_EQ(samples[0].t, 1574149354.259);
+  const auto* scan = samples[1].as<WifiScan>();
+  ASSERT_TRUE(scan);
+  EXPECT_EQ(samples[1].t, samples[0].t);
+  ASSERT_FALSE(scan->readings.empty());
+  EXPECT_EQ(scan->readings[0].bssid, "04:40:a9:a1:6b:73");
+  EXPECT_EQ(scan->readings[0].rssi_dbm, -43);
+  EXPECT_EQ(scan->readings[0].frequency_mhz, 2437);
+  EXPECT_NEAR(scan->readings[0].age_s, 1.649, 1e-9);
+  EXPECT_EQ(scan->readings[1].ssid, "JOY CITY");
+}
+
+TEST(DatasetsIlc, LeaveOneOutYieldsTheTestWalkLastOnGroundtruth) {
+  WISP_REQUIRE_DATA(dir, kIlc);
+  auto src = make_source("ilc", "path: " + dir + "\nleave_out: 3\nmax_age_s: 1e9\n");
+  const auto m = src->metrics();
+  EXPECT_EQ(m.at("walks_map"), 25);
+  EXPECT_EQ(m.at("walks_test"), 1);
+  EXPECT_EQ(m.at("walk.25.test"), 1);
+  EXPECT_EQ(m.at("walk.25.file_index"), 3);
+  const auto samples = drain(*src.source);
+  expect_time_order(samples);
+  EXPECT_EQ(count_stream(samples, "groundtruth"), m.at("walk.25.scans"));
+  bool in_test = false;
+  double last_map_t = 0, first_test_t = 0;
+  for (const auto& s : samples) {
+    if (s.stream == "groundtruth" && !in_test) {
+      in_test = true;
+      first_test_t = s.t;
+    }
+    if (s.stream == "survey_pose") {
+      ASSERT_FALSE(in_test) << "a mapping pose after the test walk began";
+      last_map_t = s.t;
+    }
+  }
+  EXPECT_NEAR(first_test_t - last_map_t, 10.0, 1e-6);  // walk_gap_s
+}
+
+TEST(DatasetsIlc, ExplicitSplitByIndexAndName) {
+  WISP_REQUIRE_DATA(dir, kIlc);
+  auto src = make_source("ilc", "path: " + dir +
+                                    "\nmap_walks: [0, 5dd3a33227889b0006b76d2d.txt]\ntest_walks: [2]\n");
+  const auto m = src->metrics();
+  EXPECT_EQ(m.at("walks"), 3);
+  EXPECT_EQ(m.at("walk.1.file_index"), 1);
+  EXPECT_EQ(m.at("walk.2.test"), 1);
+  EXPECT_THROW(make_source("ilc", "path: " + dir + "\nmap_walks: [nope]\n"), ConfigError);
+  EXPECT_THROW(make_source("ilc", "path: " + dir + "\nmap_walks: [1]\ntest_walks: [1]\n"),
+               ConfigError);
+  EXPECT_THROW(make_source("ilc", "path: " + dir + "\nleave_out: 26\n"), ConfigError);
+}
+
+TEST(DatasetsIlc, MissingFolderNamesThePath) {
+  const std::string msg = error_for("/nonexistent/ilc_walks");
+  EXPECT_NE(msg.find("/nonexistent/ilc_walks"), std::string::npos) << msg;
+}
+
+TEST(DatasetsIlc, TruncatedLineNamesFileAndLine) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.file("walks"));
+  // The file ends in the middle of its third line, as a cut-off download would.
+  dir.write("walks/w.txt", "1000\tTYPE_WAYPOINT\t0\t0\n" +
+                               wifi_line("2000", "aa:bb:cc:dd:ee:01", "-50") +
+                               "2000\tTYPE_WIFI\tnet\taa:bb:cc");
+  const std::string msg = error_for(dir.file("walks"));
+  EXPECT_NE(msg.find(dir.file("walks/w.txt") + ":3: expected 7 fields"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("found 4 (truncated line?)"), std::string::npos) << msg;
+}
+
+TEST(DatasetsIlc, NonNumberNamesTheColumn) {
+  TempDir dir;
+  const std::string msg = error_for(one_walk(dir, wifi_line("2000", "aa:bb:cc:dd:ee:01", "-5x")));
+  EXPECT_NE(msg.find("w.txt:3: column 5 (rssi_dbm): expected a number, found '-5x'"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(DatasetsIlc, MissingColumnNamesTheLine) {
+  TempDir dir;
+  const std::string msg =
+      error_for(one_walk(dir, "2000\tTYPE_WAYPOINT\t5\n"));  // y_m missing
+  EXPECT_NE(msg.find("w.txt:3: expected 4 fields (t_ms, TYPE_WAYPOINT, x_m, y_m), found 3"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(DatasetsIlc, EmptyFileIsAnError) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.file("walks"));
+  dir.write("walks/w.txt", "");
+  const std::string msg = error_for(dir.file("walks"));
+  EXPECT_NE(msg.find(dir.file("walks/w.txt") + ": empty file"), std::string::npos) << msg;
+}
+
+TEST(DatasetsIlc, TimeGoingBackwardsNamesTheLine) {
+  TempDir dir;
+  const std::string msg = error_for(one_walk(
+      dir, wifi_line("2000", "aa:bb:cc:dd:ee:01", "-50") + wifi_line("1999", "aa:bb:cc:dd:ee:02", "-50")));
+  EXPECT_NE(msg.find("w.txt:4: column 1 (t_ms): time goes backwards"), std::string::npos) << msg;
+}
+
+TEST(DatasetsIlc, DuplicateBssidKeepsTheStrongestAndOutOfRangeIsDropped) {
+  TempDir dir;
+  const std::string folder = one_walk(
+      dir, wifi_line("2000", "AA:BB:CC:DD:EE:01", "-70") + wifi_line("2000", "aa:bb:cc:dd:ee:01", "-40") +
+               wifi_line("2000", "aa:bb:cc:dd:ee:02", "5") + wifi_line("2000", "aa:bb:cc:dd:ee:03", "-130") +
+               wifi_line("2000", "aa:bb:cc:dd:ee:04", "-80"));
+  auto src = make_source("ilc", "path: " + folder + "\n");
+  const auto samples = drain(*src.source);
+  ASSERT_EQ(samples.size(), 2u);
+  const auto* pose = samples[0].as<GroundTruthSample>();
+  ASSERT_TRUE(pose);
+  EXPECT_NEAR(pose->pose.t.x(), 5.0, 1e-12);  // halfway between the waypoints
+  EXPECT_NEAR(pose->pose.t.y(), 10.0, 1e-12);
+  const auto* scan = samples[1].as<WifiScan>();
+  ASSERT_TRUE(scan);
+  ASSERT_EQ(scan->readings.size(), 2u);
+  EXPECT_EQ(scan->readings[0].bssid, "aa:bb:cc:dd:ee:01");
+  EXPECT_EQ(scan->readings[0].rssi_dbm, -40);
+  EXPECT_EQ(scan->readings[1].bssid, "aa:bb:cc:dd:ee:04");
+  const auto m = src->metrics();
+  EXPECT_EQ(m.at("dropped.readings_duplicate_bssid"), 1);
+  EXPECT_EQ(m.at("dropped.readings_rssi_out_of_range"), 2);
+  EXPECT_EQ(m.at("warnings"), 3);
+}
+
+TEST(DatasetsIlc, ScansOutsideTheWaypointsAreDropped) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.file("walks"));
+  dir.write("walks/w.txt", "1000\tTYPE_WAYPOINT\t0\t0\n" + wifi_line("500", "aa:bb:cc:dd:ee:01", "-50", "400") +
+                               wifi_line("2000", "aa:bb:cc:dd:ee:01", "-50") +
+                               "3000\tTYPE_WAYPOINT\t10\t20\n" +
+                               wifi_line("3500", "aa:bb:cc:dd:ee:01", "-50", "3400"));
+  auto src = make_source("ilc", "path: " + dir.file("walks") + "\n");
+  EXPECT_EQ(src->metrics().at("scans"), 1);
+  EXPECT_EQ(src->metrics().at("dropped.scans_outside_waypoints"), 2);
+}
+
+}  // namespace
+}  // namespace wisp::test
