@@ -1,4 +1,4 @@
-#include "graph/landmark_init.hpp"
+#include "wisp/landmark_init.hpp"
 
 #include <algorithm>
 #include <cmath>

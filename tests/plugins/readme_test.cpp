@@ -18,9 +18,18 @@ TEST(PluginReadme, EveryShippedPluginDocumentsEveryKey) {
   size_t checked = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(WISP_SOURCE_DIR) / "plugins")) {
     if (!fs::exists(entry.path() / "CMakeLists.txt")) continue;
-    const std::string name = entry.path().filename().string();
+    // The plugin's name is the one its CMakeLists gives wisp_add_plugin() (usually the
+    // folder's name; plugins/ekf_baseline builds `ekf`).
+    std::stringstream cmake;
+    cmake << std::ifstream(entry.path() / "CMakeLists.txt").rdbuf();
+    const std::string text_cmake = cmake.str();
+    const size_t at = text_cmake.find("wisp_add_plugin(");
+    ASSERT_NE(at, std::string::npos) << entry.path() << " has no wisp_add_plugin()";
+    const size_t start = at + std::string("wisp_add_plugin(").size();
+    const std::string name =
+        text_cmake.substr(start, text_cmake.find_first_of(" \t\n)", start) - start);
     const fs::path readme = entry.path() / "README.md";
-    ASSERT_TRUE(fs::exists(readme)) << "plugins/" << name << " has no README.md";
+    ASSERT_TRUE(fs::exists(readme)) << entry.path() << " has no README.md";
     std::stringstream text;
     text << std::ifstream(readme).rdbuf();
     const FoundPlugin* plugin = nullptr;
@@ -32,11 +41,11 @@ TEST(PluginReadme, EveryShippedPluginDocumentsEveryKey) {
       } catch (const std::exception&) {
       }
     }
-    ASSERT_NE(plugin, nullptr) << "plugins/" << name << " builds no plugin named " << name;
+    ASSERT_NE(plugin, nullptr) << entry.path() << " builds no plugin named " << name;
     const Schema schema = plugin->descriptor->schema();
     for (const KeySpec& k : schema.keys())
       EXPECT_NE(text.str().find("`" + k.key + "`"), std::string::npos)
-          << "plugins/" << name << "/README.md does not document key '" << k.key << "'";
+          << readme << " does not document key '" << k.key << "'";
     ++checked;
   }
   EXPECT_GE(checked, 3u);

@@ -1,5 +1,6 @@
 #pragma once
-// When and where a new landmark (range beacon, AP) enters the graph: its first readings are
+// When and where a new landmark (range beacon, AP) enters an estimator (the graph backend, the
+// EKF, any third-party backend): its first readings are
 // buffered until they fix it, then trilaterate() gives the initial position.
 #include <optional>
 #include <vector>

@@ -15,7 +15,7 @@
 
 #include "graph/factors.hpp"
 #include "graph/information.hpp"
-#include "graph/landmark_init.hpp"
+#include "wisp/landmark_init.hpp"
 #include "graph/motion_accumulator.hpp"
 #include "graph/pose_store.hpp"
 #include "wisp/residuals/whitening.hpp"

@@ -1,0 +1,381 @@
+// The EKF baseline (Menegatti et al. 2009, range-only SLAM with a wireless sensor network):
+// state [x, y, θ, ap_1.x, ap_1.y, …], odometry prediction, RSSI updates through the same
+// residual functor the graph backend optimises, least-squares trilateration for new APs, the
+// odometry-bounded RSSI pre-filter, Joseph-form updates and Mahalanobis gating.
+#include <ceres/jet.h>
+
+#include <boost/math/distributions/chi_squared.hpp>
+#include <cmath>
+#include <map>
+
+#include "ekf_filter.hpp"
+#include "rssi_prefilter.hpp"
+#include "wisp/estimator.hpp"
+#include "wisp/landmark_init.hpp"
+#include "wisp/residuals/pose_fix2.hpp"
+#include "wisp/residuals/range.hpp"
+#include "wisp/residuals/rssi.hpp"
+#include "wisp/residuals/whitening.hpp"
+#include "wisp/trilateration.hpp"
+
+namespace wisp::ekf {
+namespace {
+
+// Evaluates a residual functor with Jets over a local parameter vector and returns the
+// residual and its Jacobian. `blocks` are the functor's parameter pointers into `local`.
+template <int kLocal, int kRes, typename Eval>
+void linearise(const Eigen::Matrix<double, kLocal, 1>& local, const Eval& eval,
+               Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+  using Jet = ceres::Jet<double, kLocal>;
+  Jet v[kLocal];
+  for (int i = 0; i < kLocal; ++i) v[i] = Jet(local(i), i);
+  Jet out[kRes];
+  eval(v, out);
+  r->resize(kRes);
+  J->resize(kRes, kLocal);
+  for (int i = 0; i < kRes; ++i) {
+    (*r)(i) = out[i].a;
+    J->row(i) = out[i].v.transpose();
+  }
+}
+
+double chi2_quantile(double probability, int dof) {
+  return boost::math::quantile(boost::math::chi_squared(dof), probability);
+}
+
+}  // namespace
+
+class EkfEstimator : public Estimator {
+ public:
+  static Schema schema() {
+    Schema s;
+    s.add("initial.sigma_xy_m", ValueType::kDouble, "0.001", "m",
+          "Standard deviation of the first pose's position (the start defines the frame).")
+        .range(1e-9, 1e6);
+    s.add("initial.sigma_theta_rad", ValueType::kDouble, "0.001", "rad",
+          "Standard deviation of the first pose's heading.")
+        .range(1e-9, 10);
+    s.add("process_noise.sigma_xy_m", ValueType::kDouble, "0.5", "m/sqrt(s)",
+          "Random-walk position noise per sqrt(second), used only while no odometry drives "
+          "the prediction (e.g. WiFi fixes alone).")
+        .range(0, 1e3);
+    s.add("process_noise.sigma_theta_rad", ValueType::kDouble, "0.1", "rad/sqrt(s)",
+          "Random-walk heading noise per sqrt(second) without odometry.")
+        .range(0, 10);
+    s.add("path_loss.p0_dbm", ValueType::kDouble, "-40", "dBm",
+          "P(d0) of every AP (the prior mean when path_loss.estimate is on).");
+    s.add("path_loss.eta", ValueType::kDouble, "2", "", "Path-loss exponent η.").range(0.1, 10);
+    s.add("path_loss.d0_m", ValueType::kDouble, "1", "m", "Reference distance d0.").range(1e-6, 1e3);
+    s.add("path_loss.min_distance_m", ValueType::kDouble, "0.5", "m",
+          "Distance floor of the RSSI model (as in the graph backend).")
+        .range(0, 1e3);
+    s.add("path_loss.estimate", ValueType::kBool, "false", "",
+          "Put each AP's P(d0) in the state (η stays global).");
+    s.add("path_loss.p0_prior_sigma", ValueType::kDouble, "5", "dB",
+          "Initial standard deviation of a per-AP P(d0).")
+        .range(1e-6, 100);
+    s.add("ap_height_m", ValueType::kDouble, "0", "m", "Height of the APs above the receiver.");
+    s.add("landmark.min_observations", ValueType::kInt, "5", "",
+          "Readings buffered before a new landmark is trilaterated.")
+        .range(3, 1e6);
+    s.add("landmark.min_baseline_m", ValueType::kDouble, "1", "m",
+          "Spread (bounding-box diagonal) of the reading positions before initialising.")
+        .range(0, 1e6);
+    s.add("landmark.min_spread_m", ValueType::kDouble, "1", "m",
+          "Spread of the reading positions across their main direction (no mirror images).")
+        .range(0, 1e6);
+    s.add("landmark.max_init_dop", ValueType::kDouble, "3", "",
+          "Largest dilution of precision accepted from trilateration.")
+        .range(0, 1e9);
+    s.add("gate_probability", ValueType::kDouble, "0.999", "",
+          "Mahalanobis gate: an update whose innovation is less likely than this under its "
+          "χ² distribution (dof = rows) is rejected and counted; 1 disables the gate.")
+        .range(0.5, 1);
+    s.add("prefilter.enabled", ValueType::kBool, "true", "",
+          "Clamp each RSSI reading to the range the odometry allows since the AP's previous "
+          "reading (seed paper).");
+    s.add("prefilter.slack_m", ValueType::kDouble, "1", "m",
+          "Allowance added to the distance driven, for the model's own error.")
+        .range(0, 1e6);
+    return s;
+  }
+
+  explicit EkfEstimator(const Config& c)
+      : sigma0_xy_(c.get_double("initial.sigma_xy_m")),
+        sigma0_th_(c.get_double("initial.sigma_theta_rad")),
+        q_xy_(c.get_double("process_noise.sigma_xy_m")),
+        q_th_(c.get_double("process_noise.sigma_theta_rad")),
+        estimate_p0_(c.get_bool("path_loss.estimate")),
+        p0_sigma_(c.get_double("path_loss.p0_prior_sigma")),
+        gate_p_(c.get_double("gate_probability")),
+        prefilter_on_(c.get_bool("prefilter.enabled")),
+        prefilter_(PathLoss{}, 0) {
+    model_.p0_dbm = c.get_double("path_loss.p0_dbm");
+    model_.eta = c.get_double("path_loss.eta");
+    model_.d0_m = c.get_double("path_loss.d0_m");
+    min_distance_ = c.get_double("path_loss.min_distance_m");
+    height_ = c.get_double("ap_height_m");
+    init_.dim = 2;
+    init_.min_observations = static_cast<int>(c.get_int("landmark.min_observations"));
+    init_.min_baseline_m = c.get_double("landmark.min_baseline_m");
+    init_.min_spread_m = c.get_double("landmark.min_spread_m");
+    init_.max_dop = c.get_double("landmark.max_init_dop");
+    init_.max_buffered = 0;
+    init_.path_loss = model_;
+    init_.min_distance_m = min_distance_;
+    init_.height_m = height_;
+    prefilter_ = RssiPrefilter(model_, c.get_double("prefilter.slack_m"));
+  }
+
+  void add(const Measurement& m) override {
+    std::visit([this](const auto& v) { on(v); }, m);
+  }
+
+  void update() override {
+    if (started_ && (trajectory_.empty() || t_ > trajectory_.back().t))
+      trajectory_.push_back({t_, Pose3::from_pose2(filter_.robot())});
+  }
+
+  std::optional<StampedPose> latest_pose() const override {
+    if (!started_) return std::nullopt;
+    return StampedPose{t_, Pose3::from_pose2(filter_.robot())};
+  }
+
+  std::optional<Pose3> pose_at(double t) const override {
+    if (trajectory_.empty()) return latest_pose() ? std::optional<Pose3>(latest_pose()->pose)
+                                                  : std::nullopt;
+    auto it = std::lower_bound(trajectory_.begin(), trajectory_.end(), t,
+                               [](const StampedPose& p, double v) { return p.t < v; });
+    if (it == trajectory_.end()) return trajectory_.back().pose;
+    if (it != trajectory_.begin() && t - (it - 1)->t < it->t - t) --it;
+    return it->pose;
+  }
+
+  Trajectory trajectory() const override { return trajectory_; }
+
+  std::vector<LandmarkEstimate> landmarks() const override {
+    std::vector<LandmarkEstimate> out;
+    for (const auto& [id, lm] : landmarks_) {
+      if (lm.index < 0) continue;
+      LandmarkEstimate e;
+      e.id = id;
+      const int i = lm.index;
+      e.position = Eigen::Vector3d(filter_.x()(i), filter_.x()(i + 1), lm.rssi ? height_ : 0.0);
+      e.covariance.setZero();
+      e.covariance.topLeftCorner<2, 2>() = filter_.P().block<2, 2>(i, i);
+      if (lm.rssi) {
+        e.p0_dbm = estimate_p0_ ? filter_.x()(i + 2) : model_.p0_dbm;
+        e.eta = model_.eta;
+      }
+      e.observations = lm.observations;
+      out.push_back(e);
+    }
+    return out;
+  }
+
+  /// Information of the robot's position and heading: 1 / the largest eigenvalue of its
+  /// marginal covariance.
+  double smallest_eigenvalue() const override {
+    if (!started_) return std::numeric_limits<double>::quiet_NaN();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(filter_.P().topLeftCorner<3, 3>());
+    return 1.0 / eig.eigenvalues().maxCoeff();
+  }
+
+  Metrics metrics() const override {
+    Metrics m{{"state_size", static_cast<double>(filter_.size())},
+              {"predictions", static_cast<double>(predictions_)},
+              {"prefilter_clamped", static_cast<double>(prefilter_.clamped())},
+              {"loop_closures_ignored", static_cast<double>(loops_ignored_)}};
+    size_t initialised = 0;
+    for (const auto& [id, lm] : landmarks_) initialised += lm.index >= 0;
+    m["landmarks"] = static_cast<double>(initialised);
+    m["landmarks_pending"] = static_cast<double>(landmarks_.size() - initialised);
+    for (const auto& [key, n] : counts_) m[key] = static_cast<double>(n);
+    return m;
+  }
+
+ private:
+  struct Landmark {
+    int index = -1;  // first state index, -1 while buffering
+    bool rssi = false;
+    int observations = 0;
+    std::vector<BufferedReading> pending;
+  };
+
+  void start(double t, const Pose2& pose, double sxy, double sth) {
+    filter_.reset(pose, sxy, sth);
+    t_ = t;
+    started_ = true;
+  }
+
+  // Without odometry the robot moves by a random walk between measurements.
+  void advance(double t) {
+    if (!started_) start(t, Pose2(), sigma0_xy_, sigma0_th_);
+    if (!has_odometry_ && t > t_) {
+      const double dt = t - t_;
+      filter_.inflate_robot(
+          Eigen::Vector3d(q_xy_ * q_xy_ * dt, q_xy_ * q_xy_ * dt, q_th_ * q_th_ * dt).asDiagonal());
+    }
+    t_ = std::max(t_, t);
+  }
+
+  void count(const std::string& type, Filter::Outcome o) {
+    static const char* names[] = {"applied", "gated", "failed"};
+    ++counts_["updates." + type + "." + names[static_cast<int>(o)]];
+  }
+
+  double gate(int dof) const { return gate_p_ >= 1.0 ? 0.0 : chi2_quantile(gate_p_, dof); }
+
+  void on(const RelativePose& m) {
+    if (!started_) start(m.t_from, Pose2(), sigma0_xy_, sigma0_th_);
+    has_odometry_ = true;
+    const Pose2 d = m.delta.to_pose2();
+    filter_.predict(d, planar_block(m.covariance));
+    prefilter_.moved(std::hypot(d.x, d.y));
+    t_ = std::max(t_, m.t_to);
+    ++predictions_;
+  }
+
+  void on(const PoseFix& m) {
+    const Eigen::Matrix3d info = planar_block(m.information);
+    const Pose2 fix = m.pose.to_pose2();
+    if (!started_) {
+      // Start at the fix; components it leaves free start wide open.
+      const double sxy = info(0, 0) > 0 ? 1.0 / std::sqrt(info(0, 0)) : 1e3;
+      const double sth = info(2, 2) > 0 ? 1.0 / std::sqrt(info(2, 2)) : M_PI;
+      start(m.t, fix, sxy, sth);
+      return;
+    }
+    advance(m.t);
+    const PoseFix2Residual f(fix, sqrt_information<3>(info));
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    const Eigen::Vector3d local = filter_.x().head<3>();
+    linearise<3, 3>(local, [&](const auto* v, auto* out) { f(v, out); }, &r, &J);
+    const int dof = (info.diagonal().array() > 0).count();
+    count("pose_fix", filter_.update(r, J, {0, 1, 2}, gate(std::max(dof, 1))));
+  }
+
+  void on(const Range& m) {
+    advance(m.t);
+    Landmark& lm = landmarks_[m.landmark_id];
+    ++lm.observations;
+    if (lm.index < 0) {
+      buffer(lm, m.landmark_id, m.range_m, m.sigma_m, false);
+      return;
+    }
+    const RangeResidual<2> f(m.range_m, m.sigma_m);
+    Eigen::Matrix<double, 5, 1> local;
+    local << filter_.x().head<3>(), filter_.x().segment<2>(lm.index);
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    linearise<5, 1>(local, [&](const auto* v, auto* out) { f(v, v + 3, out); }, &r, &J);
+    count("range", filter_.update(r, J, {0, 1, 2, lm.index, lm.index + 1}, gate(1)));
+  }
+
+  void on(const Rssi& m) {
+    advance(m.t);
+    Landmark& lm = landmarks_[m.ap_id];
+    lm.rssi = true;
+    ++lm.observations;
+    const double rssi = prefilter_on_ ? prefilter_.filter(m.ap_id, m.rssi_dbm) : m.rssi_dbm;
+    if (lm.index < 0) {
+      buffer(lm, m.ap_id, rssi, m.sigma_db, true);
+      return;
+    }
+    const RssiResidual<2> f(rssi, m.sigma_db, model_.d0_m, min_distance_, height_);
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    const int i = lm.index;
+    if (estimate_p0_) {
+      Eigen::Matrix<double, 7, 1> local;
+      local << filter_.x().head<3>(), filter_.x().segment<3>(i), model_.eta;
+      linearise<7, 1>(local, [&](const auto* v, auto* out) {
+        using T = std::decay_t<decltype(v[0])>;
+        const T pl[2] = {v[5], v[6]};
+        f(v, v + 3, pl, out);
+      }, &r, &J);
+      // η is a constant: drop its column.
+      const Eigen::MatrixXd Jk = J.leftCols(6);
+      count("rssi", filter_.update(r, Jk, {0, 1, 2, i, i + 1, i + 2}, gate(1)));
+    } else {
+      Eigen::Matrix<double, 5, 1> local;
+      local << filter_.x().head<3>(), filter_.x().segment<2>(i);
+      linearise<5, 1>(local, [&](const auto* v, auto* out) {
+        using T = std::decay_t<decltype(v[0])>;
+        const T pl[2] = {T(model_.p0_dbm), T(model_.eta)};
+        f(v, v + 3, pl, out);
+      }, &r, &J);
+      count("rssi", filter_.update(r, J, {0, 1, 2, i, i + 1}, gate(1)));
+    }
+  }
+
+  void on(const LoopClosure&) { ++loops_ignored_; }
+
+  // Buffers a reading of an unknown landmark, and adds the landmark to the state once the
+  // readings fix it by trilateration (the trilateration covariance grows the state).
+  void buffer(Landmark& lm, const std::string& id, double value, double sigma, bool rssi) {
+    const Pose2 robot = filter_.robot();
+    lm.pending.push_back({Eigen::Vector3d(robot.x, robot.y, 0.0), value, sigma});
+    const auto init = initialise_landmark(lm.pending, rssi, init_);
+    if (!init) return;
+    std::vector<Eigen::Vector3d> anchors;
+    std::vector<double> ranges, sigmas;
+    for (const auto& r : lm.pending) {
+      double range = r.value, s = r.sigma;
+      if (rssi) rssi_to_range(r.value, r.sigma, init_, &range, &s);
+      anchors.push_back(r.position);
+      ranges.push_back(range);
+      sigmas.push_back(s);
+    }
+    const TrilaterationResult tri = trilaterate(anchors, ranges, sigmas, 2);
+    Eigen::Matrix2d cov = tri.ok ? Eigen::Matrix2d(tri.covariance.topLeftCorner<2, 2>())
+                                 : Eigen::Matrix2d::Identity() * 4.0;
+    // The landmark is placed at an offset o from the robot, in the robot's frame:
+    // l = p + R(θ)·o. Its error then follows the robot's position and heading (the lever arm),
+    // and given the robot it has the trilateration's covariance.
+    const int m = rssi && estimate_p0_ ? 3 : 2;
+    const double c = std::cos(robot.theta), s = std::sin(robot.theta);
+    const Eigen::Vector2d offset_world = init->position.head<2>() - Eigen::Vector2d(robot.x, robot.y);
+    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(m, 3);
+    g(0, 0) = g(1, 1) = 1.0;
+    g(0, 2) = -offset_world.y();  // ∂(R(θ)·o)/∂θ = [-s -c; c -s]·o = perp(R·o)
+    g(1, 2) = offset_world.x();
+    (void)c;
+    (void)s;
+    Eigen::VectorXd value_vec(m);
+    Eigen::MatrixXd cov_self = Eigen::MatrixXd::Zero(m, m);
+    value_vec.head<2>() = init->position.head<2>();
+    cov_self.topLeftCorner<2, 2>() = cov;
+    if (m == 3) {
+      value_vec(2) = model_.p0_dbm;
+      cov_self(2, 2) = p0_sigma_ * p0_sigma_;
+    }
+    lm.index = filter_.augment(value_vec, g, cov_self);
+    lm.pending.clear();
+    ++counts_[std::string("landmarks_initialised.") + (rssi ? "rssi" : "range")];
+    (void)id;
+  }
+
+  double sigma0_xy_, sigma0_th_, q_xy_, q_th_;
+  bool estimate_p0_;
+  double p0_sigma_, gate_p_;
+  bool prefilter_on_;
+  RssiPrefilter prefilter_;
+  PathLoss model_;
+  double min_distance_ = 0.5, height_ = 0;
+  LandmarkInitOptions init_;
+
+  Filter filter_;
+  bool started_ = false, has_odometry_ = false;
+  double t_ = 0;
+  std::map<std::string, Landmark> landmarks_;
+  Trajectory trajectory_;
+  size_t predictions_ = 0, loops_ignored_ = 0;
+  std::map<std::string, size_t> counts_;
+};
+
+}  // namespace wisp::ekf
+
+WISP_PLUGIN(wisp::ekf::EkfEstimator, wisp::PluginKind::kEstimator, "ekf", "0.1.0",
+            "EKF SLAM baseline (range-only, Menegatti et al. 2009) on the shared residual models")
