@@ -1,0 +1,123 @@
+// codec_rvl: lossless 16-bit depth with RVL, in wisp's framing or ROS compressedDepth's.
+#include <atomic>
+#include <cstring>
+#include <memory>
+
+#include "framing.hpp"
+#include "rvl.hpp"
+#include "wisp/codec.hpp"
+#include "wisp/error.hpp"
+
+namespace wisp {
+
+class RvlCodec : public Codec {
+ public:
+  static Schema schema() {
+    Schema s;
+    s.add("framing", ValueType::kEnum, "wisp", "",
+          "Container encode() writes: `wisp` (header with size, depth unit and CRC-32) or `ros` "
+          "(bit-compatible with ROS compressed_depth_image_transport, format \"16UC1; "
+          "compressedDepth rvl\"). decode() reads both.")
+        .one_of({"wisp", "ros"});
+    s.add("invalid_value", ValueType::kInt, "0", "depth units",
+          "The value the sensor writes for missing depth (0 for Kinect-style sensors and the 7-Scenes "
+          "frames in shared/data; some exports use 65535). It is swapped with 0 "
+          "before coding so RVL's zero runs apply; the round trip stays bit-exact. Must be 0 "
+          "with `framing: ros` (a ROS receiver does not swap back).")
+        .range(0, 65535);
+    return s;
+  }
+
+  explicit RvlCodec(const Config& c)
+      : ros_(c.get_string("framing") == "ros"),
+        invalid_(static_cast<uint16_t>(c.get_int("invalid_value"))) {
+    if (ros_ && invalid_ != 0)
+      c.fail("invalid_value", "expected 0 with framing: ros (ROS receivers decode RVL without "
+                              "the swap), found " + std::to_string(invalid_));
+  }
+
+  std::string encoding() const override { return "rvl"; }
+
+  Image encode(const Image& raw) const override {
+    if (raw.format != PixelFormat::kDepth16)
+      throw DataError("rvl codes 16-bit depth (kDepth16) only, found pixel format " +
+                      std::to_string(static_cast<int>(raw.format)));
+    if (!raw.data || raw.data->size() != raw.raw_size() || raw.width <= 0 || raw.height <= 0)
+      throw DataError("rvl encode: expected " + std::to_string(raw.raw_size()) +
+                      " bytes of pixels for " + std::to_string(raw.width) + "x" +
+                      std::to_string(raw.height) + ", found " +
+                      std::to_string(raw.data ? raw.data->size() : 0));
+    const size_t count = static_cast<size_t>(raw.width) * raw.height;
+    const auto* px = reinterpret_cast<const uint16_t*>(raw.data->data());
+    auto bytes = std::make_shared<std::vector<uint8_t>>();
+    rvl::Header h;
+    h.width = static_cast<uint32_t>(raw.width);
+    h.height = static_cast<uint32_t>(raw.height);
+    if (ros_) {
+      bytes->resize(rvl::kRosHeaderSize);
+      rvl::encode(px, count, 0, *bytes);
+      rvl::finish_ros(*bytes, h.width, h.height);
+    } else {
+      bytes->resize(rvl::kWispHeaderSize);
+      rvl::encode(px, count, invalid_, *bytes);
+      h.invalid = invalid_;
+      h.depth_unit_m = raw.depth_unit_m;
+      if (bytes->size() - rvl::kWispHeaderSize > 2 * count) {  // noise: store instead
+        h.stored = true;
+        bytes->resize(rvl::kWispHeaderSize);
+        bytes->insert(bytes->end(), raw.data->begin(), raw.data->end());
+      }
+      rvl::finish_wisp(*bytes, h);
+    }
+    ++encoded_;
+    Image out = raw;
+    out.encoding = "rvl";
+    out.data = std::move(bytes);
+    return out;
+  }
+
+  Image decode(const Image& encoded) const override {
+    if (!encoded.data) throw DataError("rvl stream: empty, stream ends at byte offset 0");
+    const std::vector<uint8_t>& in = *encoded.data;
+    const rvl::Header h = rvl::parse(in.data(), in.size());
+    if ((encoded.width && static_cast<uint32_t>(encoded.width) != h.width) ||
+        (encoded.height && static_cast<uint32_t>(encoded.height) != h.height))
+      throw DataError("rvl stream: header says " + std::to_string(h.width) + "x" +
+                      std::to_string(h.height) + ", the image says " +
+                      std::to_string(encoded.width) + "x" + std::to_string(encoded.height) +
+                      " (byte offset " + std::to_string(h.ros ? 12 : 8) + ")");
+    const size_t count = static_cast<size_t>(h.width) * h.height;
+    auto pixels = std::make_shared<std::vector<uint8_t>>(2 * count);
+    auto* px = reinterpret_cast<uint16_t*>(pixels->data());
+    if (h.stored)
+      std::memcpy(px, in.data() + h.payload_offset, 2 * count);
+    else
+      rvl::decode(in.data() + h.payload_offset, h.payload_size, h.payload_offset, px, count,
+                  h.invalid);
+    ++decoded_;
+    Image out = encoded;
+    out.width = static_cast<int>(h.width);
+    out.height = static_cast<int>(h.height);
+    out.format = PixelFormat::kDepth16;
+    if (!h.ros) out.depth_unit_m = h.depth_unit_m;
+    out.encoding.clear();
+    out.data = std::move(pixels);
+    return out;
+  }
+
+  Metrics metrics() const override {
+    return {{"encoded_frames", static_cast<double>(encoded_)},
+            {"decoded_frames", static_cast<double>(decoded_)}};
+  }
+
+ private:
+  bool ros_;
+  uint16_t invalid_;
+  mutable std::atomic<uint64_t> encoded_{0};
+  mutable std::atomic<uint64_t> decoded_{0};
+};
+
+}  // namespace wisp
+
+WISP_PLUGIN(wisp::RvlCodec, wisp::PluginKind::kCodec, "codec_rvl", "1.0.0",
+            "Lossless 16-bit depth with RVL (wisp or ROS compressedDepth framing)")
