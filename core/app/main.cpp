@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "compare/compare.hpp"
 #include "wisp/error.hpp"
 #include "wisp/version.hpp"
 
@@ -20,6 +21,9 @@ const char* kUsage =
     "  eval --ref REF --est EST [--format tum|kitti] [--align none|se3|sim3|origin]\n"
     "       [--max-diff S] [--rpe-delta D --rpe-unit f|m|s] [--json]\n"
     "                         ATE and RPE of a trajectory against a reference\n"
+    "  compare CONFIG [--set key=value]... [--output DIR] [--jobs N] [--quiet]\n"
+    "                         run variants x seeds of an experiment on identical input and\n"
+    "                         tabulate them (e.g. graph vs ekf)\n"
     "  plugins [--json] [--plugin-path DIR]...\n"
     "                         list the plugins found and where\n"
     "  config explain PLUGIN  every key of a plugin (or `run` for the run file) with type,\n"
@@ -50,6 +54,7 @@ int main(int argc, char** argv) {
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     if (command == "run") return wisp::run_command(rest, command_line, std::cout, std::cerr);
     if (command == "eval") return wisp::eval_command(rest, std::cout, std::cerr);
+    if (command == "compare") return wisp::compare_command(rest, std::cout, std::cerr);
     if (command == "plugins") return wisp::plugins_command(rest, std::cout, std::cerr);
     if (command == "config") return wisp::config_command(rest, std::cout, std::cerr);
     std::cerr << "wisp: unknown command '" << command << "'\n\n" << kUsage;

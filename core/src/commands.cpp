@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compare/compare.hpp"
 #include "eval_command.hpp"
 #include "loader.hpp"
 #include "outputs/write_outputs.hpp"
@@ -161,6 +162,11 @@ int config_command(const std::vector<std::string>& args, std::ostream& out, std:
     const bool markdown = args.size() == 3 && args[2] == "--markdown";
     if (args.size() != 2 && !markdown)
       throw ConfigError(std::string("wisp config explain: ") + usage);
+    if (args[1] == "compare") {
+      out << (markdown ? markdown_table(compare_schema())
+                       : compare_schema().explain("compare file (wisp compare)"));
+      return kExitOk;
+    }
     if (args[1] == "run") {
       out << (markdown ? markdown_table(run_schema())
                        : run_schema().explain("run file (top level)"));
