@@ -1,0 +1,141 @@
+#include "ap_mapper.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "wisp/residuals/priors.hpp"
+
+namespace wisp::wifi {
+
+void ApMapper::add(const std::string& ap, const Eigen::Vector2d& pose, double rssi_dbm,
+                   bool fresh) {
+  Track& t = tracks_[ap];
+  t.readings.push_back({pose.x(), pose.y(), rssi_dbm});
+  t.dirty = t.dirty || fresh;
+  ++readings_;
+}
+
+void ApMapper::mark_unsolved() {
+  for (auto& [id, track] : tracks_)
+    if (!aps_.count(id)) track.dirty = true;
+}
+
+void ApMapper::restore(const ApEstimate& ap) {
+  aps_[ap.id] = ap;
+  tracks_[ap.id].solved_with = static_cast<size_t>(std::max(0, ap.observations));
+}
+
+size_t ApMapper::update(bool force) {
+  size_t solved = 0;
+  for (auto& [id, track] : tracks_) {
+    const size_t n = track.readings.size();
+    if (!track.dirty || static_cast<int>(n) < options_.min_observations) continue;
+    if (!force && aps_.count(id) &&
+        static_cast<double>(n) < (1.0 + options_.resolve_growth) * track.solved_with)
+      continue;
+    solve(id, track);
+    track.dirty = false;
+    track.solved_with = n;
+    ++solved;
+  }
+  return solved;
+}
+
+void ApMapper::solve(const std::string& id, const Track& track) {
+  // Initial mean of the poses it was heard from: the anchor of its position prior.
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  double wsum = 0;
+  for (const auto& r : track.readings) {
+    const double w = options_.rssi_weighted_init ? std::pow(10.0, r.rssi_dbm / 10.0) : 1.0;
+    mean += w * Eigen::Vector2d(r.x, r.y);
+    wsum += w;
+  }
+  mean /= wsum;
+
+  auto found = aps_.find(id);
+  const bool warm = found != aps_.end();
+  double ap[2] = {mean.x(), mean.y()};
+  double pl[2] = {options_.p0_prior_dbm, options_.eta_prior};
+  if (warm) {
+    ap[0] = found->second.position.x();
+    ap[1] = found->second.position.y();
+    pl[0] = found->second.p0_dbm;
+    pl[1] = found->second.eta;
+  }
+
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  ceres::LossFunction* loss = make_loss(options_.model);  // shared; the problem deletes it once
+  for (const auto& r : track.readings)
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<ApSideResidual, 1, 2, 2>(
+            new ApSideResidual(options_.model, r.rssi_dbm, r.x, r.y)),
+        loss, ap, pl);
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<PathLossPriorResidual, 2, 2>(new PathLossPriorResidual(
+          options_.p0_prior_dbm, options_.p0_prior_sigma_db, options_.eta_prior,
+          options_.eta_prior_sigma)),
+      nullptr, pl);
+  const double m[2] = {mean.x(), mean.y()};
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<PointPriorResidual<2>, 2, 2>(
+          new PointPriorResidual<2>(m, options_.position_prior_sigma_m)),
+      nullptr, ap);
+  // η outside [0.5, 6] is not a path-loss exponent but a model that explains noise.
+  problem.SetParameterLowerBound(pl, 1, 0.5);
+  problem.SetParameterUpperBound(pl, 1, 6.0);
+
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options_.max_iterations;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+
+  ApEstimate e;
+  e.id = id;
+  e.observations = static_cast<int>(track.readings.size());
+  if (!std::isfinite(ap[0]) || !std::isfinite(ap[1]) || !std::isfinite(pl[0]) ||
+      !std::isfinite(pl[1])) {
+    ap[0] = mean.x();
+    ap[1] = mean.y();
+    pl[0] = options_.p0_prior_dbm;
+    pl[1] = options_.eta_prior;
+  }
+  e.position = {ap[0], ap[1]};
+  e.p0_dbm = pl[0];
+  e.eta = pl[1];
+
+  // Position covariance from the Gauss-Newton Hessian of the 4 unknowns.
+  Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
+  double ss = 0;
+  const RssiModelOptions& mo = options_.model;
+  const double k = 10.0 / std::log(10.0);
+  for (const auto& r : track.readings) {
+    const double dx = ap[0] - r.x, dy = ap[1] - r.y;
+    const double d2 = dx * dx + dy * dy + mo.height_m * mo.height_m +
+                      mo.min_distance_m * mo.min_distance_m;
+    const double pred = path_loss_dbm(pl[0], pl[1], std::sqrt(d2), mo.d0_m);
+    ss += (r.rssi_dbm - pred) * (r.rssi_dbm - pred);
+    // d(pred)/d[ax, ay, p0, eta], whitened.
+    Eigen::Vector4d j(-pl[1] * k * dx / d2, -pl[1] * k * dy / d2, 1.0,
+                      -10.0 * std::log10(std::sqrt(d2) / mo.d0_m));
+    j /= mo.sigma_db;
+    H += j * j.transpose();
+  }
+  H(0, 0) += 1.0 / (options_.position_prior_sigma_m * options_.position_prior_sigma_m);
+  H(1, 1) += 1.0 / (options_.position_prior_sigma_m * options_.position_prior_sigma_m);
+  H(2, 2) += 1.0 / (options_.p0_prior_sigma_db * options_.p0_prior_sigma_db);
+  H(3, 3) += 1.0 / (options_.eta_prior_sigma * options_.eta_prior_sigma);
+  const Eigen::Matrix4d C = H.ldlt().solve(Eigen::Matrix4d::Identity());
+  e.covariance = C.allFinite() ? Eigen::Matrix2d(C.topLeftCorner<2, 2>())
+                               : Eigen::Matrix2d::Identity() * 1e6;
+  e.sigma_db = std::sqrt(ss / static_cast<double>(track.readings.size()));
+  aps_[id] = e;
+}
+
+}  // namespace wisp::wifi

@@ -1,0 +1,83 @@
+#pragma once
+// WiFi mapping, the paper's Algorithm 1: readings from known poses accumulate per AP; an AP
+// seen often enough becomes a landmark, initialised at the mean of the poses it was heard
+// from and refined (position, P(d0), η) by Levenberg-Marquardt with the poses held fixed.
+// Only APs that received readings since the last update are re-solved, from their previous
+// estimate.
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model.hpp"
+
+namespace wisp::wifi {
+
+/// One mapped AP.
+struct ApEstimate {
+  std::string id;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double p0_dbm = -40;
+  double eta = 2;
+  double sigma_db = 0;  ///< RMS of its readings' residuals (dB) at the solution
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  ///< of the position, m²
+  int observations = 0;
+};
+
+struct ApMapperOptions {
+  RssiModelOptions model;
+  int min_observations = 3;         ///< α: readings before an AP becomes a candidate
+  bool rssi_weighted_init = false;  ///< weight the initial mean by received power (mW)
+  double p0_prior_dbm = -40, p0_prior_sigma_db = 10;  ///< P(d0) prior
+  double eta_prior = 2.0, eta_prior_sigma = 0.5;      ///< the global η each AP is pulled to
+  /// Pulls the AP toward its initial mean: keeps APs heard only along a line finite.
+  double position_prior_sigma_m = 30;
+  int max_iterations = 25;
+  /// An AP already solved is re-solved once its readings grew by this fraction since that
+  /// solve: each solve costs all its readings, so re-solving on every reading would make
+  /// mapping quadratic in the readings of an AP. 0 re-solves on every new reading.
+  double resolve_growth = 0.1;
+};
+
+class ApMapper {
+ public:
+  explicit ApMapper(ApMapperOptions options) : options_(std::move(options)) {}
+
+  /// One reading of `ap` taken at (x, y). `fresh` = false for readings restored from a saved
+  /// map: they do not by themselves make the AP be re-solved.
+  void add(const std::string& ap, const Eigen::Vector2d& pose, double rssi_dbm,
+           bool fresh = true);
+  /// Marks for solving every candidate that has no estimate yet (after a restore).
+  void mark_unsolved();
+  /// Re-solves the candidate APs with enough new readings (all with new readings when
+  /// `force`); returns how many were solved.
+  size_t update(bool force = false);
+  /// Adds a previously mapped AP (e.g. loaded from aps.csv). If readings of it arrive later,
+  /// its estimate is the warm start of the re-solve.
+  void restore(const ApEstimate& ap);
+
+  /// Mapped APs, by id.
+  const std::map<std::string, ApEstimate>& aps() const { return aps_; }
+  /// APs heard (candidates or not).
+  size_t heard() const { return tracks_.size(); }
+  size_t readings() const { return readings_; }
+
+ private:
+  struct Reading {
+    double x, y, rssi_dbm;
+  };
+  struct Track {
+    std::vector<Reading> readings;
+    bool dirty = false;
+    size_t solved_with = 0;  ///< readings at its last solve
+  };
+  void solve(const std::string& id, const Track& track);
+
+  ApMapperOptions options_;
+  std::map<std::string, Track> tracks_;
+  std::map<std::string, ApEstimate> aps_;
+  size_t readings_ = 0;
+};
+
+}  // namespace wisp::wifi

@@ -1,0 +1,71 @@
+#include "radio_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace wisp::wifi {
+namespace {
+
+std::map<std::string, double> strongest(const std::vector<UsableReading>& r, int n) {
+  std::map<std::string, double> out;
+  for (size_t i = 0; i < r.size() && static_cast<int>(i) < n; ++i) out[r[i].ap] = r[i].rssi_dbm;
+  return out;
+}
+
+}  // namespace
+
+void RadioMap::add(Fingerprint fp) {
+  std::stable_sort(fp.readings.begin(), fp.readings.end(),
+                   [](const UsableReading& a, const UsableReading& b) {
+                     return a.rssi_dbm > b.rssi_dbm;
+                   });
+  entries_.push_back(std::move(fp));
+}
+
+std::vector<std::pair<double, size_t>> RadioMap::ranked(
+    const std::vector<UsableReading>& scan) const {
+  std::vector<std::pair<double, size_t>> out;
+  if (scan.empty()) return out;
+  const auto q = strongest(scan, options_.strongest);
+  out.reserve(entries_.size());
+  for (size_t i = 0; i < entries_.size(); ++i) {
+    const auto f = strongest(entries_[i].readings, options_.strongest);
+    double s = 0;
+    for (const auto& [ap, v] : q) {
+      auto it = f.find(ap);
+      const double w = it == f.end() ? options_.missing_dbm : it->second;
+      s += (v - w) * (v - w);
+    }
+    for (const auto& [ap, w] : f)
+      if (!q.count(ap)) s += (options_.missing_dbm - w) * (options_.missing_dbm - w);
+    out.emplace_back(std::sqrt(s), i);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  return out;
+}
+
+std::optional<Eigen::Vector2d> RadioMap::nearest(const std::vector<UsableReading>& scan) const {
+  const auto r = ranked(scan);
+  if (r.empty()) return std::nullopt;
+  return entries_[r.front().second].position;
+}
+
+std::optional<Eigen::Vector2d> RadioMap::wknn(const std::vector<UsableReading>& scan) const {
+  const auto r = ranked(scan);
+  if (r.empty()) return std::nullopt;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double wsum = 0;
+  for (size_t i = 0; i < r.size() && static_cast<int>(i) < options_.k; ++i) {
+    const double d = r[i].first + 1e-6;  // an exact match must not divide by zero
+    const double w = options_.weights == "uniform"          ? 1.0
+                     : options_.weights == "inverse_square" ? 1.0 / (d * d)
+                                                            : 1.0 / d;
+    sum += w * entries_[r[i].second].position;
+    wsum += w;
+  }
+  return sum / wsum;
+}
+
+}  // namespace wisp::wifi

@@ -1,0 +1,444 @@
+// WiFi RSSI front end: maps access points from scans taken at known poses (Algorithm 1),
+// tracks the receiver from single scans against that map (Algorithm 2), keeps a fingerprint
+// radio map with NN / WKNN baselines, and persists both maps between runs.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <random>
+
+#include "ap_mapper.hpp"
+#include "error_stats.hpp"
+#include "map_io.hpp"
+#include "radio_map.hpp"
+#include "scan_filter.hpp"
+#include "tracker.hpp"
+#include "wisp/error.hpp"
+#include "wisp/sensor.hpp"
+
+namespace wisp {
+namespace {
+
+std::set<std::string> to_set(const std::vector<std::string>& v) { return {v.begin(), v.end()}; }
+
+struct Stamped {
+  double t;
+  Eigen::Vector2d p;
+};
+
+}  // namespace
+
+class WifiRssiSensor : public Sensor {
+ public:
+  static Schema schema() {
+    Schema s;
+    s.add("pose_source", ValueType::kEnum, "groundtruth", "",
+          "Poses for mapping: `groundtruth` (the survey stream, scans at its poses are mapped, "
+          "the others tracked) or `estimator` (estimator pose_at(t); every scan is tracked, "
+          "then mapped).")
+        .one_of({"groundtruth", "estimator"});
+    s.add("survey_stream", ValueType::kString, "survey_pose", "",
+          "Stream of GroundTruthSample poses of the mapping walks (pose_source: groundtruth).");
+    s.add("truth_stream", ValueType::kString, "groundtruth", "",
+          "Stream of held-out ground truth, used ONLY to score errors into metrics, never to "
+          "estimate.");
+    s.add("survey_max_dt_s", ValueType::kDouble, "0.05", "s",
+          "A scan within this of the latest survey pose is a mapping scan.")
+        .range(0, 1e6);
+    s.add("survey_noise.drift_m_per_sqrt_m", ValueType::kDouble, "0", "m/sqrt(m)",
+          "Random-walk drift added to survey poses per axis, per sqrt metre travelled "
+          "(emulates visual odometry); seeded by the run seed.")
+        .range(0, 100);
+    s.add("survey_noise.sigma_m", ValueType::kDouble, "0", "m",
+          "White noise added to each survey pose per axis.")
+        .range(0, 100);
+    s.add("survey_noise.reset_gap_s", ValueType::kDouble, "8", "s",
+          "A gap this long between survey poses starts a new walk: the drift restarts at 0.")
+        .range(0, 1e9);
+    s.add("rssi_threshold_dbm", ValueType::kDouble, "-60", "dBm",
+          "β: readings below are not used for mapping or tracking. -120 (or lower) = none.")
+        .range(-1000, 0);
+    s.add("min_observations", ValueType::kInt, "3", "",
+          "α: readings (>= β) before an AP is mapped.")
+        .range(1, 1e9);
+    s.add("init", ValueType::kEnum, "mean", "",
+          "Initial AP position: `mean` of the poses it was heard from, or `rssi_weighted_mean`.")
+        .one_of({"mean", "rssi_weighted_mean"});
+    s.add("key_by_band", ValueType::kBool, "false", "",
+          "AP identity is BSSID@band (2.4/5/6 GHz) instead of the BSSID alone.");
+    s.add("allow_ssids", ValueType::kStringList, "[]", "", "Only these SSIDs (empty: all).");
+    s.add("deny_ssids", ValueType::kStringList, "[]", "", "These SSIDs are ignored.");
+    s.add("allow_bssids", ValueType::kStringList, "[]", "",
+          "Only these BSSIDs, lower-case (empty: all).");
+    s.add("deny_bssids", ValueType::kStringList, "[]", "", "These BSSIDs are ignored.");
+    s.add("max_age_s", ValueType::kDouble, "1e9", "s",
+          "Readings last seen longer ago than this before the scan are dropped (cached).")
+        .range(0, 1e12);
+    s.add("strict", ValueType::kBool, "false", "",
+          "Data anomalies (duplicate BSSID, RSSI outside [-120, 0] dBm, time going backwards) "
+          "are errors (exit 3) instead of counted warnings.");
+    s.add("model.sigma_db", ValueType::kDouble, "6", "dB", "Shadowing sigma of one reading.")
+        .range(0.01, 100);
+    s.add("model.d0_m", ValueType::kDouble, "1", "m", "Reference distance of P(d0).")
+        .range(1e-3, 1e3);
+    s.add("model.min_distance_m", ValueType::kDouble, "1", "m",
+          "The model's distance never goes below this (no singularity at the AP).")
+        .range(1e-3, 1e3);
+    s.add("model.ap_height_m", ValueType::kDouble, "0", "m", "AP height above the receiver.")
+        .range(0, 1e3);
+    s.add("model.loss", ValueType::kEnum, "huber", "", "Robust loss on whitened residuals.")
+        .one_of({"none", "huber", "cauchy"});
+    s.add("model.loss_scale", ValueType::kDouble, "1.5", "sigma", "Scale of the robust loss.")
+        .range(1e-3, 1e3);
+    s.add("mapping.p0_prior_dbm", ValueType::kDouble, "-40", "dBm", "Prior mean of P(d0).")
+        .range(-200, 50);
+    s.add("mapping.p0_prior_sigma_db", ValueType::kDouble, "10", "dB", "Prior sigma of P(d0).")
+        .range(1e-3, 1e3);
+    s.add("mapping.eta_prior", ValueType::kDouble, "2", "", "Global η each AP is pulled to.")
+        .range(0.5, 6);
+    s.add("mapping.eta_prior_sigma", ValueType::kDouble, "0.5", "", "Sigma of the η prior.")
+        .range(1e-3, 1e3);
+    s.add("mapping.position_prior_sigma_m", ValueType::kDouble, "30", "m",
+          "Pull of an AP toward its initial mean (keeps APs heard along a line finite).")
+        .range(1e-3, 1e6);
+    s.add("mapping.max_iterations", ValueType::kInt, "25", "", "LM iterations per AP solve.")
+        .range(1, 1000);
+    s.add("mapping.resolve_growth", ValueType::kDouble, "0.1", "",
+          "A mapped AP is re-solved when its readings grew by this fraction since its last "
+          "solve (0: on every new reading); all are brought up to date at the end.")
+        .range(0, 1e6);
+    s.add("mapping.update_every", ValueType::kInt, "1", "scans",
+          "Re-solve the APs with new readings every this many mapping scans (and at the end).")
+        .range(1, 1e9);
+    s.add("tracking.min_aps", ValueType::kInt, "3", "",
+          "Fewer mapped APs in a scan: no fix (a health report of 0 instead).")
+        .range(3, 1e6);
+    s.add("tracking.max_iterations", ValueType::kInt, "30", "", "LM iterations per scan.")
+        .range(1, 1000);
+    s.add("tracking.init_strongest", ValueType::kInt, "4", "",
+          "Initial guess: power-weighted centroid of this many strongest mapped APs.")
+        .range(1, 1e6);
+    s.add("tracking.previous_max_age_s", ValueType::kDouble, "5", "s",
+          "The previous fix is also tried as a start when at most this old.")
+        .range(0, 1e9);
+    s.add("tracking.wknn_start", ValueType::kBool, "false", "",
+          "Hybrid: also start LM from the WKNN fingerprint estimate.");
+    s.add("tracking.min_eigenvalue", ValueType::kDouble, "0", "1/m^2",
+          "A fix whose smallest eigenvalue of JᵀJ is below this is degenerate: not emitted.")
+        .range(0, 1e12);
+    s.add("tracking.information_scale", ValueType::kDouble, "1", "",
+          "Scales the PoseFix information (JᵀJ) handed to the estimator.")
+        .range(0, 1e12);
+    s.add("emit_rssi", ValueType::kBool, "false", "",
+          "Also emit each tracked scan's raw Rssi measurements (tightly coupled estimators).");
+    s.add("fingerprint.enabled", ValueType::kBool, "true", "",
+          "Record the radio map and score NN / WKNN on the tracked scans.");
+    s.add("fingerprint.rssi_threshold_dbm", ValueType::kDouble, "-120", "dBm",
+          "Readings below are left out of fingerprints.")
+        .range(-1000, 0);
+    s.add("fingerprint.strongest", ValueType::kInt, "10", "",
+          "APs of each scan compared: the strongest ones.")
+        .range(1, 1e6);
+    s.add("fingerprint.k", ValueType::kInt, "3", "", "Neighbours of WKNN.").range(1, 1e6);
+    s.add("fingerprint.weights", ValueType::kEnum, "inverse_distance", "", "WKNN weights.")
+        .one_of({"uniform", "inverse_distance", "inverse_square"});
+    s.add("fingerprint.missing_dbm", ValueType::kDouble, "-100", "dBm",
+          "Value of an AP that one scan has and the other not.")
+        .range(-1000, 0);
+    s.optional("save_map", ValueType::kPath, "",
+               "Folder to write aps.csv and radiomap.csv to at the end of the run.");
+    s.optional("load_map", ValueType::kPath, "",
+               "Folder to read aps.csv and radiomap.csv from before the first scan.");
+    s.add("score_max_dt_s", ValueType::kDouble, "0.05", "s",
+          "A tracked scan is scored against truth at most this far in time.")
+        .range(0, 1e6);
+    return s;
+  }
+
+  explicit WifiRssiSensor(const Config& c)
+      : filter_(filter_options(c)),
+        mapper_(mapper_options(c)),
+        tracker_(tracker_options(c)),
+        radio_(radio_options(c)),
+        rng_(c.seed()) {
+    from_estimator_ = c.get_string("pose_source") == "estimator";
+    survey_stream_ = c.get_string("survey_stream");
+    truth_stream_ = c.get_string("truth_stream");
+    survey_max_dt_ = c.get_double("survey_max_dt_s");
+    drift_ = c.get_double("survey_noise.drift_m_per_sqrt_m");
+    white_ = c.get_double("survey_noise.sigma_m");
+    reset_gap_ = c.get_double("survey_noise.reset_gap_s");
+    beta_ = c.get_double("rssi_threshold_dbm");
+    strict_ = c.get_bool("strict");
+    update_every_ = c.get_int("mapping.update_every");
+    wknn_start_ = c.get_bool("tracking.wknn_start");
+    min_eig_ = c.get_double("tracking.min_eigenvalue");
+    info_scale_ = c.get_double("tracking.information_scale");
+    emit_rssi_ = c.get_bool("emit_rssi");
+    sigma_db_ = c.get_double("model.sigma_db");
+    fingerprints_ = c.get_bool("fingerprint.enabled");
+    fp_threshold_ = c.get_double("fingerprint.rssi_threshold_dbm");
+    score_dt_ = c.get_double("score_max_dt_s");
+    if (c.has("save_map")) save_dir_ = c.get_path("save_map");
+    if (c.has("load_map")) load_dir_ = c.get_path("load_map");
+  }
+
+  void start() override {
+    if (load_dir_.empty()) return;
+    const wifi::StoredMap stored = wifi::load_map(load_dir_);
+    for (const auto& ap : stored.aps) mapper_.restore(ap);
+    for (const auto& fp : stored.fingerprints) {
+      for (const auto& r : wifi::above(fp.readings, beta_)) mapper_.add(r.ap, fp.position, r.rssi_dbm, false);
+      radio_.add(fp);
+    }
+    mapper_.mark_unsolved();
+    mapper_.update();
+    loaded_aps_ = stored.aps.size();
+    loaded_fingerprints_ = stored.fingerprints.size();
+  }
+
+  bool accepts(const Sample& s) const override {
+    return s.as<WifiScan>() || s.as<GroundTruthSample>();
+  }
+
+  void process(const Sample& s, const Estimator& estimator, SensorOutput& out) override {
+    if (const auto* gt = s.as<GroundTruthSample>()) {
+      const Eigen::Vector2d p = gt->pose.t.head<2>();
+      if (s.stream == truth_stream_) truth_.push_back({s.t, p});
+      if (s.stream == survey_stream_ && !from_estimator_) survey(s.t, p);
+      return;
+    }
+    const auto* scan = s.as<WifiScan>();
+    ++scans_;
+    if (s.t < last_scan_t_) {
+      ++time_backwards_;
+      warn("scan at t=" + std::to_string(s.t) + " s comes after t=" +
+           std::to_string(last_scan_t_) + " s: time went backwards; scan dropped");
+      return;
+    }
+    last_scan_t_ = s.t;
+    std::string problem;
+    const auto usable = filter_.filter(*scan, issues_, &problem);
+    if (!problem.empty()) warn("scan at t=" + std::to_string(s.t) + " s: " + problem);
+    const auto strong = wifi::above(usable, beta_);
+    below_threshold_ += usable.size() - strong.size();
+
+    std::optional<Eigen::Vector2d> mapping_pose;
+    if (from_estimator_) {
+      if (auto p = estimator.pose_at(s.t)) mapping_pose = p->t.head<2>();
+      track(s.t, usable, strong, out);
+    } else if (survey_ && std::abs(s.t - survey_->t) <= survey_max_dt_) {
+      mapping_pose = survey_->p;
+    } else {
+      // Leaving a mapping walk: the tracked walk gets the fully solved map.
+      if (map_stale_) mapper_.update(/*force=*/true);
+      map_stale_ = false;
+      track(s.t, usable, strong, out);
+    }
+    if (mapping_pose) map(s.t, *mapping_pose, usable, strong);
+  }
+
+  void finish(const Estimator&, SensorOutput&) override {
+    mapper_.update(/*force=*/true);
+    if (!save_dir_.empty()) wifi::save_map(save_dir_, mapper_.aps(), radio_.entries());
+  }
+
+  Metrics metrics() const override {
+    Metrics m;
+    m["scans"] = static_cast<double>(scans_);
+    m["mapping_scans"] = static_cast<double>(mapping_scans_);
+    m["tracking_scans"] = static_cast<double>(tracking_scans_);
+    m["aps"] = static_cast<double>(mapper_.aps().size());
+    m["aps_heard"] = static_cast<double>(mapper_.heard());
+    m["mapping_readings"] = static_cast<double>(mapper_.readings());
+    m["fingerprints"] = static_cast<double>(radio_.entries().size());
+    m["loaded_aps"] = static_cast<double>(loaded_aps_);
+    m["loaded_fingerprints"] = static_cast<double>(loaded_fingerprints_);
+    m["fixes"] = static_cast<double>(fixes_);
+    m["no_fix.too_few_aps"] = static_cast<double>(too_few_);
+    m["no_fix.degenerate"] = static_cast<double>(degenerate_);
+    m["filtered.below_threshold"] = static_cast<double>(below_threshold_);
+    m["filtered.denied"] = static_cast<double>(issues_.denied);
+    m["filtered.stale"] = static_cast<double>(issues_.stale);
+    m["warnings.duplicate_bssid"] = static_cast<double>(issues_.duplicates);
+    m["warnings.rssi_out_of_range"] = static_cast<double>(issues_.out_of_range);
+    m["warnings.time_backwards"] = static_cast<double>(time_backwards_);
+    if (!track_ms_.empty()) {
+      auto v = track_ms_;
+      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+      m["timing.track_ms_median"] = v[v.size() / 2];
+    }
+    wifi::put_error_stats("tracking", errors(tracked_), m);
+    wifi::put_error_stats("baselines.nn", errors(nn_), m);
+    wifi::put_error_stats("baselines.wknn", errors(wknn_), m);
+    wifi::put_error_stats("baselines.hybrid", errors(hybrid_), m);
+    return m;
+  }
+
+ private:
+  static wifi::ScanFilterOptions filter_options(const Config& c) {
+    wifi::ScanFilterOptions o;
+    o.key_by_band = c.get_bool("key_by_band");
+    o.allow_ssids = to_set(c.get_strings("allow_ssids"));
+    o.deny_ssids = to_set(c.get_strings("deny_ssids"));
+    o.allow_bssids = to_set(c.get_strings("allow_bssids"));
+    o.deny_bssids = to_set(c.get_strings("deny_bssids"));
+    o.max_age_s = c.get_double("max_age_s");
+    return o;
+  }
+  static wifi::RssiModelOptions model_options(const Config& c) {
+    wifi::RssiModelOptions o;
+    o.sigma_db = c.get_double("model.sigma_db");
+    o.d0_m = c.get_double("model.d0_m");
+    o.min_distance_m = c.get_double("model.min_distance_m");
+    o.height_m = c.get_double("model.ap_height_m");
+    o.loss = c.get_string("model.loss");
+    o.loss_scale = c.get_double("model.loss_scale");
+    return o;
+  }
+  static wifi::ApMapperOptions mapper_options(const Config& c) {
+    wifi::ApMapperOptions o;
+    o.model = model_options(c);
+    o.min_observations = static_cast<int>(c.get_int("min_observations"));
+    o.rssi_weighted_init = c.get_string("init") == "rssi_weighted_mean";
+    o.p0_prior_dbm = c.get_double("mapping.p0_prior_dbm");
+    o.p0_prior_sigma_db = c.get_double("mapping.p0_prior_sigma_db");
+    o.eta_prior = c.get_double("mapping.eta_prior");
+    o.eta_prior_sigma = c.get_double("mapping.eta_prior_sigma");
+    o.position_prior_sigma_m = c.get_double("mapping.position_prior_sigma_m");
+    o.max_iterations = static_cast<int>(c.get_int("mapping.max_iterations"));
+    o.resolve_growth = c.get_double("mapping.resolve_growth");
+    return o;
+  }
+  static wifi::TrackerOptions tracker_options(const Config& c) {
+    wifi::TrackerOptions o;
+    o.model = model_options(c);
+    o.min_aps = static_cast<int>(c.get_int("tracking.min_aps"));
+    o.max_iterations = static_cast<int>(c.get_int("tracking.max_iterations"));
+    o.init_strongest = static_cast<int>(c.get_int("tracking.init_strongest"));
+    o.previous_max_age_s = c.get_double("tracking.previous_max_age_s");
+    return o;
+  }
+  static wifi::RadioMapOptions radio_options(const Config& c) {
+    wifi::RadioMapOptions o;
+    o.strongest = static_cast<int>(c.get_int("fingerprint.strongest"));
+    o.k = static_cast<int>(c.get_int("fingerprint.k"));
+    o.weights = c.get_string("fingerprint.weights");
+    o.missing_dbm = c.get_double("fingerprint.missing_dbm");
+    return o;
+  }
+
+  // A survey pose, with the configured drift and noise added.
+  void survey(double t, const Eigen::Vector2d& truth) {
+    std::normal_distribution<double> n01(0.0, 1.0);
+    if (!last_truth_ || t - last_truth_->t > reset_gap_) {
+      drift_offset_.setZero();
+    } else if (drift_ > 0) {
+      const double d = (truth - last_truth_->p).norm();
+      drift_offset_ += drift_ * std::sqrt(d) * Eigen::Vector2d(n01(rng_), n01(rng_));
+    }
+    last_truth_ = Stamped{t, truth};
+    Eigen::Vector2d p = truth + drift_offset_;
+    if (white_ > 0) p += white_ * Eigen::Vector2d(n01(rng_), n01(rng_));
+    survey_ = Stamped{t, p};
+  }
+
+  void map(double t, const Eigen::Vector2d& pose, const std::vector<wifi::UsableReading>& usable,
+           const std::vector<wifi::UsableReading>& strong) {
+    ++mapping_scans_;
+    map_stale_ = true;
+    for (const auto& r : strong) mapper_.add(r.ap, pose, r.rssi_dbm);
+    if (fingerprints_) {
+      wifi::Fingerprint fp{t, pose, wifi::above(usable, fp_threshold_)};
+      if (!fp.readings.empty()) radio_.add(std::move(fp));
+    }
+    if (mapping_scans_ % update_every_ == 0) mapper_.update();
+  }
+
+  void track(double t, const std::vector<wifi::UsableReading>& usable,
+             const std::vector<wifi::UsableReading>& strong, SensorOutput& out) {
+    ++tracking_scans_;
+    std::optional<Eigen::Vector2d> wknn;
+    if (fingerprints_ && !radio_.entries().empty()) {
+      const auto query = wifi::above(usable, fp_threshold_);
+      if (auto p = radio_.nearest(query)) nn_.push_back({t, *p});
+      wknn = radio_.wknn(query);
+      if (wknn) wknn_.push_back({t, *wknn});
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const wifi::TrackResult r =
+        tracker_.locate(strong, mapper_.aps(), t, wknn_start_ ? wknn : std::nullopt);
+    track_ms_.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    out.health.push_back(HealthReport{t, r.ok ? r.min_eigenvalue : 0.0});
+    if (!r.ok) {
+      ++too_few_;
+      return;
+    }
+    if (r.min_eigenvalue < min_eig_) {
+      ++degenerate_;
+      return;
+    }
+    ++fixes_;
+    tracked_.push_back({t, r.position});
+    if (wknn) hybrid_.push_back({t, 0.5 * (r.position + *wknn)});
+    PoseFix fix;
+    fix.t = t;
+    fix.pose.t = Eigen::Vector3d(r.position.x(), r.position.y(), 0.0);
+    fix.information.topLeftCorner<2, 2>() = info_scale_ * r.information;
+    out.measurements.push_back(fix);
+    if (emit_rssi_)
+      for (const auto& s : strong) out.measurements.push_back(Rssi{t, s.ap, s.rssi_dbm, sigma_db_});
+  }
+
+  // Errors of time-stamped estimates against the truth stream, nearest in time.
+  std::vector<double> errors(const std::vector<Stamped>& est) const {
+    std::vector<double> e;
+    for (const auto& s : est) {
+      auto it = std::lower_bound(truth_.begin(), truth_.end(), s.t,
+                                 [](const Stamped& a, double t) { return a.t < t; });
+      const Stamped* best = nullptr;
+      if (it != truth_.end()) best = &*it;
+      if (it != truth_.begin() && (!best || s.t - std::prev(it)->t < best->t - s.t))
+        best = &*std::prev(it);
+      if (best && std::abs(best->t - s.t) <= score_dt_) e.push_back((best->p - s.p).norm());
+    }
+    return e;
+  }
+
+  void warn(const std::string& what) {
+    if (strict_) throw DataError("wifi_rssi: " + what);
+    if (++warnings_printed_ <= 5) std::cerr << "warning: wifi_rssi: " << what << "\n";
+    if (warnings_printed_ == 5)
+      std::cerr << "warning: wifi_rssi: further warnings are only counted in metrics.json\n";
+  }
+
+  wifi::ScanFilter filter_;
+  wifi::ApMapper mapper_;
+  wifi::Tracker tracker_;
+  wifi::RadioMap radio_;
+  std::mt19937_64 rng_;
+
+  bool from_estimator_ = false, strict_ = false, wknn_start_ = false, emit_rssi_ = false;
+  bool fingerprints_ = true, map_stale_ = false;
+  std::string survey_stream_, truth_stream_, save_dir_, load_dir_;
+  double survey_max_dt_ = 0, drift_ = 0, white_ = 0, reset_gap_ = 0, beta_ = -60;
+  double min_eig_ = 0, info_scale_ = 1, sigma_db_ = 6, fp_threshold_ = -120, score_dt_ = 0;
+  int64_t update_every_ = 1;
+
+  std::optional<Stamped> survey_, last_truth_;
+  Eigen::Vector2d drift_offset_ = Eigen::Vector2d::Zero();
+  double last_scan_t_ = -std::numeric_limits<double>::infinity();
+
+  wifi::ScanIssues issues_;
+  size_t scans_ = 0, mapping_scans_ = 0, tracking_scans_ = 0, fixes_ = 0, too_few_ = 0;
+  size_t degenerate_ = 0, below_threshold_ = 0, time_backwards_ = 0, warnings_printed_ = 0;
+  size_t loaded_aps_ = 0, loaded_fingerprints_ = 0;
+  std::vector<Stamped> truth_, tracked_, nn_, wknn_, hybrid_;
+  std::vector<double> track_ms_;
+};
+
+}  // namespace wisp
+
+WISP_PLUGIN(wisp::WifiRssiSensor, wisp::PluginKind::kSensor, "wifi_rssi", "0.1.0",
+            "WiFi scans -> AP map (path-loss LM), single-scan pose fixes, NN/WKNN fingerprints")

@@ -1,0 +1,371 @@
+// wifi_rssi on a synthetic log-distance world: known APs, seeded shadowing, a mapping walk
+// at surveyed poses and held-out scans scored against truth. Checks the AP map, tracking,
+// degenerate scans, data anomalies and the save / load round trip.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "loader.hpp"
+#include "wisp/error.hpp"
+#include "wisp/residuals/rssi.hpp"
+#include "wisp/sensor.hpp"
+
+namespace wisp {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Records what the sensor emits; has no state of its own.
+class StubEstimator : public Estimator {
+ public:
+  void add(const Measurement& m) override { seen.push_back(m); }
+  std::optional<StampedPose> latest_pose() const override { return std::nullopt; }
+  std::optional<Pose3> pose_at(double) const override { return pose; }
+  Trajectory trajectory() const override { return {}; }
+  std::vector<Measurement> seen;
+  std::optional<Pose3> pose;
+};
+
+struct TrueAp {
+  std::string bssid;
+  Eigen::Vector2d p;
+  double p0, eta;
+};
+
+// A 40 m x 30 m floor with 12 APs, path loss varying per AP, shadowing sigma 4 dB.
+class World {
+ public:
+  explicit World(uint64_t seed) : rng_(seed) {
+    std::uniform_real_distribution<double> ux(0, 40), uy(0, 30), up0(-45, -35), ueta(2.0, 3.0);
+    for (int i = 0; i < 12; ++i) {
+      char id[32];
+      std::snprintf(id, sizeof id, "00:11:22:33:44:%02x", i);
+      aps.push_back({id, {ux(rng_), uy(rng_)}, up0(rng_), ueta(rng_)});
+    }
+  }
+  WifiScan scan(const Eigen::Vector2d& at) {
+    std::normal_distribution<double> noise(0, 4.0);
+    WifiScan s;
+    for (const auto& ap : aps) {
+      const double d = std::sqrt((ap.p - at).squaredNorm() + 1.0);
+      const double rssi = path_loss_dbm(ap.p0, ap.eta, d, 1.0) + noise(rng_);
+      if (rssi < -95) continue;  // not heard
+      s.readings.push_back({ap.bssid, "net", std::round(rssi), 2437, 0});
+    }
+    return s;
+  }
+  std::vector<TrueAp> aps;
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+Sample gt_sample(double t, const std::string& stream, const Eigen::Vector2d& p) {
+  Sample s;
+  s.t = t;
+  s.stream = stream;
+  s.payload = GroundTruthSample{Pose3(Eigen::Vector3d(p.x(), p.y(), 0), Eigen::Quaterniond::Identity())};
+  return s;
+}
+Sample wifi_sample(double t, WifiScan scan) {
+  Sample s;
+  s.t = t;
+  s.stream = "wifi";
+  s.payload = std::move(scan);
+  return s;
+}
+
+class WifiRssiTest : public ::testing::Test {
+ protected:
+  PluginHandle<Sensor> make(const std::string& yaml) {
+    const FoundPlugin& p = loader_.find("wifi_rssi", PluginKind::kSensor);
+    ConfigNode n = parse_config_string(yaml.empty() ? "{}" : yaml, "test.yaml");
+    p.descriptor->schema().validate(n, "sensors[0]");
+    auto root = std::make_shared<ConfigNode>(n);
+    auto s = loader_.create<Sensor>(p, Config(root, root.get(), "sensors[0]", 1));
+    s->start();
+    return s;
+  }
+  // A lawnmower survey every metre (2 m lanes), then `held_out` random points to track.
+  void feed(Sensor& s, World& w, int held_out, bool map = true, uint64_t seed = 7) {
+    double t = 0;
+    if (map)
+      for (int lane = 0; lane <= 15; ++lane)
+        for (int i = 0; i <= 40; ++i) {
+          const Eigen::Vector2d p(lane % 2 ? 40 - i : i, 2.0 * lane);
+          t += 1.0;
+          step(s, gt_sample(t, "survey_pose", p));
+          step(s, wifi_sample(t, w.scan(p)));
+        }
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> ux(2, 38), uy(2, 28);
+    for (int i = 0; i < held_out; ++i) {
+      const Eigen::Vector2d p(ux(rng), uy(rng));
+      t += 1.0;
+      step(s, gt_sample(t, "groundtruth", p));
+      step(s, wifi_sample(t, w.scan(p)));
+    }
+    SensorOutput out;
+    s.finish(est_, out);
+  }
+  void step(Sensor& s, const Sample& sample) {
+    SensorOutput out;
+    ASSERT_TRUE(s.accepts(sample));
+    s.process(sample, est_, out);
+    for (auto& m : out.measurements) est_.add(m);
+    health_.insert(health_.end(), out.health.begin(), out.health.end());
+  }
+  std::vector<PoseFix> fixes() const {
+    std::vector<PoseFix> f;
+    for (const auto& m : est_.seen)
+      if (const auto* p = std::get_if<PoseFix>(&m)) f.push_back(*p);
+    return f;
+  }
+
+  PluginLoader loader_{{WISP_BUILD_PLUGIN_DIR}};
+  StubEstimator est_;
+  std::vector<HealthReport> health_;
+};
+
+struct Row {
+  double x, y, p0, eta;
+};
+std::map<std::string, Row> read_aps(const std::string& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "ap_id,x_m,y_m,p0_dbm,eta,sigma_db,observations,cov_xx,cov_xy,cov_yy");
+  std::map<std::string, Row> out;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string id, f;
+    std::getline(ss, id, ',');
+    std::vector<double> v;
+    while (std::getline(ss, f, ',')) v.push_back(std::stod(f));
+    EXPECT_EQ(v.size(), 9u) << line;
+    out[id] = {v[0], v[1], v[2], v[3]};
+  }
+  return out;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("wisp_wifi_" + name + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+TEST_F(WifiRssiTest, MapsEveryApWithinMetresOfTruth) {
+  World w(1);
+  const fs::path dir = temp_dir("map");
+  auto s = make("rssi_threshold_dbm: -90\nsave_map: " + dir.string());
+  feed(*s, w, 0);
+  const auto aps = read_aps((dir / "aps.csv").string());
+  ASSERT_EQ(aps.size(), w.aps.size());
+  double sq = 0;
+  for (const auto& ap : w.aps) {
+    const Row& r = aps.at(ap.bssid);
+    const double e = (Eigen::Vector2d(r.x, r.y) - ap.p).norm();
+    sq += e * e;
+    // Hundreds of readings each, sigma 4 dB: measured 0.08-0.59 m per AP, η within 0.14.
+    EXPECT_LT(e, 2.0) << ap.bssid;
+    EXPECT_NEAR(r.eta, ap.eta, 0.5) << ap.bssid;
+  }
+  EXPECT_LT(std::sqrt(sq / w.aps.size()), 1.0);
+  fs::remove_all(dir);
+}
+
+TEST_F(WifiRssiTest, TracksHeldOutScansAndScoresTheBaselines) {
+  World w(2);
+  auto s = make("rssi_threshold_dbm: -90");
+  feed(*s, w, 100);
+  const Metrics m = s->metrics();
+  EXPECT_EQ(m.at("tracking_scans"), 100);
+  EXPECT_EQ(m.at("fixes"), 100);
+  EXPECT_EQ(m.at("tracking_count"), 100);
+  // 12 APs, sigma 4 dB, single scans: measured tracking 3.08 m RMSE, WKNN 4.26 m, NN 5.50 m
+  // on the 1 m x 2 m survey grid. The model of the APs beats the fingerprints.
+  EXPECT_LT(m.at("tracking_rmse_m"), 4.0);
+  EXPECT_LT(m.at("tracking_rmse_m"), m.at("baselines.wknn_rmse_m"));
+  EXPECT_GT(m.at("baselines.nn_rmse_m"), 0);
+  EXPECT_LT(m.at("baselines.wknn_rmse_m"), 6.0);
+  const auto f = fixes();
+  ASSERT_EQ(f.size(), 100u);
+  for (const auto& fix : f) {
+    EXPECT_TRUE(fix.pose.t.allFinite());
+    EXPECT_TRUE(fix.information.allFinite());
+    EXPECT_GT(fix.information(0, 0), 0);
+    // Only x and y are constrained.
+    EXPECT_EQ((fix.information.block<4, 4>(2, 2).norm()), 0.0);
+    EXPECT_EQ((fix.information.block<2, 4>(0, 2).norm()), 0.0);
+  }
+  ASSERT_EQ(health_.size(), 100u);
+  for (const auto& h : health_) EXPECT_GT(h.min_eigenvalue, 0);
+}
+
+TEST_F(WifiRssiTest, ScansWithFewerThanThreeMappedApsGiveNoFixAndNoNaN) {
+  World w(3);
+  auto s = make("rssi_threshold_dbm: -90");
+  feed(*s, w, 0);
+  for (int n = 0; n <= 2; ++n) {
+    WifiScan scan;
+    for (int i = 0; i < n; ++i) scan.readings.push_back({w.aps[i].bssid, "net", -50.0, 2437, 0});
+    scan.readings.push_back({"aa:bb:cc:dd:ee:ff", "", -40.0, 2437, 0});  // never mapped
+    step(*s, wifi_sample(1000.0 + n, scan));
+  }
+  EXPECT_TRUE(fixes().empty());
+  ASSERT_EQ(health_.size(), 3u);
+  for (const auto& h : health_) {
+    EXPECT_TRUE(std::isfinite(h.min_eigenvalue));
+    EXPECT_EQ(h.min_eigenvalue, 0.0);
+  }
+  EXPECT_EQ(s->metrics().at("no_fix.too_few_aps"), 3);
+}
+
+TEST_F(WifiRssiTest, AnEmptyMapGivesNoFix) {
+  World w(4);
+  auto s = make("");
+  step(*s, wifi_sample(1.0, w.scan({10, 10})));
+  EXPECT_TRUE(fixes().empty());
+  ASSERT_EQ(health_.size(), 1u);
+  EXPECT_EQ(health_[0].min_eigenvalue, 0.0);
+}
+
+TEST_F(WifiRssiTest, DataAnomaliesAreCountedWarnings) {
+  auto s = make("rssi_threshold_dbm: -90");
+  WifiScan scan;
+  scan.readings = {{"aa:00:00:00:00:01", "", -50, 2437, 0},
+                   {"aa:00:00:00:00:01", "", -45, 2437, 0},   // duplicate: keep -45
+                   {"aa:00:00:00:00:02", "", 3, 2437, 0},     // > 0 dBm
+                   {"aa:00:00:00:00:03", "", -130, 2437, 0},  // < -120 dBm
+                   {"aa:00:00:00:00:04", "", std::nan(""), 2437, 0}};
+  step(*s, gt_sample(5.0, "survey_pose", {0, 0}));
+  step(*s, wifi_sample(5.0, scan));
+  step(*s, wifi_sample(4.0, scan));  // time went backwards: dropped
+  const Metrics m = s->metrics();
+  EXPECT_EQ(m.at("warnings.duplicate_bssid"), 1);
+  EXPECT_EQ(m.at("warnings.rssi_out_of_range"), 3);
+  EXPECT_EQ(m.at("warnings.time_backwards"), 1);
+  EXPECT_EQ(m.at("mapping_readings"), 1);  // only the -45 dBm reading
+  EXPECT_EQ(m.at("mapping_scans"), 1);
+}
+
+TEST_F(WifiRssiTest, StrictModeMakesAnomaliesDataErrors) {
+  auto s = make("strict: true");
+  WifiScan dup;
+  dup.readings.push_back({"aa:00:00:00:00:01", "", -50, 2437, 0});
+  dup.readings.push_back({"aa:00:00:00:00:01", "", -45, 2437, 0});
+  SensorOutput out;
+  StubEstimator e;
+  try {
+    s->process(wifi_sample(1.0, dup), e, out);
+    FAIL() << "expected a DataError";
+  } catch (const DataError& err) {
+    EXPECT_NE(std::string(err.what()).find("aa:00:00:00:00:01"), std::string::npos) << err.what();
+  }
+  WifiScan ok;
+  ok.readings = {{"aa:00:00:00:00:01", "", -50, 2437, 0}};
+  s->process(wifi_sample(2.0, ok), e, out);
+  EXPECT_THROW(s->process(wifi_sample(1.5, ok), e, out), DataError);
+}
+
+TEST_F(WifiRssiTest, SavedMapLoadsBackAndTracksTheSame) {
+  World w(5);
+  const fs::path a = temp_dir("a"), b = temp_dir("b");
+  auto first = make("rssi_threshold_dbm: -90\nsave_map: " + a.string());
+  feed(*first, w, 30, true, 11);
+  const auto fixes_a = fixes();
+  ASSERT_EQ(fixes_a.size(), 30u);
+  est_.seen.clear();
+
+  // A second run that only tracks, from the saved map, with the same scans.
+  World w2(5);
+  feed(*make("rssi_threshold_dbm: -90"), w2, 0);  // replays the survey's draws of the RNG
+  est_.seen.clear();
+  auto second = make("rssi_threshold_dbm: -90\nload_map: " + a.string() + "\nsave_map: " + b.string());
+  feed(*second, w2, 30, false, 11);
+  const auto fixes_b = fixes();
+  ASSERT_EQ(fixes_b.size(), fixes_a.size());
+  for (size_t i = 0; i < fixes_a.size(); ++i)
+    EXPECT_LT((fixes_a[i].pose.t - fixes_b[i].pose.t).norm(), 1e-9) << i;
+  const Metrics m = second->metrics();
+  EXPECT_EQ(m.at("loaded_aps"), w.aps.size());
+  EXPECT_EQ(m.at("aps"), w.aps.size());
+  EXPECT_GT(m.at("loaded_fingerprints"), 600);
+  EXPECT_EQ(m.at("baselines.wknn_count"), 30);
+  EXPECT_EQ(slurp(a / "aps.csv"), slurp(b / "aps.csv"));
+  EXPECT_EQ(slurp(a / "radiomap.csv"), slurp(b / "radiomap.csv"));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST_F(WifiRssiTest, MalformedMapFileIsADataErrorWithLine) {
+  const fs::path d = temp_dir("bad");
+  fs::create_directories(d);
+  std::ofstream(d / "aps.csv") << "ap_id,x_m,y_m,p0_dbm,eta,sigma_db,observations,cov_xx,cov_xy,cov_yy\n"
+                               << "a,1,2,-40,2,3,4,1,0,1\nb,1,oops,-40,2,3,4,1,0,1\n";
+  std::ofstream(d / "radiomap.csv") << "fingerprint,t_s,x_m,y_m,ap_id,rssi_dbm\n";
+  try {
+    make("load_map: " + d.string());
+    FAIL() << "expected a DataError";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("aps.csv:3"), std::string::npos) << e.what();
+  }
+  fs::remove_all(d);
+}
+
+TEST_F(WifiRssiTest, BandKeyingAndDenyLists) {
+  const fs::path d = temp_dir("band");
+  auto s = make("rssi_threshold_dbm: -90\nmin_observations: 1\nkey_by_band: true\n"
+                "deny_ssids: [guest]\nsave_map: " + d.string());
+  for (int i = 0; i < 4; ++i) {
+    WifiScan scan;
+    scan.readings = {{"aa:00:00:00:00:01", "home", -50, 2437, 0},
+                     {"aa:00:00:00:00:01", "home", -60, 5180, 0},
+                     {"aa:00:00:00:00:09", "guest", -40, 2437, 0}};
+    step(*s, gt_sample(i, "survey_pose", {double(i), 0}));
+    step(*s, wifi_sample(i, scan));
+  }
+  SensorOutput out;
+  s->finish(est_, out);
+  const auto aps = read_aps((d / "aps.csv").string());
+  EXPECT_EQ(aps.size(), 2u);
+  EXPECT_TRUE(aps.count("aa:00:00:00:00:01@2.4"));
+  EXPECT_TRUE(aps.count("aa:00:00:00:00:01@5"));
+  EXPECT_EQ(s->metrics().at("warnings.duplicate_bssid"), 0);
+  EXPECT_EQ(s->metrics().at("filtered.denied"), 4);
+  fs::remove_all(d);
+}
+
+TEST_F(WifiRssiTest, EstimatorPosesAndRawRssiOutput) {
+  World w(6);
+  auto s = make("pose_source: estimator\nrssi_threshold_dbm: -90\nemit_rssi: true");
+  double t = 0;
+  for (int lane = 0; lane <= 15; ++lane)
+    for (int i = 0; i <= 40; ++i) {
+      const Eigen::Vector2d p(lane % 2 ? 40 - i : i, 2.0 * lane);
+      est_.pose = Pose3(Eigen::Vector3d(p.x(), p.y(), 0), Eigen::Quaterniond::Identity());
+      step(*s, wifi_sample(t += 1, w.scan(p)));
+    }
+  const Metrics m = s->metrics();
+  EXPECT_EQ(m.at("mapping_scans"), 656);
+  EXPECT_EQ(m.at("aps"), 12);
+  size_t rssi = 0;
+  for (const auto& x : est_.seen) rssi += std::holds_alternative<Rssi>(x);
+  EXPECT_GT(rssi, 1000u);
+  EXPECT_GT(m.at("fixes"), 600);
+}
+
+}  // namespace
+}  // namespace wisp
