@@ -16,9 +16,15 @@
 
 namespace wisp::test {
 
-/// A source instance together with the loader that found it.
+/// One loader for the whole test program: a DataError thrown by a plugin has its vtable in the
+/// plugin's library, which must stay loaded until the error is caught.
+inline PluginLoader& shared_loader() {
+  static PluginLoader loader({WISP_BUILD_PLUGIN_DIR});
+  return loader;
+}
+
+/// A source instance (it keeps its library loaded).
 struct LoadedSource {
-  std::unique_ptr<PluginLoader> loader;
   PluginHandle<Source> source;
   Source* operator->() const { return source.get(); }
 };
@@ -26,12 +32,11 @@ struct LoadedSource {
 /// Creates plugin `name` from YAML text (validated against its schema, defaults filled in).
 inline LoadedSource make_source(const std::string& name, const std::string& yaml) {
   LoadedSource s;
-  s.loader = std::make_unique<PluginLoader>(std::vector<std::string>{WISP_BUILD_PLUGIN_DIR});
-  const FoundPlugin& p = s.loader->find(name, PluginKind::kSource);
+  const FoundPlugin& p = shared_loader().find(name, PluginKind::kSource);
   ConfigNode n = parse_config_string(yaml, "test.yaml");
   p.descriptor->schema().validate(n, "sources[0]");
   auto root = std::make_shared<ConfigNode>(n);
-  s.source = s.loader->create<Source>(p, Config(root, root.get(), "sources[0]", 1));
+  s.source = shared_loader().create<Source>(p, Config(root, root.get(), "sources[0]", 1));
   return s;
 }
 
@@ -74,12 +79,18 @@ inline size_t count_stream(const std::vector<Sample>& samples, const std::string
   return n;
 }
 
-/// Samples are in time order, and at one time every pose comes before the scan.
-inline void expect_time_order(const std::vector<Sample>& samples) {
-  for (size_t i = 1; i < samples.size(); ++i) {
-    ASSERT_LE(samples[i - 1].t, samples[i].t) << "sample " << i;
-    if (samples[i - 1].t == samples[i].t && samples[i - 1].as<WifiScan>())
-      EXPECT_FALSE(samples[i].as<GroundTruthSample>()) << "a pose after the scan at " << i;
+/// Samples are in time order, and every scan comes right after its pose: walking back from a
+/// scan over samples of the same time reaches a pose before another scan. (Two log rows may
+/// share a time: pose, scan, pose, scan is fine.)
+inline void expect_time_order(const std::vector<Sample>& samples, bool with_poses = true) {
+  for (size_t i = 1; i < samples.size(); ++i) ASSERT_LE(samples[i - 1].t, samples[i].t) << i;
+  if (!with_poses) return;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    if (!samples[i].as<WifiScan>()) continue;
+    bool posed = false;
+    for (size_t j = i; j-- > 0 && samples[j].t == samples[i].t && !samples[j].as<WifiScan>();)
+      posed = posed || samples[j].as<GroundTruthSample>();
+    ASSERT_TRUE(posed) << "scan " << i << " at t=" << samples[i].t << " has no pose before it";
   }
 }
 

@@ -1,0 +1,83 @@
+// Source of plain WiFi logs, a format for anyone's own recordings: a CSV of readings
+// (t,bssid,rssi_dbm,freq_mhz[,ssid][,age_s]) and, optionally, a TUM ground-truth trajectory
+// that is interpolated at each scan time.
+#include "csv_log.hpp"
+#include "wisp/source.hpp"
+
+namespace wisp::wifi_csv {
+
+class WifiCsvSource : public Source {
+ public:
+  static Schema schema() {
+    Schema s;
+    s.require("path", ValueType::kPath, "", "The CSV of WiFi readings (format in README.md).");
+    s.optional("groundtruth", ValueType::kPath, "",
+               "TUM trajectory (t tx ty tz qx qy qz qw) of the device, interpolated at each scan "
+               "time; scans outside its span are dropped. Without it only `wifi` is yielded.");
+    s.add("role", ValueType::kEnum, "both", "",
+          "Where the ground-truth pose of each scan goes: map (survey_pose), test "
+          "(groundtruth) or both.")
+        .one_of({"map", "test", "both"});
+    s.add("stream_prefix", ValueType::kString, "", "",
+          "Prefix of the stream names (wifi, survey_pose, groundtruth).");
+    return s;
+  }
+
+  explicit WifiCsvSource(const Config& config) {
+    const std::string prefix = config.get_string("stream_prefix");
+    wifi_ = prefix + "wifi";
+    survey_ = prefix + "survey_pose";
+    gt_ = prefix + "groundtruth";
+    const std::string role = config.get_string("role");
+    const bool map = role != "test", test = role != "map";
+    std::vector<TimedScan> scans = read_wifi_csv(config.get_path("path"), counts_, empty_);
+    const bool has_truth = config.has("groundtruth");
+    const Trajectory truth = has_truth ? read_tum(config.get_path("groundtruth")) : Trajectory{};
+    for (TimedScan& s : scans) {
+      if (has_truth) {
+        Pose3 pose;
+        if (!interpolate_pose(truth, s.t, pose)) {
+          ++outside_;
+          continue;
+        }
+        if (map) samples_.push_back({s.t, survey_, GroundTruthSample{pose}});
+        if (test) samples_.push_back({s.t, gt_, GroundTruthSample{pose}});
+      }
+      readings_ += s.scan.readings.size();
+      samples_.push_back({s.t, wifi_, std::move(s.scan)});
+      ++scans_;
+    }
+  }
+
+  std::vector<StreamInfo> streams() const override {
+    return {{survey_, payload_index_of<GroundTruthSample>(), 0},
+            {gt_, payload_index_of<GroundTruthSample>(), 0},
+            {wifi_, payload_index_of<WifiScan>(), 0}};
+  }
+  std::optional<Sample> next() override {
+    if (next_ >= samples_.size()) return std::nullopt;
+    return std::move(samples_[next_++]);
+  }
+  std::optional<size_t> size_hint() const override { return samples_.size(); }
+  Metrics metrics() const override {
+    return {{"scans", double(scans_)},
+            {"readings", double(readings_)},
+            {"dropped.scans_empty", double(empty_)},
+            {"dropped.scans_outside_groundtruth", double(outside_)},
+            {"dropped.readings_rssi_out_of_range", double(counts_.rssi_out_of_range)},
+            {"dropped.readings_duplicate_bssid", double(counts_.duplicate_bssid)},
+            {"warnings", double(counts_.rssi_out_of_range + counts_.duplicate_bssid)}};
+  }
+
+ private:
+  std::string wifi_, survey_, gt_;
+  std::vector<Sample> samples_;
+  size_t next_ = 0;
+  WifiScanCounts counts_;
+  size_t scans_ = 0, readings_ = 0, empty_ = 0, outside_ = 0;
+};
+
+}  // namespace wisp::wifi_csv
+
+WISP_PLUGIN(wisp::wifi_csv::WifiCsvSource, wisp::PluginKind::kSource, "wifi_csv", "0.1.0",
+            "Plain CSV WiFi logs (t,bssid,rssi_dbm,freq_mhz) with an optional TUM ground truth")
