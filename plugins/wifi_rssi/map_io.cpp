@@ -1,3 +1,4 @@
+#include "export_errors.hpp"  // first: see there
 #include "map_io.hpp"
 
 #include <filesystem>

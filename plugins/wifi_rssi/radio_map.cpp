@@ -31,15 +31,17 @@ std::vector<std::pair<double, size_t>> RadioMap::ranked(
   out.reserve(entries_.size());
   for (size_t i = 0; i < entries_.size(); ++i) {
     const auto f = strongest(entries_[i].readings, options_.strongest);
+    // Over the query's strongest APs only: counting the fingerprint's other APs as well
+    // would make a fingerprint with few, weak readings close to every query.
     double s = 0;
+    bool shared = false;
     for (const auto& [ap, v] : q) {
       auto it = f.find(ap);
+      shared = shared || it != f.end();
       const double w = it == f.end() ? options_.missing_dbm : it->second;
       s += (v - w) * (v - w);
     }
-    for (const auto& [ap, w] : f)
-      if (!q.count(ap)) s += (options_.missing_dbm - w) * (options_.missing_dbm - w);
-    out.emplace_back(std::sqrt(s), i);
+    if (shared) out.emplace_back(std::sqrt(s), i);
   }
   std::stable_sort(out.begin(), out.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });

@@ -1,7 +1,8 @@
 #pragma once
 // Fingerprints recorded while mapping, (pose, RSSI vector), and the classic localisation on
 // them: nearest neighbour and weighted k-nearest neighbours in signal space,
-// dis = sqrt(Σ (rss_i − rss'_i)²) over the strongest APs of both scans.
+// dis = sqrt(Σ (rss_i − rss'_i)²) over the query's strongest APs, against the strongest APs
+// of each fingerprint (a fingerprint sharing none of them is never a neighbour).
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,15 +24,15 @@ struct RadioMapOptions {
   int k = 3;               ///< neighbours averaged by WKNN
   /// WKNN weights: uniform, inverse_distance (1/dis) or inverse_square (1/dis²).
   std::string weights = "inverse_distance";
-  double missing_dbm = -100;  ///< an AP one scan has and the other not counts as this
+  double missing_dbm = -100;  ///< a query AP the fingerprint lacks counts as this
 };
 
 class RadioMap {
  public:
   explicit RadioMap(RadioMapOptions options) : options_(std::move(options)) {}
   void add(Fingerprint fp);
-  /// The position of the closest fingerprint; nullopt when the map is empty or the scan has
-  /// no readings.
+  /// The position of the closest fingerprint; nullopt when no fingerprint shares an AP with
+  /// the scan.
   std::optional<Eigen::Vector2d> nearest(const std::vector<UsableReading>& scan) const;
   /// Weighted mean of the k closest fingerprints' positions.
   std::optional<Eigen::Vector2d> wknn(const std::vector<UsableReading>& scan) const;

@@ -1,6 +1,7 @@
 // WiFi RSSI front end: maps access points from scans taken at known poses (Algorithm 1),
 // tracks the receiver from single scans against that map (Algorithm 2), keeps a fingerprint
 // radio map with NN / WKNN baselines, and persists both maps between runs.
+#include "export_errors.hpp"  // first: see there
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -180,12 +181,14 @@ class WifiRssiSensor : public Sensor {
     fp_threshold_ = c.get_double("fingerprint.rssi_threshold_dbm");
     score_dt_ = c.get_double("score_max_dt_s");
     if (c.has("save_map")) save_dir_ = c.get_path("save_map");
-    if (c.has("load_map")) load_dir_ = c.get_path("load_map");
+    if (c.has("load_map")) load(c.get_path("load_map"));
   }
 
-  void start() override {
-    if (load_dir_.empty()) return;
-    const wifi::StoredMap stored = wifi::load_map(load_dir_);
+ private:
+  // In the constructor, not start(): load errors then surface with the config errors,
+  // before any plugin has started.
+  void load(const std::string& dir) {
+    const wifi::StoredMap stored = wifi::load_map(dir);
     for (const auto& ap : stored.aps) mapper_.restore(ap);
     for (const auto& fp : stored.fingerprints) {
       for (const auto& r : wifi::above(fp.readings, beta_)) mapper_.add(r.ap, fp.position, r.rssi_dbm, false);
@@ -196,6 +199,8 @@ class WifiRssiSensor : public Sensor {
     loaded_aps_ = stored.aps.size();
     loaded_fingerprints_ = stored.fingerprints.size();
   }
+
+ public:
 
   bool accepts(const Sample& s) const override {
     return s.as<WifiScan>() || s.as<GroundTruthSample>();
@@ -421,7 +426,7 @@ class WifiRssiSensor : public Sensor {
 
   bool from_estimator_ = false, strict_ = false, wknn_start_ = false, emit_rssi_ = false;
   bool fingerprints_ = true, map_stale_ = false;
-  std::string survey_stream_, truth_stream_, save_dir_, load_dir_;
+  std::string survey_stream_, truth_stream_, save_dir_;
   double survey_max_dt_ = 0, drift_ = 0, white_ = 0, reset_gap_ = 0, beta_ = -60;
   double min_eig_ = 0, info_scale_ = 1, sigma_db_ = 6, fp_threshold_ = -120, score_dt_ = 0;
   int64_t update_every_ = 1;

@@ -1,0 +1,37 @@
+# WiFi SLAM on real smartphone walks (ILC 2.0, site 2, floor F4): the APs are mapped from the
+# ground-truth poses of the mapping walks (Algorithm 1), then each scan of the held-out walks
+# is located from the AP map alone (Algorithm 2). The graph estimator turns each fix into a
+# pose (no odometry), so ate_rmse_m is the tracking error, in the floor's frame (no
+# alignment). The NN / WKNN fingerprint baselines on the same split are in
+# sensors.wifi_rssi.baselines.* of metrics.json.
+#
+#   ./build/wisp run config/wifi_ilc.yaml
+#   ./build/wisp run config/wifi_ilc.yaml --set sensors.0.rssi_threshold_dbm=-70
+#   ./build/wisp run config/wifi_ilc.yaml --set sources.0.path=DIR  # another floor, same format
+description: WiFi RSSI mapping + single-scan tracking on ILC floor F4 (fixed split)
+
+run:
+  name: wifi_ilc
+  seed: 1
+
+sources:
+  - type: ilc
+    path: ../../shared/data/wifi/ilc-site2-F4/path_data_files
+    # Fixed split: every 5th walk (in file-name order) is held out, the other 21 map.
+    test_walks: [0, 5, 10, 15, 20, 25]
+
+sensors:
+  - type: wifi_rssi
+    inputs: [wifi, survey_pose, groundtruth]
+    # β = -80 dBm, not the paper's -60: on these sparse phone scans -60 leaves 41 of the 97
+    # held-out scans with fewer than three mapped APs (bench/wifi_tables, threshold table).
+    rssi_threshold_dbm: -80
+    min_observations: 3
+    model: {min_distance_m: 3}             # phone held ~1.5 m below ceiling APs
+    mapping: {position_prior_sigma_m: 10}  # an AP heard along one corridor stays near it
+
+estimator:
+  type: graph
+  pose: se2
+
+evaluation: {align: none, max_time_diff_s: 0.01}
