@@ -150,6 +150,13 @@ class WifiRssiSensor : public Sensor {
                "Folder to write aps.csv and radiomap.csv to at the end of the run.");
     s.optional("load_map", ValueType::kPath, "",
                "Folder to read aps.csv and radiomap.csv from before the first scan.");
+    s.add("report_aps", ValueType::kInt, "10", "",
+          "When at most this many APs are mapped, each one's estimate goes into metrics as "
+          "ap.<id>.{x_m,y_m,p0_dbm,eta,sigma_db,observations}.")
+        .range(0, 1e6);
+    s.optional("truth_ap", ValueType::kDoubleList, "m",
+               "Known [x, y] of the (single) access point, e.g. herolab's [9, 0]: adds "
+               "ap.<id>.error_m for each reported AP and ap_error_mean_m.");
     s.add("score_max_dt_s", ValueType::kDouble, "0.05", "s",
           "A tracked scan is scored against truth at most this far in time.")
         .range(0, 1e6);
@@ -180,6 +187,12 @@ class WifiRssiSensor : public Sensor {
     fingerprints_ = c.get_bool("fingerprint.enabled");
     fp_threshold_ = c.get_double("fingerprint.rssi_threshold_dbm");
     score_dt_ = c.get_double("score_max_dt_s");
+    report_aps_ = static_cast<size_t>(c.get_int("report_aps"));
+    if (c.has("truth_ap")) {
+      const auto v = c.get_doubles("truth_ap");
+      if (v.size() != 2) c.fail("truth_ap", "expected [x, y], found " + std::to_string(v.size()) + " numbers");
+      truth_ap_ = Eigen::Vector2d(v[0], v[1]);
+    }
     if (c.has("save_map")) save_dir_ = c.get_path("save_map");
     if (c.has("load_map")) load(c.get_path("load_map"));
   }
@@ -272,6 +285,21 @@ class WifiRssiSensor : public Sensor {
       auto v = track_ms_;
       std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
       m["timing.track_ms_median"] = v[v.size() / 2];
+    }
+    if (mapper_.aps().size() <= report_aps_) {
+      double sum = 0;
+      for (const auto& [id, ap] : mapper_.aps()) {
+        const std::string k = "ap." + id + ".";
+        m[k + "x_m"] = ap.position.x();
+        m[k + "y_m"] = ap.position.y();
+        m[k + "p0_dbm"] = ap.p0_dbm;
+        m[k + "eta"] = ap.eta;
+        m[k + "sigma_db"] = ap.sigma_db;
+        m[k + "observations"] = ap.observations;
+        if (truth_ap_) sum += m[k + "error_m"] = (ap.position - *truth_ap_).norm();
+      }
+      if (truth_ap_ && !mapper_.aps().empty())
+        m["ap_error_mean_m"] = sum / static_cast<double>(mapper_.aps().size());
     }
     wifi::put_error_stats("tracking", errors(tracked_), m);
     wifi::put_error_stats("baselines.nn", errors(nn_), m);
@@ -430,6 +458,8 @@ class WifiRssiSensor : public Sensor {
   double survey_max_dt_ = 0, drift_ = 0, white_ = 0, reset_gap_ = 0, beta_ = -60;
   double min_eig_ = 0, info_scale_ = 1, sigma_db_ = 6, fp_threshold_ = -120, score_dt_ = 0;
   int64_t update_every_ = 1;
+  size_t report_aps_ = 10;
+  std::optional<Eigen::Vector2d> truth_ap_;
 
   std::optional<Stamped> survey_, last_truth_;
   Eigen::Vector2d drift_offset_ = Eigen::Vector2d::Zero();
