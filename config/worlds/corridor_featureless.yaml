@@ -1,0 +1,7 @@
+# The corridor with a featureless east leg: walls, floor and ceiling of the whole east
+# corridor (x 35.6-38 m, y 4-17 m) are plain paint, so a feature tracker has nothing to hold.
+# The robot drives it northward, about 56-73 s into each lap (a lap takes ~153 s at 0.6 m/s).
+include: corridor.yaml
+description: corridor, east leg featureless (x 35.5-38.5 m)
+featureless:
+  - {box: [35.5, 3.9, 38.5, 17.1]}

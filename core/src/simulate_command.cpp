@@ -1,0 +1,145 @@
+#include "simulate_command.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <ostream>
+
+#include "loader.hpp"
+#include "runtime.hpp"
+#include "wisp/error.hpp"
+#include "wisp/source.hpp"
+
+namespace wisp {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kUsage =
+    "usage: wisp simulate CONFIG --output DIR [--set key=value]... [--source N]\n"
+    "  runs the simulator source of CONFIG (the first `type: sim`, or sources[N]) and writes\n"
+    "  what it yields to DIR: rgb/, depth/, rgb.txt, depth.txt, groundtruth.txt, wifi.csv,\n"
+    "  odometry.csv, range.csv, aps.csv, world.yaml, world.svg, contact_sheet.png\n";
+
+bool take_value(const std::vector<std::string>& args, size_t& i, const std::string& flag,
+                std::string& value) {
+  if (args[i] == flag) {
+    if (i + 1 >= args.size()) throw ConfigError("wisp simulate: " + flag + ": expected a value");
+    value = args[++i];
+    return true;
+  }
+  if (args[i].rfind(flag + "=", 0) == 0) {
+    value = args[i].substr(flag.size() + 1);
+    return true;
+  }
+  return false;
+}
+
+ConfigNode scalar(const std::string& text) {
+  ConfigNode n;
+  n.kind = ConfigNode::Kind::kScalar;
+  n.scalar = text;
+  n.location.file = "--output";
+  return n;
+}
+
+// plugin_path entries resolve against the file that wrote them, as in a run.
+std::vector<std::string> plugin_paths(const ConfigNode& root) {
+  std::vector<std::string> out;
+  if (const ConfigNode* list = root.find("plugin_path"))
+    for (const auto& item : list->items) {
+      fs::path p(item.scalar);
+      if (p.is_relative() && item.location.line > 0)
+        p = fs::path(item.location.file).parent_path() / p;
+      out.push_back(p.lexically_normal().string());
+    }
+  return out;
+}
+
+}  // namespace
+
+int simulate_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::string config_path, output, source_index;
+  std::vector<std::string> overrides;
+  for (size_t i = 0; i < args.size(); ++i) {
+    std::string v;
+    if (take_value(args, i, "--set", v)) {
+      overrides.push_back(v);
+    } else if (take_value(args, i, "--output", v) || take_value(args, i, "-o", v)) {
+      output = v;
+    } else if (take_value(args, i, "--source", v)) {
+      source_index = v;
+    } else if (args[i] == "-h" || args[i] == "--help") {
+      out << kUsage;
+      return kExitOk;
+    } else if (!args[i].empty() && args[i][0] == '-') {
+      throw ConfigError("wisp simulate: unknown option '" + args[i] + "'\n" + kUsage);
+    } else if (config_path.empty()) {
+      config_path = args[i];
+    } else {
+      throw ConfigError("wisp simulate: one CONFIG expected, found a second: '" + args[i] + "'");
+    }
+  }
+  if (config_path.empty() || output.empty())
+    throw ConfigError(std::string("wisp simulate: expected CONFIG and --output DIR\n") + kUsage);
+
+  std::shared_ptr<ConfigNode> root = load_run_config(config_path, overrides);
+  ConfigNode* sources = root->find("sources");
+  size_t index = sources ? sources->items.size() : 0;
+  if (!source_index.empty()) {
+    try {
+      index = static_cast<size_t>(std::stoul(source_index));
+    } catch (const std::exception&) {
+      throw ConfigError("wisp simulate: --source: expected an index, found '" + source_index + "'");
+    }
+  } else if (sources) {
+    for (size_t i = 0; i < sources->items.size() && index == sources->items.size(); ++i) {
+      const ConfigNode* type = sources->items[i].find("type");
+      if (type && type->scalar == "sim") index = i;
+    }
+  }
+  if (!sources || index >= sources->items.size())
+    throw ConfigError(config_path + ": sources: no simulator source (`type: sim`) to run");
+  ConfigNode& section = sources->items[index];
+  const ConfigNode* type = section.find("type");
+  if (!type || !type->is_scalar()) throw ConfigError(config_path + ": sources[" +
+                                                     std::to_string(index) + "]: no `type:`");
+  // The simulator writes the files itself: point its export at the output folder.
+  ConfigNode* exp = section.find("export");
+  if (!exp) exp = &section.set("export", ConfigNode{});
+  exp->set("dir", scalar(fs::absolute(output).lexically_normal().string()));
+
+  PluginLoader loader(plugin_paths(*root));
+  const FoundPlugin& plugin = loader.find(type->scalar, PluginKind::kSource);
+  const std::string path = "sources[" + std::to_string(index) + "]";
+  plugin.descriptor->schema().validate(section, path + " (" + type->scalar + ")",
+                                       {"type", "name", "inputs"});
+  const ConfigNode* name = section.find("name");
+  const std::string instance =
+      name && name->is_scalar() && !name->scalar.empty() ? name->scalar : type->scalar;
+  const Config run(root, root.get(), "", 0);
+  const uint64_t seed = derive_seed(static_cast<uint64_t>(run.get_int("run.seed")), instance);
+
+  const auto start = std::chrono::steady_clock::now();
+  PluginHandle<Source> source = loader.create<Source>(plugin, Config(root, &section, path, seed));
+  std::map<std::string, size_t> counts;
+  source->start();
+  try {
+    while (auto s = source->next()) ++counts[s->stream];
+  } catch (...) {
+    source->stop();
+    throw;
+  }
+  source->stop();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out << "simulated '" << instance << "':";
+  for (const auto& [stream, n] : counts) out << " " << n << " " << stream;
+  out << std::fixed << std::setprecision(2) << " in " << seconds << " s\noutputs: " << output
+      << "/\n";
+  (void)err;
+  return kExitOk;
+}
+
+}  // namespace wisp
