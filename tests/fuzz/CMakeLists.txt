@@ -1,0 +1,50 @@
+# libFuzzer targets, one per decoder (RVL stream, RVL framings incl. ROS compressedDepth, PNG,
+# JPEG, codec_zstd's stream), instrumented with ASan + UBSan, and a seed-corpus generator that
+# crops real frames. Each target compiles only the plugin sources it exercises.
+#   cmake -S . -B build-fuzz -G Ninja -DWISP_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++
+#   ninja -C build-fuzz fuzz_run          # every target for FUZZ_SECONDS (default 60) each
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "WISP_FUZZ=ON needs clang: -DCMAKE_CXX_COMPILER=clang++")
+endif()
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+
+set(_plugins ${PROJECT_SOURCE_DIR}/plugins)
+set(_includes ${PROJECT_SOURCE_DIR}/core/include ${_plugins}/codec_rvl ${_plugins}/codec_png
+              ${_plugins}/codec_zstd)
+set(_rvl ${_plugins}/codec_rvl/rvl.cpp ${_plugins}/codec_rvl/framing.cpp)
+set(_png ${_plugins}/codec_png/png_io.cpp ${_plugins}/codec_png/jpeg_io.cpp)
+set(_zstd ${_plugins}/codec_zstd/zstd_stream.cpp ${_plugins}/codec_zstd/planes.cpp)
+set(_libs ZLIB::ZLIB PNG::PNG JPEG::JPEG PkgConfig::ZSTD)
+# wisp's error types keep their vtables in core (error.cpp); compile just that, not all of core.
+if(EXISTS ${PROJECT_SOURCE_DIR}/core/src/error.cpp)
+  list(APPEND _zstd ${PROJECT_SOURCE_DIR}/core/src/error.cpp)
+endif()
+set(_sanitize -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+              -fno-omit-frame-pointer -g -O1)
+
+set(_targets)
+foreach(_t rvl_stream rvl_framing png_decode jpeg_decode zstd_stream)
+  add_executable(fuzz_${_t} fuzz_${_t}.cpp ${_rvl} ${_png} ${_zstd})
+  target_include_directories(fuzz_${_t} PRIVATE ${_includes})
+  target_compile_options(fuzz_${_t} PRIVATE ${_sanitize})
+  target_link_options(fuzz_${_t} PRIVATE ${_sanitize})
+  target_link_libraries(fuzz_${_t} PRIVATE ${_libs})
+  list(APPEND _targets fuzz_${_t})
+endforeach()
+
+add_executable(fuzz_seed_corpus seed_corpus.cpp ${_rvl} ${_png} ${_zstd})
+target_include_directories(fuzz_seed_corpus PRIVATE ${_includes})
+target_link_libraries(fuzz_seed_corpus PRIVATE ${_libs})
+
+get_filename_component(_data ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
+set(FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz target runs in fuzz_run")
+add_custom_target(fuzz_run
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${CMAKE_CURRENT_BINARY_DIR} ${_data}
+          ${FUZZ_SECONDS} ${_targets}
+  DEPENDS ${_targets} fuzz_seed_corpus
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  USES_TERMINAL)
