@@ -101,6 +101,49 @@ constexpr std::array<uint16_t, 256> make_decode_table() {
 }
 constexpr auto kDecodeTable = make_decode_table();
 
+// Decoder group table, indexed by the continuation bits of the next 8 nibbles (bit 7 - i for
+// nibble i): how many values made of one- or two-nibble chains start the window, where each
+// starts, whether it has two nibbles, and how many nibbles they use.
+struct Group {
+  uint8_t count;
+  uint8_t nibbles;
+  uint8_t start[8];
+  uint8_t two_mask[8];  // 0x38 when the value's second nibble counts, else 0
+};
+constexpr std::array<Group, 256> make_group_table() {
+  std::array<Group, 256> t{};
+  for (unsigned idx = 0; idx < 256; ++idx) {
+    Group g{};
+    unsigned i = 0;
+    while (i < 8) {
+      const bool more = (idx >> (7 - i)) & 1;
+      if (!more) {
+        g.start[g.count] = static_cast<uint8_t>(i);
+        g.two_mask[g.count++] = 0;
+        i += 1;
+      } else if (i + 1 < 8 && !((idx >> (6 - i)) & 1)) {
+        g.start[g.count] = static_cast<uint8_t>(i);
+        g.two_mask[g.count++] = 0x38;
+        i += 2;
+      } else {
+        break;
+      }
+    }
+    g.nibbles = static_cast<uint8_t>(i);
+    t[idx] = g;
+  }
+  return t;
+}
+constexpr auto kGroups = make_group_table();
+
+/// The continuation bits of the 8 nibbles of `w` as an 8-bit index (nibble 0 -> bit 7).
+inline unsigned continuation_bits(uint32_t w) {
+  uint32_t x = (w >> 3) & 0x11111111u;
+  x = (x | x >> 3) & 0x03030303u;
+  x = (x | x >> 6) & 0x000F000Fu;
+  return (x | x >> 12) & 0xFFu;
+}
+
 /// Packs nibbles into little-endian 32-bit words, most significant nibble first. Needs 4 bytes
 /// of slack after the write position: it stores every time and advances only on a full word.
 struct NibbleWriter {
@@ -168,20 +211,28 @@ void encode_impl(const uint16_t* px, size_t count, uint16_t invalid, std::vector
       const size_t e = std::min(k, b + kBlock);
       reserve(3 * (e - b));
       size_t j = b;
-      // Eight pixels a step: on smooth surfaces all eight deltas fit one nibble each.
-      for (; j + 8 <= e; j += 8) {
-        uint32_t u[8], all = 0, code = 0;
-        for (int q = 0; q < 8; ++q) {
+      // Four pixels a step: nearly always all four deltas take one or two nibbles; their
+      // codes are joined into one group (at most 8 nibbles) and written with one put().
+      for (; j + 4 <= e; j += 4) {
+        uint32_t u[4];
+        for (int q = 0; q < 4; ++q) {
           const uint16_t v = kSwap ? swap_invalid(px[j + q], invalid) : px[j + q];
           u[q] = zigzag(v, prev);
           prev = v;
-          all |= u[q];
-          code = code << 4 | (u[q] & 7);
         }
-        if (all < 8)
-          w.put(code, 8);
-        else
-          for (int q = 0; q < 8; ++q) put_delta(w, u[q]);
+        if ((u[0] | u[1] | u[2] | u[3]) < 64) {
+          uint32_t group = 0;
+          unsigned nibbles = 0;
+          for (int q = 0; q < 4; ++q) {
+            const uint16_t t = kEncodeTable[u[q]];
+            const unsigned n = t >> 12;
+            group = group << (4 * n) | (t & 0xFFu);
+            nibbles += n;
+          }
+          w.put(group, nibbles);
+        } else {
+          for (int q = 0; q < 4; ++q) put_delta(w, u[q]);
+        }
       }
       for (; j < e; ++j) {
         const uint16_t v = kSwap ? swap_invalid(px[j], invalid) : px[j];
@@ -310,28 +361,31 @@ class Decoder {
         fail(at, "run of " + std::to_string(values) + " values but only " +
                      std::to_string(left) + " pixels left");
       uint16_t* const end = out + values;
-      // Most deltas on real depth fit one nibble. Each step decodes the streak of one-nibble
-      // values among the next eight nibbles at once (all eight computed, `streak` kept: no
-      // branch per pixel), then at most one longer value.
-      while (end - out >= 9) {
+      // Nearly every delta on real depth takes one or two nibbles. Each step decodes all such
+      // values at the start of the next 8 nibbles at once: a table over their continuation
+      // bits says where each value starts; all eight slots are computed and `count` kept, so
+      // there is no branch per pixel. A longer chain first in the window goes the slow way.
+      while (end - out >= 8) {
         r_.refill();
         const uint32_t w = r_.peek32();
-        const uint32_t longs = w & 0x88888888u;
-        const unsigned streak = longs ? static_cast<unsigned>(__builtin_clz(longs)) / 4 : 8;
+        const Group& g = kGroups[continuation_bits(w)];
+        if (g.count == 0) {
+          *out++ = one_value<kSwap>(prev, invalid);
+          continue;
+        }
+        const uint64_t w8 = static_cast<uint64_t>(w) << 8;  // second nibbles, shifted right
         uint16_t after[9];
         after[0] = prev;
         for (unsigned q = 0; q < 8; ++q) {
-          const uint32_t u = (w >> (28 - 4 * q)) & 7u;
+          const unsigned shift = 28 - 4 * g.start[q];
+          const uint32_t u = ((w >> shift) & 7u) |
+                             (static_cast<uint32_t>(w8 >> (shift + 1)) & g.two_mask[q]);
           after[q + 1] = static_cast<uint16_t>(after[q] + ((u >> 1) ^ (0u - (u & 1))));
           out[q] = kSwap ? swap_invalid(after[q + 1], invalid) : after[q + 1];
         }
-        prev = after[streak];
-        out += streak;
-        r_.skip(streak);
-        if (streak < 8) {
-          r_.refill();
-          *out++ = one_value<kSwap>(prev, invalid);
-        }
+        prev = after[g.count];
+        out += g.count;
+        r_.skip(g.nibbles);
       }
       while (out != end) {
         r_.refill();
