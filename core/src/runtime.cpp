@@ -59,6 +59,9 @@ Schema run_schema() {
   s.add("evaluation.max_time_diff_s", ValueType::kDouble, "0.02", "s",
         "Largest time difference for associating estimate and ground-truth poses.")
       .range(0, 1e9);
+  s.add("evaluation.groundtruth_streams", ValueType::kStringList, "[groundtruth]", "",
+        "Streams of ground-truth poses the estimate is evaluated against (a source's other "
+        "pose streams, e.g. survey poses used for mapping, are not).");
   s.add("evaluation.rpe_delta", ValueType::kDouble, "0", "",
         "RPE pair spacing in rpe_unit (0: no RPE).")
       .range(0, 1e12);
@@ -127,6 +130,7 @@ struct Run::Impl {
   RunRecord record;
   std::string output_dir;
   size_t max_samples = 0;
+  std::set<std::string> groundtruth_streams;  // streams whose poses the ATE compares against
 
   // Declared after the loader: destroyed before it (each handle also keeps its library).
   std::vector<SourceSlot> sources;
@@ -201,6 +205,8 @@ struct Run::Impl {
     record.rpe_options.max_time_diff_s = record.ate_options.max_time_diff_s;
     record.rpe_enabled = record.rpe_options.delta > 0;
     record.plots = run.get_bool("outputs.plots");
+    for (const auto& s : run.get_strings("evaluation.groundtruth_streams"))
+      groundtruth_streams.insert(s);
 
     std::vector<std::string> errors;
     std::set<std::string> instances;
@@ -372,7 +378,8 @@ struct Run::Impl {
       const auto t0 = Clock::now();
       decode_images(sample);
       if (const auto* gt = sample.as<GroundTruthSample>())
-        record.groundtruth.push_back({sample.t, gt->pose});
+        if (groundtruth_streams.count(sample.stream))
+          record.groundtruth.push_back({sample.t, gt->pose});
       SensorOutput out;
       dispatch(sample, out);
       feed(out);

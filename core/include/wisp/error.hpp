@@ -20,6 +20,7 @@ class Error : public std::runtime_error {
  public:
   Error(const std::string& message, int exit_code)
       : std::runtime_error(message), exit_code_(exit_code) {}
+  ~Error() override;  // out of line: the vtable lives in core, not in a plugin (error.cpp)
   int exit_code() const { return exit_code_; }
 
  private:
@@ -30,18 +31,21 @@ class Error : public std::runtime_error {
 class ConfigError : public Error {
  public:
   explicit ConfigError(const std::string& message) : Error(message, kExitUsage) {}
+  ~ConfigError() override;
 };
 
 /// Malformed, truncated or missing input data: names the file and line or byte offset.
 class DataError : public Error {
  public:
   explicit DataError(const std::string& message) : Error(message, kExitInputData) {}
+  ~DataError() override;
 };
 
 /// A plugin that cannot be found or loaded, or is of the wrong kind or API version.
 class PluginError : public Error {
  public:
   explicit PluginError(const std::string& message) : Error(message, kExitPluginLoad) {}
+  ~PluginError() override;
 };
 
 }  // namespace wisp
