@@ -107,7 +107,7 @@ constexpr auto kDecodeTable = make_decode_table();
 struct Group {
   uint8_t count;
   uint8_t nibbles;
-  uint8_t start[8];
+  uint8_t shift[8];     // right shift of the window that brings the value's first nibble down
   uint8_t two_mask[8];  // 0x38 when the value's second nibble counts, else 0
 };
 constexpr std::array<Group, 256> make_group_table() {
@@ -118,11 +118,11 @@ constexpr std::array<Group, 256> make_group_table() {
     while (i < 8) {
       const bool more = (idx >> (7 - i)) & 1;
       if (!more) {
-        g.start[g.count] = static_cast<uint8_t>(i);
+        g.shift[g.count] = static_cast<uint8_t>(28 - 4 * i);
         g.two_mask[g.count++] = 0;
         i += 1;
       } else if (i + 1 < 8 && !((idx >> (6 - i)) & 1)) {
-        g.start[g.count] = static_cast<uint8_t>(i);
+        g.shift[g.count] = static_cast<uint8_t>(28 - 4 * i);
         g.two_mask[g.count++] = 0x38;
         i += 2;
       } else {
@@ -130,11 +130,20 @@ constexpr std::array<Group, 256> make_group_table() {
       }
     }
     g.nibbles = static_cast<uint8_t>(i);
+    for (unsigned q = g.count; q < 8; ++q) g.shift[q] = 28;  // unused slots: any valid shift
     t[idx] = g;
   }
   return t;
 }
 constexpr auto kGroups = make_group_table();
+
+// Zigzag decoding of the six-bit values a group yields, as 16-bit increments.
+constexpr std::array<uint16_t, 64> make_unzig_table() {
+  std::array<uint16_t, 64> t{};
+  for (unsigned u = 0; u < 64; ++u) t[u] = static_cast<uint16_t>((u >> 1) ^ (0u - (u & 1)));
+  return t;
+}
+constexpr auto kUnzig = make_unzig_table();
 
 /// The continuation bits of the 8 nibbles of `w` as an 8-bit index (nibble 0 -> bit 7).
 inline unsigned continuation_bits(uint32_t w) {
@@ -377,10 +386,10 @@ class Decoder {
         uint16_t after[9];
         after[0] = prev;
         for (unsigned q = 0; q < 8; ++q) {
-          const unsigned shift = 28 - 4 * g.start[q];
+          const unsigned shift = g.shift[q];
           const uint32_t u = ((w >> shift) & 7u) |
                              (static_cast<uint32_t>(w8 >> (shift + 1)) & g.two_mask[q]);
-          after[q + 1] = static_cast<uint16_t>(after[q] + ((u >> 1) ^ (0u - (u & 1))));
+          after[q + 1] = static_cast<uint16_t>(after[q] + kUnzig[u]);
           out[q] = kSwap ? swap_invalid(after[q + 1], invalid) : after[q + 1];
         }
         prev = after[g.count];
