@@ -1,4 +1,3 @@
-#include "export_errors.hpp"  // first: see there
 #include "map_io.hpp"
 
 #include <filesystem>

@@ -1,7 +1,6 @@
 // WiFi RSSI front end: maps access points from scans taken at known poses (Algorithm 1),
 // tracks the receiver from single scans against that map (Algorithm 2), keeps a fingerprint
 // radio map with NN / WKNN baselines, and persists both maps between runs.
-#include "export_errors.hpp"  // first: see there
 #include <algorithm>
 #include <chrono>
 #include <cmath>
