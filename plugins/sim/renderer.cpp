@@ -58,6 +58,16 @@ void raster_segment(const CamFrame& cam, const CameraOptions& o, const Eigen::Ve
 
 int light_fixed(double v) { return static_cast<int>(std::clamp(v * 256.0, 0.0, 65535.0)); }
 
+// The mip level at which one pixel covers about one texel.
+size_t mip_level(double texels_per_pixel, size_t levels) {
+  size_t k = 0;
+  while (texels_per_pixel >= 2.0 && k + 1 < levels) {
+    texels_per_pixel /= 2;
+    ++k;
+  }
+  return k;
+}
+
 uint8_t clamp_u8(int v) { return static_cast<uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v)); }
 
 }  // namespace
@@ -73,13 +83,24 @@ Renderer::Renderer(const World& world, const CameraOptions& options, uint64_t se
   for (size_t i = 0; i < used.size(); ++i) {
     if (!used[i]) continue;
     const TextureSpec& spec = world.textures[i];
-    wall_textures_[i] = make_texture(spec, static_cast<int>(std::round(spec.period_m * ppm)),
-                                     static_cast<int>(std::round(world.wall_height_m * ppm)), ppm);
+    wall_textures_[i] = build_mips(
+        make_texture(spec, static_cast<int>(std::round(spec.period_m * ppm)),
+                     static_cast<int>(std::round(world.wall_height_m * ppm)), ppm));
+    // Column-major: an image column walks down one texture column, texel after texel.
+    for (TextureImage& level : wall_textures_[i]) {
+      std::vector<uint8_t> t(level.rgb.size());
+      for (int y = 0; y < level.height; ++y)
+        for (int x = 0; x < level.width; ++x)
+          for (int k = 0; k < 3; ++k)
+            t[(static_cast<size_t>(x) * level.height + y) * 3 + k] =
+                level.rgb[(static_cast<size_t>(y) * level.width + x) * 3 + k];
+      level.rgb = std::move(t);
+    }
   }
   for (auto [index, out] : {std::pair{world.floor_texture, &floor_},
                             std::pair{world.ceiling_texture, &ceiling_}}) {
     const TextureSpec& spec = world.textures[index];
-    *out = make_texture(spec, kFloorTexels, kFloorTexels, kFloorTexels / spec.period_m);
+    *out = build_mips(make_texture(spec, kFloorTexels, kFloorTexels, kFloorTexels / spec.period_m));
   }
   std::mt19937_64 rng(splitmix(seed ^ 0x6e6f697365ULL));
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -199,14 +220,16 @@ void Renderer::fill(const Pose2& camera, double gain, uint64_t frame_index, uint
             break;
           }
       }
-      const TextureImage& t = wall_textures_[tex];
+      const MipChain& chain = wall_textures_[tex];
+      const TextureImage& t =
+          chain[mip_level(z * chain[0].px_per_m / o.fx, chain.size())];
       c.top = static_cast<int>(std::ceil(o.cy - (hw - ch) * o.fy / z));
       c.bot = static_cast<int>(std::floor(o.cy + ch * o.fy / z));
       c.tw = t.width;
       c.th = t.height;
-      c.tex = t.rgb.data();
       const long tx = static_cast<long>(std::floor(s * t.px_per_m));
       c.tx = static_cast<int>(((tx % t.width) + t.width) % t.width);
+      c.tex = t.rgb.data() + static_cast<size_t>(c.tx) * t.height * 3;  // its texture column
       c.ty_a = static_cast<float>((hw - ch - o.cy * z / o.fy) * t.px_per_m);
       c.ty_b = static_cast<float>(z / o.fy * t.px_per_m);
       c.shade = light_fixed(light(cos_w_[u], z));
@@ -232,9 +255,8 @@ void Renderer::fill(const Pose2& camera, double gain, uint64_t frame_index, uint
   const size_t cn_off = frame_rng() % kColorNoise, un_off = frame_rng() % kUnitNoise;
   const int8_t* cn = color_noise_.data();
   const float* un = unit_noise_.data();
-  const int fmask = kFloorTexels - 1;
   const int r_i = kBgr ? 2 : 0, b_i = kBgr ? 0 : 2;
-  const TextureImage& plain = wall_textures_[0];
+  const TextureImage& plain = wall_textures_[0][0];
 
   for (int v = 0; v < H; ++v) {
     // The floor (below the horizon) or ceiling plane seen by this row.
@@ -242,7 +264,12 @@ void Renderer::fill(const Pose2& camera, double gain, uint64_t frame_index, uint
     const double dv = std::abs(v - o.cy);
     const double zr =
         dv < 1e-9 ? 1e4 : std::min(1e4, (is_floor ? ch : hw - ch) * o.fy / dv);
-    const TextureImage& plane = is_floor ? floor_ : ceiling_;
+    const MipChain& chain = is_floor ? floor_ : ceiling_;
+    // Footprint of a pixel on the plane: across the row and (larger) down the rows.
+    const double across = zr * chain[0].px_per_m / o.fx;
+    const double down = across * zr / (is_floor ? ch : hw - ch);
+    const TextureImage& plane = chain[mip_level(std::sqrt(across * down), chain.size())];
+    const int fmask = plane.width - 1;  // square, power of two
     const int row_shade = light_fixed(light(is_floor ? 0.8 : 0.6, zr));
     const bool row_ok = in_range(zr) && (is_floor ? ch : hw - ch) /
                                                 std::sqrt(zr * zr + ch * ch) >= o.grazing_cos;
@@ -276,7 +303,7 @@ void Renderer::fill(const Pose2& camera, double gain, uint64_t frame_index, uint
       } else if (v >= c.top && v <= c.bot) {
         int ty = static_cast<int>(c.ty_a + v * c.ty_b);
         ty = ty < 0 ? 0 : (ty >= c.th ? c.th - 1 : ty);
-        const uint8_t* t = c.tex + (static_cast<size_t>(ty) * c.tw + c.tx) * 3;
+        const uint8_t* t = c.tex + ty * 3;
         r = (t[0] * c.shade) >> 8;
         g = (t[1] * c.shade) >> 8;
         b = (t[2] * c.shade) >> 8;
@@ -288,7 +315,7 @@ void Renderer::fill(const Pose2& camera, double gain, uint64_t frame_index, uint
             is_featureless(world_, Eigen::Vector2d((px - bias) / ppm, (py - bias) / ppm)))
           t = plain.rgb.data();
         else
-          t = plane_px + ((static_cast<size_t>(static_cast<long>(py) & fmask) * kFloorTexels +
+          t = plane_px + ((static_cast<size_t>(static_cast<long>(py) & fmask) * plane.width +
                            (static_cast<long>(px) & fmask)) *
                           3);
         r = (t[0] * row_shade) >> 8;

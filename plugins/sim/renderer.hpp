@@ -62,8 +62,8 @@ class Renderer {
   const World& world_;
   CameraOptions options_;
   uint64_t seed_;
-  std::vector<TextureImage> wall_textures_;  ///< by World::textures index; empty if unused
-  TextureImage floor_, ceiling_;
+  std::vector<MipChain> wall_textures_;  ///< by World::textures index, column-major; empty if unused
+  MipChain floor_, ceiling_;
   std::vector<int8_t> color_noise_;  ///< σ-scaled normal draws, intensity levels
   std::vector<float> unit_noise_;    ///< standard normal draws
   // Per-column scratch of the current frame.

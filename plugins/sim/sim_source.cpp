@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <memory>
 #include <random>
 
@@ -445,20 +444,23 @@ class SimSource : public Source {
     const Pose2 pose = path_->at(t);
     const CameraOptions& o = renderer_->options();
     const size_t pixels = static_cast<size_t>(o.width) * o.height;
-    auto rgb = std::make_shared<std::vector<uint8_t>>(pixels * 3);
-    auto depth = std::make_shared<std::vector<uint8_t>>(pixels * 2);
-    std::vector<uint16_t> depth16(pixels);
+    // Reuse last frame's buffers when nobody holds them any more (the usual case: a run drops
+    // samples no sensor takes): no fresh pages to fault in at every frame.
+    if (!rgb_buf_ || rgb_buf_.use_count() > 1)
+      rgb_buf_ = std::make_shared<std::vector<uint8_t>>(pixels * 3);
+    if (!depth_buf_ || depth_buf_.use_count() > 1)
+      depth_buf_ = std::make_shared<std::vector<uint8_t>>(pixels * 2);
     renderer_->render(pose, light_gain(*world_, {pose.x, pose.y}, t),
-                      occluders_at(*world_, t, pose), index, rgb->data(), depth16.data());
-    std::memcpy(depth->data(), depth16.data(), pixels * 2);
+                      occluders_at(*world_, t, pose), index, rgb_buf_->data(),
+                      reinterpret_cast<uint16_t*>(depth_buf_->data()));  // new[]: aligned
     RgbdFrame frame;
     frame.color.width = frame.depth.width = o.width;
     frame.color.height = frame.depth.height = o.height;
     frame.color.format = o.bgr ? PixelFormat::kBgr8 : PixelFormat::kRgb8;
     frame.depth.format = PixelFormat::kDepth16;
     frame.depth.depth_unit_m = 0.001;
-    frame.color.data = std::move(rgb);
-    frame.depth.data = std::move(depth);
+    frame.color.data = rgb_buf_;
+    frame.depth.data = depth_buf_;
     frame.intrinsics = renderer_->intrinsics();
     render_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return {t, rgbd_stream_, std::move(frame)};
@@ -472,6 +474,7 @@ class SimSource : public Source {
   std::unique_ptr<PathModel> path_;
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<Exporter> exporter_;
+  std::shared_ptr<std::vector<uint8_t>> rgb_buf_, depth_buf_;
   double end_t_ = 0;
   std::vector<std::pair<std::string, Eigen::Vector2d>> beacons_;
   std::vector<Sample> light_;       // everything but frames, in time order

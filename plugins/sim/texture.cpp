@@ -210,6 +210,33 @@ void picture(const TextureSpec& s, TextureImage& img) {
 
 }  // namespace
 
+MipChain build_mips(TextureImage base) {
+  MipChain chain;
+  chain.push_back(std::move(base));
+  while (chain.back().width > 1 || chain.back().height > 1) {
+    const TextureImage& src = chain.back();
+    TextureImage dst;
+    dst.width = (src.width + 1) / 2;
+    dst.height = (src.height + 1) / 2;
+    dst.px_per_m = src.px_per_m / 2;
+    dst.rgb.resize(static_cast<size_t>(dst.width) * dst.height * 3);
+    for (int y = 0; y < dst.height; ++y)
+      for (int x = 0; x < dst.width; ++x)
+        for (int k = 0; k < 3; ++k) {
+          int sum = 0;
+          for (int dy = 0; dy < 2; ++dy)
+            for (int dx = 0; dx < 2; ++dx) {
+              const int sx = std::min(src.width - 1, 2 * x + dx);
+              const int sy = std::min(src.height - 1, 2 * y + dy);
+              sum += src.rgb[(static_cast<size_t>(sy) * src.width + sx) * 3 + k];
+            }
+          dst.rgb[(static_cast<size_t>(y) * dst.width + x) * 3 + k] = static_cast<uint8_t>((sum + 2) / 4);
+        }
+    chain.push_back(std::move(dst));
+  }
+  return chain;
+}
+
 TextureImage make_texture(const TextureSpec& spec, int width_px, int height_px,
                           double px_per_m) {
   TextureImage img;

@@ -15,6 +15,11 @@ struct TextureImage {
   const uint8_t* row(int y) const { return rgb.data() + static_cast<size_t>(y) * width * 3; }
 };
 
+/// A texture and its mip levels: level k is level 0 shrunk 2^k times (box filter), so a far
+/// surface samples about one texel a pixel (no aliasing, and it stays in cache).
+using MipChain = std::vector<TextureImage>;
+MipChain build_mips(TextureImage base);
+
 /// Draws `spec` as a width_px × height_px image of px_per_m texels a metre. The pattern is
 /// periodic along x (it tiles seamlessly); for floors and ceilings along y too.
 TextureImage make_texture(const TextureSpec& spec, int width_px, int height_px, double px_per_m);

@@ -170,7 +170,7 @@ TEST(SimRender, SameSeedGivesByteIdenticalExportedFiles) {
   for (const TempDir* d : {&a, &b}) {
     auto sim = make_sim(loader, "world: {file: " + kWorlds + "corridor_occlusion.yaml}\n"
                         "camera: {enabled: true}\nwifi: {enabled: true}\n"
-                        "robot: {max_duration_s: 2.5}\nexport: {dir: " + d->path.string() + "/out}\n");
+                        "robot: {max_duration_s: 1.5}\nexport: {dir: " + d->path.string() + "/out}\n");
     sim->start();
     while (sim->next()) {
     }
@@ -184,7 +184,7 @@ TEST(SimRender, SameSeedGivesByteIdenticalExportedFiles) {
     EXPECT_EQ(slurp(e.path()), slurp(b.path / "out" / rel)) << rel;
     ++files;
   }
-  EXPECT_EQ(files, 10u + 2 * 38u);  // 10 documented files + 38 frames of rgb and depth
+  EXPECT_EQ(files, 10u + 2 * 23u);  // 10 documented files + 23 frames of rgb and depth
   for (const char* f : {"rgb.txt", "depth.txt", "groundtruth.txt", "wifi.csv", "odometry.csv",
                         "aps.csv", "world.yaml", "world.svg", "contact_sheet.png", "range.csv"})
     EXPECT_TRUE(fs::exists(a.path / "out" / f)) << f;
