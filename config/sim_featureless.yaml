@@ -1,5 +1,7 @@
 # The corridor (sim_corridor.yaml) with a featureless east leg: plain walls, floor and
-# ceiling over x 35.5-38.5 m, which the robot drives northward at t ~ 56-73 s and ~209-226 s.
+# ceiling over x 35.5-38.5 m (and the end of the north corridor it looks into, x 26-35.5 m),
+# which the robot drives northward at t ~ 56-73 s and ~209-226 s, then x 35.5-26 m westward
+# at t ~ 77-93 s and ~230-246 s.
 # ORB finds almost nothing there. World: worlds/corridor_featureless.yaml.
 #
 #   ./build/wisp run config/sim_featureless.yaml
