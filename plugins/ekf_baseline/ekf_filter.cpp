@@ -72,14 +72,16 @@ Filter::Outcome Filter::update(const Eigen::VectorXd& r, const Eigen::MatrixXd& 
   const Eigen::MatrixXd K = llt.solve(PJt.transpose()).transpose();  // n × m
   const Eigen::VectorXd dx = K * nu;
   if (!dx.allFinite()) return Outcome::kFailed;
-  // Joseph form, expanded: P − K(JP) − (K(JP))ᵀ + K S Kᵀ, with JP = PJtᵀ.
-  const Eigen::MatrixXd KJP = K * PJt.transpose();
-  Eigen::MatrixXd P = P_ - KJP - KJP.transpose() + K * S * K.transpose();
-  P = 0.5 * (P + P.transpose());
-  if (!P.allFinite()) return Outcome::kFailed;
+  if (!K.allFinite()) return Outcome::kFailed;
+  // Joseph form, expanded: P − K(JP) − (K(JP))ᵀ + K S Kᵀ, with JP = PJtᵀ; in place, each term
+  // a rank-m outer product. Symmetric by construction up to round-off, so symmetrise.
+  const Eigen::MatrixXd KS = K * S;
+  P_.noalias() -= K * PJt.transpose();
+  P_.noalias() -= PJt * K.transpose();
+  P_.noalias() += KS * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
   x_ += dx;
   x_(2) = wrap_angle(x_(2));
-  P_ = std::move(P);
   return Outcome::kApplied;
 }
 
