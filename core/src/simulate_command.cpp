@@ -102,22 +102,23 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out, st
   if (!sources || index >= sources->items.size())
     throw ConfigError(config_path + ": sources: no simulator source (`type: sim`) to run");
   ConfigNode& section = sources->items[index];
-  const ConfigNode* type = section.find("type");
-  if (!type || !type->is_scalar()) throw ConfigError(config_path + ": sources[" +
-                                                     std::to_string(index) + "]: no `type:`");
+  const ConfigNode* type_node = section.find("type");
+  if (!type_node || !type_node->is_scalar())
+    throw ConfigError(config_path + ": sources[" + std::to_string(index) + "]: no `type:`");
+  const std::string type = type_node->scalar;  // a copy: set() below may move the entries
   // The simulator writes the files itself: point its export at the output folder.
   ConfigNode* exp = section.find("export");
   if (!exp) exp = &section.set("export", ConfigNode{});
   exp->set("dir", scalar(fs::absolute(output).lexically_normal().string()));
 
   PluginLoader loader(plugin_paths(*root));
-  const FoundPlugin& plugin = loader.find(type->scalar, PluginKind::kSource);
+  const FoundPlugin& plugin = loader.find(type, PluginKind::kSource);
   const std::string path = "sources[" + std::to_string(index) + "]";
-  plugin.descriptor->schema().validate(section, path + " (" + type->scalar + ")",
+  plugin.descriptor->schema().validate(section, path + " (" + type + ")",
                                        {"type", "name", "inputs"});
   const ConfigNode* name = section.find("name");
   const std::string instance =
-      name && name->is_scalar() && !name->scalar.empty() ? name->scalar : type->scalar;
+      name && name->is_scalar() && !name->scalar.empty() ? name->scalar : type;
   const Config run(root, root.get(), "", 0);
   const uint64_t seed = derive_seed(static_cast<uint64_t>(run.get_int("run.seed")), instance);
 
