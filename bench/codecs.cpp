@@ -312,9 +312,10 @@ void register_all() {
     add(corpus, "rvl", false, false, 1, p("codec_rvl", ""));
     add(corpus, "rvl invalid=65535", false, false, 1, p("codec_rvl", "invalid_value: 65535"));
     add(corpus, "rvl ros framing", false, false, 1, p("codec_rvl", "framing: ros"));
+    // codec_zstd's default is predictor: up, level 1.
     add(corpus, "zstd-plane -1", false, false, 1, p("codec_zstd", "level: -1"));
     add(corpus, "zstd-plane 1", false, false, 1, p("codec_zstd", "level: 1"));
-    add(corpus, "zstd-plane 1 up", false, false, 1, p("codec_zstd", "level: 1\npredictor: up"));
+    add(corpus, "zstd-plane 1 left", false, false, 1, p("codec_zstd", "level: 1\npredictor: left"));
     add(corpus, "zstd-plane 3", false, false, 1, p("codec_zstd", "level: 3"));
     add(corpus, "zstd-plane 9", false, false, big ? 10 : 1, p("codec_zstd", "level: 9"));
     add(corpus, "png 0", false, false, big ? 5 : 1, p("codec_png", "level: 0"));

@@ -52,10 +52,11 @@ class ZstdCodec : public Codec {
           "zstd level: negative levels are faster and larger, 1 is the speed/ratio sweet spot "
           "on depth, up to 19 is smaller and much slower.")
         .range(-7, 19);
-    s.add("predictor", ValueType::kEnum, "left", "",
-          "Residual each sample is coded as: `left` (minus the left neighbour; a row's first "
-          "sample minus the one above), `up` (minus the one above) or `none` (raw samples, still "
-          "split into byte planes).")
+    s.add("predictor", ValueType::kEnum, "up", "",
+          "Residual each sample is coded as: `up` (minus the one above; decodes fastest, the "
+          "undo is one vector add a row), `left` (minus the left neighbour, a row's first "
+          "sample minus the one above; ~2% smaller on depth, slower to decode) or `none` (raw "
+          "samples, still split into byte planes).")
         .one_of({"left", "up", "none"});
     s.add("invalid_value", ValueType::kInt, "0", "depth units",
           "Depth value meaning \"no depth\" (usually 0; some exports use 65535), swapped with 0 "

@@ -18,7 +18,7 @@ namespace wisp::zstd_stream {
 
 struct Params {
   int level = 1;
-  planes::Predictor predictor = planes::Predictor::kLeft;
+  planes::Predictor predictor = planes::Predictor::kUp;
   uint16_t invalid = 0;  ///< depth only
 };
 
