@@ -44,7 +44,11 @@ endif()
 
 file(GLOB _plugin_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plugins/*.cpp)
 if(_plugin_tests)
-  wisp_add_test_suite(wisp_plugin_tests SOURCES ${_plugin_tests})
+  # Plugin tests may use OpenCV to check what plugins produce (e.g. ORB features on simulated
+  # frames); plugins themselves are reached only through the loader.
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
+  wisp_add_test_suite(wisp_plugin_tests SOURCES ${_plugin_tests} LIBRARIES ${OpenCV_LIBS})
+  target_include_directories(wisp_plugin_tests PRIVATE ${OpenCV_INCLUDE_DIRS})
   if(_fixture_targets)
     add_dependencies(wisp_plugin_tests ${_fixture_targets})
   endif()

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "compare/compare.hpp"
+#include "simulate_command.hpp"
 #include "wisp/error.hpp"
 #include "wisp/version.hpp"
 
@@ -24,6 +25,9 @@ const char* kUsage =
     "  compare CONFIG [--set key=value]... [--output DIR] [--jobs N] [--quiet]\n"
     "                         run variants x seeds of an experiment on identical input and\n"
     "                         tabulate them (e.g. graph vs ekf)\n"
+    "  simulate CONFIG --output DIR [--set key=value]... [--source N]\n"
+    "                         write the simulator's data to disk (TUM-style RGB-D, wifi.csv,\n"
+    "                         odometry.csv, aps.csv, world.yaml, world.svg, contact sheet)\n"
     "  plugins [--json] [--plugin-path DIR]...\n"
     "                         list the plugins found and where\n"
     "  config explain PLUGIN  every key of a plugin (or `run` for the run file) with type,\n"
@@ -55,6 +59,7 @@ int main(int argc, char** argv) {
     if (command == "run") return wisp::run_command(rest, command_line, std::cout, std::cerr);
     if (command == "eval") return wisp::eval_command(rest, std::cout, std::cerr);
     if (command == "compare") return wisp::compare_command(rest, std::cout, std::cerr);
+    if (command == "simulate") return wisp::simulate_command(rest, std::cout, std::cerr);
     if (command == "plugins") return wisp::plugins_command(rest, std::cout, std::cerr);
     if (command == "config") return wisp::config_command(rest, std::cout, std::cerr);
     std::cerr << "wisp: unknown command '" << command << "'\n\n" << kUsage;

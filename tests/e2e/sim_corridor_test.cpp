@@ -1,9 +1,9 @@
 // The default simulated world end to end: `wisp run config/sim_corridor.yaml` runs the
-// corridor (WiFi and RGB-D yielded, odometry and beacon ranges consumed) within the minute
-// the issue allows, and `wisp simulate` exports the same sequence byte-identically twice.
+// corridor (WiFi and RGB-D yielded, odometry and beacon ranges consumed) accurately, and
+// `wisp simulate` exports the same sequence byte-identically twice. Its speed (the minute the
+// issue allows) is measured by bench/sim_scenario.cpp, not here: machines are shared.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -14,14 +14,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(SimCorridorE2E, DefaultCorridorRunsWithinAMinute) {
+TEST(SimCorridorE2E, DefaultCorridorRunsEndToEnd) {
   TempDir out;
-  const auto start = std::chrono::steady_clock::now();
   const CliResult r = run_wisp("run config/sim_corridor.yaml --quiet --output " + out.str());
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_LT(seconds, 60.0);
   const auto metrics = nlohmann::json::parse(read_file(out.file("metrics.json")));
   EXPECT_LT(metrics.at("ate_rmse_m").get<double>(), 0.1) << r.output;
   const std::string text = metrics.dump();
@@ -29,8 +25,6 @@ TEST(SimCorridorE2E, DefaultCorridorRunsWithinAMinute) {
 }
 
 TEST(SimCorridorE2E, SimulateExportsTheSameFilesTwice) {
-  if (run_wisp("simulate --help").exit_code != 0)
-    GTEST_SKIP() << "`wisp simulate` is not wired into the command yet";
   TempDir a, b;
   const std::string args = "simulate config/sim_occlusion.yaml --set sources.0.robot.max_duration_s=1 "
                            "--output ";
