@@ -47,4 +47,4 @@ elif [ "$WITH_ROS" = ON ]; then
   cmake -S . -B build -DWISP_WITH_ROS=ON
 fi
 cmake --build build --parallel "$(nproc)"
-echo "setup.sh: built into build/ (try: ./build/wisp run config/sim_range.yaml)"
+echo "setup.sh: built into build/ (try: ./build/wisp run config/sim_corridor.yaml)"
