@@ -30,7 +30,10 @@ YAML
 "$tmp/prefix/bin/wisp" run "$tmp/run.yaml" --quiet --output "$tmp/out"
 test -s "$tmp/out/trajectory.tum"
 grep -q '"poses"' "$tmp/out/metrics.json"
-"$tmp/prefix/bin/wisp" plugins --plugin-path "$tmp/build" | grep -q dead_reckoning
+# (Output to files, then grep: `cmd | grep -q` under pipefail fails when grep stops reading.)
+"$tmp/prefix/bin/wisp" plugins --plugin-path "$tmp/build" > "$tmp/plugins.txt"
+grep -q dead_reckoning "$tmp/plugins.txt"
 # The installed wisp finds its own plugins next to itself, not in the build tree.
-"$tmp/prefix/bin/wisp" plugins --json 2>/dev/null | grep -q "$tmp/prefix/lib/wisp/plugins/wisp_plugin_sim.so"
+"$tmp/prefix/bin/wisp" plugins --json > "$tmp/plugins.json" 2>/dev/null
+grep -q "$tmp/prefix/lib/wisp/plugins/wisp_plugin_sim.so" "$tmp/plugins.json"
 echo "out-of-tree plugin built, found and run"
