@@ -1,0 +1,189 @@
+// Source of one Microsoft 7-Scenes sequence folder: frame-NNNNNN.color.jpg (8-bit colour),
+// frame-NNNNNN.depth.png (16-bit, millimetres; 0 and 65535 mean no depth), frame-NNNNNN.pose.txt
+// (4x4 camera-to-world) and camera-intrinsics.txt (3x3). The frames carry no timestamps: frame
+// i is at i / rate_hz. Images are read lazily, one frame per next().
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <regex>
+
+#include "image_files.hpp"
+#include "wisp/source.hpp"
+#include "wisp/text_reader.hpp"
+
+namespace wisp::sevenscenes {
+namespace fs = std::filesystem;
+namespace {
+
+std::string frame_file(const std::string& dir, int64_t i, const char* suffix) {
+  char name[64];
+  std::snprintf(name, sizeof name, "frame-%06lld.%s", static_cast<long long>(i), suffix);
+  return (fs::path(dir) / name).string();
+}
+
+// Reads `rows` lines of 4 (or 3) numbers: the matrices of pose.txt and camera-intrinsics.txt.
+Eigen::MatrixXd read_matrix(const std::string& path, int rows, int cols) {
+  TextReader in(path);
+  Eigen::MatrixXd m(rows, cols);
+  std::string line;
+  int r = 0;
+  while (r < rows && in.next(line)) {
+    if (trim(line).empty()) continue;
+    const auto f = split_whitespace(line);
+    if (static_cast<int>(f.size()) != cols)
+      in.fail("expected " + std::to_string(cols) + " numbers, found " + std::to_string(f.size()) +
+              " fields");
+    for (int c = 0; c < cols; ++c) {
+      const auto v = parse_double(f[c]);
+      if (!v) in.fail("column " + std::to_string(c + 1) + ": expected a number, found '" +
+                      std::string(f[c]) + "'");
+      m(r, c) = *v;
+    }
+    ++r;
+  }
+  if (r < rows)
+    throw_data_error(path + ": expected " + std::to_string(rows) + " rows of numbers, found " +
+                     std::to_string(r));
+  return m;
+}
+
+Pose3 read_pose(const std::string& path) {
+  const Eigen::MatrixXd m = read_matrix(path, 4, 4);
+  Eigen::Matrix3d R = m.block<3, 3>(0, 0);
+  // Re-orthonormalise: the files carry 8 digits and slightly non-orthogonal rotations.
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  R = svd.matrixU() * svd.matrixV().transpose();
+  if (R.determinant() < 0 || !m.allFinite() || std::abs(m(3, 3) - 1) > 1e-6)
+    throw_data_error(path + ": expected a rigid 4x4 camera-to-world transform");
+  return {m.block<3, 1>(0, 3), Eigen::Quaterniond(R)};
+}
+
+// The highest N such that frame-N.color.jpg exists, counting up from `first`; -1 if none.
+int64_t last_frame(const std::string& dir, int64_t first) {
+  const std::regex re(R"(frame-(\d{6})\.color\.(jpg|png))");
+  int64_t last = -1;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (std::regex_match(name, m, re)) last = std::max<int64_t>(last, std::stoll(m[1].str()));
+  }
+  return last >= first ? last : -1;
+}
+
+}  // namespace
+
+class SevenScenesSource : public Source {
+ public:
+  static Schema schema() {
+    Schema s;
+    s.require("path", ValueType::kPath, "",
+              "Sequence folder with frame-NNNNNN.{color.jpg,depth.png,pose.txt} and "
+              "camera-intrinsics.txt, e.g. ../shared/data/rgbd/7scenes.");
+    s.add("first", ValueType::kInt, "0", "frames", "Index of the first frame read.").range(0, 1e7);
+    s.add("last", ValueType::kInt, "-1", "frames",
+          "Index of the last frame read (inclusive); -1: the last frame in the folder.")
+        .range(-1, 1e7);
+    s.add("rate_hz", ValueType::kDouble, "30", "Hz",
+          "Frame rate; frame i is yielded at t = i / rate_hz (the files have no timestamps).")
+        .range(1e-3, 1e4);
+    s.add("depth_scale", ValueType::kDouble, "1000", "units/m",
+          "Depth image units per metre (7-Scenes: millimetres). Sets Image::depth_unit_m = "
+          "1/depth_scale. Values 0 and 65535 are passed through unchanged: both mean no depth.")
+        .range(1e-6, 1e9);
+    s.add("color_format", ValueType::kEnum, "bgr", "",
+          "Pixel order of the colour image yielded: bgr (kBgr8, OpenCV's) or rgb (kRgb8).")
+        .one_of({"bgr", "rgb"});
+    s.add("groundtruth", ValueType::kBool, "true", "",
+          "Yield frame-N.pose.txt on stream `groundtruth` (a missing pose file is then an error).");
+    s.optional("intrinsics", ValueType::kDoubleList, "px",
+               "[fx, fy, cx, cy] instead of camera-intrinsics.txt (7-Scenes: 585, 585, 320, 240).");
+    return s;
+  }
+
+  explicit SevenScenesSource(const Config& c)
+      : dir_(c.get_path("path")),
+        next_(c.get_int("first")),
+        rate_hz_(c.get_double("rate_hz")),
+        unit_m_(1.0 / c.get_double("depth_scale")),
+        rgb_(c.get_string("color_format") == "rgb"),
+        groundtruth_(c.get_bool("groundtruth")) {
+    std::error_code ec;
+    if (!fs::is_directory(dir_, ec))
+      throw_data_error(dir_ + ": expected a 7-Scenes sequence folder, found " +
+                       (fs::exists(dir_, ec) ? "a file" : "nothing"));
+    last_ = c.get_int("last");
+    if (last_ < 0) last_ = last_frame(dir_, next_);
+    if (last_ < next_)
+      throw_data_error(dir_ + ": no frames from index " + std::to_string(next_) +
+                       " (expected frame-NNNNNN.color.jpg files)");
+    if (c.has("intrinsics")) {
+      const auto k = c.get_doubles("intrinsics");
+      if (k.size() != 4) c.fail("intrinsics", "expected [fx, fy, cx, cy], found " +
+                                                  std::to_string(k.size()) + " numbers");
+      intr_.fx = k[0], intr_.fy = k[1], intr_.cx = k[2], intr_.cy = k[3];
+    } else {
+      const Eigen::MatrixXd K = read_matrix((fs::path(dir_) / "camera-intrinsics.txt").string(), 3, 3);
+      intr_.fx = K(0, 0), intr_.fy = K(1, 1), intr_.cx = K(0, 2), intr_.cy = K(1, 2);
+      if (!(intr_.fx > 0 && intr_.fy > 0))
+        throw_data_error(dir_ + "/camera-intrinsics.txt: expected positive focal lengths");
+    }
+  }
+
+  std::vector<StreamInfo> streams() const override {
+    std::vector<StreamInfo> s{{"rgbd", payload_index_of<RgbdFrame>(), rate_hz_}};
+    if (groundtruth_) s.push_back({"groundtruth", payload_index_of<GroundTruthSample>(), rate_hz_});
+    return s;
+  }
+
+  std::optional<size_t> size_hint() const override {
+    return static_cast<size_t>(last_ - first_ + 1) * (groundtruth_ ? 2 : 1);
+  }
+
+  // Each frame's ground truth comes first, then the frame, at the same time.
+  std::optional<Sample> next() override {
+    if (next_ > last_) return std::nullopt;
+    const double t = static_cast<double>(next_) / rate_hz_;
+    if (groundtruth_ && !pose_done_) {
+      pose_done_ = true;
+      return Sample{t, "groundtruth", GroundTruthSample{read_pose(frame_file(dir_, next_, "pose.txt"))}};
+    }
+    RgbdFrame f;
+    std::string color = frame_file(dir_, next_, "color.jpg");
+    if (!fs::exists(color)) {
+      const std::string png = frame_file(dir_, next_, "color.png");
+      if (fs::exists(png)) color = png;
+    }
+    f.color = read_color(color, rgb_);
+    f.depth = read_depth(frame_file(dir_, next_, "depth.png"), unit_m_, f.color.width,
+                         f.color.height);
+    f.intrinsics = intr_;
+    f.intrinsics.width = f.color.width;
+    f.intrinsics.height = f.color.height;
+    ++next_;
+    ++frames_;
+    pose_done_ = false;
+    return Sample{t, "rgbd", std::move(f)};
+  }
+
+  Metrics metrics() const override {
+    return {{"frames", static_cast<double>(frames_)}, {"fx", intr_.fx}, {"fy", intr_.fy},
+            {"cx", intr_.cx}, {"cy", intr_.cy}};
+  }
+
+ private:
+  std::string dir_;
+  int64_t next_;
+  int64_t first_ = next_;
+  int64_t last_ = -1;
+  double rate_hz_, unit_m_;
+  bool rgb_, groundtruth_;
+  CameraIntrinsics intr_;
+  bool pose_done_ = false;
+  size_t frames_ = 0;
+};
+
+}  // namespace wisp::sevenscenes
+
+WISP_PLUGIN(wisp::sevenscenes::SevenScenesSource, wisp::PluginKind::kSource, "rgbd_7scenes",
+            "0.1.0", "Microsoft 7-Scenes RGB-D sequence folder -> rgbd frames + ground truth")

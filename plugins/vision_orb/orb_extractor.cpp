@@ -1,0 +1,111 @@
+#include "orb_extractor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace wisp::vision {
+namespace {
+
+constexpr int kPatchRadius = 15;  // orientation patch (ORB's 31-pixel patch)
+constexpr int kEdge = 19;         // descriptor patch plus blur margin
+
+}  // namespace
+
+OrbExtractor::OrbExtractor(const OrbOptions& o) : o_(o) {
+  scales_.resize(o.levels);
+  for (int l = 0; l < o.levels; ++l) scales_[l] = std::pow(o.scale, l);
+  // Budget per level decreasing geometrically with the level's area scale.
+  const double f = 1.0 / o.scale;
+  double n = o.features * (1 - f) / (1 - std::pow(f, o.levels));
+  int total = 0;
+  per_level_.resize(o.levels);
+  for (int l = 0; l + 1 < o.levels; ++l) {
+    per_level_[l] = static_cast<int>(std::lround(n));
+    total += per_level_[l];
+    n *= f;
+  }
+  per_level_.back() = std::max(0, o.features - total);
+  umax_.resize(kPatchRadius + 1);
+  for (int v = 0; v <= kPatchRadius; ++v)
+    umax_[v] = static_cast<int>(std::floor(std::sqrt(kPatchRadius * kPatchRadius - v * v + 0.5)));
+  orb_ = cv::ORB::create(o.features, static_cast<float>(o.scale), o.levels, kEdge, 0, 2,
+                         cv::ORB::HARRIS_SCORE, 31, o.fast_threshold);
+}
+
+void OrbExtractor::extract(const cv::Mat& gray, std::vector<cv::KeyPoint>& keypoints,
+                           cv::Mat& descriptors) const {
+  keypoints.clear();
+  cv::Mat level = gray;
+  for (int l = 0; l < o_.levels; ++l) {
+    if (l > 0) {
+      const cv::Size sz(static_cast<int>(std::lround(gray.cols / scales_[l])),
+                        static_cast<int>(std::lround(gray.rows / scales_[l])));
+      cv::resize(gray, level, sz, 0, 0, cv::INTER_LINEAR);
+    }
+    const int x0 = kEdge, y0 = kEdge, x1 = level.cols - kEdge, y1 = level.rows - kEdge;
+    if (x1 - x0 < 8 || y1 - y0 < 8) break;
+    const int nx = std::max(1, (x1 - x0) / o_.cell_px), ny = std::max(1, (y1 - y0) / o_.cell_px);
+    const double wx = double(x1 - x0) / nx, wy = double(y1 - y0) / ny;
+    std::vector<std::vector<cv::KeyPoint>> cells(nx * ny);
+    for (int cy = 0; cy < ny; ++cy) {
+      for (int cx = 0; cx < nx; ++cx) {
+        // FAST needs 3 pixels around a candidate: detect on the cell grown by 3.
+        const int ax = static_cast<int>(x0 + cx * wx), ay = static_cast<int>(y0 + cy * wy);
+        const int bx = static_cast<int>(x0 + (cx + 1) * wx), by = static_cast<int>(y0 + (cy + 1) * wy);
+        const cv::Rect roi(ax - 3, ay - 3, bx - ax + 6, by - ay + 6);
+        std::vector<cv::KeyPoint>& cell = cells[cy * nx + cx];
+        cv::FAST(level(roi), cell, o_.fast_threshold, true);
+        if (cell.empty()) cv::FAST(level(roi), cell, o_.fast_min_threshold, true);
+        for (auto& k : cell) k.pt += cv::Point2f(roi.x, roi.y);
+        cell.erase(std::remove_if(cell.begin(), cell.end(),
+                                  [&](const cv::KeyPoint& k) {
+                                    return k.pt.x < ax || k.pt.x >= bx || k.pt.y < ay || k.pt.y >= by;
+                                  }),
+                   cell.end());
+        std::sort(cell.begin(), cell.end(),
+                  [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+      }
+    }
+    // Round-robin over the cells, best first, until the level's budget is spent.
+    std::vector<cv::KeyPoint> chosen;
+    const int want = per_level_[l];
+    for (size_t rank = 0; static_cast<int>(chosen.size()) < want; ++rank) {
+      bool any = false;
+      for (auto& cell : cells) {
+        if (rank >= cell.size()) continue;
+        any = true;
+        chosen.push_back(cell[rank]);
+        if (static_cast<int>(chosen.size()) >= want) break;
+      }
+      if (!any) break;
+    }
+    // Orientation by the intensity centroid of the circular patch.
+    const float s = static_cast<float>(scales_[l]);
+    for (cv::KeyPoint& k : chosen) {
+      const int u0 = cvRound(k.pt.x), v0 = cvRound(k.pt.y);
+      double m01 = 0, m10 = 0;
+      for (int u = -kPatchRadius; u <= kPatchRadius; ++u) m10 += u * level.at<uchar>(v0, u0 + u);
+      for (int v = 1; v <= kPatchRadius; ++v) {
+        const uchar* up = level.ptr<uchar>(v0 - v);
+        const uchar* dn = level.ptr<uchar>(v0 + v);
+        for (int u = -umax_[v]; u <= umax_[v]; ++u) {
+          m10 += u * (up[u0 + u] + dn[u0 + u]);
+          m01 += v * (dn[u0 + u] - up[u0 + u]);
+        }
+      }
+      float angle = static_cast<float>(std::atan2(m01, m10) * 180.0 / CV_PI);
+      if (angle < 0) angle += 360.f;
+      k.angle = angle;
+      k.octave = l;
+      k.size = 31.f * s;
+      k.pt *= s;
+      keypoints.push_back(k);
+    }
+  }
+  // OpenCV computes the rotated BRIEF descriptors on its own (blurred) pyramid from the
+  // octaves and angles set above; keypoints too close to a border are dropped there.
+  orb_->compute(gray, keypoints, descriptors);
+}
+
+}  // namespace wisp::vision

@@ -1,0 +1,91 @@
+#pragma once
+// The RGB-D tracker: per frame, predict with constant velocity, match the last frame's points
+// by projection, optimise the pose, then match the local map (points of the keyframes that
+// share points with this frame and their covisible neighbours) and optimise again. Falls back
+// to PnP-RANSAC against the reference keyframe, relocalises against recent keyframes when
+// lost, inserts keyframes when tracking weakens and runs local bundle adjustment in-line.
+#include <cstdint>
+#include <string>
+
+#include "local_ba.hpp"
+#include "map.hpp"
+#include "matcher.hpp"
+#include "orb_extractor.hpp"
+#include "pnp.hpp"
+#include "pose_optimizer.hpp"
+
+namespace wisp::vision {
+
+enum class TrackState { kNoMap, kOk, kWeak, kLost };
+const char* to_string(TrackState s);
+
+struct TrackerOptions {
+  OrbOptions orb;
+  DepthOptions depth;
+  MatcherOptions matcher;
+  PoseOptimizerOptions pose;
+  PnpOptions pnp;
+  LocalBaOptions ba;
+  bool local_ba = true;
+  int min_init_points = 100;   ///< keypoints with depth needed to start the map
+  int ok_inliers = 50;         ///< tracking is ok at or above this many inliers
+  int weak_inliers = 15;       ///< ... weak at or above this, lost below
+  int kf_max_frames = 30;      ///< a keyframe at least this often
+  int kf_min_frames = 0;       ///< and never more often than this
+  double kf_ref_ratio = 0.75;  ///< keyframe when inliers drop below this share of the
+                               ///< reference keyframe's well-observed points
+  double close_depth_m = 3.0;  ///< "close" points (reliable depth) for the keyframe rule
+  int relocalise_keyframes = 5;///< recent keyframes tried when lost
+  double cull_found_ratio = 0.25;  ///< a new point found in fewer of the frames it was
+                                   ///< predicted in is culled
+  int cull_min_observations = 2;   ///< ... or seen by fewer keyframes, 2 keyframes after birth
+  uint64_t seed = 1;
+};
+
+struct TrackTiming {
+  double orb_ms = 0, track_ms = 0, mapping_ms = 0;
+};
+
+struct TrackResult {
+  TrackState state = TrackState::kNoMap;
+  Eigen::Isometry3d T_wc = Eigen::Isometry3d::Identity();
+  PoseResult pose;
+  bool keyframe = false;
+  int matches_last = 0, inliers = 0;
+  TrackTiming timing;
+};
+
+class Tracker {
+ public:
+  explicit Tracker(const TrackerOptions& o);
+  /// Tracks one frame (grey 8-bit image, depth CV_32F metres already validated).
+  TrackResult track(double t, const cv::Mat& gray, const cv::Mat& depth_m, const CameraIntrinsics& k);
+  /// A frame whose input was unusable: lost, pose predicted by constant velocity.
+  TrackResult skip(double t);
+
+  const Map& map() const { return map_; }
+  const OrbExtractor& extractor() const { return orb_; }
+  // Counters for metrics.
+  int pnp_fallbacks = 0, relocalisations = 0, culled_points = 0, ba_runs = 0, ba_removed = 0;
+
+ private:
+  bool track_last_frame(Frame& f);
+  int track_local_map(Frame& f, PoseResult& pose);
+  bool need_keyframe(const Frame& f, int inliers) const;
+  void insert_keyframe(Frame& f);
+  void cull_points();
+  Eigen::Isometry3d predict() const;
+
+  TrackerOptions o_;
+  OrbExtractor orb_;
+  Map map_;
+  Frame last_;
+  bool has_last_ = false;
+  TrackState state_ = TrackState::kNoMap;
+  Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  ///< last⁻¹ · current
+  int ref_kf_ = -1;
+  int frame_id_ = 0, last_kf_frame_ = 0;
+  std::vector<int> recent_points_;
+};
+
+}  // namespace wisp::vision

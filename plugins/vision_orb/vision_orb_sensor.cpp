@@ -1,0 +1,321 @@
+// vision_orb: ORB RGB-D visual SLAM front end. Tracks every `RgbdFrame` against a local map of
+// keyframes and emits the camera's motion as `RelativePose` measurements (frame to frame, or
+// keyframe to keyframe, with the covariance of the pose optimisation), a `HealthReport` per
+// frame (smallest eigenvalue of JᵀJ of the pose optimisation: 0 when lost) and the tracking
+// state counts in metrics.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <opencv2/imgproc.hpp>
+
+#include "self_test.hpp"
+#include "tracker.hpp"
+#include "wisp/sensor.hpp"
+
+namespace wisp::vision {
+namespace {
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+double p90_of(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, v.size() * 9 / 10)];
+}
+
+Pose3 to_pose3(const Eigen::Isometry3d& T) { return Pose3::from_isometry(T); }
+
+}  // namespace
+
+class VisionOrbSensor : public Sensor {
+ public:
+  static Schema schema() {
+    Schema s;
+    s.add("orb.features", ValueType::kInt, "1000", "", "ORB features per frame (all levels).").range(50, 20000);
+    s.add("orb.levels", ValueType::kInt, "8", "", "Pyramid levels.").range(1, 16);
+    s.add("orb.scale", ValueType::kDouble, "1.2", "", "Scale factor between levels.").range(1.01, 2);
+    s.add("orb.fast_threshold", ValueType::kInt, "20", "", "FAST threshold tried first in each cell.").range(1, 255);
+    s.add("orb.fast_min_threshold", ValueType::kInt, "7", "",
+          "FAST threshold retried in cells where the first finds no corner.").range(1, 255);
+    s.add("orb.cell_px", ValueType::kInt, "30", "px",
+          "Side of the distribution grid's cells (pixels of each level's image).").range(8, 200);
+    s.add("depth.min_m", ValueType::kDouble, "0.1", "m", "Nearer depths are invalid.").range(0, 100);
+    s.add("depth.max_m", ValueType::kDouble, "4", "m",
+          "Farther depths are invalid (depth 0 and 65535, the Kinect/7-Scenes no-depth values, "
+          "always are). Keypoints without valid depth are matched but create no points.")
+        .range(0, 1000);
+    s.add("depth.bf", ValueType::kDouble, "40", "px·m",
+          "Virtual stereo baseline × fx of the depth residual (u_R = u − bf/z); weighs depth "
+          "error like disparity error. Kinect-like: ~0.07 m × fx.")
+        .range(1e-3, 1e5);
+    s.add("depth.register", ValueType::kBool, "false", "",
+          "Warp depth into the colour camera with depth.intrinsics and depth.extrinsic "
+          "(for sensors whose depth is not registered to colour, e.g. 7-Scenes).");
+    s.optional("depth.intrinsics", ValueType::kDoubleList, "px",
+               "[fx, fy, cx, cy] of the depth camera (default: the colour intrinsics).");
+    s.add("depth.extrinsic", ValueType::kDoubleList, "[0, 0, 0, 0, 0, 0]", "m, rad",
+          "Depth-to-colour transform [tx, ty, tz, rx, ry, rz] (rotation vector).");
+    s.add("match.max_distance", ValueType::kInt, "100", "bits",
+          "Largest Hamming distance of a match (of 256).").range(1, 256);
+    s.add("match.ratio", ValueType::kDouble, "0.9", "",
+          "Ratio test of projection search: best < ratio × second best on the same level.").range(0.1, 1);
+    s.add("match.window_px", ValueType::kDouble, "15", "px",
+          "Search radius around a predicted projection (frame-to-frame; × level scale).").range(1, 500);
+    s.add("tracking.ok_inliers", ValueType::kInt, "50", "",
+          "Tracking state is ok with at least this many map-point inliers.").range(1, 10000);
+    s.add("tracking.weak_inliers", ValueType::kInt, "15", "",
+          "... weak with at least this many, lost below.").range(1, 10000);
+    s.add("tracking.min_init_points", ValueType::kInt, "100", "",
+          "Keypoints with depth needed to start the map.").range(6, 100000);
+    s.add("keyframe.max_frames", ValueType::kInt, "30", "frames", "A keyframe at least this often.").range(1, 100000);
+    s.add("keyframe.min_frames", ValueType::kInt, "0", "frames", "No keyframe sooner than this after the last.").range(0, 100000);
+    s.add("keyframe.ref_ratio", ValueType::kDouble, "0.75", "",
+          "Keyframe when inliers drop below this share of the reference keyframe's points "
+          "(seen by ≥ 3 keyframes).").range(0, 1);
+    s.add("keyframe.close_depth_m", ValueType::kDouble, "3", "m",
+          "Points nearer than this count as close: a keyframe when < 100 close points are "
+          "tracked and > 70 could be created. Also the depth limit of temporary points.").range(0.1, 100);
+    s.add("map.cull_found_ratio", ValueType::kDouble, "0.25", "",
+          "A new point matched in fewer than this share of the frames it was predicted in is culled.").range(0, 1);
+    s.add("map.cull_min_observations", ValueType::kInt, "2", "keyframes",
+          "A point seen by fewer keyframes two keyframes after its birth is culled.").range(1, 100);
+    s.add("ba.enabled", ValueType::kBool, "true", "", "Local bundle adjustment at each keyframe.");
+    s.add("ba.mode", ValueType::kEnum, "inline", "",
+          "inline: in the tracking call, deterministic (the only mode so far; no threads).")
+        .one_of({"inline"});
+    s.add("ba.window", ValueType::kInt, "10", "keyframes",
+          "Keyframes optimised: the newest and its best covisible ones.").range(2, 1000);
+    s.add("ba.iterations", ValueType::kInt, "5", "", "Iterations of each of the two passes.").range(1, 1000);
+    s.add("pnp.min_inliers", ValueType::kInt, "15", "", "PnP-RANSAC inliers needed to accept a pose.").range(4, 10000);
+    s.add("pnp.iterations", ValueType::kInt, "200", "", "PnP-RANSAC iterations.").range(1, 100000);
+    s.add("pnp.threshold_px", ValueType::kDouble, "4", "px", "PnP-RANSAC reprojection threshold.").range(0.1, 100);
+    s.add("relocalise.keyframes", ValueType::kInt, "5", "keyframes",
+          "Recent keyframes tried (PnP-RANSAC) when tracking is lost.").range(1, 10000);
+    s.add("emit", ValueType::kEnum, "frames", "",
+          "frames: a RelativePose from each tracked frame to the next (the estimator's "
+          "trajectory has every frame); keyframes: keyframe to keyframe; both.")
+        .one_of({"frames", "keyframes", "both"});
+    s.add("covariance.scale", ValueType::kDouble, "1", "",
+          "Multiplies the inverse JᵀJ of the pose optimisation (pixel noise) into a covariance.").range(0, 1e12);
+    s.add("covariance.min_sigma_m", ValueType::kDouble, "0.002", "m",
+          "Floor of the translation standard deviation of one measurement.").range(1e-9, 100);
+    s.add("covariance.min_sigma_rad", ValueType::kDouble, "0.002", "rad",
+          "Floor of the rotation standard deviation of one measurement.").range(1e-9, 100);
+    s.add("covariance.lost_sigma_m", ValueType::kDouble, "1", "m",
+          "Translation standard deviation of a lost frame's constant-velocity guess.").range(1e-9, 1e6);
+    s.add("covariance.lost_sigma_rad", ValueType::kDouble, "1", "rad",
+          "Rotation standard deviation of a lost frame's guess.").range(1e-9, 1e6);
+    s.add("self_test", ValueType::kEnum, "none", "",
+          "Run a solver check on a synthetic scene at start and report it in metrics "
+          "(pose: motion-only BA and PnP-RANSAC; ba: bundle adjustment of a toy scene).")
+        .one_of({"none", "pose", "ba"});
+    return s;
+  }
+
+  explicit VisionOrbSensor(const Config& c) : opts_(options(c)), tracker_(opts_) {
+    emit_frames_ = c.get_string("emit") != "keyframes";
+    emit_keyframes_ = c.get_string("emit") != "frames";
+    cov_scale_ = c.get_double("covariance.scale");
+    min_var_m_ = std::pow(c.get_double("covariance.min_sigma_m"), 2);
+    min_var_rad_ = std::pow(c.get_double("covariance.min_sigma_rad"), 2);
+    lost_var_m_ = std::pow(c.get_double("covariance.lost_sigma_m"), 2);
+    lost_var_rad_ = std::pow(c.get_double("covariance.lost_sigma_rad"), 2);
+    const std::string st = c.get_string("self_test");
+    if (st == "pose") self_test_ = self_test_pose(c.seed());
+    if (st == "ba") self_test_ = self_test_ba(c.seed());
+  }
+
+  bool accepts(const Sample& s) const override { return s.as<RgbdFrame>() != nullptr; }
+
+  void process(const Sample& s, const Estimator&, SensorOutput& out) override {
+    const RgbdFrame& f = *s.as<RgbdFrame>();
+    ++frames_;
+    cv::Mat gray, depth;
+    const std::string problem = convert(f, gray, depth);
+    TrackResult r;
+    if (!problem.empty()) {
+      ++bad_frames_;
+      last_problem_ = problem;
+      r = tracker_.skip(s.t);
+    } else {
+      r = tracker_.track(s.t, gray, depth, intrinsics(f));
+      orb_ms_.push_back(r.timing.orb_ms);
+      track_ms_.push_back(r.timing.track_ms);
+      total_ms_.push_back(r.timing.orb_ms + r.timing.track_ms + r.timing.mapping_ms);
+      if (r.keyframe) mapping_ms_.push_back(r.timing.mapping_ms);
+    }
+    ++states_[static_cast<int>(r.state)];
+    if (std::getenv("WISP_VISION_DEBUG"))
+      std::fprintf(stderr, "t=%.3f state=%s last=%d inl=%d kf=%d eig=%.3g orb=%.1f trk=%.1f map=%.1f\n", s.t,
+                   to_string(r.state), r.matches_last, r.inliers, r.keyframe, r.pose.min_eigenvalue,
+                   r.timing.orb_ms, r.timing.track_ms, r.timing.mapping_ms);
+    out.health.push_back({s.t, r.state == TrackState::kLost || r.state == TrackState::kNoMap
+                                   ? 0.0 : r.pose.min_eigenvalue});
+    if (r.state == TrackState::kNoMap) return;
+    const bool lost = r.state == TrackState::kLost;
+    if (emit_frames_ && last_t_) {
+      RelativePose m;
+      m.t_from = *last_t_;
+      m.t_to = s.t;
+      m.delta = to_pose3(last_T_.inverse() * r.T_wc);
+      m.covariance = covariance(r.pose, lost);
+      out.measurements.push_back(m);
+    }
+    if (emit_keyframes_ && r.keyframe) {
+      if (kf_t_) {
+        RelativePose m;
+        m.t_from = *kf_t_;
+        m.t_to = s.t;
+        m.delta = to_pose3(kf_T_.inverse() * r.T_wc);
+        m.covariance = covariance(r.pose, false);
+        out.measurements.push_back(m);
+      }
+      kf_t_ = s.t;
+      kf_T_ = r.T_wc;
+    }
+    last_t_ = s.t;
+    last_T_ = r.T_wc;
+  }
+
+  Metrics metrics() const override {
+    Metrics m = self_test_;
+    m["frames"] = frames_;
+    m["frames_bad_input"] = bad_frames_;
+    m["state.no_map"] = states_[0];
+    m["state.ok"] = states_[1];
+    m["state.weak"] = states_[2];
+    m["state.lost"] = states_[3];
+    m["keyframes"] = tracker_.map().keyframes.size();
+    int good = 0;
+    for (const auto& p : tracker_.map().points) good += !p.bad;
+    m["map_points"] = good;
+    m["map_points_culled"] = tracker_.culled_points;
+    m["pnp_fallbacks"] = tracker_.pnp_fallbacks;
+    m["relocalisations"] = tracker_.relocalisations;
+    m["ba_runs"] = tracker_.ba_runs;
+    m["ba_removed_observations"] = tracker_.ba_removed;
+    m["time.orb_ms_median"] = median_of(orb_ms_);
+    m["time.track_ms_median"] = median_of(track_ms_);
+    m["time.frame_ms_median"] = median_of(total_ms_);
+    m["time.frame_ms_p90"] = p90_of(total_ms_);
+    m["time.keyframe_mapping_ms_median"] = median_of(mapping_ms_);
+    return m;
+  }
+
+ private:
+  static TrackerOptions options(const Config& c) {
+    TrackerOptions o;
+    o.orb.features = static_cast<int>(c.get_int("orb.features"));
+    o.orb.levels = static_cast<int>(c.get_int("orb.levels"));
+    o.orb.scale = c.get_double("orb.scale");
+    o.orb.fast_threshold = static_cast<int>(c.get_int("orb.fast_threshold"));
+    o.orb.fast_min_threshold = static_cast<int>(c.get_int("orb.fast_min_threshold"));
+    o.orb.cell_px = static_cast<int>(c.get_int("orb.cell_px"));
+    o.depth.min_m = c.get_double("depth.min_m");
+    o.depth.max_m = c.get_double("depth.max_m");
+    o.pose.bf = o.ba.bf = c.get_double("depth.bf");
+    o.depth.register_depth = c.get_bool("depth.register");
+    if (c.has("depth.intrinsics")) {
+      const auto k = c.get_doubles("depth.intrinsics");
+      if (k.size() != 4) c.fail("depth.intrinsics", "expected [fx, fy, cx, cy]");
+      o.depth.depth_intrinsics = {k[0], k[1], k[2], k[3], 0, 0};
+    }
+    const auto e = c.get_doubles("depth.extrinsic");
+    if (e.size() != 6) c.fail("depth.extrinsic", "expected [tx, ty, tz, rx, ry, rz]");
+    const Eigen::Vector3d rv(e[3], e[4], e[5]);
+    o.depth.colour_from_depth.translation() = Eigen::Vector3d(e[0], e[1], e[2]);
+    if (rv.norm() > 0) o.depth.colour_from_depth.linear() = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
+    o.matcher.max_distance = static_cast<int>(c.get_int("match.max_distance"));
+    o.matcher.ratio = c.get_double("match.ratio");
+    o.matcher.window_px = c.get_double("match.window_px");
+    o.ok_inliers = static_cast<int>(c.get_int("tracking.ok_inliers"));
+    o.weak_inliers = static_cast<int>(c.get_int("tracking.weak_inliers"));
+    o.min_init_points = static_cast<int>(c.get_int("tracking.min_init_points"));
+    o.kf_max_frames = static_cast<int>(c.get_int("keyframe.max_frames"));
+    o.kf_min_frames = static_cast<int>(c.get_int("keyframe.min_frames"));
+    o.kf_ref_ratio = c.get_double("keyframe.ref_ratio");
+    o.close_depth_m = c.get_double("keyframe.close_depth_m");
+    o.cull_found_ratio = c.get_double("map.cull_found_ratio");
+    o.cull_min_observations = static_cast<int>(c.get_int("map.cull_min_observations"));
+    o.local_ba = c.get_bool("ba.enabled");
+    o.ba.window = static_cast<int>(c.get_int("ba.window"));
+    o.ba.iterations = static_cast<int>(c.get_int("ba.iterations"));
+    o.pnp.min_inliers = static_cast<int>(c.get_int("pnp.min_inliers"));
+    o.pnp.iterations = static_cast<int>(c.get_int("pnp.iterations"));
+    o.pnp.threshold_px = c.get_double("pnp.threshold_px");
+    o.relocalise_keyframes = static_cast<int>(c.get_int("relocalise.keyframes"));
+    o.seed = c.seed();
+    return o;
+  }
+
+  CameraIntrinsics intrinsics(const RgbdFrame& f) const {
+    CameraIntrinsics k = f.intrinsics;
+    k.width = f.color.width;
+    k.height = f.color.height;
+    return k;
+  }
+
+  // Grey image and depth in metres of a frame; a non-empty message when the frame is unusable.
+  std::string convert(const RgbdFrame& f, cv::Mat& gray, cv::Mat& depth) const {
+    const Image& c = f.color;
+    const Image& d = f.depth;
+    if (c.empty() || c.encoded()) return "no decoded colour image";
+    if (c.data->size() < c.raw_size() || c.width < 64 || c.height < 64) return "colour image too small or truncated";
+    if (d.empty() || d.encoded() || d.format != PixelFormat::kDepth16) return "no decoded 16-bit depth image";
+    if (d.width != c.width || d.height != c.height)
+      return "depth " + std::to_string(d.width) + "x" + std::to_string(d.height) +
+             " differs from colour " + std::to_string(c.width) + "x" + std::to_string(c.height);
+    if (d.data->size() < d.raw_size()) return "depth image truncated";
+    if (!(f.intrinsics.fx > 0 && f.intrinsics.fy > 0)) return "no camera intrinsics";
+    void* cp = const_cast<uint8_t*>(c.data->data());
+    switch (c.format) {
+      case PixelFormat::kGray8: gray = cv::Mat(c.height, c.width, CV_8UC1, cp).clone(); break;
+      case PixelFormat::kBgr8: cv::cvtColor(cv::Mat(c.height, c.width, CV_8UC3, cp), gray, cv::COLOR_BGR2GRAY); break;
+      case PixelFormat::kRgb8: cv::cvtColor(cv::Mat(c.height, c.width, CV_8UC3, cp), gray, cv::COLOR_RGB2GRAY); break;
+      default: return "colour image of a depth pixel format";
+    }
+    const cv::Mat raw(d.height, d.width, CV_16UC1, const_cast<uint8_t*>(d.data->data()));
+    depth = depth_to_metres(raw, d.depth_unit_m, depth_options(f), intrinsics(f));
+    return "";
+  }
+
+  DepthOptions depth_options(const RgbdFrame& f) const {
+    DepthOptions o = opts_.depth;
+    if (o.register_depth && !(o.depth_intrinsics.fx > 0)) o.depth_intrinsics = f.intrinsics;
+    return o;
+  }
+
+  Matrix6d covariance(const PoseResult& p, bool lost) const {
+    Matrix6d c = Matrix6d::Zero();
+    if (lost) {
+      Vector6d d;
+      d << lost_var_m_, lost_var_m_, lost_var_m_, lost_var_rad_, lost_var_rad_, lost_var_rad_;
+      return d.asDiagonal();
+    }
+    if (p.min_eigenvalue > 1e-9) c = cov_scale_ * p.covariance;
+    for (int i = 0; i < 3; ++i) c(i, i) += min_var_m_, c(i + 3, i + 3) += min_var_rad_;
+    return c;
+  }
+
+  TrackerOptions opts_;
+  Tracker tracker_;
+  bool emit_frames_ = true, emit_keyframes_ = false;
+  double cov_scale_ = 1, min_var_m_ = 0, min_var_rad_ = 0, lost_var_m_ = 1, lost_var_rad_ = 1;
+  Metrics self_test_;
+  std::optional<double> last_t_, kf_t_;
+  Eigen::Isometry3d last_T_ = Eigen::Isometry3d::Identity(), kf_T_ = Eigen::Isometry3d::Identity();
+  size_t frames_ = 0, bad_frames_ = 0;
+  std::string last_problem_;
+  double states_[4] = {0, 0, 0, 0};
+  std::vector<double> orb_ms_, track_ms_, total_ms_, mapping_ms_;
+};
+
+}  // namespace wisp::vision
+
+WISP_PLUGIN(wisp::vision::VisionOrbSensor, wisp::PluginKind::kSensor, "vision_orb", "0.1.0",
+            "ORB RGB-D visual SLAM: tracking, local map, keyframes, local BA -> relative poses")
