@@ -20,7 +20,8 @@ PACKAGES=(
   libeigen3-dev libceres-dev libopencv-dev libyaml-cpp-dev
   libboost-dev libboost-filesystem-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  nlohmann-json3-dev libssl-dev libpng-dev libzstd-dev
+  nlohmann-json3-dev libssl-dev libpng-dev libzstd-dev libjpeg-dev zlib1g-dev
+  clang libclang-rt-14-dev
 )
 if [ "$WITH_ROS" = ON ]; then
   PACKAGES+=(ros-core libroscpp-dev libsensor-msgs-dev libimage-transport-dev

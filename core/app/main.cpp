@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "compare/compare.hpp"
+#include "codec_command.hpp"
 #include "simulate_command.hpp"
 #include "wisp/error.hpp"
 #include "wisp/version.hpp"
@@ -28,6 +29,9 @@ const char* kUsage =
     "  simulate CONFIG --output DIR [--set key=value]... [--source N]\n"
     "                         write the simulator's data to disk (TUM-style RGB-D, wifi.csv,\n"
     "                         odometry.csv, aps.csv, world.yaml, world.svg, contact sheet)\n"
+    "  codec encode|decode --codec NAME [--set k=v]... IN OUT | codec bench DIR [--json]\n"
+    "                         encode/decode images with a codec plugin; ratio and speed of\n"
+    "                         every codec on a folder of depth PNGs\n"
     "  plugins [--json] [--plugin-path DIR]...\n"
     "                         list the plugins found and where\n"
     "  config explain PLUGIN  every key of a plugin (or `run` for the run file) with type,\n"
@@ -60,6 +64,7 @@ int main(int argc, char** argv) {
     if (command == "eval") return wisp::eval_command(rest, std::cout, std::cerr);
     if (command == "compare") return wisp::compare_command(rest, std::cout, std::cerr);
     if (command == "simulate") return wisp::simulate_command(rest, std::cout, std::cerr);
+    if (command == "codec") return wisp::codec_command(rest, std::cout, std::cerr);
     if (command == "plugins") return wisp::plugins_command(rest, std::cout, std::cerr);
     if (command == "config") return wisp::config_command(rest, std::cout, std::cerr);
     std::cerr << "wisp: unknown command '" << command << "'\n\n" << kUsage;
