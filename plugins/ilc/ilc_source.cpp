@@ -54,7 +54,7 @@ bool read_floor_size(const std::string& path, double& width, double& height) {
 
 }  // namespace
 
-class IlcSource : public Source {
+class IlcSource : public PrecomputedSource {
  public:
   static Schema schema() {
     Schema s;
@@ -113,11 +113,6 @@ class IlcSource : public Source {
             {wifi_, payload_index_of<WifiScan>(), 0}};
   }
 
-  std::optional<Sample> next() override {
-    if (next_ >= samples_.size()) return std::nullopt;
-    return std::move(samples_[next_++]);
-  }
-  std::optional<size_t> size_hint() const override { return samples_.size(); }
   Metrics metrics() const override { return metrics_; }
 
  private:
@@ -193,8 +188,6 @@ class IlcSource : public Source {
 
   std::string wifi_, survey_, gt_;
   double gap_s_ = 10;
-  std::vector<Sample> samples_;
-  size_t next_ = 0;
   WifiScanCounts counts_;
   size_t walks_ = 0, scans_ = 0, readings_ = 0, stale_ = 0, empty_ = 0, ignored_ = 0,
          outside_ = 0;

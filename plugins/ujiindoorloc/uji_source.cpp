@@ -9,7 +9,7 @@
 
 namespace wisp::uji {
 
-class UjiSource : public Source {
+class UjiSource : public PrecomputedSource {
  public:
   static Schema schema() {
     Schema s;
@@ -66,11 +66,6 @@ class UjiSource : public Source {
             {gt_, payload_index_of<GroundTruthSample>(), 0},
             {wifi_, payload_index_of<WifiScan>(), 0}};
   }
-  std::optional<Sample> next() override {
-    if (next_ >= samples_.size()) return std::nullopt;
-    return std::move(samples_[next_++]);
-  }
-  std::optional<size_t> size_hint() const override { return samples_.size(); }
   Metrics metrics() const override { return metrics_; }
 
  private:
@@ -130,8 +125,6 @@ class UjiSource : public Source {
   std::string wifi_, survey_, gt_;
   double period_s_ = 1, floor_height_m_ = 4;
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
-  std::vector<Sample> samples_;
-  size_t next_ = 0;
   WifiScanCounts counts_;
   size_t rows_ = 0, scans_ = 0, readings_ = 0, filtered_ = 0, empty_ = 0, aps_ = 0;
   Metrics metrics_;

@@ -6,7 +6,7 @@
 
 namespace wisp::wifi_csv {
 
-class WifiCsvSource : public Source {
+class WifiCsvSource : public PrecomputedSource {
  public:
   static Schema schema() {
     Schema s;
@@ -54,11 +54,6 @@ class WifiCsvSource : public Source {
             {gt_, payload_index_of<GroundTruthSample>(), 0},
             {wifi_, payload_index_of<WifiScan>(), 0}};
   }
-  std::optional<Sample> next() override {
-    if (next_ >= samples_.size()) return std::nullopt;
-    return std::move(samples_[next_++]);
-  }
-  std::optional<size_t> size_hint() const override { return samples_.size(); }
   Metrics metrics() const override {
     return {{"scans", double(scans_)},
             {"readings", double(readings_)},
@@ -71,8 +66,6 @@ class WifiCsvSource : public Source {
 
  private:
   std::string wifi_, survey_, gt_;
-  std::vector<Sample> samples_;
-  size_t next_ = 0;
   WifiScanCounts counts_;
   size_t scans_ = 0, readings_ = 0, empty_ = 0, outside_ = 0;
 };

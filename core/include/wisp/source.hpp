@@ -23,4 +23,22 @@ class Source : public Plugin {
   virtual std::vector<LandmarkEstimate> groundtruth_landmarks() const { return {}; }
 };
 
+/// A source that reads or computes all its samples up front (dataset files, a simulated
+/// sequence): append them in time order to `samples_` in the constructor; next() and
+/// size_hint() hand them out.
+class PrecomputedSource : public Source {
+ public:
+  std::optional<Sample> next() override {
+    if (next_ >= samples_.size()) return std::nullopt;
+    return std::move(samples_[next_++]);
+  }
+  std::optional<size_t> size_hint() const override { return samples_.size(); }
+
+ protected:
+  std::vector<Sample> samples_;
+
+ private:
+  size_t next_ = 0;
+};
+
 }  // namespace wisp
