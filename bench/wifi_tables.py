@@ -7,8 +7,9 @@
 2. Long-term table: the map built from 1, 2, ... walks, saved and reloaded between runs.
 3. Offline comparison: NN, WKNN, online path-loss tracking and the hybrid, fixed split and
    leave-one-walk-out (pooled over walks).
-4. herolab: the AP estimate from each of Datasets 1-5 against (9, 0), fitted P(d0), eta, sigma.
-(UJIIndoorLoc WKNN is not in this script yet.)
+4. UJIIndoorLoc validation set: WKNN (training rows = radio map, config/wifi_uji.yaml),
+   building and floor hit rates (weighted vote of the k neighbours) and the error in metres.
+5. herolab: the AP estimate from each of Datasets 1-5 against (9, 0), fitted P(d0), eta, sigma.
 """
 import argparse
 import json
@@ -101,6 +102,77 @@ def offline_table(wisp, tmp, loo):
           "scan.)\n")
 
 
+def uji_labels(path):
+    """(building, floor) of each data row of a UJIIndoorLoc CSV, in file order."""
+    out = []
+    with open(path) as f:
+        head = f.readline().strip().split(",")
+        ib, i_f = head.index("BUILDINGID"), head.index("FLOOR")
+        for line in f:
+            v = line.strip().split(",")
+            if len(v) == len(head):
+                out.append((int(float(v[ib])), int(float(v[i_f]))))
+    return out
+
+
+def uji_table(wisp, tmp):
+    print("## 4. UJIIndoorLoc validation set: WKNN (k=3, 1/dis weights, 10 strongest APs), "
+          "radio map = the training rows\n")
+    data = os.path.join(ROOT, "..", "shared", "data", "wifi", "ujiindoorloc")
+    train = uji_labels(os.path.join(data, "trainingData.csv"))
+    labels = train + uji_labels(os.path.join(data, "validationData.csv"))
+    est = os.path.join(tmp, "uji_estimates.csv")
+    s = wifi(run(wisp, "config/wifi_uji.yaml", [f"sensors.0.estimates_file={est}"],
+                 os.path.join(tmp, "uji")))
+    n = hit_b = hit_bf = 0
+    err_all, err_in = [], []
+    with open(est) as f:
+        head = f.readline().strip().split(",")
+        for line in f:
+            r = dict(zip(head, line.rstrip("\n").split(",")))
+            n += 1
+            if not r["wknn_x_m"] or not r["truth_x_m"]:
+                continue
+            truth = labels[int(round(float(r["t_s"])))]  # row r at r x period_s (1 s)
+            votes = {}
+            for t, w in zip(r["neighbour_t_s"].split(";"), r["neighbour_weight"].split(";")):
+                lab = labels[int(round(float(t)))]
+                votes[lab[0]] = votes.get(lab[0], 0) + float(w)
+            b = max(votes, key=votes.get)
+            fvotes = {}
+            for t, w in zip(r["neighbour_t_s"].split(";"), r["neighbour_weight"].split(";")):
+                lab = labels[int(round(float(t)))]
+                if lab[0] == b:
+                    fvotes[lab[1]] = fvotes.get(lab[1], 0) + float(w)
+            fl = max(fvotes, key=fvotes.get)
+            e = math.hypot(float(r["wknn_x_m"]) - float(r["truth_x_m"]),
+                           float(r["wknn_y_m"]) - float(r["truth_y_m"]))
+            err_all.append(e)
+            if b == truth[0]:
+                hit_b += 1
+                if fl == truth[1]:
+                    hit_bf += 1
+                    err_in.append(e)
+
+    def med(v):
+        v = sorted(v)
+        return None if not v else (v[len(v) // 2] if len(v) % 2 else
+                                   0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2]))
+
+    def mean(v):
+        return sum(v) / len(v) if v else None
+
+    print("| validation scans | building hit % | building+floor hit % | "
+          "mean error m (right bldg+floor) | median m (right bldg+floor) | "
+          "mean m (all) | median m (all) | path-loss tracking mean / median m |")
+    print("|---|---|---|---|---|---|---|---|")
+    print(f"| {n} | {fmt(100.0 * hit_b / n)} | {fmt(100.0 * hit_bf / n)} | {fmt(mean(err_in))} | "
+          f"{fmt(med(err_in))} | {fmt(mean(err_all))} | {fmt(med(err_all))} | "
+          f"{fmt(s.get('tracking_mean_m'))} / {fmt(s.get('tracking_median_m'))} |")
+    print("\n(errors are 2-D, metres, WKNN position vs the validation row's position; "
+          "'right bldg+floor' = the scans whose building and floor votes are both right.)\n")
+
+
 def herolab_table(wisp, tmp):
     print("## 5. herolab: the single AP (true (9, 0)) from each dataset, per antenna\n")
     print("| dataset | antenna | x m | y m | error m | P(d0) dBm | eta | sigma dB |")
@@ -129,6 +201,7 @@ def main():
         threshold_table(a.wisp, tmp)
         long_term_table(a.wisp, tmp, MAP_WALKS)
         offline_table(a.wisp, tmp, not a.quick)
+        uji_table(a.wisp, tmp)
         herolab_table(a.wisp, tmp)
 
 

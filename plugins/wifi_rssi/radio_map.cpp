@@ -54,20 +54,34 @@ std::optional<Eigen::Vector2d> RadioMap::nearest(const std::vector<UsableReading
   return entries_[r.front().second].position;
 }
 
-std::optional<Eigen::Vector2d> RadioMap::wknn(const std::vector<UsableReading>& scan) const {
+std::vector<std::pair<size_t, double>> RadioMap::neighbours(
+    const std::vector<UsableReading>& scan) const {
   const auto r = ranked(scan);
-  if (r.empty()) return std::nullopt;
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  double wsum = 0;
+  std::vector<std::pair<size_t, double>> out;
   for (size_t i = 0; i < r.size() && static_cast<int>(i) < options_.k; ++i) {
     const double d = r[i].first + 1e-6;  // an exact match must not divide by zero
     const double w = options_.weights == "uniform"          ? 1.0
                      : options_.weights == "inverse_square" ? 1.0 / (d * d)
                                                             : 1.0 / d;
-    sum += w * entries_[r[i].second].position;
+    out.emplace_back(r[i].second, w);
+  }
+  return out;
+}
+
+Eigen::Vector2d RadioMap::weighted_mean(const std::vector<std::pair<size_t, double>>& n) const {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double wsum = 0;
+  for (const auto& [i, w] : n) {
+    sum += w * entries_[i].position;
     wsum += w;
   }
   return sum / wsum;
+}
+
+std::optional<Eigen::Vector2d> RadioMap::wknn(const std::vector<UsableReading>& scan) const {
+  const auto n = neighbours(scan);
+  if (n.empty()) return std::nullopt;
+  return weighted_mean(n);
 }
 
 }  // namespace wisp::wifi

@@ -36,6 +36,11 @@ class RadioMap {
   std::optional<Eigen::Vector2d> nearest(const std::vector<UsableReading>& scan) const;
   /// Weighted mean of the k closest fingerprints' positions.
   std::optional<Eigen::Vector2d> wknn(const std::vector<UsableReading>& scan) const;
+  /// The k closest fingerprints, closest first, as (index into entries(), WKNN weight, not
+  /// normalised); empty when no fingerprint shares an AP with the scan.
+  std::vector<std::pair<size_t, double>> neighbours(const std::vector<UsableReading>& scan) const;
+  /// Weighted mean of the positions of `n` (as returned by neighbours()).
+  Eigen::Vector2d weighted_mean(const std::vector<std::pair<size_t, double>>& n) const;
   const std::vector<Fingerprint>& entries() const { return entries_; }
 
  private:

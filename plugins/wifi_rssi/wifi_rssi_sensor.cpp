@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 #include <random>
 
@@ -149,6 +151,11 @@ class WifiRssiSensor : public Sensor {
                "Folder to write aps.csv and radiomap.csv to at the end of the run.");
     s.optional("load_map", ValueType::kPath, "",
                "Folder to read aps.csv and radiomap.csv from before the first scan.");
+    s.optional("estimates_file", ValueType::kPath, "",
+               "CSV written at the end, one line per tracked scan: its fix, NN and WKNN "
+               "estimates, the WKNN neighbours (fingerprint times; weights) and the truth "
+               "nearest in time (scoring only), e.g. to score building and floor on "
+               "UJIIndoorLoc or to compare runs scan by scan.");
     s.add("report_aps", ValueType::kInt, "10", "",
           "When at most this many APs are mapped, each one's estimate goes into metrics as "
           "ap.<id>.{x_m,y_m,p0_dbm,eta,sigma_db,observations}.")
@@ -193,6 +200,7 @@ class WifiRssiSensor : public Sensor {
       truth_ap_ = Eigen::Vector2d(v[0], v[1]);
     }
     if (c.has("save_map")) save_dir_ = c.get_path("save_map");
+    if (c.has("estimates_file")) estimates_file_ = c.get_path("estimates_file");
     if (c.has("load_map")) load(c.get_path("load_map"));
   }
 
@@ -258,6 +266,7 @@ class WifiRssiSensor : public Sensor {
   void finish(const Estimator&, SensorOutput&) override {
     mapper_.update(/*force=*/true);
     if (!save_dir_.empty()) wifi::save_map(save_dir_, mapper_.aps(), radio_.entries());
+    if (!estimates_file_.empty()) write_estimates();
   }
 
   Metrics metrics() const override {
@@ -391,11 +400,37 @@ class WifiRssiSensor : public Sensor {
              const std::vector<wifi::UsableReading>& strong, SensorOutput& out) {
     ++tracking_scans_;
     std::optional<Eigen::Vector2d> wknn;
+    EstimateRow row;
+    row.t = t;
+    struct Commit {
+      const std::string& file;
+      std::vector<EstimateRow>& rows;
+      EstimateRow& row;
+      ~Commit() {
+        if (!file.empty()) rows.push_back(row);
+      }
+    } commit{estimates_file_, estimate_rows_, row};
     if (fingerprints_ && !radio_.entries().empty()) {
       const auto query = wifi::above(usable, fp_threshold_);
-      if (auto p = radio_.nearest(query)) nn_.push_back({t, *p});
-      wknn = radio_.wknn(query);
-      if (wknn) wknn_.push_back({t, *wknn});
+      const auto nb = radio_.neighbours(query);
+      if (!nb.empty()) {
+        nn_.push_back({t, radio_.entries()[nb.front().first].position});
+        wknn = radio_.weighted_mean(nb);
+        wknn_.push_back({t, *wknn});
+        if (!estimates_file_.empty()) {
+          std::ostringstream times, weights;
+          times.precision(17);
+          weights.precision(6);
+          for (size_t i = 0; i < nb.size(); ++i) {
+            times << (i ? ";" : "") << radio_.entries()[nb[i].first].t;
+            weights << (i ? ";" : "") << nb[i].second;
+          }
+          row.nn = nn_.back().p;
+          row.wknn = *wknn;
+          row.neighbour_t = times.str();
+          row.neighbour_w = weights.str();
+        }
+      }
     }
     const auto t0 = std::chrono::steady_clock::now();
     const wifi::TrackResult r =
@@ -412,6 +447,7 @@ class WifiRssiSensor : public Sensor {
       return;
     }
     ++fixes_;
+    row.fix = r.position;
     tracked_.push_back({t, r.position});
     if (wknn) hybrid_.push_back({t, 0.5 * (r.position + *wknn)});
     PoseFix fix;
@@ -438,6 +474,43 @@ class WifiRssiSensor : public Sensor {
     return e;
   }
 
+  // One line per tracked scan: the fix, NN and WKNN (empty when there is none), the WKNN
+  // neighbours and the truth nearest in time (scoring only, as in metrics).
+  void write_estimates() const {
+    std::ofstream f(estimates_file_);
+    if (!f) throw DataError("wifi_rssi: cannot write " + estimates_file_);
+    f.precision(17);
+    f << "t_s,fix_x_m,fix_y_m,nn_x_m,nn_y_m,wknn_x_m,wknn_y_m,neighbour_t_s,neighbour_weight,"
+         "truth_x_m,truth_y_m\n";
+    auto xy = [&f](const std::optional<Eigen::Vector2d>& p) {
+      if (p) f << p->x() << ',' << p->y();
+      else f << ',';
+    };
+    for (const auto& r : estimate_rows_) {
+      f << r.t << ',';
+      xy(r.fix);
+      f << ',';
+      xy(r.nn);
+      f << ',';
+      xy(r.wknn);
+      f << ',' << r.neighbour_t << ',' << r.neighbour_w << ',';
+      xy(truth_at(r.t));
+      f << '\n';
+    }
+    if (!f) throw DataError("wifi_rssi: cannot write " + estimates_file_);
+  }
+
+  std::optional<Eigen::Vector2d> truth_at(double t) const {
+    auto it = std::lower_bound(truth_.begin(), truth_.end(), t,
+                               [](const Stamped& a, double u) { return a.t < u; });
+    const Stamped* best = nullptr;
+    if (it != truth_.end()) best = &*it;
+    if (it != truth_.begin() && (!best || t - std::prev(it)->t < best->t - t))
+      best = &*std::prev(it);
+    if (best && std::abs(best->t - t) <= score_dt_) return best->p;
+    return std::nullopt;
+  }
+
   void warn(const std::string& what) {
     if (strict_) throw DataError("wifi_rssi: " + what);
     if (++warnings_printed_ <= 5) std::cerr << "warning: wifi_rssi: " << what << "\n";
@@ -453,7 +526,13 @@ class WifiRssiSensor : public Sensor {
 
   bool from_estimator_ = false, strict_ = false, wknn_start_ = false, emit_rssi_ = false;
   bool fingerprints_ = true, map_stale_ = false;
-  std::string survey_stream_, truth_stream_, save_dir_;
+  std::string survey_stream_, truth_stream_, save_dir_, estimates_file_;
+  struct EstimateRow {
+    double t = 0;
+    std::optional<Eigen::Vector2d> fix, nn, wknn;
+    std::string neighbour_t, neighbour_w;
+  };
+  std::vector<EstimateRow> estimate_rows_;
   double survey_max_dt_ = 0, drift_ = 0, white_ = 0, reset_gap_ = 0, beta_ = -60;
   double min_eig_ = 0, info_scale_ = 1, sigma_db_ = 6, fp_threshold_ = -120, score_dt_ = 0;
   int64_t update_every_ = 1;
