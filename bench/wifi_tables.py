@@ -56,22 +56,47 @@ def threshold_table(wisp, tmp):
     print()
 
 
+def fix_errors(path):
+    """{truth position: fix error m} of the scans of an estimates file that got a fix."""
+    out = {}
+    with open(path) as f:
+        head = f.readline().strip().split(",")
+        for line in f:
+            r = dict(zip(head, line.rstrip("\n").split(",")))
+            if r["fix_x_m"] and r["truth_x_m"]:
+                tx, ty = float(r["truth_x_m"]), float(r["truth_y_m"])
+                out[(round(tx, 3), round(ty, 3))] = math.hypot(float(r["fix_x_m"]) - tx,
+                                                               float(r["fix_y_m"]) - ty)
+    return out
+
+
 def long_term_table(wisp, tmp, walks):
     print("## 2. Long-term: one more mapping walk a run, map saved and reloaded "
           "(same held-out walks)\n")
-    print("| runs (walks mapped) | APs | fixes/scans | tracking RMSE m | median m | WKNN RMSE m |")
-    print("|---|---|---|---|---|---|")
+    rows = []
     prev = None
     for k, w in enumerate(walks, 1):
         mapdir = os.path.join(tmp, f"map{k}")
-        sets = [f"sources.0.map_walks=[{w}]", f"sensors.0.save_map={mapdir}"]
+        est = os.path.join(tmp, f"estimates{k}.csv")
+        sets = [f"sources.0.map_walks=[{w}]", f"sensors.0.save_map={mapdir}",
+                f"sensors.0.estimates_file={est}"]
         if prev:
             sets.append(f"sensors.0.load_map={prev}")
         s = wifi(run(wisp, "config/wifi_ilc.yaml", sets, os.path.join(tmp, f"run{k}")))
         prev = mapdir
-        print(f"| {k} | {int(s['aps'])} | {int(s['fixes'])}/{int(s['tracking_scans'])} | "
+        rows.append((k, w, s, fix_errors(est)))
+    # The fixed scans grow with the map (37 of 97 after one walk): an RMSE over all fixes
+    # compares different scans from run to run. The same-scans column keeps the scans fixed in
+    # every run.
+    common = set.intersection(*[set(r[3]) for r in rows])
+    print(f"| runs (walk added) | APs | fixes/scans | tracking RMSE m (all fixes) | median m | "
+          f"RMSE m, same {len(common)} scans every run | WKNN RMSE m (all scans) |")
+    print("|---|---|---|---|---|---|---|")
+    for k, w, s, e in rows:
+        same = math.sqrt(sum(e[p] ** 2 for p in common) / len(common)) if common else None
+        print(f"| {k} (walk {w}) | {int(s['aps'])} | {int(s['fixes'])}/{int(s['tracking_scans'])} | "
               f"{fmt(s.get('tracking_rmse_m'))} | {fmt(s.get('tracking_median_m'))} | "
-              f"{fmt(s.get('baselines.wknn_rmse_m'))} |")
+              f"{fmt(same)} | {fmt(s.get('baselines.wknn_rmse_m'))} |")
     print()
 
 
