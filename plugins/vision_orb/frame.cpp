@@ -47,7 +47,7 @@ cv::Mat depth_to_metres(const cv::Mat& depth16, double unit_m, const DepthOption
 }
 
 void Frame::build(double time, const cv::Mat& gray, const cv::Mat& depth_m,
-                  const OrbExtractor& orb, const DepthOptions& /*d*/) {
+                  const OrbExtractor& orb, const DepthOptions& d) {
   t = time;
   width = gray.cols;
   height = gray.rows;
@@ -57,6 +57,20 @@ void Frame::build(double time, const cv::Mat& gray, const cv::Mat& depth_m,
   for (size_t i = 0; i < n; ++i) {
     const int u = cvRound(keypoints[i].pt.x), v = cvRound(keypoints[i].pt.y);
     if (u >= 0 && v >= 0 && u < depth_m.cols && v < depth_m.rows) depth[i] = depth_m.at<float>(v, u);
+    // A keypoint on a depth discontinuity (corners are often on object boundaries, and
+    // unregistered depth is offset from colour) reads a depth of either side: no depth then.
+    const float z = depth[i];
+    if (!(z > 0) || d.edge_radius_px <= 0) continue;
+    const int r = d.edge_radius_px;
+    const float tol = static_cast<float>(d.edge_ratio) * z;
+    for (int y = std::max(0, v - r); y <= std::min(depth_m.rows - 1, v + r) && depth[i] > 0; ++y)
+      for (int x = std::max(0, u - r); x <= std::min(depth_m.cols - 1, u + r); ++x) {
+        const float zn = depth_m.at<float>(y, x);
+        if (zn > 0 && std::abs(zn - z) > tol) {
+          depth[i] = 0.f;
+          break;
+        }
+      }
   }
   cols_ = (width + kCell - 1) / kCell;
   rows_ = (height + kCell - 1) / kCell;

@@ -18,6 +18,10 @@ struct DepthOptions {
   /// Optional registration of depth to colour: depth camera intrinsics and the depth-to-colour
   /// transform; when `enabled` each keypoint's depth is read at the depth pixel that maps to it.
   bool register_depth = false;
+  /// Keypoints whose depth differs from a valid depth within edge_radius_px by more than
+  /// edge_ratio × depth get no depth (0 radius: off).
+  int edge_radius_px = 0;
+  double edge_ratio = 0.05;
   CameraIntrinsics depth_intrinsics;
   Eigen::Isometry3d colour_from_depth = Eigen::Isometry3d::Identity();
 };

@@ -135,27 +135,42 @@ bool Tracker::track_last_frame(Frame& f) {
   const std::vector<double>& scales = orb_.scales();
   // The last frame's map points plus temporary points from its depth (visual odometry points,
   // as ORB-SLAM's RGB-D mode does): they keep tracking alive where the map is thin.
+  // Where the last frame has depth, its temporary point (consistent with its pose: a first
+  // pass of frame-to-frame odometry, which does not mix map points that disagree with the last
+  // pose after a jerk); map points where it has none. The local map refines afterwards.
   std::vector<Candidate> c;
   for (size_t i = 0; i < last_.size(); ++i) {
     const int level = last_.keypoints[i].octave;
     const uchar* d = last_.descriptors.ptr<uchar>(static_cast<int>(i));
-    if (last_.matched[i] && !last_.outlier[i] && last_.point[i] >= 0 &&
-        !map_.points[last_.point[i]].bad) {
-      c.push_back({map_.points[last_.point[i]].pos, d, last_.point[i], level, 0, 0, last_.keypoints[i].angle});
-    } else if (last_.depth[i] > 0 && last_.depth[i] < o_.close_depth_m) {
+    if (last_.depth[i] > 0 && last_.depth[i] < o_.close_depth_m) {
       c.push_back({last_.T_wc * last_.unproject(static_cast<int>(i)), d, -1, level, 0, 0, last_.keypoints[i].angle});
+    } else if (last_.matched[i] && !last_.outlier[i] && last_.point[i] >= 0 &&
+               !map_.points[last_.point[i]].bad) {
+      c.push_back({map_.points[last_.point[i]].pos, d, last_.point[i], level, 0, 0, last_.keypoints[i].angle});
     }
   }
-  // Constant velocity first; then no motion with a wider window (a jerk of the camera).
+  // A pose is accepted when enough matches and a large enough share of them agree (a count
+  // alone accepts a wrong pose after a jerk: 30 of 200 matches can fit a wrong pose). When no
+  // attempt reaches the share, the attempt with the best share that has enough inliers is kept.
   const Eigen::Isometry3d predicted = f.T_wc;
+  const double min_ratio = o_.min_inlier_ratio;
+  Frame best;
+  double best_ratio = -1;
   for (int attempt = 0; attempt < 2; ++attempt) {
     f.clear_matches();
     f.T_wc = attempt == 0 ? predicted : last_.T_wc;
     const int n = search_by_projection(f, c, scales, o_.matcher, attempt == 0 ? 1.0 : 2.0);
     if (n < 20) continue;
     const PoseResult pr = optimise_pose(f, scales, o_.pose);
+    const double ratio = double(pr.inliers) / n;
     if (std::getenv("WISP_VISION_DEBUG")) std::fprintf(stderr, "  last[%d]: n=%d inliers=%d\n", attempt, n, pr.inliers);
-    if (pr.inliers >= 30) return true;
+    if (pr.inliers < 30) continue;
+    if (ratio >= min_ratio) return true;
+    if (ratio > best_ratio) best_ratio = ratio, best = f;
+  }
+  if (best_ratio >= 0) {
+    f = std::move(best);
+    return true;
   }
   f.clear_matches();
   return false;

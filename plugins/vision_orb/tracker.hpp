@@ -30,6 +30,8 @@ struct TrackerOptions {
   int min_init_points = 100;   ///< keypoints with depth needed to start the map
   int ok_inliers = 50;         ///< tracking is ok at or above this many inliers
   int weak_inliers = 15;       ///< ... weak at or above this, lost below
+  double min_inlier_ratio = 0.6;  ///< first-pass pose accepted at once with this share of
+                                  ///< inliers among its matches (else the best attempt)
   int kf_max_frames = 30;      ///< a keyframe at least this often
   int kf_min_frames = 0;       ///< and never more often than this
   double kf_ref_ratio = 0.75;  ///< keyframe when inliers drop below this share of the

@@ -56,6 +56,13 @@ class VisionOrbSensor : public Sensor {
     s.add("depth.register", ValueType::kBool, "false", "",
           "Warp depth into the colour camera with depth.intrinsics and depth.extrinsic "
           "(for sensors whose depth is not registered to colour, e.g. 7-Scenes).");
+    s.add("depth.edge_radius_px", ValueType::kInt, "2", "px",
+          "A keypoint whose depth differs from a valid depth within this radius by more than "
+          "depth.edge_ratio × depth (a depth discontinuity) gets no depth; 0: off.")
+        .range(0, 20);
+    s.add("depth.edge_ratio", ValueType::kDouble, "0.05", "",
+          "Relative depth step within depth.edge_radius_px that marks a discontinuity.")
+        .range(0.001, 10);
     s.optional("depth.intrinsics", ValueType::kDoubleList, "px",
                "[fx, fy, cx, cy] of the depth camera (default: the colour intrinsics).");
     s.add("depth.extrinsic", ValueType::kDoubleList, "[0, 0, 0, 0, 0, 0]", "m, rad",
@@ -70,6 +77,10 @@ class VisionOrbSensor : public Sensor {
           "Tracking state is ok with at least this many map-point inliers.").range(1, 10000);
     s.add("tracking.weak_inliers", ValueType::kInt, "15", "",
           "... weak with at least this many, lost below.").range(1, 10000);
+    s.add("tracking.min_inlier_ratio", ValueType::kDouble, "0.6", "",
+          "The first pose (frame to frame) is accepted when this share of its matches are "
+          "inliers; otherwise the retry without motion, and the attempt with the best share.")
+        .range(0, 1);
     s.add("tracking.min_init_points", ValueType::kInt, "100", "",
           "Keypoints with depth needed to start the map.").range(6, 100000);
     s.add("keyframe.max_frames", ValueType::kInt, "30", "frames", "A keyframe at least this often.").range(1, 100000);
@@ -220,6 +231,8 @@ class VisionOrbSensor : public Sensor {
     o.depth.max_m = c.get_double("depth.max_m");
     o.pose.bf = o.ba.bf = c.get_double("depth.bf");
     o.depth.register_depth = c.get_bool("depth.register");
+    o.depth.edge_radius_px = static_cast<int>(c.get_int("depth.edge_radius_px"));
+    o.depth.edge_ratio = c.get_double("depth.edge_ratio");
     if (c.has("depth.intrinsics")) {
       const auto k = c.get_doubles("depth.intrinsics");
       if (k.size() != 4) c.fail("depth.intrinsics", "expected [fx, fy, cx, cy]");
@@ -235,6 +248,7 @@ class VisionOrbSensor : public Sensor {
     o.matcher.window_px = c.get_double("match.window_px");
     o.ok_inliers = static_cast<int>(c.get_int("tracking.ok_inliers"));
     o.weak_inliers = static_cast<int>(c.get_int("tracking.weak_inliers"));
+    o.min_inlier_ratio = c.get_double("tracking.min_inlier_ratio");
     o.min_init_points = static_cast<int>(c.get_int("tracking.min_init_points"));
     o.kf_max_frames = static_cast<int>(c.get_int("keyframe.max_frames"));
     o.kf_min_frames = static_cast<int>(c.get_int("keyframe.min_frames"));

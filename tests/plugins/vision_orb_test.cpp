@@ -93,12 +93,24 @@ TEST(VisionOrb, First100FramesOf7ScenesWithinTheAteBound) {
                                 out.str());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto m = nlohmann::json::parse(test::read_file(out.file("metrics.json")));
-  // Measured 0.028 m (0.011 m median) on frames 0-99.
+  // Measured 0.041 m (0.034 m median), no lost frame, on frames 0-99.
   EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.05);
   EXPECT_EQ(m["matched_poses"].get<int>(), 100);
   const auto& v = m["sensors"]["vision_orb"];
   EXPECT_GE(v["keyframes"].get<double>(), 2);
   EXPECT_GE(v["state.ok"].get<double>(), 95);
+}
+
+// The whole 600 frames (about 30 s): measured 0.0636 m, no lost frame.
+TEST(VisionOrb, All600FramesOf7ScenesWithinTheAteBoundAndNoLostFrame) {
+  WISP_REQUIRE_DATA(dir, "rgbd/7scenes");
+  test::TempDir out;
+  const auto r = test::run_wisp("run config/vision_7scenes.yaml --quiet --output " + out.str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto m = nlohmann::json::parse(test::read_file(out.file("metrics.json")));
+  EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.08);
+  EXPECT_EQ(m["matched_poses"].get<int>(), 600);
+  EXPECT_EQ(m["sensors"]["vision_orb"]["state.lost"].get<double>(), 0);
 }
 
 }  // namespace
