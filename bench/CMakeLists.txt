@@ -14,3 +14,13 @@ foreach(_src ${_benches})
     WISP_DATA_DIR="${WISP_DATA_DIR}" WISP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     WISP_BUILD_PLUGIN_DIR="${WISP_BUILD_PLUGIN_DIR}")
 endforeach()
+
+# The vision bench measures OpenCV contrib's RGB-D odometry as the peer, when it is there
+# (libopencv-contrib-dev, which libopencv-dev brings on Debian).
+if(TARGET bench_vision_7scenes)
+  find_package(OpenCV QUIET COMPONENTS core imgcodecs imgproc rgbd)
+  if(OpenCV_FOUND)
+    target_link_libraries(bench_vision_7scenes PRIVATE ${OpenCV_LIBS})
+    target_include_directories(bench_vision_7scenes PRIVATE ${OpenCV_INCLUDE_DIRS})
+  endif()
+endif()
