@@ -62,7 +62,6 @@ struct LoadedEkf {
 
 void BM_EkfRssiUpdate100Aps(benchmark::State& state) {
   LoadedEkf e;
-  const auto before = e.ekf->metrics();
   int i = 0;
   for (auto _ : state) {
     const int ap = i++ % kAps;
@@ -70,7 +69,6 @@ void BM_EkfRssiUpdate100Aps(benchmark::State& state) {
   }
   state.counters["state_size"] = e.ekf->metrics().at("state_size");
   state.counters["aps"] = e.ekf->metrics().at("landmarks");
-  (void)before;
 }
 BENCHMARK(BM_EkfRssiUpdate100Aps)->Unit(benchmark::kMicrosecond);
 

@@ -16,14 +16,12 @@
 #include "wisp/error.hpp"
 
 namespace wisp {
-namespace {
-
-// Takes the value of a flag given as "--flag value" or "--flag=value".
-bool take_value(const std::vector<std::string>& args, size_t& i, const std::string& flag,
-                std::string& value) {
+bool take_flag_value(const std::vector<std::string>& args, size_t& i, const std::string& flag,
+                     std::string& value, const std::string& command) {
   const std::string& a = args[i];
   if (a == flag) {
-    if (i + 1 >= args.size()) throw ConfigError(flag + ": expected a value after it");
+    if (i + 1 >= args.size())
+      throw ConfigError("wisp " + command + ": " + flag + ": expected a value after it");
     value = args[++i];
     return true;
   }
@@ -34,7 +32,6 @@ bool take_value(const std::vector<std::string>& args, size_t& i, const std::stri
   return false;
 }
 
-}  // namespace
 
 int run_command(const std::vector<std::string>& args, const std::string& command_line,
                 std::ostream& out, std::ostream& err) {
@@ -42,9 +39,10 @@ int run_command(const std::vector<std::string>& args, const std::string& command
   options.command_line = command_line;
   for (size_t i = 0; i < args.size(); ++i) {
     std::string v;
-    if (take_value(args, i, "--set", v)) {
+    if (take_flag_value(args, i, "--set", v, "run")) {
       options.overrides.push_back(v);
-    } else if (take_value(args, i, "--output", v) || take_value(args, i, "-o", v)) {
+    } else if (take_flag_value(args, i, "--output", v, "run") ||
+               take_flag_value(args, i, "-o", v, "run")) {
       options.output_dir = v;
     } else if (args[i] == "--quiet" || args[i] == "-q") {
       options.quiet = true;
@@ -92,7 +90,7 @@ int plugins_command(const std::vector<std::string>& args, std::ostream& out, std
     std::string v;
     if (args[i] == "--json") {
       json = true;
-    } else if (take_value(args, i, "--plugin-path", v)) {
+    } else if (take_flag_value(args, i, "--plugin-path", v, "plugins")) {
       paths.push_back(v);
     } else {
       throw ConfigError("wisp plugins: unknown argument '" + args[i] +
@@ -190,7 +188,7 @@ int config_command(const std::vector<std::string>& args, std::ostream& out, std:
     std::vector<std::string> overrides;
     for (size_t i = 1; i < args.size(); ++i) {
       std::string v;
-      if (take_value(args, i, "--set", v)) overrides.push_back(v);
+      if (take_flag_value(args, i, "--set", v, "config show")) overrides.push_back(v);
       else if (path.empty()) path = args[i];
       else throw ConfigError(std::string("wisp config show: ") + usage);
     }

@@ -7,6 +7,12 @@
 
 namespace wisp {
 
+/// Takes the value of `flag` at args[i], given as "--flag value" (advancing i) or
+/// "--flag=value"; false when args[i] is another argument. A missing value is a ConfigError
+/// naming `command` and the flag.
+bool take_flag_value(const std::vector<std::string>& args, size_t& i, const std::string& flag,
+                     std::string& value, const std::string& command);
+
 /// wisp run CONFIG [--set k=v]... [--output DIR] [--quiet]
 int run_command(const std::vector<std::string>& args, const std::string& command_line,
                 std::ostream& out, std::ostream& err);

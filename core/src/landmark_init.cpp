@@ -72,7 +72,7 @@ std::optional<LandmarkInit> initialise_landmark(const std::vector<BufferedReadin
     const double rms_sigma = std::sqrt(sum_sq / n);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(tri.covariance);
     const double dop = std::sqrt(std::max(eig.eigenvalues().maxCoeff(), 0.0)) / rms_sigma;
-    if (dop <= o.max_dop) return LandmarkInit{tri.position, false};
+    if (dop <= o.max_dop) return LandmarkInit{tri.position, false, tri.covariance};
   }
   if (!forced) return std::nullopt;
   if (tri.position.allFinite()) return LandmarkInit{tri.position, true};

@@ -115,14 +115,11 @@ FoundPlugin PluginLoader::load_file(const std::string& file) const {
 }
 
 const FoundPlugin& PluginLoader::find(const std::string& name, PluginKind kind) {
-  for (const auto& p : loaded_)
-    if (p.descriptor->name == name) {
-      if (p.descriptor->kind != kind) break;  // report below
-      return p;
-    }
   const FoundPlugin* found = nullptr;
+  for (const auto& p : loaded_)
+    if (p.descriptor->name == name) found = &p;  // a kind mismatch is reported below
   for (const PluginDescriptor* d : builtin_plugins())
-    if (d->name == name) {
+    if (!found && d->name == name) {
       loaded_.push_back({d, nullptr, "built-in"});
       found = &loaded_.back();
       break;

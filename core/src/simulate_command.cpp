@@ -1,11 +1,14 @@
 #include "simulate_command.hpp"
 
+#include "commands.hpp"
+
 #include <chrono>
 #include <filesystem>
 #include <iomanip>
 #include <map>
 #include <ostream>
 
+#include "commands.hpp"
 #include "loader.hpp"
 #include "runtime.hpp"
 #include "wisp/error.hpp"
@@ -24,16 +27,7 @@ constexpr const char* kUsage =
 
 bool take_value(const std::vector<std::string>& args, size_t& i, const std::string& flag,
                 std::string& value) {
-  if (args[i] == flag) {
-    if (i + 1 >= args.size()) throw ConfigError("wisp simulate: " + flag + ": expected a value");
-    value = args[++i];
-    return true;
-  }
-  if (args[i].rfind(flag + "=", 0) == 0) {
-    value = args[i].substr(flag.size() + 1);
-    return true;
-  }
-  return false;
+  return take_flag_value(args, i, flag, value, "simulate");
 }
 
 ConfigNode scalar(const std::string& text) {

@@ -9,8 +9,6 @@
 
 namespace wisp {
 
-void throw_data_error(const std::string& message) { throw DataError(message); }
-
 TextReader::TextReader(std::string path) : path_(std::move(path)) {
   in_.open(path_, std::ios::binary);
   if (!in_) throw DataError(path_ + ": cannot open data file: " + std::strerror(errno));

@@ -16,7 +16,6 @@
 #include "wisp/residuals/range.hpp"
 #include "wisp/residuals/rssi.hpp"
 #include "wisp/residuals/whitening.hpp"
-#include "wisp/trilateration.hpp"
 
 namespace wisp::ekf {
 namespace {
@@ -261,7 +260,7 @@ class EkfEstimator : public Estimator {
     Landmark& lm = landmarks_[m.landmark_id];
     ++lm.observations;
     if (lm.index < 0) {
-      buffer(lm, m.landmark_id, m.range_m, m.sigma_m, false);
+      buffer(lm, m.range_m, m.sigma_m, false);
       return;
     }
     const RangeResidual<2> f(m.range_m, m.sigma_m);
@@ -280,7 +279,7 @@ class EkfEstimator : public Estimator {
     ++lm.observations;
     const double rssi = prefilter_on_ ? prefilter_.filter(m.ap_id, m.rssi_dbm) : m.rssi_dbm;
     if (lm.index < 0) {
-      buffer(lm, m.ap_id, rssi, m.sigma_db, true);
+      buffer(lm, rssi, m.sigma_db, true);
       return;
     }
     const RssiResidual<2> f(rssi, m.sigma_db, model_.d0_m, min_distance_, height_);
@@ -314,35 +313,19 @@ class EkfEstimator : public Estimator {
 
   // Buffers a reading of an unknown landmark, and adds the landmark to the state once the
   // readings fix it by trilateration (the trilateration covariance grows the state).
-  void buffer(Landmark& lm, const std::string& id, double value, double sigma, bool rssi) {
+  void buffer(Landmark& lm, double value, double sigma, bool rssi) {
     const Pose2 robot = filter_.robot();
     lm.pending.push_back({Eigen::Vector3d(robot.x, robot.y, 0.0), value, sigma});
     const auto init = initialise_landmark(lm.pending, rssi, init_);
     if (!init) return;
-    std::vector<Eigen::Vector3d> anchors;
-    std::vector<double> ranges, sigmas;
-    for (const auto& r : lm.pending) {
-      double range = r.value, s = r.sigma;
-      if (rssi) rssi_to_range(r.value, r.sigma, init_, &range, &s);
-      anchors.push_back(r.position);
-      ranges.push_back(range);
-      sigmas.push_back(s);
-    }
-    const TrilaterationResult tri = trilaterate(anchors, ranges, sigmas, 2);
-    Eigen::Matrix2d cov = tri.ok ? Eigen::Matrix2d(tri.covariance.topLeftCorner<2, 2>())
-                                 : Eigen::Matrix2d::Identity() * 4.0;
-    // The landmark is placed at an offset o from the robot, in the robot's frame:
-    // l = p + R(θ)·o. Its error then follows the robot's position and heading (the lever arm),
-    // and given the robot it has the trilateration's covariance.
+    const Eigen::Matrix2d cov = init->forced ? Eigen::Matrix2d(Eigen::Matrix2d::Identity() * 4.0)
+                                             : Eigen::Matrix2d(init->covariance.topLeftCorner<2, 2>());
     const int m = rssi && estimate_p0_ ? 3 : 2;
-    const double c = std::cos(robot.theta), s = std::sin(robot.theta);
     const Eigen::Vector2d offset_world = init->position.head<2>() - Eigen::Vector2d(robot.x, robot.y);
     Eigen::MatrixXd g = Eigen::MatrixXd::Zero(m, 3);
     g(0, 0) = g(1, 1) = 1.0;
     g(0, 2) = -offset_world.y();  // ∂(R(θ)·o)/∂θ = [-s -c; c -s]·o = perp(R·o)
     g(1, 2) = offset_world.x();
-    (void)c;
-    (void)s;
     Eigen::VectorXd value_vec(m);
     Eigen::MatrixXd cov_self = Eigen::MatrixXd::Zero(m, m);
     value_vec.head<2>() = init->position.head<2>();
@@ -354,7 +337,6 @@ class EkfEstimator : public Estimator {
     lm.index = filter_.augment(value_vec, g, cov_self);
     lm.pending.clear();
     ++counts_[std::string("landmarks_initialised.") + (rssi ? "rssi" : "range")];
-    (void)id;
   }
 
   double sigma0_xy_, sigma0_th_, q_xy_, q_th_;

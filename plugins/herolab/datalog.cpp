@@ -41,7 +41,7 @@ std::vector<DatalogRow> read_datalog(const std::string& path) {
   TextReader reader(path);
   std::string line;
   if (!reader.next(line))
-    throw_data_error(path + ": empty file, expected a herolab datalog header 'temp_step ...'");
+    throw DataError(path + ": empty file, expected a herolab datalog header 'temp_step ...'");
   const auto header = split_whitespace(line);
   if (header.empty() || header[0] != "temp_step")
     reader.fail("expected the header line 'temp_step temp_sec temp_nsec ...', found '" +

@@ -19,7 +19,7 @@ std::string antenna_id(int64_t antenna) { return "herolab:ant" + std::to_string(
 
 }  // namespace
 
-class HerolabSource : public Source {
+class HerolabSource : public PrecomputedSource {
  public:
   static Schema schema() {
     Schema s;
@@ -87,11 +87,6 @@ class HerolabSource : public Source {
     if (odom_enabled_) s.push_back({odom_, payload_index_of<OdometrySample>(), 0});
     return s;
   }
-  std::optional<Sample> next() override {
-    if (next_ >= samples_.size()) return std::nullopt;
-    return std::move(samples_[next_++]);
-  }
-  std::optional<size_t> size_hint() const override { return samples_.size(); }
 
   /// The one access point, once per antenna id yielded, at (9, 0, 0).
   std::vector<LandmarkEstimate> groundtruth_landmarks() const override {
@@ -184,8 +179,6 @@ class HerolabSource : public Source {
   double scale_ = 0, offset_ = 0, noise_trans_ = 0, noise_rot_ = 0, noise_rot_m_ = 0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
-  std::vector<Sample> samples_;
-  size_t next_ = 0;
   WifiScanCounts counts_;
   size_t rows_ = 0, scans_ = 0, empty_ = 0, not_heard_ = 0;
   double duration_s_ = 0, path_length_m_ = 0;

@@ -22,14 +22,14 @@ namespace {
 std::vector<std::string> list_walks(const std::string& folder) {
   std::error_code ec;
   if (!fs::is_directory(folder, ec))
-    throw_data_error(folder + ": expected a folder of ILC path files (*.txt), found " +
+    throw DataError(folder + ": expected a folder of ILC path files (*.txt), found " +
                     (fs::exists(folder, ec) ? "a file" : "nothing"));
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(folder))
     if (e.is_regular_file() && e.path().extension() == ".txt")
       files.push_back(e.path().filename().string());
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw_data_error(folder + ": no path files (*.txt) in the folder");
+  if (files.empty()) throw DataError(folder + ": no path files (*.txt) in the folder");
   return files;
 }
 
@@ -48,7 +48,7 @@ bool read_floor_size(const std::string& path, double& width, double& height) {
     return true;
   };
   if (!number("width", width) || !number("height", height))
-    throw_data_error(path + ": expected {\"map_info\": {\"height\": H, \"width\": W}}");
+    throw DataError(path + ": expected {\"map_info\": {\"height\": H, \"width\": W}}");
   return true;
 }
 
@@ -162,7 +162,7 @@ class IlcSource : public PrecomputedSource {
     const bool given = config.has("floor_info");
     const std::string path = given ? config.get_path("floor_info")
                                    : (fs::path(folder).parent_path() / "floor_info.json").string();
-    if (given && !fs::exists(path)) throw_data_error(path + ": cannot open floor_info file");
+    if (given && !fs::exists(path)) throw DataError(path + ": cannot open floor_info file");
     double w = 0, h = 0;
     if (read_floor_size(path, w, h)) {
       metrics_["floor_width_m"] = w;

@@ -45,7 +45,7 @@ class Parser {
         ++out_.ignored_lines;
       }
     }
-    if (!any) throw_data_error(reader_.path() + ": empty file, expected an ILC path file");
+    if (!any) throw DataError(reader_.path() + ": empty file, expected an ILC path file");
     flush();
     return std::move(out_);
   }

@@ -8,7 +8,7 @@
 #include <optional>
 #include <regex>
 
-#include "image_files.hpp"
+#include "wisp/opencv_images.hpp"
 #include "wisp/source.hpp"
 #include "wisp/text_reader.hpp"
 
@@ -43,7 +43,7 @@ Eigen::MatrixXd read_matrix(const std::string& path, int rows, int cols) {
     ++r;
   }
   if (r < rows)
-    throw_data_error(path + ": expected " + std::to_string(rows) + " rows of numbers, found " +
+    throw DataError(path + ": expected " + std::to_string(rows) + " rows of numbers, found " +
                      std::to_string(r));
   return m;
 }
@@ -55,7 +55,7 @@ Pose3 read_pose(const std::string& path) {
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   R = svd.matrixU() * svd.matrixV().transpose();
   if (R.determinant() < 0 || !m.allFinite() || std::abs(m(3, 3) - 1) > 1e-6)
-    throw_data_error(path + ": expected a rigid 4x4 camera-to-world transform");
+    throw DataError(path + ": expected a rigid 4x4 camera-to-world transform");
   return {m.block<3, 1>(0, 3), Eigen::Quaterniond(R)};
 }
 
@@ -110,12 +110,12 @@ class SevenScenesSource : public Source {
         groundtruth_(c.get_bool("groundtruth")) {
     std::error_code ec;
     if (!fs::is_directory(dir_, ec))
-      throw_data_error(dir_ + ": expected a 7-Scenes sequence folder, found " +
+      throw DataError(dir_ + ": expected a 7-Scenes sequence folder, found " +
                        (fs::exists(dir_, ec) ? "a file" : "nothing"));
     last_ = c.get_int("last");
     if (last_ < 0) last_ = last_frame(dir_, next_);
     if (last_ < next_)
-      throw_data_error(dir_ + ": no frames from index " + std::to_string(next_) +
+      throw DataError(dir_ + ": no frames from index " + std::to_string(next_) +
                        " (expected frame-NNNNNN.color.jpg files)");
     if (c.has("intrinsics")) {
       const auto k = c.get_doubles("intrinsics");
@@ -126,7 +126,7 @@ class SevenScenesSource : public Source {
       const Eigen::MatrixXd K = read_matrix((fs::path(dir_) / "camera-intrinsics.txt").string(), 3, 3);
       intr_.fx = K(0, 0), intr_.fy = K(1, 1), intr_.cx = K(0, 2), intr_.cy = K(1, 2);
       if (!(intr_.fx > 0 && intr_.fy > 0))
-        throw_data_error(dir_ + "/camera-intrinsics.txt: expected positive focal lengths");
+        throw DataError(dir_ + "/camera-intrinsics.txt: expected positive focal lengths");
     }
   }
 
@@ -154,8 +154,8 @@ class SevenScenesSource : public Source {
       const std::string png = frame_file(dir_, next_, "color.png");
       if (fs::exists(png)) color = png;
     }
-    f.color = read_color(color, rgb_);
-    f.depth = read_depth(frame_file(dir_, next_, "depth.png"), unit_m_, f.color.width,
+    f.color = opencv::read_color(color, rgb_);
+    f.depth = opencv::read_depth(frame_file(dir_, next_, "depth.png"), unit_m_, f.color.width,
                          f.color.height);
     f.intrinsics = intr_;
     f.intrinsics.width = f.color.width;

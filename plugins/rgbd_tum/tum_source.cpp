@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "image_files.hpp"
+#include "wisp/opencv_images.hpp"
 #include "wisp/source.hpp"
 #include "wisp/text_reader.hpp"
 
@@ -178,7 +178,7 @@ class TumSource : public Source {
         groundtruth_(c.get_bool("groundtruth")) {
     std::error_code ec;
     if (!fs::is_directory(dir_, ec))
-      throw_data_error(dir_ + ": expected a TUM RGB-D sequence folder, found " +
+      throw DataError(dir_ + ": expected a TUM RGB-D sequence folder, found " +
                        (fs::exists(dir_, ec) ? "a file" : "nothing"));
     const std::string camera = c.get_string("camera");
     for (const Preset& p : kPresets)
@@ -196,7 +196,7 @@ class TumSource : public Source {
     const int64_t n = static_cast<int64_t>(pairs.size());
     if (last < 0 || last >= n) last = n - 1;
     if (first > last)
-      throw_data_error(dir_ + ": no frames from index " + std::to_string(first) + " (" +
+      throw DataError(dir_ + ": no frames from index " + std::to_string(first) + " (" +
                        std::to_string(n) + " colour images have a depth image within max_dt_s " +
                        "of " + std::to_string(rgb_list_.size()) + " in rgb.txt)");
     pairs_.assign(pairs.begin() + first, pairs.begin() + last + 1);
@@ -233,8 +233,8 @@ class TumSource : public Source {
       return Sample{t, "groundtruth", GroundTruthSample{*poses_[next_]}};
     }
     RgbdFrame f;
-    f.color = read_color(file(rgb_list_[i].file), rgb_);
-    f.depth = read_depth(file(depth_list_[j].file), unit_m_, f.color.width, f.color.height);
+    f.color = opencv::read_color(file(rgb_list_[i].file), rgb_);
+    f.depth = opencv::read_depth(file(depth_list_[j].file), unit_m_, f.color.width, f.color.height);
     f.intrinsics = intr_;
     f.intrinsics.width = f.color.width;
     f.intrinsics.height = f.color.height;

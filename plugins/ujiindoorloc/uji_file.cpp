@@ -20,7 +20,7 @@ struct Columns {
 Columns read_header(TextReader& reader) {
   std::string line;
   if (!reader.next(line))
-    throw_data_error(reader.path() +
+    throw DataError(reader.path() +
                     ": empty file, expected a UJIIndoorLoc CSV header (WAP001,...,LONGITUDE,...)");
   Columns c;
   for (std::string_view f : split_fields(line, ',')) {

@@ -27,7 +27,7 @@ Columns read_header(TextReader& reader, std::string& line) {
       break;
     }
   if (!found)
-    throw_data_error(reader.path() + ": empty file, expected the header line "
+    throw DataError(reader.path() + ": empty file, expected the header line "
                                     "'t,bssid,rssi_dbm,freq_mhz'");
   Columns c;
   const auto names = split_fields(line, ',');
@@ -116,7 +116,7 @@ Trajectory read_tum(const std::string& path) {
                          std::to_string(out.back().t) + " s");
     out.push_back({v[0], Pose3(Eigen::Vector3d(v[1], v[2], v[3]), q)});
   }
-  if (out.empty()) throw_data_error(path + ": empty file, expected TUM lines 't tx ty tz qx qy qz qw'");
+  if (out.empty()) throw DataError(path + ": empty file, expected TUM lines 't tx ty tz qx qy qz qw'");
   return out;
 }
 

@@ -35,7 +35,7 @@ PoseFix fix_at(double t, double x, double y, double sigma) {
 // Position fixes with a random-walk motion model are linear-Gaussian: the EKF must be the
 // Kalman filter, computed here from the textbook equations.
 TEST(EkfLinear, PositionFixesWithRandomWalkEqualTheKalmanFilter) {
-  const double q = 0.3, r = 0.8, sigma0 = 2.0;
+  const double q = 0.3, r = 0.8;
   std::ostringstream yaml;
   yaml << "process_noise: {sigma_xy_m: " << q << ", sigma_theta_rad: 0.01}\n"
        << "gate_probability: 1\n";
@@ -46,7 +46,6 @@ TEST(EkfLinear, PositionFixesWithRandomWalkEqualTheKalmanFilter) {
   ekf.est->add(fix_at(0.0, 1.0, -1.0, r));
   Eigen::Vector2d x(1.0, -1.0);
   Eigen::Matrix2d P = Eigen::Matrix2d::Identity() * r * r;
-  (void)sigma0;
   for (int k = 1; k <= 40; ++k) {
     const double t = 0.5 * k;
     const Eigen::Vector2d z(1.0 + 0.1 * k + r * n(rng), -1.0 + 0.05 * k + r * n(rng));

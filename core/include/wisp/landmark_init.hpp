@@ -36,6 +36,8 @@ struct BufferedReading {
 struct LandmarkInit {
   Eigen::Vector3d position;
   bool forced = false;  ///< geometry never became good enough; best-effort position
+  /// Trilateration covariance of the position (anchors taken as exact); valid when !forced.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };
 
 /// The distance in the landmark's dimension (horizontal in 2-D) at which the path-loss model

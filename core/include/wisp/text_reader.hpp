@@ -9,12 +9,9 @@
 #include <string_view>
 #include <vector>
 
-namespace wisp {
+#include "wisp/error.hpp"
 
-/// Throws DataError(message). Plugins raise data errors through this, not with `throw`: an
-/// exception object made in a plugin has its vtable in the plugin's library, which may be
-/// unloaded before the `wisp` command catches the error; one made in core outlives it.
-[[noreturn]] void throw_data_error(const std::string& message);
+namespace wisp {
 
 /// Reads a text file one line at a time and remembers where it is, so a reader can say
 /// "data.csv:17: column 3 (rssi_dbm): expected a number, found 'abc'".

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "commands.hpp"
 #include "runtime.hpp"
 #include "wisp/error.hpp"
 
@@ -141,28 +142,31 @@ int compare_command(const std::vector<std::string>& args, std::ostream& out, std
   int jobs = -1;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&](const std::string& flag) {
-      if (i + 1 >= args.size()) throw ConfigError("wisp compare: " + flag + " expects a value");
-      return args[++i];
-    };
-    if (a == "--set") overrides.push_back(value(a));
-    else if (a.rfind("--set=", 0) == 0) overrides.push_back(a.substr(6));
-    else if (a == "--output" || a == "-o") output = value(a);
-    else if (a == "--jobs" || a == "-j") {
-      const std::string v = value(a);
+    std::string v;
+    if (take_flag_value(args, i, "--set", v, "compare")) {
+      overrides.push_back(v);
+    } else if (take_flag_value(args, i, "--output", v, "compare") ||
+               take_flag_value(args, i, "-o", v, "compare")) {
+      output = v;
+    } else if (take_flag_value(args, i, "--jobs", v, "compare") ||
+               take_flag_value(args, i, "-j", v, "compare")) {
       try {
         jobs = std::stoi(v);
       } catch (const std::exception&) {
         throw ConfigError("wisp compare: --jobs expects a number, found '" + v + "'");
       }
-    } else if (a == "--quiet" || a == "-q") quiet = true;
-    else if (a == "-h" || a == "--help") {
+    } else if (a == "--quiet" || a == "-q") {
+      quiet = true;
+    } else if (a == "-h" || a == "--help") {
       out << "usage: wisp compare CONFIG [--set key=value]... [--output DIR] [--jobs N] [--quiet]\n";
       return kExitOk;
     } else if (!a.empty() && a[0] == '-') {
       throw ConfigError("wisp compare: unknown option '" + a + "'");
-    } else if (path.empty()) path = a;
-    else throw ConfigError("wisp compare: one CONFIG expected, found a second: '" + a + "'");
+    } else if (path.empty()) {
+      path = a;
+    } else {
+      throw ConfigError("wisp compare: one CONFIG expected, found a second: '" + a + "'");
+    }
   }
   if (path.empty()) throw ConfigError("wisp compare: expected a compare CONFIG file");
   CompareSpec spec = load_compare_spec(path, overrides);
