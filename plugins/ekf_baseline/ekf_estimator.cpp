@@ -10,6 +10,7 @@
 
 #include "ekf_filter.hpp"
 #include "rssi_prefilter.hpp"
+#include "wisp/error.hpp"
 #include "wisp/estimator.hpp"
 #include "wisp/landmark_init.hpp"
 #include "wisp/residuals/pose_fix2.hpp"
@@ -96,6 +97,14 @@ class EkfEstimator : public Estimator {
     s.add("prefilter.slack_m", ValueType::kDouble, "1", "m",
           "Allowance added to the distance driven, for the model's own error.")
         .range(0, 1e6);
+    s.add("map.landmarks", ValueType::kList, "[]", "m",
+          "Known landmarks (localisation on a given map): a list of {id, position: [x, y], "
+          "p0_dbm (optional, APs)}; their readings update the robot from the start, never "
+          "buffered or trilaterated.");
+    s.add("map.sigma_m", ValueType::kDouble, "0", "m",
+          "Standard deviation of the known landmarks' positions: 0 holds them fixed (not in "
+          "the state); > 0 puts them in the state with this prior, uncorrelated with the robot.")
+        .range(0, 1e6);
     return s;
   }
 
@@ -124,15 +133,22 @@ class EkfEstimator : public Estimator {
     init_.min_distance_m = min_distance_;
     init_.height_m = height_;
     prefilter_ = RssiPrefilter(model_, c.get_double("prefilter.slack_m"));
+    read_known_landmarks(c);
   }
 
   void add(const Measurement& m) override {
     std::visit([this](const auto& v) { on(v); }, m);
   }
 
+  // One trajectory entry per time: the filter's pose after every measurement of that time (a
+  // scan right after the odometry of its time updates the entry the odometry made).
   void update() override {
-    if (started_ && (trajectory_.empty() || t_ > trajectory_.back().t))
-      trajectory_.push_back({t_, Pose3::from_pose2(filter_.robot())});
+    if (!started_) return;
+    const StampedPose now{t_, Pose3::from_pose2(filter_.robot())};
+    if (!trajectory_.empty() && t_ <= trajectory_.back().t)
+      trajectory_.back().pose = now.pose;
+    else
+      trajectory_.push_back(now);
   }
 
   std::optional<StampedPose> latest_pose() const override {
@@ -155,16 +171,25 @@ class EkfEstimator : public Estimator {
   std::vector<LandmarkEstimate> landmarks() const override {
     std::vector<LandmarkEstimate> out;
     for (const auto& [id, lm] : landmarks_) {
-      if (lm.index < 0) continue;
+      if (lm.index < 0 && !lm.fixed) continue;
       LandmarkEstimate e;
       e.id = id;
-      const int i = lm.index;
-      e.position = Eigen::Vector3d(filter_.x()(i), filter_.x()(i + 1), lm.rssi ? height_ : 0.0);
       e.covariance.setZero();
-      e.covariance.topLeftCorner<2, 2>() = filter_.P().block<2, 2>(i, i);
-      if (lm.rssi) {
-        e.p0_dbm = estimate_p0_ ? filter_.x()(i + 2) : model_.p0_dbm;
-        e.eta = model_.eta;
+      if (lm.fixed) {
+        e.position = Eigen::Vector3d(lm.position.x(), lm.position.y(), lm.rssi ? height_ : 0.0);
+        if (lm.rssi) {
+          e.p0_dbm = lm.p0_dbm;
+          e.eta = model_.eta;
+        }
+      } else {
+        const int i = lm.index;
+        e.position =
+            Eigen::Vector3d(filter_.x()(i), filter_.x()(i + 1), lm.rssi ? height_ : 0.0);
+        e.covariance.topLeftCorner<2, 2>() = filter_.P().block<2, 2>(i, i);
+        if (lm.rssi) {
+          e.p0_dbm = estimate_p0_ && lm.has_p0_state ? filter_.x()(i + 2) : lm.p0_dbm;
+          e.eta = model_.eta;
+        }
       }
       e.observations = lm.observations;
       out.push_back(e);
@@ -185,9 +210,22 @@ class EkfEstimator : public Estimator {
               {"predictions", static_cast<double>(predictions_)},
               {"prefilter_clamped", static_cast<double>(prefilter_.clamped())},
               {"loop_closures_ignored", static_cast<double>(loops_ignored_)}};
-    size_t initialised = 0;
-    for (const auto& [id, lm] : landmarks_) initialised += lm.index >= 0;
+    size_t initialised = 0, fixed = 0;
+    for (const auto& [id, lm] : landmarks_) {
+      initialised += lm.index >= 0 || lm.fixed;
+      fixed += lm.fixed;
+    }
     m["landmarks"] = static_cast<double>(initialised);
+    m["landmarks_fixed"] = static_cast<double>(fixed);
+    // The robot's current marginal covariance [x, y, θ] (m², m·rad, rad²): what a consistency
+    // check (NEES) needs; in metrics.json it is the one at the end of the run.
+    if (started_) {
+      const Eigen::Matrix3d& P = filter_.P().topLeftCorner<3, 3>();
+      const char* names[3] = {"x", "y", "theta"};
+      for (int r = 0; r < 3; ++r)
+        for (int c2 = r; c2 < 3; ++c2)
+          m[std::string("robot_cov.") + names[r] + "_" + names[c2]] = P(r, c2);
+    }
     m["landmarks_pending"] = static_cast<double>(landmarks_.size() - initialised);
     for (const auto& [key, n] : counts_) m[key] = static_cast<double>(n);
     return m;
@@ -195,16 +233,61 @@ class EkfEstimator : public Estimator {
 
  private:
   struct Landmark {
-    int index = -1;  // first state index, -1 while buffering
+    int index = -1;  // first state index, -1 while buffering (and for a fixed known landmark)
     bool rssi = false;
+    bool fixed = false;          // known and held fixed: not in the state
+    bool has_p0_state = false;   // its block carries P(d0)
+    Eigen::Vector2d position = Eigen::Vector2d::Zero();  // fixed landmarks only
+    double p0_dbm = 0;           // P(d0) when not in the state
     int observations = 0;
     std::vector<BufferedReading> pending;
   };
+
+  // map.landmarks: known landmarks, fixed (map.sigma_m 0) or in the state with that prior.
+  void read_known_landmarks(const Config& c) {
+    known_sigma_ = c.get_double("map.sigma_m");
+    for (const Config& item : c.items("map.landmarks")) {
+      const ConfigNode* n = item.node();
+      if (!n || !n->is_map())
+        throw ConfigError(item.where().str() + ": " + item.path() +
+                          ": expected a map {id: ..., position: [x, y], p0_dbm: ...}");
+      for (const auto& [key, value] : n->entries)
+        if (key != "id" && key != "position" && key != "p0_dbm")
+          throw ConfigError(value.location.str() + ": " + item.path() + "." + key +
+                            ": unknown key; a known landmark has id, position and p0_dbm");
+      if (!item.has("id")) item.fail("id", "missing: every known landmark needs an id");
+      if (!item.has("position")) item.fail("position", "missing: expected [x, y] in metres");
+      const std::string id = item.get_string("id");
+      const std::vector<double> p = item.get_doubles("position");
+      if (p.size() != 2 || !std::isfinite(p[0]) || !std::isfinite(p[1]))
+        item.fail("position", "expected [x, y] (two finite numbers), found " +
+                                  std::to_string(p.size()) + " numbers");
+      if (landmarks_.count(id)) item.fail("id", "landmark '" + id + "' is listed twice");
+      Landmark& lm = landmarks_[id];
+      lm.p0_dbm = item.has("p0_dbm") ? item.get_double("p0_dbm") : model_.p0_dbm;
+      lm.position = Eigen::Vector2d(p[0], p[1]);
+      lm.fixed = true;  // until start(): then in the state when map.sigma_m > 0
+    }
+  }
+
+  // Known landmarks with a position prior enter the state once the robot exists.
+  void add_known_to_state() {
+    if (!(known_sigma_ > 0)) return;
+    for (auto& [id, lm] : landmarks_) {
+      if (!lm.fixed) continue;
+      Eigen::VectorXd value = lm.position;
+      const Eigen::MatrixXd g = Eigen::MatrixXd::Zero(2, 3);
+      const Eigen::MatrixXd cov = Eigen::MatrixXd::Identity(2, 2) * known_sigma_ * known_sigma_;
+      lm.index = filter_.augment(value, g, cov);
+      lm.fixed = false;
+    }
+  }
 
   void start(double t, const Pose2& pose, double sxy, double sth) {
     filter_.reset(pose, sxy, sth);
     t_ = t;
     started_ = true;
+    add_known_to_state();
   }
 
   // Without odometry the robot moves by a random walk between measurements.
@@ -259,11 +342,21 @@ class EkfEstimator : public Estimator {
     advance(m.t);
     Landmark& lm = landmarks_[m.landmark_id];
     ++lm.observations;
+    const RangeResidual<2> f(m.range_m, m.sigma_m);
+    if (lm.fixed) {
+      Eigen::Matrix<double, 5, 1> local;
+      local << filter_.x().head<3>(), lm.position;
+      Eigen::VectorXd r;
+      Eigen::MatrixXd J;
+      linearise<5, 1>(local, [&](const auto* v, auto* out) { f(v, v + 3, out); }, &r, &J);
+      const Eigen::MatrixXd Jr = J.leftCols(3);
+      count("range", filter_.update(r, Jr, {0, 1, 2}, gate(1)));
+      return;
+    }
     if (lm.index < 0) {
       buffer(lm, m.range_m, m.sigma_m, false);
       return;
     }
-    const RangeResidual<2> f(m.range_m, m.sigma_m);
     Eigen::Matrix<double, 5, 1> local;
     local << filter_.x().head<3>(), filter_.x().segment<2>(lm.index);
     Eigen::VectorXd r;
@@ -278,35 +371,44 @@ class EkfEstimator : public Estimator {
     lm.rssi = true;
     ++lm.observations;
     const double rssi = prefilter_on_ ? prefilter_.filter(m.ap_id, m.rssi_dbm) : m.rssi_dbm;
+    const RssiResidual<2> f(rssi, m.sigma_db, model_.d0_m, min_distance_, height_);
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    if (lm.fixed || (lm.index >= 0 && !lm.has_p0_state)) {
+      // P(d0) held at its value: the AP's own (known map) or the global model's.
+      const bool in_state = !lm.fixed;
+      Eigen::Matrix<double, 5, 1> local;
+      local << filter_.x().head<3>(),
+          in_state ? Eigen::Vector2d(filter_.x().segment<2>(lm.index)) : lm.position;
+      linearise<5, 1>(local, [&](const auto* v, auto* out) {
+        using T = std::decay_t<decltype(v[0])>;
+        const T pl[2] = {T(lm.p0_dbm), T(model_.eta)};
+        f(v, v + 3, pl, out);
+      }, &r, &J);
+      if (in_state) {
+        count("rssi", filter_.update(r, J, {0, 1, 2, lm.index, lm.index + 1}, gate(1)));
+      } else {
+        const Eigen::MatrixXd Jr = J.leftCols(3);
+        count("rssi", filter_.update(r, Jr, {0, 1, 2}, gate(1)));
+      }
+      return;
+    }
     if (lm.index < 0) {
       buffer(lm, rssi, m.sigma_db, true);
       return;
     }
-    const RssiResidual<2> f(rssi, m.sigma_db, model_.d0_m, min_distance_, height_);
-    Eigen::VectorXd r;
-    Eigen::MatrixXd J;
+    // P(d0) in the state: [x y θ | l.x l.y P(d0) | η (constant)].
     const int i = lm.index;
-    if (estimate_p0_) {
-      Eigen::Matrix<double, 7, 1> local;
-      local << filter_.x().head<3>(), filter_.x().segment<3>(i), model_.eta;
-      linearise<7, 1>(local, [&](const auto* v, auto* out) {
-        using T = std::decay_t<decltype(v[0])>;
-        const T pl[2] = {v[5], v[6]};
-        f(v, v + 3, pl, out);
-      }, &r, &J);
-      // η is a constant: drop its column.
-      const Eigen::MatrixXd Jk = J.leftCols(6);
-      count("rssi", filter_.update(r, Jk, {0, 1, 2, i, i + 1, i + 2}, gate(1)));
-    } else {
-      Eigen::Matrix<double, 5, 1> local;
-      local << filter_.x().head<3>(), filter_.x().segment<2>(i);
-      linearise<5, 1>(local, [&](const auto* v, auto* out) {
-        using T = std::decay_t<decltype(v[0])>;
-        const T pl[2] = {T(model_.p0_dbm), T(model_.eta)};
-        f(v, v + 3, pl, out);
-      }, &r, &J);
-      count("rssi", filter_.update(r, J, {0, 1, 2, i, i + 1}, gate(1)));
-    }
+    Eigen::Matrix<double, 7, 1> local;
+    local << filter_.x().head<3>(), filter_.x().segment<3>(i), model_.eta;
+    linearise<7, 1>(local, [&](const auto* v, auto* out) {
+      using T = std::decay_t<decltype(v[0])>;
+      const T pl[2] = {v[5], v[6]};
+      f(v, v + 3, pl, out);
+    }, &r, &J);
+    // η is a constant: drop its column.
+    const Eigen::MatrixXd Jk = J.leftCols(6);
+    count("rssi", filter_.update(r, Jk, {0, 1, 2, i, i + 1, i + 2}, gate(1)));
   }
 
   void on(const LoopClosure&) { ++loops_ignored_; }
@@ -335,6 +437,8 @@ class EkfEstimator : public Estimator {
       cov_self(2, 2) = p0_sigma_ * p0_sigma_;
     }
     lm.index = filter_.augment(value_vec, g, cov_self);
+    lm.has_p0_state = m == 3;
+    lm.p0_dbm = model_.p0_dbm;
     lm.pending.clear();
     ++counts_[std::string("landmarks_initialised.") + (rssi ? "rssi" : "range")];
   }
@@ -347,6 +451,7 @@ class EkfEstimator : public Estimator {
   PathLoss model_;
   double min_distance_ = 0.5, height_ = 0;
   LandmarkInitOptions init_;
+  double known_sigma_ = 0;
 
   Filter filter_;
   bool started_ = false, has_odometry_ = false;

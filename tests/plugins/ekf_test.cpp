@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "loader.hpp"
+#include "wisp/error.hpp"
 #include "wisp/estimator.hpp"
 
 namespace wisp {
@@ -116,6 +117,60 @@ TEST(EkfRobustness, DegenerateAndHostileInputNeverGivesNaN) {
   EXPECT_TRUE(pose->pose.t.allFinite());
   const Metrics metrics = ekf.est->metrics();
   EXPECT_EQ(metrics.at("updates.pose_fix.failed"), 1.0);
+}
+
+// Known landmarks (map.landmarks): ranges to three fixed beacons locate a robot that starts
+// with a wide prior; held fixed they stay exactly where given, with a prior they move little.
+TEST(EkfKnownMap, RangesToKnownBeaconsLocateTheRobot) {
+  const std::string map =
+      "map:\n  landmarks:\n"
+      "    - {id: a, position: [0, 5]}\n"
+      "    - {id: b, position: [6, -2]}\n"
+      "    - {id: c, position: [-4, -3]}\n";
+  for (const double sigma : {0.0, 0.05}) {
+    SCOPED_TRACE("map.sigma_m " + std::to_string(sigma));
+    std::ostringstream yaml;
+    yaml << "initial: {sigma_xy_m: 3, sigma_theta_rad: 0.01}\nprocess_noise: {sigma_xy_m: 0.001}\n"
+         << map << "  sigma_m: " << sigma << "\n";
+    Ekf ekf(yaml.str());
+    const Eigen::Vector2d truth(1.0, 0.5);  // the filter starts at the origin
+    const std::vector<std::pair<std::string, Eigen::Vector2d>> beacons{
+        {"a", {0, 5}}, {"b", {6, -2}}, {"c", {-4, -3}}};
+    for (int k = 0; k < 30; ++k)
+      for (const auto& [id, p] : beacons) ekf.est->add(Range{0.1 * k, id, (p - truth).norm(), 0.05});
+    ekf.est->update();
+    const auto pose = ekf.est->latest_pose();
+    ASSERT_TRUE(pose);
+    EXPECT_NEAR(pose->pose.t.x(), truth.x(), 0.02);
+    EXPECT_NEAR(pose->pose.t.y(), truth.y(), 0.02);
+    const auto lms = ekf.est->landmarks();
+    ASSERT_EQ(lms.size(), 3u);
+    EXPECT_EQ(lms[0].id, "a");
+    EXPECT_NEAR(lms[0].position.y(), 5.0, sigma > 0 ? 0.1 : 0.0);
+    const Metrics m = ekf.est->metrics();
+    EXPECT_EQ(m.at("landmarks"), 3.0);
+    EXPECT_EQ(m.at("landmarks_fixed"), sigma > 0 ? 0.0 : 3.0);
+    EXPECT_EQ(m.at("updates.range.applied"), 90.0);
+    EXPECT_LT(m.at("robot_cov.x_x"), 0.01);
+  }
+}
+
+TEST(EkfKnownMap, MalformedLandmarkIsAConfigErrorAtItsKey) {
+  try {
+    Ekf ekf("map:\n  landmarks:\n    - {id: a, position: [1, 2, 3]}\n");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("ekf_test.yaml:3"), std::string::npos) << what;
+    EXPECT_NE(what.find("position"), std::string::npos) << what;
+    EXPECT_NE(what.find("expected [x, y]"), std::string::npos) << what;
+  }
+  try {
+    Ekf ekf("map:\n  landmarks:\n    - {id: a, positon: [1, 2]}\n");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("positon: unknown key"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
