@@ -8,6 +8,7 @@
 #include <regex>
 #include <sstream>
 
+#include "odometry_emulation.hpp"
 #include "path_file.hpp"
 #include "walk_selection.hpp"
 #include "wisp/error.hpp"
@@ -83,7 +84,28 @@ class IlcSource : public PrecomputedSource {
                "floor_info.json of the floor, for floor_width_m/floor_height_m in metrics; "
                "default: <path>/../floor_info.json when it exists.");
     s.add("stream_prefix", ValueType::kString, "", "",
-          "Prefix of the stream names (wifi, survey_pose, groundtruth), to run two sources.");
+          "Prefix of the stream names (wifi, survey_pose, groundtruth, odom), to run two "
+          "sources.");
+    s.add("odometry.enabled", ValueType::kBool, "false", "",
+          "Yield the `odom` stream: odometry emulated from the ground truth (the walks have "
+          "none), at rate_hz and at every scan.");
+    s.add("odometry.rate_hz", ValueType::kDouble, "2", "Hz",
+          "Rate of the emulated odometry within a walk (plus one sample at each scan time).")
+        .range(0.01, 1000);
+    s.add("odometry.noise_trans", ValueType::kDouble, "0", "m/sqrt(m)",
+          "Distance error: standard deviation after 1 m walked (a random walk); 0 with the "
+          "other two: the odometry is the ground truth.")
+        .range(0, 10);
+    s.add("odometry.noise_rot", ValueType::kDouble, "0", "rad/sqrt(rad)",
+          "Heading error: standard deviation after turning 1 rad (a random walk).")
+        .range(0, 10);
+    s.add("odometry.noise_rot_per_m", ValueType::kDouble, "0", "rad/sqrt(m)",
+          "Heading error: standard deviation after 1 m walked (a random walk).")
+        .range(0, 10);
+    s.optional("reference_map", ValueType::kPath, "",
+               "An aps.csv (wifi_rssi save_map format) whose AP positions are reported as the "
+               "ground-truth landmarks, for an AP-map error: ILC publishes no AP positions, so "
+               "this is a reference (e.g. mapped from every walk's ground truth), not truth.");
     return s;
   }
 
@@ -93,6 +115,16 @@ class IlcSource : public PrecomputedSource {
     wifi_ = prefix + "wifi";
     survey_ = prefix + "survey_pose";
     gt_ = prefix + "groundtruth";
+    odom_ = prefix + "odom";
+    odom_on_ = config.get_bool("odometry.enabled");
+    odom_rate_ = config.get_double("odometry.rate_hz");
+    OdometryNoise noise;
+    noise.trans = config.get_double("odometry.noise_trans");
+    noise.rot = config.get_double("odometry.noise_rot");
+    noise.rot_per_m = config.get_double("odometry.noise_rot_per_m");
+    // Its own random stream, derived from the instance seed (itself from run.seed).
+    odometry_ = OdometryEmulator(noise, derive_seed(config.seed(), "odometry"));
+    if (config.has("reference_map")) read_reference_map(config.get_path("reference_map"));
     const std::vector<std::string> files = list_walks(folder);
     const WalkSelection sel = select_walks(config, files);
     PathFileOptions options;
@@ -108,10 +140,14 @@ class IlcSource : public PrecomputedSource {
   }
 
   std::vector<StreamInfo> streams() const override {
-    return {{survey_, payload_index_of<GroundTruthSample>(), 0},
-            {gt_, payload_index_of<GroundTruthSample>(), 0},
-            {wifi_, payload_index_of<WifiScan>(), 0}};
+    std::vector<StreamInfo> s{{survey_, payload_index_of<GroundTruthSample>(), 0},
+                              {gt_, payload_index_of<GroundTruthSample>(), 0},
+                              {wifi_, payload_index_of<WifiScan>(), 0}};
+    if (odom_on_) s.push_back({odom_, payload_index_of<OdometrySample>(), odom_rate_});
+    return s;
   }
+
+  std::vector<LandmarkEstimate> groundtruth_landmarks() const override { return reference_; }
 
   Metrics metrics() const override { return metrics_; }
 
@@ -130,6 +166,7 @@ class IlcSource : public PrecomputedSource {
     const std::string key = "walk." + std::to_string(walks_);
     size_t kept = 0;
     double offset_s = 0;
+    double last_scan_ms = 0;
     for (const RawScan& s : walk.scans) {
       double x = 0, y = 0;
       if (!interpolate_waypoints(walk.waypoints, s.t_ms, x, y)) {
@@ -142,8 +179,16 @@ class IlcSource : public PrecomputedSource {
         metrics_[key + ".start_unix_s"] = t_orig;
       }
       const double t = t_orig + offset_s;
+      // Odometry on the grid since the previous scan, then the scan's pose, the odometry at
+      // the scan's time and the scan (a sensor sees the pose and the motion first).
+      if (odom_on_ && kept > 0)
+        for (double tm = last_scan_ms + 1000.0 / odom_rate_; tm < double(s.t_ms) - 1e-3;
+             tm += 1000.0 / odom_rate_)
+          add_odometry(walk, tm, offset_s);
       GroundTruthSample pose{Pose3(Eigen::Vector3d(x, y, 0), Eigen::Quaterniond::Identity())};
       samples_.push_back({t, test ? gt_ : survey_, pose});
+      if (odom_on_) add_odometry(walk, double(s.t_ms), offset_s);
+      last_scan_ms = double(s.t_ms);
       samples_.push_back({t, wifi_, s.scan});
       readings_ += s.scan.readings.size();
       end_s_ = t;
@@ -156,6 +201,49 @@ class IlcSource : public PrecomputedSource {
     metrics_[key + ".offset_s"] = offset_s;
     scans_ += kept;
     ++walks_;
+  }
+
+  // One emulated odometry sample at t_ms of `walk` (its original clock), shifted like the walk.
+  // Between walks the first sample bridges the gap with one increment: the true displacement
+  // from where the last walk ended, with the same noise, as if walked in a straight line.
+  void add_odometry(const PathFile& walk, double t_ms, double offset_s) {
+    Pose2 truth;
+    if (!waypoint_pose(walk.waypoints, t_ms, truth)) return;
+    const Pose2& odom = odometry_.step(truth);
+    samples_.push_back({t_ms / 1000.0 + offset_s, odom_, OdometrySample{Pose3::from_pose2(odom)}});
+    ++odom_samples_;
+  }
+
+  // The reference AP map: an aps.csv with a header naming ap_id, x_m and y_m.
+  void read_reference_map(const std::string& path) {
+    TextReader in(path);
+    std::string header_line;
+    // '#' lines (provenance notes) before the header and between rows are skipped.
+    do {
+      if (!in.next(header_line))
+        in.fail("empty reference map, expected a header ap_id,x_m,y_m,...");
+    } while (trim(header_line).empty() || trim(header_line)[0] == '#');
+    std::vector<std::string> header;
+    for (std::string_view f : split_fields(header_line, ',')) header.emplace_back(trim(f));
+    auto column = [&](const std::string& name) {
+      const auto it = std::find(header.begin(), header.end(), name);
+      if (it == header.end())
+        in.fail("expected a header with a column '" + name +
+                "' (wifi_rssi aps.csv: ap_id,x_m,y_m,...), found '" + header_line + "'");
+      return static_cast<size_t>(it - header.begin());
+    };
+    const size_t id = column("ap_id"), x = column("x_m"), y = column("y_m");
+    std::string line;
+    while (in.next(line)) {
+      if (trim(line).empty() || trim(line)[0] == '#') continue;
+      const LineFields f(in, split_fields(line, ','));
+      f.expect_at_least(std::max({id, x, y}) + 1, header_line);
+      LandmarkEstimate l;
+      l.id = std::string(trim(f.text(id, "ap_id")));
+      l.position = Eigen::Vector3d(f.number(x, "x_m"), f.number(y, "y_m"), 0.0);
+      reference_.push_back(l);
+    }
+    metrics_["reference_aps"] = static_cast<double>(reference_.size());
   }
 
   void read_floor_info(const Config& config, const std::string& folder) {
@@ -181,13 +269,22 @@ class IlcSource : public PrecomputedSource {
     metrics_["dropped.scans_outside_waypoints"] = static_cast<double>(outside_);
     metrics_["dropped.scans_empty"] = static_cast<double>(empty_);
     metrics_["ignored_lines"] = static_cast<double>(ignored_);
+    if (odom_on_) {
+      metrics_["odometry.samples"] = static_cast<double>(odom_samples_);
+      metrics_["odometry.distance_m"] = odometry_.distance_m();
+    }
     // Anomalies of the data itself (not choices of the config): non-zero is a warning.
     metrics_["warnings"] =
         static_cast<double>(counts_.rssi_out_of_range + counts_.duplicate_bssid);
   }
 
-  std::string wifi_, survey_, gt_;
+  std::string wifi_, survey_, gt_, odom_;
   double gap_s_ = 10;
+  bool odom_on_ = false;
+  double odom_rate_ = 2;
+  OdometryEmulator odometry_{OdometryNoise{}, 0};
+  size_t odom_samples_ = 0;
+  std::vector<LandmarkEstimate> reference_;
   WifiScanCounts counts_;
   size_t walks_ = 0, scans_ = 0, readings_ = 0, stale_ = 0, empty_ = 0, ignored_ = 0,
          outside_ = 0;

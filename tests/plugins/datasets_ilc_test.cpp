@@ -209,3 +209,86 @@ TEST(DatasetsIlc, ScansOutsideTheWaypointsAreDropped) {
 
 }  // namespace
 }  // namespace wisp::test
+
+namespace wisp::test {
+namespace {
+
+// A synthetic walk for the emulated odometry: east 10 m in 10 s, then north 10 m in 10 s;
+// scans at 1, 5, 12 and 19 s.
+std::string l_walk(const TempDir& dir) {
+  std::filesystem::create_directories(dir.file("l"));
+  std::string body = "0\tTYPE_WAYPOINT\t0\t0\n10000\tTYPE_WAYPOINT\t10\t0\n";
+  for (const char* t : {"1000", "5000", "12000", "19000"}) body += wifi_line(t, "aa", "-50", t);
+  body += "20000\tTYPE_WAYPOINT\t10\t10\n";
+  dir.write("l/w.txt", body);
+  return dir.file("l");
+}
+
+std::vector<std::pair<double, Pose2>> odometry_of(const std::vector<Sample>& samples) {
+  std::vector<std::pair<double, Pose2>> out;
+  for (const auto& s : samples)
+    if (const auto* o = s.as<OdometrySample>()) out.emplace_back(s.t, o->pose.to_pose2());
+  return out;
+}
+
+TEST(DatasetsIlcOdometry, NoiselessOdometryIsTheGroundTruthAtRateAndAtEveryScan) {
+  TempDir dir;
+  auto src = make_source("ilc", "path: " + l_walk(dir) + "\nodometry: {enabled: true, rate_hz: 1}\n");
+  const auto samples = drain(*src.source);
+  expect_time_order(samples);
+  const auto odom = odometry_of(samples);
+  // 1 s grid between the first and the last scan (1..19 s), the scans' times among them.
+  ASSERT_EQ(odom.size(), 19u);
+  EXPECT_DOUBLE_EQ(odom.front().first, 1.0);
+  EXPECT_DOUBLE_EQ(odom.back().first, 19.0);
+  // Starts at the true pose; heading along the segment: east, then north after 10 s.
+  EXPECT_NEAR(odom[0].second.x, 1.0, 1e-9);
+  EXPECT_NEAR(odom[0].second.theta, 0.0, 1e-9);
+  EXPECT_NEAR(odom[11].second.x, 10.0, 1e-9);  // t = 12 s
+  EXPECT_NEAR(odom[11].second.y, 2.0, 1e-9);
+  EXPECT_NEAR(odom[11].second.theta, M_PI / 2, 1e-9);
+  // Each scan's odometry sample comes after its pose and before the scan.
+  for (size_t i = 0; i + 2 < samples.size(); ++i)
+    if (samples[i + 2].as<WifiScan>()) {
+      EXPECT_TRUE(samples[i].as<GroundTruthSample>());
+      EXPECT_TRUE(samples[i + 1].as<OdometrySample>());
+      EXPECT_DOUBLE_EQ(samples[i + 1].t, samples[i + 2].t);
+    }
+  const auto m = src->metrics();
+  EXPECT_EQ(m.at("odometry.samples"), 19);
+  EXPECT_NEAR(m.at("odometry.distance_m"), 9.0 + 9.0, 1e-9);
+}
+
+TEST(DatasetsIlcOdometry, NoiseIsSeededAndDriftsLikeARandomWalk) {
+  TempDir dir;
+  const std::string yaml = "path: " + l_walk(dir) +
+                           "\nodometry: {enabled: true, rate_hz: 2, noise_trans: 0.1, "
+                           "noise_rot: 0.1, noise_rot_per_m: 0.05}\n";
+  const auto a = odometry_of(drain(*make_source("ilc", yaml).source));
+  const auto b = odometry_of(drain(*make_source("ilc", yaml).source));
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.back().second.x, b.back().second.x);  // same seed, same draws
+  // Not the truth any more, but close: 18 m walked with a few percent of error.
+  const Pose2 end = a.back().second;
+  EXPECT_GT(std::hypot(end.x - 10.0, end.y - 9.0), 1e-6);
+  EXPECT_LT(std::hypot(end.x - 10.0, end.y - 9.0), 3.0);
+}
+
+TEST(DatasetsIlcOdometry, ReferenceMapBecomesTheGroundTruthLandmarks) {
+  TempDir dir;
+  const std::string map = dir.write("aps.csv",
+                                    "# a note\nap_id,x_m,y_m,p0_dbm\naa,1.5,2,-40\nbb,3,-4,-45\n");
+  auto src = make_source("ilc", "path: " + l_walk(dir) + "\nreference_map: " + map + "\n");
+  const auto lms = src->groundtruth_landmarks();
+  ASSERT_EQ(lms.size(), 2u);
+  EXPECT_EQ(lms[1].id, "bb");
+  EXPECT_DOUBLE_EQ(lms[1].position.y(), -4.0);
+  dir.write("bad.csv", "ap_id,x_m,y_m\naa,1.5,north\n");
+  const std::string e = data_error_of(
+      [&] { make_source("ilc", "path: " + l_walk(dir) + "\nreference_map: " + dir.file("bad.csv") + "\n"); });
+  EXPECT_NE(e.find("bad.csv:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("y_m"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace wisp::test
