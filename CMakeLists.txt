@@ -42,6 +42,11 @@ foreach(_dir ${_wisp_plugin_dirs})
     add_subdirectory(${_dir})
   endif()
 endforeach()
+# The `wisp` command's extensions are chosen at link time: plugins/ros_bridge adds its own
+# (wisp eval --format bag, wisp stream) when built; otherwise they say how to build them.
+if(NOT TARGET wisp_ros)
+  target_sources(wisp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core/app/no_extensions.cpp)
+endif()
 
 if(WISP_BUILD_TESTS)
   enable_testing()

@@ -24,8 +24,13 @@ PACKAGES=(
   clang libclang-rt-14-dev
 )
 if [ "$WITH_ROS" = ON ]; then
+  # rosbag's headers include Debian's pluginlib, which reaches class_loader, rcpputils,
+  # rcutils and ament_index_cpp: their -dev packages are listed so the headers are there.
   PACKAGES+=(ros-core libroscpp-dev libsensor-msgs-dev libimage-transport-dev
-             libcv-bridge-dev librosbag-dev)
+             libcv-bridge-dev librosbag-dev libstd-msgs-dev libgeometry-msgs-dev
+             libnav-msgs-dev libvisualization-msgs-dev libtf2-msgs-dev pluginlib-dev
+             libclass-loader-dev librcpputils-dev librcutils-dev libament-index-cpp-dev
+             libtinyxml2-dev)
 fi
 
 missing=()

@@ -60,6 +60,11 @@ if(_e2e)
   add_dependencies(wisp_e2e_tests wisp ${_fixture_targets})
 endif()
 
+# The ROS bridge's suites, only when it is built (WISP_WITH_ROS=ON).
+if(TARGET wisp_ros)
+  add_subdirectory(ros)
+endif()
+
 # A plugin built out of tree against the installed package, loaded by YAML.
 add_test(NAME OutOfTreePlugin
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/run_test.sh ${CMAKE_BINARY_DIR}

@@ -5,9 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "app_extensions.hpp"
 #include "commands.hpp"
 #include "compare/compare.hpp"
 #include "codec_command.hpp"
+#include "eval_command.hpp"
 #include "simulate_command.hpp"
 #include "wisp/error.hpp"
 #include "wisp/version.hpp"
@@ -20,8 +22,9 @@ const char* kUsage =
     "commands:\n"
     "  run CONFIG [--set key=value]... [--output DIR] [--quiet]\n"
     "                         run the experiment a YAML file describes\n"
-    "  eval --ref REF --est EST [--format tum|kitti] [--align none|se3|sim3|origin]\n"
-    "       [--max-diff S] [--rpe-delta D --rpe-unit f|m|s] [--json]\n"
+    "  eval --ref REF --est EST [--format tum|kitti|bag] [--align none|se3|sim3|origin]\n"
+    "       [--ref-topic T --est-topic U] [--max-diff S] [--rpe-delta D --rpe-unit f|m|s]\n"
+    "       [--json]\n"
     "                         ATE and RPE of a trajectory against a reference\n"
     "  compare CONFIG [--set key=value]... [--output DIR] [--jobs N] [--quiet]\n"
     "                         run variants x seeds of an experiment on identical input and\n"
@@ -39,19 +42,29 @@ const char* kUsage =
     "  config show CONFIG [--set key=value]...\n"
     "                         the effective configuration after includes and overrides\n"
     "  --version              print the version\n"
+    "%EXTRA%"
     "\n"
     "exit codes: 0 ok, 1 other failure, 2 usage or config error, 3 input-data error,\n"
     "            4 plugin-load error\n";
+
+std::string usage(const wisp::AppExtensions& ext) {
+  std::string text = kUsage, extra;
+  for (const auto& c : ext.commands) extra += c.usage;
+  text.replace(text.find("%EXTRA%"), 7, extra);
+  return text;
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  const wisp::AppExtensions ext = wisp::app_extensions();
+  const std::string help = usage(ext);
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   try {
     if (args.empty() || args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
-      (args.empty() ? std::cerr : std::cout) << kUsage;
+      (args.empty() ? std::cerr : std::cout) << help;
       return args.empty() ? wisp::kExitUsage : wisp::kExitOk;
     }
     if (args[0] == "--version" || args[0] == "version") {
@@ -61,13 +74,16 @@ int main(int argc, char** argv) {
     const std::string command = args[0];
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     if (command == "run") return wisp::run_command(rest, command_line, std::cout, std::cerr);
-    if (command == "eval") return wisp::eval_command(rest, std::cout, std::cerr);
+    if (command == "eval")
+      return wisp::run_eval_command(rest, std::cout, std::cerr, ext.eval_formats);
     if (command == "compare") return wisp::compare_command(rest, std::cout, std::cerr);
     if (command == "simulate") return wisp::simulate_command(rest, std::cout, std::cerr);
     if (command == "codec") return wisp::codec_command(rest, std::cout, std::cerr);
     if (command == "plugins") return wisp::plugins_command(rest, std::cout, std::cerr);
     if (command == "config") return wisp::config_command(rest, std::cout, std::cerr);
-    std::cerr << "wisp: unknown command '" << command << "'\n\n" << kUsage;
+    for (const auto& c : ext.commands)
+      if (c.name == command) return c.run(rest, std::cout, std::cerr);
+    std::cerr << "wisp: unknown command '" << command << "'\n\n" << help;
     return wisp::kExitUsage;
   } catch (const wisp::Error& e) {
     std::cerr << "wisp: error: " << e.what() << "\n";

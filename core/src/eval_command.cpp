@@ -20,13 +20,20 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: wisp eval --ref REF --est EST [options]\n"
+    "       wisp eval --format bag --ref-topic T --est-topic U BAG [options]\n"
     "\n"
     "Absolute trajectory error (ATE) of EST against REF and, with --rpe-delta, the relative\n"
     "pose error (RPE), computed as evo does.\n"
     "\n"
     "  --ref FILE             reference (ground-truth) trajectory\n"
     "  --est FILE             estimated trajectory\n"
-    "  --format tum|kitti     file format (default tum); kitti pairs pose i with pose i\n"
+    "  --format tum|kitti|bag file format (default tum); kitti pairs pose i with pose i;\n"
+    "                         bag reads the poses of a topic of a ROS 1 bag (PoseStamped,\n"
+    "                         PoseWithCovarianceStamped, TransformStamped, Odometry) by\n"
+    "                         header stamp, as evo does (needs wisp built with ROS)\n"
+    "  --ref-topic T, --est-topic U\n"
+    "                         bag topics of the reference and the estimate; BAG (one file\n"
+    "                         holding both) or --ref/--est bags\n"
     "  --align none|se3|sim3|origin\n"
     "                         alignment of the estimate onto the reference (default se3)\n"
     "  --max-diff S           time association tolerance in seconds (tum only, default 0.02)\n"
@@ -37,10 +44,11 @@ constexpr const char* kUsage =
     "\n"
     "Exit codes: 0 ok, 2 usage error, 3 missing or malformed trajectory file.\n";
 
-enum class Format { kTum, kKitti };
+enum class Format { kTum, kKitti, kBag };
 
 struct EvalArgs {
   std::string ref, est;
+  std::string ref_topic, est_topic;  // --format bag
   Format format = Format::kTum;
   Alignment alignment = Alignment::kSE3;
   std::optional<double> max_diff;
@@ -73,7 +81,8 @@ double parse_number(const std::string& flag, const std::string& text, const char
 Format parse_format(const std::string& text) {
   if (text == "tum") return Format::kTum;
   if (text == "kitti") return Format::kKitti;
-  throw usage_error("--format expects tum or kitti, found '" + text + "'");
+  if (text == "bag") return Format::kBag;
+  throw usage_error("--format expects tum or kitti, or bag for a ROS bag, found '" + text + "'");
 }
 
 // Re-raises a parser's ConfigError with the flag it came from.
@@ -99,7 +108,8 @@ void set_once(std::string& slot, const std::string& flag, const std::string& val
 }
 
 bool takes_value(const std::string& flag) {
-  return flag == "--ref" || flag == "--est" || flag == "--format" || flag == "--align" ||
+  return flag == "--ref" || flag == "--est" || flag == "--ref-topic" || flag == "--est-topic" ||
+         flag == "--format" || flag == "--align" ||
          flag == "--max-diff" || flag == "--rpe-delta" || flag == "--rpe-unit";
 }
 
@@ -109,6 +119,10 @@ void apply_flag(EvalArgs& a, const std::string& flag, const std::string& value,
     set_once(a.ref, flag, value);
   } else if (flag == "--est") {
     set_once(a.est, flag, value);
+  } else if (flag == "--ref-topic") {
+    set_once(a.ref_topic, flag, value);
+  } else if (flag == "--est-topic") {
+    set_once(a.est_topic, flag, value);
   } else if (flag == "--format") {
     set_once(format, flag, parse_format(value));
   } else if (flag == "--align") {
@@ -127,7 +141,22 @@ void apply_flag(EvalArgs& a, const std::string& flag, const std::string& value,
   }
 }
 
-void check_consistency(const EvalArgs& a) {
+void check_consistency(EvalArgs& a, const std::vector<std::string>& files) {
+  const bool topics = !a.ref_topic.empty() || !a.est_topic.empty();
+  if (a.format == Format::kBag) {
+    if (a.ref_topic.empty()) throw usage_error("--format bag needs --ref-topic T");
+    if (a.est_topic.empty()) throw usage_error("--format bag needs --est-topic U");
+    if (files.size() > 1) throw usage_error("expected one BAG, found " + std::to_string(files.size()));
+    if (files.size() == 1) {
+      if (!a.ref.empty() || !a.est.empty())
+        throw usage_error("give BAG or --ref/--est, not both");
+      a.ref = a.est = files[0];
+    }
+  } else {
+    if (topics) throw usage_error("--ref-topic and --est-topic apply to --format bag only");
+    if (!files.empty())
+      throw usage_error("unexpected argument '" + files[0] + "'; expected options only");
+  }
   if (a.ref.empty()) throw usage_error("missing --ref FILE (the reference trajectory)");
   if (a.est.empty()) throw usage_error("missing --est FILE (the estimated trajectory)");
   if (a.format == Format::kKitti && a.max_diff) {
@@ -145,6 +174,7 @@ EvalArgs parse_args(const std::vector<std::string>& args) {
   EvalArgs a;
   std::optional<Format> format;
   std::optional<Alignment> alignment;
+  std::vector<std::string> files;
   for (size_t i = 0; i < args.size(); ++i) {
     std::string flag = args[i], value;
     const size_t eq = flag.find('=');
@@ -164,10 +194,12 @@ EvalArgs parse_args(const std::vector<std::string>& args) {
     if (!takes_value(flag)) {
       if (flag.rfind("-", 0) == 0) {
         throw usage_error("unknown option '" + args[i] +
-                          "'; expected --ref, --est, --format, --align, --max-diff, "
+                          "'; expected --ref, --est, --ref-topic, --est-topic, --format, "
+                          "--align, --max-diff, "
                           "--rpe-delta, --rpe-unit, --json or --help");
       }
-      throw usage_error("unexpected argument '" + args[i] + "'; expected options only");
+      files.push_back(args[i]);  // a BAG of --format bag; checked below
+      continue;
     }
     if (!inline_value) {
       if (i + 1 >= args.size()) throw usage_error(flag + " expects a value, found none");
@@ -177,13 +209,20 @@ EvalArgs parse_args(const std::vector<std::string>& args) {
   }
   a.format = format.value_or(Format::kTum);
   a.alignment = alignment.value_or(Alignment::kSE3);
-  check_consistency(a);
+  check_consistency(a, files);
   return a;
 }
 
 // --- evaluation and output --------------------------------------------------------------------
 
-Trajectory read(const std::string& path, Format format) {
+Trajectory read(const std::string& path, Format format, const std::string& topic,
+                const EvalFormats& formats) {
+  if (format == Format::kBag) {
+    if (!formats.bag)
+      throw ConfigError("--format bag needs the ROS bridge, and this wisp was built without ROS "
+                        "(configure with -DWISP_WITH_ROS=ON, or run ./setup.sh --with-ros)");
+    return formats.bag(path, topic);
+  }
   return format == Format::kKitti ? read_kitti(path) : read_tum(path);
 }
 
@@ -192,9 +231,14 @@ struct Evaluation {
   std::optional<RpeResult> rpe;
 };
 
-Evaluation evaluate(const EvalArgs& a) {
-  const Trajectory ref = read(a.ref, a.format);
-  const Trajectory est = read(a.est, a.format);
+// A trajectory's name in messages and output: the file, and for a bag its topic.
+std::string label(const std::string& file, const std::string& topic) {
+  return topic.empty() ? file : file + " topic " + topic;
+}
+
+Evaluation evaluate(const EvalArgs& a, const EvalFormats& formats) {
+  const Trajectory ref = read(a.ref, a.format, a.ref_topic, formats);
+  const Trajectory est = read(a.est, a.format, a.est_topic, formats);
   const bool by_index = a.format == Format::kKitti;
   const double max_diff = a.max_diff.value_or(AteOptions{}.max_time_diff_s);
   try {
@@ -211,7 +255,8 @@ Evaluation evaluate(const EvalArgs& a) {
     }
     return e;
   } catch (const DataError& e) {
-    throw DataError(a.est + " against " + a.ref + ": " + e.what());
+    throw DataError(label(a.est, a.est_topic) + " against " + label(a.ref, a.ref_topic) + ": " +
+                    e.what());
   }
 }
 
@@ -245,8 +290,8 @@ nlohmann::json alignment_json(Alignment method, const Similarity3& s) {
 
 void print_json(const EvalArgs& a, const Evaluation& e, std::ostream& out) {
   nlohmann::json j;
-  j["reference"] = a.ref;
-  j["estimate"] = a.est;
+  j["reference"] = label(a.ref, a.ref_topic);
+  j["estimate"] = label(a.est, a.est_topic);
   j["matched"] = e.ate.errors.size();
   j["alignment"] = alignment_json(a.alignment, e.ate.alignment);
   j["ate"] = stats_json(e.ate.stats);
@@ -272,8 +317,8 @@ void print_stats(const ErrorStats& s, std::ostream& out) {
 
 void print_table(const EvalArgs& a, const Evaluation& e, std::ostream& out) {
   const Similarity3& s = e.ate.alignment;
-  out << "reference  " << a.ref << "\n"
-      << "estimate   " << a.est << "\n"
+  out << "reference  " << label(a.ref, a.ref_topic) << "\n"
+      << "estimate   " << label(a.est, a.est_topic) << "\n"
       << "matched    " << e.ate.errors.size() << " poses"
       << (a.format == Format::kKitti ? " (by index)" : "") << "\n"
       << "alignment  " << to_string(a.alignment) << std::setprecision(6) << std::fixed << " (scale "
@@ -290,14 +335,15 @@ void print_table(const EvalArgs& a, const Evaluation& e, std::ostream& out) {
 
 }  // namespace
 
-int run_eval_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int run_eval_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                     const EvalFormats& formats) {
   try {
     const EvalArgs a = parse_args(args);
     if (a.help) {
       out << kUsage;
       return kExitOk;
     }
-    const Evaluation e = evaluate(a);
+    const Evaluation e = evaluate(a, formats);
     if (a.json) {
       print_json(a, e, out);
     } else {

@@ -1,0 +1,363 @@
+// ros_bridge: the server side of remote RGB-D SLAM. Subscribes to a robot's colour and depth
+// topics (raw sensor_msgs/Image, or CompressedImage: JPEG/PNG colour, compressedDepth RVL/PNG
+// depth), pose topics and WiFi scans (std_msgs/String JSON), pairs colour and depth by
+// timestamp and yields the samples in time order. Compressed images stay encoded for the run's
+// codecs. A message that cannot be read (bad framing, wrong encoding, malformed JSON) is
+// counted as lost and the run goes on.
+//
+// The run ends when the robot's end marker arrives (std_msgs/String on end_topic, holding the
+// number of frames sent), after idle_timeout_s without messages, or after max_frames frames.
+#include <geometry_msgs/PoseStamped.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+
+#include <chrono>
+#include <deque>
+#include <map>
+#include <memory>
+
+#include "bag_io.hpp"
+#include "ros_messages.hpp"
+#include "ros_node.hpp"
+#include "wisp/error.hpp"
+#include "wisp/source.hpp"
+
+namespace wisp::ros1 {
+
+class RosBridgeSource : public Source {
+ public:
+  static Schema schema() {
+    Schema s;
+    s.add("node_name", ValueType::kString, "wisp_server", "",
+          "Name of this process's ROS node (one node a process).");
+    s.add("master_timeout_s", ValueType::kDouble, "10", "s",
+          "How long start() waits for the master at ROS_MASTER_URI.")
+        .range(0, 1e6);
+    s.add("start_timeout_s", ValueType::kDouble, "60", "s",
+          "How long to wait for the robot's first message; the run ends empty after it.")
+        .range(0, 1e6);
+    s.add("idle_timeout_s", ValueType::kDouble, "5", "s",
+          "The run ends when no message arrived for this long after the first (0: never).")
+        .range(0, 1e6);
+    s.add("end_topic", ValueType::kString, "/wisp/end", "",
+          "std_msgs/String end marker of `wisp stream` (its data: the number of frames sent). "
+          "Empty: no marker; the run ends on idle_timeout_s or max_frames.");
+    s.add("max_frames", ValueType::kInt, "0", "frames", "End after this many frames (0: no limit).")
+        .range(0, 1e9);
+    s.add("queue_size", ValueType::kInt, "2000", "messages",
+          "Subscriber queue of each topic; a full queue drops the oldest (counted as lost by "
+          "the end marker's count).")
+        .range(1, 1e6);
+    s.add("reorder_s", ValueType::kDouble, "0.5", "s",
+          "Samples are held this long (in message time) to put the topics back in time order; a "
+          "sample older than one already yielded is dropped (metric `late_samples`).")
+        .range(0, 60);
+    s.add("rgbd.color_topic", ValueType::kString, "/wisp/color", "",
+          "Colour images; empty: no RGB-D stream.");
+    s.add("rgbd.color_transport", ValueType::kEnum, "compressed", "",
+          "raw (sensor_msgs/Image) or compressed (CompressedImage, jpeg or png).")
+        .one_of({"raw", "compressed"});
+    s.add("rgbd.depth_topic", ValueType::kString, "/wisp/depth", "",
+          "Depth images; empty: colour only.");
+    s.add("rgbd.depth_transport", ValueType::kEnum, "compressedDepth", "",
+          "raw (sensor_msgs/Image 16UC1/32FC1) or compressedDepth (CompressedImage "
+          "\"16UC1; compressedDepth rvl|png\").")
+        .one_of({"raw", "compressedDepth"});
+    s.add("rgbd.stream", ValueType::kString, "rgbd", "", "Name of the RgbdFrame stream.");
+    s.add("rgbd.max_dt_s", ValueType::kDouble, "0.02", "s",
+          "Colour and depth pair when their stamps differ by less than this.")
+        .range(0, 10);
+    s.add("rgbd.depth_unit_m", ValueType::kDouble, "0.001", "m",
+          "Metres per 16-bit depth unit (ROS: millimetres).")
+        .range(1e-9, 10);
+    s.add("rgbd.color_format", ValueType::kEnum, "rgb", "",
+          "Pixel order compressed colour is decoded to: rgb or bgr.")
+        .one_of({"bgr", "rgb"});
+    s.add("camera.fx", ValueType::kDouble, "525", "px", "Focal length (ROS default camera).")
+        .range(1e-6, 1e7);
+    s.add("camera.fy", ValueType::kDouble, "525", "px", "Focal length.").range(1e-6, 1e7);
+    s.add("camera.cx", ValueType::kDouble, "319.5", "px", "Principal point.");
+    s.add("camera.cy", ValueType::kDouble, "239.5", "px", "Principal point.");
+    s.add("camera.width", ValueType::kInt, "640", "px",
+          "Image width in the intrinsics when the message does not say (compressed colour).")
+        .range(1, 32768);
+    s.add("camera.height", ValueType::kInt, "480", "px", "Image height, likewise.")
+        .range(1, 32768);
+    s.add("poses", ValueType::kMap, "{groundtruth: /wisp/groundtruth}", "",
+          "Pose streams as `stream: topic` (geometry_msgs/PoseStamped), yielded as "
+          "GroundTruthSample.");
+    s.add("wifi.topic", ValueType::kString, "/wisp/wifi", "",
+          "WiFi scans (std_msgs/String JSON, see README.md); empty: none.");
+    s.add("wifi.stream", ValueType::kString, "wifi", "", "Name of the WifiScan stream.");
+    return s;
+  }
+
+  explicit RosBridgeSource(const Config& c)
+      : node_name_(c.get_string("node_name")),
+        master_timeout_s_(c.get_double("master_timeout_s")),
+        start_timeout_s_(c.get_double("start_timeout_s")),
+        idle_timeout_s_(c.get_double("idle_timeout_s")),
+        end_topic_(c.get_string("end_topic")),
+        max_frames_(static_cast<size_t>(c.get_int("max_frames"))),
+        queue_size_(static_cast<uint32_t>(c.get_int("queue_size"))),
+        reorder_s_(c.get_double("reorder_s")),
+        color_topic_(c.get_string("rgbd.color_topic")),
+        depth_topic_(c.get_string("rgbd.depth_topic")),
+        color_raw_(c.get_string("rgbd.color_transport") == "raw"),
+        depth_raw_(c.get_string("rgbd.depth_transport") == "raw"),
+        rgbd_stream_(c.get_string("rgbd.stream")),
+        unit_(c.get_double("rgbd.depth_unit_m")),
+        color_format_(c.get_string("rgbd.color_format") == "rgb" ? PixelFormat::kRgb8
+                                                                 : PixelFormat::kBgr8),
+        wifi_topic_(c.get_string("wifi.topic")),
+        wifi_stream_(c.get_string("wifi.stream")),
+        pairer_(c.get_double("rgbd.max_dt_s")) {
+    intr_.fx = c.get_double("camera.fx");
+    intr_.fy = c.get_double("camera.fy");
+    intr_.cx = c.get_double("camera.cx");
+    intr_.cy = c.get_double("camera.cy");
+    intr_.width = static_cast<int>(c.get_int("camera.width"));
+    intr_.height = static_cast<int>(c.get_int("camera.height"));
+    if (color_topic_.empty() && !depth_topic_.empty())
+      c.fail("rgbd.color_topic", "expected a colour topic for the depth topic " + depth_topic_);
+    if (const ConfigNode* node = c.child("poses").node())
+      for (const auto& [stream, topic] : node->entries) {
+        if (!topic.is_scalar() || topic.scalar.empty())
+          c.fail("poses." + stream, "expected a topic name");
+        pose_topics_.emplace_back(stream, topic.scalar);
+      }
+  }
+
+  std::vector<StreamInfo> streams() const override {
+    std::vector<StreamInfo> s;
+    if (!color_topic_.empty()) s.push_back({rgbd_stream_, payload_index_of<RgbdFrame>(), 0});
+    if (!wifi_topic_.empty()) s.push_back({wifi_stream_, payload_index_of<WifiScan>(), 0});
+    for (const auto& [stream, topic] : pose_topics_)
+      s.push_back({stream, payload_index_of<GroundTruthSample>(), 0});
+    return s;
+  }
+
+  void start() override {
+    ensure_node(node_name_, master_timeout_s_);
+    nh_ = std::make_unique<ros::NodeHandle>();
+    nh_->setCallbackQueue(&queue_);
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+    if (!color_topic_.empty()) {
+      if (color_raw_)
+        subs_.push_back(nh_->subscribe<sensor_msgs::Image>(
+            color_topic_, queue_size_, [this](const sensor_msgs::ImageConstPtr& m) {
+              guarded(color_topic_, [&] {
+                on_image(false, to_seconds(m->header.stamp),
+                         from_image_msg(*m, unit_, "topic " + color_topic_));
+              });
+            }, ros::VoidConstPtr(), hints));
+      else
+        subs_.push_back(nh_->subscribe<sensor_msgs::CompressedImage>(
+            color_topic_, queue_size_, [this](const sensor_msgs::CompressedImageConstPtr& m) {
+              guarded(color_topic_, [&] {
+                on_image(false, to_seconds(m->header.stamp),
+                         from_compressed_msg(*m, color_format_, unit_, "topic " + color_topic_));
+              });
+            }, ros::VoidConstPtr(), hints));
+    }
+    if (!depth_topic_.empty()) {
+      if (depth_raw_)
+        subs_.push_back(nh_->subscribe<sensor_msgs::Image>(
+            depth_topic_, queue_size_, [this](const sensor_msgs::ImageConstPtr& m) {
+              guarded(depth_topic_, [&] {
+                on_image(true, to_seconds(m->header.stamp),
+                         from_image_msg(*m, unit_, "topic " + depth_topic_));
+              });
+            }, ros::VoidConstPtr(), hints));
+      else
+        subs_.push_back(nh_->subscribe<sensor_msgs::CompressedImage>(
+            depth_topic_, queue_size_, [this](const sensor_msgs::CompressedImageConstPtr& m) {
+              guarded(depth_topic_, [&] {
+                on_image(true, to_seconds(m->header.stamp),
+                         from_compressed_msg(*m, color_format_, unit_, "topic " + depth_topic_));
+              });
+            }, ros::VoidConstPtr(), hints));
+    }
+    for (const auto& [stream, topic] : pose_topics_) {
+      const std::string s = stream, t = topic;
+      subs_.push_back(nh_->subscribe<geometry_msgs::PoseStamped>(
+          t, queue_size_, [this, s, t](const geometry_msgs::PoseStampedConstPtr& m) {
+            guarded(t, [&] {
+              hold({to_seconds(m->header.stamp), s,
+                    GroundTruthSample{from_pose_msg(m->pose, "topic " + t)}});
+            });
+          }, ros::VoidConstPtr(), hints));
+    }
+    if (!wifi_topic_.empty())
+      subs_.push_back(nh_->subscribe<std_msgs::String>(
+          wifi_topic_, queue_size_, [this](const std_msgs::StringConstPtr& m) {
+            guarded(wifi_topic_, [&] {
+              // String has no header: the scan's time is the "t" of the JSON when present.
+              double t = ros::Time::now().toSec();
+              const WifiScan scan = wifi_from_json(m->data, "topic " + wifi_topic_, &t);
+              hold({t, wifi_stream_, scan});
+            });
+          }, ros::VoidConstPtr(), hints));
+    if (!end_topic_.empty())
+      subs_.push_back(nh_->subscribe<std_msgs::String>(
+          end_topic_, 10, [this](const std_msgs::StringConstPtr& m) {
+            touch();
+            ended_ = true;
+            try {
+              frames_announced_ = std::stod(m->data);
+            } catch (const std::exception&) {
+              frames_announced_ = -1;
+            }
+          }, ros::VoidConstPtr(), hints));
+    started_at_ = Clock::now();
+  }
+
+  void stop() override {
+    subs_.clear();
+    nh_.reset();
+  }
+
+  std::optional<Sample> next() override {
+    for (;;) {
+      if (!ready_.empty()) {
+        Sample s = std::move(ready_.front());
+        ready_.pop_front();
+        return s;
+      }
+      if (finished_) return std::nullopt;
+      if (max_frames_ && frames_in_ >= max_frames_) {
+        finish_input();
+        continue;
+      }
+      queue_.callAvailable(ros::WallDuration(0.02));
+      const auto now = Clock::now();
+      const bool idle = any_message_ && idle_timeout_s_ > 0 &&
+                        seconds(now - last_message_) > idle_timeout_s_;
+      const bool never = !any_message_ && seconds(now - started_at_) > start_timeout_s_;
+      // After the end marker, keep draining until the frames it announced are in (or idle).
+      const bool all_in = ended_ && (frames_announced_ < 0 ||
+                                     frames_in_ + lost_ + pairer_.dropped() >=
+                                         static_cast<size_t>(frames_announced_));
+      if (all_in || idle || never || (ended_ && seconds(now - last_message_) > 1.0)) {
+        finish_input();
+        continue;
+      }
+      release(false);
+    }
+  }
+
+  Metrics metrics() const override {
+    return {{"frames", static_cast<double>(frames_)},
+            {"frames_announced", frames_announced_},
+            {"lost_messages", static_cast<double>(lost_)},
+            {"unpaired_images", static_cast<double>(pairer_.dropped())},
+            {"late_samples", static_cast<double>(late_)},
+            {"poses", static_cast<double>(poses_)},
+            {"wifi_scans", static_cast<double>(wifi_scans_)}};
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+  void touch() {
+    any_message_ = true;
+    last_message_ = Clock::now();
+  }
+
+  // Runs one callback's conversion; a message that cannot be read is lost, not fatal.
+  template <typename F>
+  void guarded(const std::string& topic, F&& f) {
+    touch();
+    try {
+      f();
+    } catch (const Error& e) {
+      ++lost_;
+      if (lost_ <= 5) ROS_WARN("wisp ros_bridge: lost a message on %s: %s", topic.c_str(), e.what());
+    }
+  }
+
+  void on_image(bool depth, double t, Image img) {
+    if (depth != (img.format == PixelFormat::kDepth16))
+      throw DataError("expected a " + std::string(depth ? "depth" : "colour") + " image");
+    if (depth_topic_.empty()) {
+      add_frame({t, std::move(img), Image{}});
+      return;
+    }
+    (depth ? pairer_.add_depth(t, std::move(img)) : pairer_.add_color(t, std::move(img)));
+    while (auto p = pairer_.pop()) add_frame(std::move(*p));
+  }
+
+  void add_frame(RgbdPairer::Pair p) {
+    RgbdFrame f;
+    f.color = std::move(p.color);
+    f.depth = std::move(p.depth);
+    f.intrinsics = intr_;
+    if (f.color.width > 0) f.intrinsics.width = f.color.width, f.intrinsics.height = f.color.height;
+    ++frames_in_;
+    hold({p.t, rgbd_stream_, std::move(f)});
+  }
+
+  void hold(Sample s) {
+    if (s.t < last_released_) {
+      ++late_;
+      return;
+    }
+    newest_ = std::max(newest_, s.t);
+    held_.emplace(s.t, std::move(s));
+  }
+
+  // Moves held samples older than the reorder window (all of them at the end) to ready_.
+  void release(bool all) {
+    while (!held_.empty() && (all || held_.begin()->first <= newest_ - reorder_s_)) {
+      Sample s = std::move(held_.begin()->second);
+      held_.erase(held_.begin());
+      last_released_ = s.t;
+      if (s.as<RgbdFrame>()) ++frames_;
+      if (s.as<GroundTruthSample>()) ++poses_;
+      if (s.as<WifiScan>()) ++wifi_scans_;
+      ready_.push_back(std::move(s));
+    }
+  }
+
+  void finish_input() {
+    while (auto p = pairer_.pop(true)) add_frame(std::move(*p));
+    pairer_.flush();
+    release(true);
+    finished_ = true;
+  }
+
+  std::string node_name_;
+  double master_timeout_s_, start_timeout_s_, idle_timeout_s_;
+  std::string end_topic_;
+  size_t max_frames_;
+  uint32_t queue_size_;
+  double reorder_s_;
+  std::string color_topic_, depth_topic_;
+  bool color_raw_, depth_raw_;
+  std::string rgbd_stream_;
+  double unit_;
+  PixelFormat color_format_;
+  std::string wifi_topic_, wifi_stream_;
+  std::vector<std::pair<std::string, std::string>> pose_topics_;
+  CameraIntrinsics intr_;
+  RgbdPairer pairer_;
+
+  ros::CallbackQueue queue_;
+  std::unique_ptr<ros::NodeHandle> nh_;
+  std::vector<ros::Subscriber> subs_;
+
+  std::multimap<double, Sample> held_;
+  std::deque<Sample> ready_;
+  double newest_ = -1e300, last_released_ = -1e300;
+  bool any_message_ = false, ended_ = false, finished_ = false;
+  double frames_announced_ = -1;
+  Clock::time_point started_at_, last_message_;
+  size_t frames_ = 0, frames_in_ = 0, poses_ = 0, wifi_scans_ = 0, lost_ = 0, late_ = 0;
+};
+
+}  // namespace wisp::ros1
+
+WISP_PLUGIN(wisp::ros1::RosBridgeSource, wisp::PluginKind::kSource, "ros_bridge", "0.1.0",
+            "Live ROS 1 topics (colour, compressedDepth RVL/PNG depth, poses, WiFi JSON)")

@@ -1,0 +1,157 @@
+// ros_publisher: publishes what the estimator knows, as a ROS node would: the latest pose
+// (geometry_msgs/PoseStamped), the trajectory (nav_msgs/Path), the landmark/AP map
+// (visualization_msgs/MarkerArray: a sphere and a text label per AP) and the tf transform
+// map_frame -> base_frame. A sensor plugin, so it sees the estimator after every sample it
+// accepts; it adds no measurements. The pose it publishes on a sample is the estimate before
+// that sample's measurements (the runtime updates the estimator after its sensors ran).
+#include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <tf2_msgs/TFMessage.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <memory>
+
+#include "ros_messages.hpp"
+#include "ros_node.hpp"
+#include "wisp/sensor.hpp"
+
+namespace wisp::ros1 {
+
+class RosPublisher : public Sensor {
+ public:
+  static Schema schema() {
+    Schema s;
+    s.add("node_name", ValueType::kString, "wisp_server", "",
+          "Name of this process's ROS node (shared with a ros_bridge source in the same run).");
+    s.add("master_timeout_s", ValueType::kDouble, "10", "s",
+          "How long start() waits for the master.")
+        .range(0, 1e6);
+    s.add("pose_topic", ValueType::kString, "/wisp/pose", "", "PoseStamped of the latest pose.");
+    s.add("path_topic", ValueType::kString, "/wisp/path", "", "nav_msgs/Path of the trajectory.");
+    s.add("map_topic", ValueType::kString, "/wisp/aps", "",
+          "visualization_msgs/MarkerArray of the landmarks (APs, beacons).");
+    s.add("map_frame", ValueType::kString, "map", "", "Frame of every published pose.");
+    s.add("base_frame", ValueType::kString, "base_link", "", "Child frame of the tf transform.");
+    s.add("tf", ValueType::kBool, "true", "", "Also publish map_frame -> base_frame on /tf.");
+    s.add("path_every", ValueType::kInt, "30", "samples",
+          "Publish the Path and the MarkerArray every this many accepted samples (and at the "
+          "end); the pose and tf go out on every one.")
+        .range(1, 1e9);
+    return s;
+  }
+
+  explicit RosPublisher(const Config& c)
+      : node_name_(c.get_string("node_name")),
+        master_timeout_s_(c.get_double("master_timeout_s")),
+        pose_topic_(c.get_string("pose_topic")),
+        path_topic_(c.get_string("path_topic")),
+        map_topic_(c.get_string("map_topic")),
+        map_frame_(c.get_string("map_frame")),
+        base_frame_(c.get_string("base_frame")),
+        tf_(c.get_bool("tf")),
+        path_every_(static_cast<size_t>(c.get_int("path_every"))) {}
+
+  void start() override {
+    ensure_node(node_name_, master_timeout_s_);
+    nh_ = std::make_unique<ros::NodeHandle>();
+    pose_pub_ = nh_->advertise<geometry_msgs::PoseStamped>(pose_topic_, 100, true);
+    path_pub_ = nh_->advertise<nav_msgs::Path>(path_topic_, 2, true);
+    map_pub_ = nh_->advertise<visualization_msgs::MarkerArray>(map_topic_, 2, true);
+    if (tf_) tf_pub_ = nh_->advertise<tf2_msgs::TFMessage>("/tf", 100);
+  }
+
+  void stop() override { nh_.reset(); }
+
+  bool accepts(const Sample&) const override { return true; }
+
+  void process(const Sample&, const Estimator& estimator, SensorOutput&) override {
+    if (const auto p = estimator.latest_pose()) publish_pose(*p);
+    if (++samples_ % path_every_ == 0) publish_path_and_map(estimator);
+  }
+
+  void finish(const Estimator& estimator, SensorOutput&) override {
+    if (const auto p = estimator.latest_pose()) publish_pose(*p);
+    publish_path_and_map(estimator);
+  }
+
+  Metrics metrics() const override {
+    return {{"poses_published", static_cast<double>(poses_)},
+            {"paths_published", static_cast<double>(paths_)}};
+  }
+
+ private:
+  geometry_msgs::PoseStamped stamped(const StampedPose& p) const {
+    geometry_msgs::PoseStamped m;
+    m.header.stamp = to_ros_time(p.t);
+    m.header.frame_id = map_frame_;
+    m.pose = to_pose_msg(p.pose);
+    return m;
+  }
+
+  void publish_pose(const StampedPose& p) {
+    if (p.t == last_t_) return;
+    last_t_ = p.t;
+    pose_pub_.publish(stamped(p));
+    ++poses_;
+    if (!tf_) return;
+    geometry_msgs::TransformStamped tf;
+    tf.header.stamp = to_ros_time(p.t);
+    tf.header.frame_id = map_frame_;
+    tf.child_frame_id = base_frame_;
+    tf.transform.translation.x = p.pose.t.x();
+    tf.transform.translation.y = p.pose.t.y();
+    tf.transform.translation.z = p.pose.t.z();
+    tf.transform.rotation = to_pose_msg(p.pose).orientation;
+    tf2_msgs::TFMessage msg;
+    msg.transforms.push_back(tf);
+    tf_pub_.publish(msg);
+  }
+
+  void publish_path_and_map(const Estimator& estimator) {
+    nav_msgs::Path path;
+    path.header.frame_id = map_frame_;
+    for (const auto& p : estimator.trajectory()) path.poses.push_back(stamped(p));
+    if (!path.poses.empty()) path.header.stamp = path.poses.back().header.stamp;
+    path_pub_.publish(path);
+    ++paths_;
+    visualization_msgs::MarkerArray markers;
+    int id = 0;
+    for (const auto& l : estimator.landmarks()) {
+      visualization_msgs::Marker m;
+      m.header = path.header;
+      m.ns = "wisp_aps";
+      m.id = id++;
+      m.type = visualization_msgs::Marker::SPHERE;
+      m.action = visualization_msgs::Marker::ADD;
+      m.pose.position.x = l.position.x();
+      m.pose.position.y = l.position.y();
+      m.pose.position.z = l.position.z();
+      m.pose.orientation.w = 1;
+      m.scale.x = m.scale.y = m.scale.z = 0.3;
+      m.color.r = 0.1f, m.color.g = 0.5f, m.color.b = 1.0f, m.color.a = 1.0f;
+      markers.markers.push_back(m);
+      m.ns = "wisp_ap_labels";
+      m.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+      m.text = l.id;
+      m.pose.position.z += 0.4;
+      markers.markers.push_back(m);
+    }
+    map_pub_.publish(markers);
+  }
+
+  std::string node_name_;
+  double master_timeout_s_;
+  std::string pose_topic_, path_topic_, map_topic_, map_frame_, base_frame_;
+  bool tf_;
+  size_t path_every_;
+  std::unique_ptr<ros::NodeHandle> nh_;
+  ros::Publisher pose_pub_, path_pub_, map_pub_, tf_pub_;
+  size_t samples_ = 0, poses_ = 0, paths_ = 0;
+  double last_t_ = -1e300;
+};
+
+}  // namespace wisp::ros1
+
+WISP_PLUGIN(wisp::ros1::RosPublisher, wisp::PluginKind::kSensor, "ros_publisher", "0.1.0",
+            "Publishes the estimate on ROS: PoseStamped, Path, MarkerArray of APs, tf")

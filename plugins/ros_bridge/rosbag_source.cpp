@@ -1,0 +1,239 @@
+// rosbag: plays a ROS 1 bag straight into a run, without a master. Colour and depth images
+// (raw sensor_msgs/Image or sensor_msgs/CompressedImage, compressedDepth rvl/png included) are
+// paired by timestamp into RgbdFrames; PoseStamped (and the other pose types evo reads) become
+// pose streams; WiFi scans come as std_msgs/String JSON. Compressed images stay encoded: the
+// run's codecs decode them. The whole bag is read when the source is created, so a malformed
+// or truncated bag fails before any work, as a DataError naming the file.
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <std_msgs/String.h>
+
+#include <algorithm>
+#include <map>
+
+#include "bag_io.hpp"
+#include "ros_messages.hpp"
+#include "wisp/error.hpp"
+#include "wisp/source.hpp"
+
+namespace wisp::ros1 {
+
+class RosbagSource : public PrecomputedSource {
+ public:
+  static Schema schema() {
+    Schema s;
+    s.require("path", ValueType::kPath, "", "The ROS 1 bag (format 2.0) to play.");
+    s.add("time", ValueType::kEnum, "header", "",
+          "Sample time: `header` (the message's header.stamp, as evo and the robot's clock "
+          "say) or `record` (when the bag recorded it). WiFi JSON has no header: `header` takes "
+          "its \"t\" when present, else the record time.")
+        .one_of({"header", "record"});
+    s.add("rgbd.color_topic", ValueType::kString, "\"\"", "",
+          "Colour images: sensor_msgs/Image (rgb8, bgr8, mono8) or CompressedImage (jpeg, "
+          "png). Empty: no RGB-D stream.");
+    s.add("rgbd.depth_topic", ValueType::kString, "\"\"", "",
+          "Depth images: sensor_msgs/Image (16UC1, 32FC1) or CompressedImage "
+          "(\"16UC1; compressedDepth rvl\" or \"... png\"). Empty: colour only.");
+    s.add("rgbd.stream", ValueType::kString, "rgbd", "", "Name of the RgbdFrame stream.");
+    s.add("rgbd.max_dt_s", ValueType::kDouble, "0.02", "s",
+          "Colour and depth are paired when their times differ by less than this (nearest "
+          "first); unpaired images are dropped and counted (metric `unpaired_images`).")
+        .range(0, 10);
+    s.add("rgbd.depth_unit_m", ValueType::kDouble, "0.001", "m",
+          "Metres per 16-bit depth unit (ROS: millimetres). 32FC1 depth is converted to it.")
+        .range(1e-9, 10);
+    s.add("rgbd.color_format", ValueType::kEnum, "bgr", "",
+          "Pixel order compressed colour is decoded to: bgr (kBgr8) or rgb (kRgb8). Raw images "
+          "keep their own.")
+        .one_of({"bgr", "rgb"});
+    s.add("camera.fx", ValueType::kDouble, "525", "px", "Focal length (ROS default camera).")
+        .range(1e-6, 1e7);
+    s.add("camera.fy", ValueType::kDouble, "525", "px", "Focal length.").range(1e-6, 1e7);
+    s.add("camera.cx", ValueType::kDouble, "319.5", "px", "Principal point.");
+    s.add("camera.cy", ValueType::kDouble, "239.5", "px", "Principal point.");
+    s.add("camera.width", ValueType::kInt, "640", "px",
+          "Image width in the intrinsics when the message does not say (compressed colour).")
+        .range(1, 32768);
+    s.add("camera.height", ValueType::kInt, "480", "px", "Image height, likewise.")
+        .range(1, 32768);
+    s.add("poses", ValueType::kMap, "{}", "",
+          "Pose streams as `stream: topic` (PoseStamped, PoseWithCovarianceStamped or "
+          "Odometry), yielded as GroundTruthSample; e.g. {groundtruth: /groundtruth}. The run "
+          "evaluates against `evaluation.groundtruth_streams` (default [groundtruth]).");
+    s.add("wifi.topic", ValueType::kString, "\"\"", "",
+          "WiFi scans: std_msgs/String holding the JSON of README.md. Empty: none.");
+    s.add("wifi.stream", ValueType::kString, "wifi", "", "Name of the WifiScan stream.");
+    return s;
+  }
+
+  explicit RosbagSource(const Config& c)
+      : file_(c.get_path("path")),
+        header_time_(c.get_string("time") == "header"),
+        rgbd_stream_(c.get_string("rgbd.stream")),
+        wifi_stream_(c.get_string("wifi.stream")),
+        pairer_(c.get_double("rgbd.max_dt_s")) {
+    const std::string color_topic = c.get_string("rgbd.color_topic");
+    const std::string depth_topic = c.get_string("rgbd.depth_topic");
+    const std::string wifi_topic = c.get_string("wifi.topic");
+    const double unit = c.get_double("rgbd.depth_unit_m");
+    const PixelFormat color_format =
+        c.get_string("rgbd.color_format") == "rgb" ? PixelFormat::kRgb8 : PixelFormat::kBgr8;
+    intr_.fx = c.get_double("camera.fx");
+    intr_.fy = c.get_double("camera.fy");
+    intr_.cx = c.get_double("camera.cx");
+    intr_.cy = c.get_double("camera.cy");
+    intr_.width = static_cast<int>(c.get_int("camera.width"));
+    intr_.height = static_cast<int>(c.get_int("camera.height"));
+    if (color_topic.empty() && !depth_topic.empty())
+      c.fail("rgbd.color_topic", "expected a colour topic for the depth topic " + depth_topic +
+                                     " (an RgbdFrame needs colour)");
+
+    std::map<std::string, std::string> pose_stream_of;  // normalised topic -> stream
+    std::vector<std::string> topics;
+    const Config poses = c.child("poses");
+    if (const ConfigNode* node = poses.node())
+      for (const auto& [stream, topic] : node->entries) {
+        if (!topic.is_scalar() || topic.scalar.empty())
+          c.fail("poses." + stream, "expected a topic name");
+        pose_stream_of[normalise_topic(topic.scalar)] = stream;
+        pose_streams_.push_back(stream);
+        topics.push_back(topic.scalar);
+      }
+    for (const auto& t : {color_topic, depth_topic, wifi_topic})
+      if (!t.empty()) topics.push_back(t);
+    if (topics.empty())
+      c.fail("poses", "expected at least one topic to read (rgbd.color_topic, poses, wifi.topic)");
+
+    rosbag::Bag bag;
+    open_bag(bag, file_);
+    std::vector<BagTopic> present;
+    try {
+      present = bag_topics(bag);
+    } catch (const std::exception& e) {
+      throw DataError(file_ + ": unreadable bag index (" + e.what() + ")");
+    }
+    for (const auto& t : topics) {
+      const bool there = std::any_of(present.begin(), present.end(), [&](const BagTopic& b) {
+        return normalise_topic(b.topic) == normalise_topic(t);
+      });
+      if (!there) {
+        std::string list;
+        for (const auto& b : present) list += (list.empty() ? "" : ", ") + b.topic;
+        throw DataError(file_ + ": no topic '" + t + "'; the bag has: " +
+                        (list.empty() ? "none" : list));
+      }
+    }
+
+    const std::string color_n = normalise_topic(color_topic);
+    const std::string depth_n = normalise_topic(depth_topic);
+    const std::string wifi_n = normalise_topic(wifi_topic);
+    std::map<std::string, size_t> count;
+    for_each_message(bag, file_, topics, [&](const rosbag::MessageInstance& m) {
+      const std::string topic = normalise_topic(m.getTopic());
+      const std::string where =
+          "topic " + m.getTopic() + " message " + std::to_string(count[topic]++);
+      const double record_t = to_seconds(m.getTime());
+      if (!color_n.empty() && (topic == color_n || topic == depth_n)) {
+        const bool depth = topic == depth_n;
+        double t = record_t;
+        Image img;
+        if (auto raw = m.instantiate<sensor_msgs::Image>()) {
+          if (header_time_) t = to_seconds(raw->header.stamp);
+          img = from_image_msg(*raw, unit, where);
+        } else if (auto z = m.instantiate<sensor_msgs::CompressedImage>()) {
+          if (header_time_) t = to_seconds(z->header.stamp);
+          img = from_compressed_msg(*z, color_format, unit, where);
+        } else {
+          throw DataError(where + ": expected sensor_msgs/Image or CompressedImage, found " +
+                          m.getDataType());
+        }
+        if (depth != (img.format == PixelFormat::kDepth16))
+          throw DataError(where + ": expected a " + (depth ? "depth" : "colour") +
+                          " image on this topic, found a " + (depth ? "colour" : "depth") + " one");
+        if (!depth_n.empty()) {
+          (depth ? pairer_.add_depth(t, std::move(img)) : pairer_.add_color(t, std::move(img)));
+          while (auto p = pairer_.pop()) add_frame(std::move(*p));
+        } else {
+          add_frame({t, std::move(img), Image{}});
+        }
+        return;
+      }
+      if (topic == wifi_n) {
+        auto s = m.instantiate<std_msgs::String>();
+        if (!s) throw DataError(where + ": expected std_msgs/String (WiFi JSON), found " + m.getDataType());
+        double t = record_t;
+        WifiScan scan = wifi_from_json(s->data, where, header_time_ ? &t : nullptr);
+        samples_.push_back({t, wifi_stream_, std::move(scan)});
+        ++wifi_scans_;
+        return;
+      }
+      auto it = pose_stream_of.find(topic);
+      if (it == pose_stream_of.end()) return;
+      double t = record_t;
+      Pose3 pose;
+      if (auto ps = m.instantiate<geometry_msgs::PoseStamped>()) {
+        if (header_time_) t = to_seconds(ps->header.stamp);
+        pose = from_pose_msg(ps->pose, where);
+      } else if (auto pc = m.instantiate<geometry_msgs::PoseWithCovarianceStamped>()) {
+        if (header_time_) t = to_seconds(pc->header.stamp);
+        pose = from_pose_msg(pc->pose.pose, where);
+      } else if (auto od = m.instantiate<nav_msgs::Odometry>()) {
+        if (header_time_) t = to_seconds(od->header.stamp);
+        pose = from_pose_msg(od->pose.pose, where);
+      } else {
+        throw DataError(where + ": expected geometry_msgs/PoseStamped, PoseWithCovarianceStamped "
+                                "or nav_msgs/Odometry, found " + m.getDataType());
+      }
+      samples_.push_back({t, it->second, GroundTruthSample{pose}});
+      ++poses_;
+    });
+    while (auto p = pairer_.pop(true)) add_frame(std::move(*p));
+    pairer_.flush();
+    // Header stamps need not follow record order; a source yields in time order.
+    std::stable_sort(samples_.begin(), samples_.end(),
+                     [](const Sample& a, const Sample& b) { return a.t < b.t; });
+    has_rgbd_ = !color_n.empty();
+    has_wifi_ = !wifi_n.empty();
+  }
+
+  std::vector<StreamInfo> streams() const override {
+    std::vector<StreamInfo> s;
+    if (has_rgbd_) s.push_back({rgbd_stream_, payload_index_of<RgbdFrame>(), 0});
+    if (has_wifi_) s.push_back({wifi_stream_, payload_index_of<WifiScan>(), 0});
+    for (const auto& p : pose_streams_) s.push_back({p, payload_index_of<GroundTruthSample>(), 0});
+    return s;
+  }
+
+  Metrics metrics() const override {
+    return {{"frames", static_cast<double>(frames_)},
+            {"unpaired_images", static_cast<double>(pairer_.dropped())},
+            {"poses", static_cast<double>(poses_)},
+            {"wifi_scans", static_cast<double>(wifi_scans_)}};
+  }
+
+ private:
+  void add_frame(RgbdPairer::Pair p) {
+    RgbdFrame f;
+    f.color = std::move(p.color);
+    f.depth = std::move(p.depth);
+    f.intrinsics = intr_;
+    if (f.color.width > 0) f.intrinsics.width = f.color.width, f.intrinsics.height = f.color.height;
+    samples_.push_back({p.t, rgbd_stream_, std::move(f)});
+    ++frames_;
+  }
+
+  std::string file_;
+  bool header_time_;
+  std::string rgbd_stream_, wifi_stream_;
+  std::vector<std::string> pose_streams_;
+  CameraIntrinsics intr_;
+  RgbdPairer pairer_;
+  bool has_rgbd_ = false, has_wifi_ = false;
+  size_t frames_ = 0, poses_ = 0, wifi_scans_ = 0;
+};
+
+}  // namespace wisp::ros1
+
+WISP_PLUGIN(wisp::ros1::RosbagSource, wisp::PluginKind::kSource, "rosbag", "0.1.0",
+            "Plays a ROS 1 bag (images, compressedDepth, poses, WiFi JSON) without a master")
