@@ -20,20 +20,30 @@ class RvlCodec : public Codec {
           "compressedDepth rvl\"). decode() reads both.")
         .one_of({"wisp", "ros"});
     s.add("invalid_value", ValueType::kInt, "0", "depth units",
-          "The value the sensor writes for missing depth (0 for Kinect-style sensors and the 7-Scenes "
-          "frames in shared/data; some exports use 65535). It is swapped with 0 "
-          "before coding so RVL's zero runs apply; the round trip stays bit-exact. Must be 0 "
-          "with `framing: ros` (a ROS receiver does not swap back).")
+          "The value the sensor writes for missing depth (0 for Kinect-style sensors; some "
+          "exports use 65535). wisp framing only: in a frame holding more of it than zeros it "
+          "is swapped with 0 before coding so RVL's zero runs apply (a header flag records "
+          "whether it was), and swapped back after; the round trip stays bit-exact either way. "
+          "Must be 0 with `framing: ros` (ROS has no swap: its publisher zeroes depth beyond "
+          "depth_max instead).")
         .range(0, 65535);
+    s.add("kernel", ValueType::kEnum, "auto", "",
+          "The implementation that codes: `auto` takes SSE4.1 when the CPU has it (checked at "
+          "run time), else the portable scalar code; `scalar` or `sse4.1` forces one (to test "
+          "or measure). All give the same bytes and pixels.")
+        .one_of({"auto", "scalar", "sse4.1"});
     return s;
   }
 
   explicit RvlCodec(const Config& c)
       : ros_(c.get_string("framing") == "ros"),
-        invalid_(static_cast<uint16_t>(c.get_int("invalid_value"))) {
+        invalid_(static_cast<uint16_t>(c.get_int("invalid_value"))),
+        kernel_(kernel_of(c.get_string("kernel"))) {
     if (ros_ && invalid_ != 0)
       c.fail("invalid_value", "expected 0 with framing: ros (ROS receivers decode RVL without "
                               "the swap), found " + std::to_string(invalid_));
+    if (kernel_ == rvl::Kernel::kSse41 && rvl::resolve(kernel_) != rvl::Kernel::kSse41)
+      c.fail("kernel", "expected auto or scalar: this CPU lacks SSE4.1 or POPCNT, found sse4.1");
   }
 
   std::string encoding() const override { return "rvl"; }
@@ -55,12 +65,14 @@ class RvlCodec : public Codec {
     h.height = static_cast<uint32_t>(raw.height);
     if (ros_) {
       bytes->resize(rvl::kRosHeaderSize);
-      rvl::encode(px, count, 0, *bytes);
+      rvl::encode(px, count, 0, *bytes, kernel_);
       rvl::finish_ros(*bytes, h.width, h.height);
     } else {
       bytes->resize(rvl::kWispHeaderSize);
-      rvl::encode(px, count, invalid_, *bytes);
+      const uint16_t swap = rvl::choose_swap(px, count, invalid_, kernel_);
+      rvl::encode(px, count, swap, *bytes, kernel_);
       h.invalid = invalid_;
+      h.swap_skipped = invalid_ != 0 && swap == 0;
       h.depth_unit_m = raw.depth_unit_m;
       if (bytes->size() - rvl::kWispHeaderSize > 2 * count) {  // noise: store instead
         h.stored = true;
@@ -93,7 +105,7 @@ class RvlCodec : public Codec {
       std::memcpy(px, in.data() + h.payload_offset, 2 * count);
     else
       rvl::decode(in.data() + h.payload_offset, h.payload_size, h.payload_offset, px, count,
-                  h.invalid);
+                  h.swap(), kernel_);
     ++decoded_;
     Image out = encoded;
     out.width = static_cast<int>(h.width);
@@ -111,8 +123,15 @@ class RvlCodec : public Codec {
   }
 
  private:
+  static rvl::Kernel kernel_of(const std::string& name) {
+    return name == "scalar" ? rvl::Kernel::kScalar
+           : name == "sse4.1" ? rvl::Kernel::kSse41
+                              : rvl::Kernel::kAuto;
+  }
+
   bool ros_;
   uint16_t invalid_;
+  rvl::Kernel kernel_;
   mutable std::atomic<uint64_t> encoded_{0};
   mutable std::atomic<uint64_t> decoded_{0};
 };

@@ -47,7 +47,7 @@ void finish_wisp(std::vector<uint8_t>& out, const Header& h) {
   uint8_t* p = out.data();
   std::memcpy(p, "WRVL", 4);
   p[4] = kWispVersion;
-  p[5] = h.stored ? 1 : 0;
+  p[5] = static_cast<uint8_t>((h.stored ? 1 : 0) | (h.swap_skipped ? 2 : 0));
   p[6] = static_cast<uint8_t>(h.invalid);
   p[7] = static_cast<uint8_t>(h.invalid >> 8);
   put32(p + 8, h.width);
@@ -76,8 +76,9 @@ Header parse(const uint8_t* data, size_t size) {
     if (data[4] != kWispVersion)
       fail(4, "expected framing version " + std::to_string(kWispVersion) + ", found " +
                   std::to_string(data[4]));
-    if (data[5] & ~1u) fail(5, "unknown flags " + std::to_string(data[5]));
+    if (data[5] & ~3u) fail(5, "unknown flags " + std::to_string(data[5]));
     h.stored = data[5] & 1;
+    h.swap_skipped = data[5] & 2;
     h.invalid = static_cast<uint16_t>(data[6] | data[7] << 8);
     h.width = get32(data + 8);
     h.height = get32(data + 12);
