@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       std::memcpy(pixels.data(), data + h.payload_offset, 2 * count);
     else
       wisp::rvl::decode(data + h.payload_offset, h.payload_size, h.payload_offset, pixels.data(),
-                        count, h.invalid);
+                        count, h.swap());
   } catch (const wisp::DataError&) {
   }
   return 0;

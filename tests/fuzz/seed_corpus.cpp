@@ -89,6 +89,14 @@ int main(int argc, char** argv) {
       h.height = 48;
       wisp::rvl::finish_wisp(w, h);
       write(out / "fuzz_rvl_framing", name + "_wisp", w);
+      // invalid_value 65535: the frame's own choice of swap, recorded in the flags.
+      std::vector<uint8_t> w2(wisp::rvl::kWispHeaderSize);
+      const uint16_t swap = wisp::rvl::choose_swap(px, 64 * 48, 65535);
+      wisp::rvl::encode(px, 64 * 48, swap, w2);
+      h.invalid = 65535;
+      h.swap_skipped = swap == 0;
+      wisp::rvl::finish_wisp(w2, h);
+      write(out / "fuzz_rvl_framing", name + "_wisp65535", w2);
       std::vector<uint8_t> png = {0};
       const std::vector<uint8_t> p1 = wisp::png::encode(c, {});
       png.insert(png.end(), p1.begin(), p1.end());

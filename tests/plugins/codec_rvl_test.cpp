@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <iostream>
+#include <memory>
 #include <random>
 
 #include "codec_test_support.hpp"
@@ -71,7 +73,8 @@ TEST(CodecRvl, RosFramingWithAnInvalidValueIsAConfigErrorNamingTheKey) {
 
 TEST(CodecRvl, WorstCaseImagesRoundTripBitExactWithinThreeBytesAPixel) {
   const int w = 64, h = 48;
-  for (const char* cfg : {"", "framing: ros", "invalid_value: 65535", "invalid_value: 1"}) {
+  for (const char* cfg : {"", "framing: ros", "invalid_value: 65535", "invalid_value: 1",
+                          "kernel: scalar", "kernel: scalar\ninvalid_value: 65535"}) {
     auto codec = make_codec("codec_rvl", cfg);
     for (const auto& [name, px] : synthetic_depth(static_cast<size_t>(w) * h, 7)) {
       const Image enc = codec->encode(depth_image(w, h, px));
@@ -96,9 +99,11 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
-// Every real frame, both framings and both invalid markers, bit-exact. The ratio bar applies
-// with the marker the frames actually use for missing depth (the copy in shared/data marks it
-// 0; the issue expected 65535), counted per frame; both ways are printed.
+// Every real frame, both framings and both invalid markers, bit-exact, and the two kernels give
+// the same bytes. The frames in shared/data mark missing depth with 0 (10% of their pixels;
+// only 4 of the 600 7-Scenes frames hold any 65535, 108 pixels in all), so with
+// `invalid_value: 65535` the encoder leaves them unswapped and keeps RVL's zero runs: the ratio
+// bar holds with either setting. Both medians are printed.
 TEST(CodecRvl, EveryRealDepthFrameRoundTripsBitExactAndSevenScenesCompresses) {
   const auto frames = real_depth_frames();
   if (frames.empty()) GTEST_SKIP() << "no depth frames under " << WISP_DATA_DIR << "/rgbd";
@@ -106,30 +111,112 @@ TEST(CodecRvl, EveryRealDepthFrameRoundTripsBitExactAndSevenScenesCompresses) {
   auto rvl_max = make_codec("codec_rvl", "invalid_value: 65535");
   auto rvl_zero = make_codec("codec_rvl");
   auto rvl_ros = make_codec("codec_rvl", "framing: ros");
-  std::vector<double> ratio_max, ratio_zero, ratio_marker;
+  auto rvl_scalar = make_codec("codec_rvl", "invalid_value: 65535\nkernel: scalar");
+  std::vector<double> ratio_max, ratio_zero;
   for (size_t i = 0; i < frames.size(); ++i) {
     const Image raw = png->decode(read_encoded_file(frames[i], "png"));
     ASSERT_EQ(raw.format, PixelFormat::kDepth16) << frames[i];
     const Image a = rvl_max->encode(raw), b = rvl_zero->encode(raw);
     ASSERT_EQ(*rvl_max->decode(a).data, *raw.data) << frames[i];
     ASSERT_EQ(*rvl_zero->decode(b).data, *raw.data) << frames[i];
+    const Image c = rvl_scalar->encode(raw);
+    ASSERT_EQ(*c.data, *a.data) << frames[i] << ": the kernels disagree";
+    ASSERT_EQ(*rvl_scalar->decode(a).data, *raw.data) << frames[i];
     if (i % 10 == 0) ASSERT_EQ(*rvl_ros->decode(rvl_ros->encode(raw)).data, *raw.data);
     if (frames[i].find("7scenes") == std::string::npos) continue;
-    const auto px = pixels_of(raw);
-    const bool marks_max = std::count(px.begin(), px.end(), 65535) >
-                           std::count(px.begin(), px.end(), 0);
-    const double ra = static_cast<double>(raw.raw_size()) / a.data->size();
-    const double rb = static_cast<double>(raw.raw_size()) / b.data->size();
-    ratio_max.push_back(ra);
-    ratio_zero.push_back(rb);
-    ratio_marker.push_back(marks_max ? ra : rb);
+    ratio_max.push_back(static_cast<double>(raw.raw_size()) / a.data->size());
+    ratio_zero.push_back(static_cast<double>(raw.raw_size()) / b.data->size());
   }
-  if (ratio_marker.empty()) return;
-  std::cout << "RVL median ratio on " << ratio_marker.size()
+  if (ratio_max.empty()) return;
+  std::cout << "RVL median ratio on " << ratio_max.size()
             << " 7-Scenes frames: invalid_value 65535 " << median(ratio_max)
-            << ", invalid_value 0 " << median(ratio_zero) << ", the frames' own marker "
-            << median(ratio_marker) << "\n";
-  EXPECT_GE(median(ratio_marker), 3.5);
+            << ", invalid_value 0 " << median(ratio_zero) << "\n";
+  EXPECT_GE(median(ratio_max), 3.5);
+  EXPECT_GE(median(ratio_zero), 3.5);
+}
+
+// invalid_value 65535 on a frame with more zeros than 65535s: no swap, flag bit 1 set, the
+// payload is plain RVL; with more 65535s than zeros: swapped, flag clear. Both bit-exact, and a
+// stream without the flag (as written before it existed) still decodes with the swap.
+TEST(CodecRvl, InvalidValueIsSwappedOnlyWhenItPaysOffAndTheFlagSaysSo) {
+  auto max = make_codec("codec_rvl", "invalid_value: 65535");
+  auto zero = make_codec("codec_rvl");
+  std::vector<uint16_t> holes_zero(64 * 8), holes_max(64 * 8);
+  for (size_t i = 0; i < holes_zero.size(); ++i) {
+    const uint16_t d = static_cast<uint16_t>(900 + i % 64);
+    holes_zero[i] = i % 64 < 20 ? 0 : i == 100 ? 65535 : d;
+    holes_max[i] = i % 64 < 20 ? 65535 : i == 100 ? 0 : d;
+  }
+  const Image a = max->encode(depth_image(64, 8, holes_zero));
+  const Image plain = zero->encode(depth_image(64, 8, holes_zero));
+  EXPECT_EQ((*a.data)[5], 2) << "flags: swap skipped";
+  EXPECT_EQ((*a.data)[6] | (*a.data)[7] << 8, 65535);
+  EXPECT_EQ(std::vector<uint8_t>(a.data->begin() + 32, a.data->end()),
+            std::vector<uint8_t>(plain.data->begin() + 32, plain.data->end()));
+  EXPECT_EQ(pixels_of(zero->decode(a)), holes_zero);
+
+  const Image b = max->encode(depth_image(64, 8, holes_max));
+  EXPECT_EQ((*b.data)[5], 0) << "flags: swapped";
+  EXPECT_EQ(b.data->size(), a.data->size()) << "the swap mirrors the zero-marked frame";
+  EXPECT_EQ(pixels_of(zero->decode(b)), holes_max);
+  // Without the swap the 65535 holes cost long deltas.
+  EXPECT_LT(b.data->size(), zero->encode(depth_image(64, 8, holes_max)).data->size());
+}
+
+// The scalar and SSE4.1 kernels: the same bytes for every worst case, the same pixels, and the
+// same errors (message and byte offset) for corrupt and truncated streams.
+TEST(CodecRvl, ScalarAndSseKernelsAgreeOnBytesPixelsAndErrors) {
+  std::unique_ptr<PluginHandle<Codec>> sse;
+  try {
+    sse = std::make_unique<PluginHandle<Codec>>(make_codec("codec_rvl", "kernel: sse4.1"));
+  } catch (const ConfigError& e) {
+    GTEST_SKIP() << e.what();
+  }
+  auto scalar = make_codec("codec_rvl", "kernel: scalar");
+  std::mt19937 rng(5);
+  for (int w : {1, 7, 16, 17, 64, 301}) {
+    for (const auto& [name, px] : synthetic_depth(static_cast<size_t>(w) * 5, 9)) {
+      const Image a = scalar->encode(depth_image(w, 5, px)), b = (*sse)->encode(depth_image(w, 5, px));
+      ASSERT_EQ(*a.data, *b.data) << name << " " << w;
+      ASSERT_EQ(pixels_of((*sse)->decode(a)), px) << name << " " << w;
+    }
+  }
+  // Smooth depth with holes and jumps, then random edits of its stream.
+  std::vector<uint16_t> px(61 * 23);
+  for (size_t i = 0; i < px.size(); ++i)
+    px[i] = (i / 5) % 7 == 0 ? 0 : static_cast<uint16_t>(1500 + (i % 61) * 2 + rng() % 5 +
+                                                          ((i / 61) % 9 == 0 ? 3000 : 0));
+  auto ros_scalar = make_codec("codec_rvl", "framing: ros\nkernel: scalar");
+  auto ros_sse = make_codec("codec_rvl", "framing: ros\nkernel: sse4.1");
+  const std::vector<uint8_t> good = bytes_of(ros_scalar->encode(depth_image(61, 23, px)));
+  ASSERT_EQ(good, bytes_of(ros_sse->encode(depth_image(61, 23, px))));
+  auto outcome = [](const Codec& c, const std::vector<uint8_t>& bytes) {
+    try {
+      return std::make_pair(std::string(), pixels_of(c.decode(encoded_bytes(bytes, "rvl"))));
+    } catch (const DataError& e) {
+      return std::make_pair(std::string(e.what()), std::vector<uint16_t>());
+    }
+  };
+  size_t errors = 0;
+  for (int iter = 0; iter < 3000; ++iter) {
+    std::vector<uint8_t> c = good;
+    const int edits = 1 + static_cast<int>(rng() % 3);
+    for (int e = 0; e < edits; ++e) {
+      const size_t at = 20 + rng() % (c.size() - 20);
+      switch (rng() % 4) {
+        case 0: c[at] ^= static_cast<uint8_t>(1u << (rng() % 8)); break;
+        case 1: c[at] = static_cast<uint8_t>(rng()); break;
+        case 2: c.resize(at); break;
+        default: c.insert(c.begin() + static_cast<long>(at), static_cast<uint8_t>(rng())); break;
+      }
+      if (c.size() <= 20) break;
+    }
+    const auto x = outcome(*ros_scalar, c), y = outcome(*ros_sse, c);
+    ASSERT_EQ(x.first, y.first) << "edit " << iter;
+    ASSERT_EQ(x.second, y.second) << "edit " << iter;
+    errors += !x.first.empty();
+  }
+  EXPECT_GT(errors, 1000u);
 }
 
 void expect_data_error_with_offset(const Codec& codec, const std::vector<uint8_t>& bytes,
