@@ -54,6 +54,16 @@ if(_plugin_tests)
   endif()
 endif()
 
+# vision_orb's loop-detection module, linked in (plugins/vision_orb builds it as a static
+# library); it drives the sim plugin through the loader for its frames.
+if(TARGET wisp_vision_orb_loop)
+  wisp_add_test_suite(wisp_vision_loop_tests SOURCES vision_loop/vision_loop_test.cpp
+                      LIBRARIES wisp_vision_orb_loop)
+  if(TARGET wisp_plugin_sim)
+    add_dependencies(wisp_vision_loop_tests wisp_plugin_sim)
+  endif()
+endif()
+
 file(GLOB _e2e CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp)
 if(_e2e)
   wisp_add_test_suite(wisp_e2e_tests SOURCES ${_e2e})
