@@ -260,6 +260,7 @@ WordId Vocabulary::word(const uint8_t* d, NodeId* node, int levels_up) const {
   uint32_t cur = 0;
   const int fv_level = std::max(1, depth_ - levels_up);
   if (node) *node = 0;
+  if (words_.empty()) return 0;  // an empty vocabulary has no words; transform() checks first
   while (!nodes_[cur].children.empty()) {
     int best = std::numeric_limits<int>::max();
     uint32_t bi = nodes_[cur].children.front();

@@ -416,9 +416,10 @@ TEST_F(VisionLoopSim, UniqueCorridorTwoLapsRecallPrecisionAndRelativePoseAccurac
 }
 
 TEST_F(VisionLoopSim, SameSeedSameLoops) {
-  const Sequence& s = two_laps(kUniqueCorridor);
-  const Detections a = run_detector(s, *voc_, LoopDetectorOptions{}, 7, 3);
-  const Detections b = run_detector(s, *voc_, LoopDetectorOptions{}, 7, 3);
+  // One lap of the look-alike corridor: its loops are the false ones between the twins.
+  const Sequence s = simulate(kUniqueLookalike, 1, kRateHz);
+  const Detections a = run_detector(s, *voc_, LoopDetectorOptions{}, 7);
+  const Detections b = run_detector(s, *voc_, LoopDetectorOptions{}, 7);
   ASSERT_EQ(a.per_query.size(), b.per_query.size());
   int loops = 0;
   for (size_t q = 0; q < a.per_query.size(); ++q) {
@@ -430,7 +431,7 @@ TEST_F(VisionLoopSim, SameSeedSameLoops) {
       EXPECT_TRUE(a.per_query[q][i].covariance == b.per_query[q][i].covariance);
     }
   }
-  EXPECT_GT(loops, 50);
+  EXPECT_GT(loops, 10);
 }
 
 TEST_F(VisionLoopSim, LookalikeCorridorTheFalseLoopIsVerified) {
