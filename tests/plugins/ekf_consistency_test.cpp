@@ -92,7 +92,7 @@ class Pipeline {
     ranging_ = make<Sensor>(loader, "ranging", PluginKind::kSensor, kRangingYaml, "sensors[1]",
                             derive_seed(seed, "ranging"));
     std::ostringstream ekf;
-    ekf << "gate_probability: 1\n";
+    ekf << "gate_probability: 1\n";  // no gate: rejecting the tails would bias the NEES down
     if (known_map) {
       ekf << "map:\n  landmarks:\n";
       for (const LandmarkEstimate& b : source_->groundtruth_landmarks())
