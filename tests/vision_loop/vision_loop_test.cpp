@@ -434,12 +434,13 @@ TEST_F(VisionLoopSim, SameSeedSameLoops) {
   EXPECT_GT(loops, 10);
 }
 
-TEST_F(VisionLoopSim, LookalikeCorridorTheFalseLoopIsVerified) {
+/// False loops (> 2 m) of one lap in `world`: between the look-alike places and elsewhere.
+std::pair<int, int> lookalike_loops(const std::string& world, const Vocabulary& voc, const char* label,
+                                    bool print_each) {
   // One lap is enough: the robot passes the south twin (x 12-18, t ~11-21 s) and then the
-  // north twin (x 30-24, t ~88-98 s). In the uniquely textured corridor the twins are the
-  // only places that look alike.
-  const Sequence s = simulate(kUniqueLookalike, 1, kRateHz);
-  const Detections d = run_detector(s, *voc_, LoopDetectorOptions{}, 42);
+  // north twin (x 30-24, t ~88-98 s).
+  const Sequence s = simulate(world, 1, kRateHz);
+  const Detections d = run_detector(s, voc, LoopDetectorOptions{}, 42);
   // The decals map south x (driving east) to north 42 − x (driving west); the twin walls are
   // seen from up to a few metres outside their boxes.
   auto south = [](const Eigen::Vector3d& p) { return p.x() > 6 && p.x() < 20 && p.y() < 8; };
@@ -455,17 +456,32 @@ TEST_F(VisionLoopSim, LookalikeCorridorTheFalseLoopIsVerified) {
       const bool twins = (south(a) && north(b) && mirrored(a, b)) || (north(a) && south(b) && mirrored(b, a));
       between_twins += twins;
       other += !twins;
-      std::printf("[ lookalike ] keyframe %zu (%.1f, %.1f) t %.1f -> %d (%.1f, %.1f) t %.1f: %.1f m "
-                  "apart, %d inliers, score %.3f%s\n",
-                  q, a.x(), a.y(), s.map.keyframes[q].frame.t, r.match_kf, b.x(), b.y(),
-                  s.map.keyframes[r.match_kf].frame.t, (a - b).norm(), r.inliers, r.score,
-                  twins ? " (the look-alike places)" : "");
+      if (print_each || twins)
+        std::printf("[ %s ] keyframe %zu (%.1f, %.1f) t %.1f -> %d (%.1f, %.1f) t %.1f: %.1f m "
+                    "apart, %d inliers, score %.3f%s\n",
+                    label, q, a.x(), a.y(), s.map.keyframes[q].frame.t, r.match_kf, b.x(), b.y(),
+                    s.map.keyframes[r.match_kf].frame.t, (a - b).norm(), r.inliers, r.score,
+                    twins ? " (the look-alike places)" : "");
     }
-  std::printf("[ lookalike ] %d false loops between the look-alike places, %d elsewhere; detect ms "
-              "median %.2f\n",
-              between_twins, other, d.ms_median);
-  EXPECT_GE(between_twins, 1) << "the look-alike false loop was not verified";
+  std::printf("[ %s ] %d false loops between the look-alike places, %d elsewhere; detect ms median "
+              "%.2f\n",
+              label, between_twins, other, d.ms_median);
+  return {between_twins, other};
+}
+
+TEST_F(VisionLoopSim, LookalikeCorridorTheFalseLoopIsVerified) {
+  // In the uniquely textured corridor the twins are the only places that look alike.
+  const auto [twins, other] = lookalike_loops(kUniqueLookalike, *voc_, "lookalike_unique", true);
+  EXPECT_GE(twins, 1) << "the look-alike false loop was not verified";
   EXPECT_EQ(other, 0) << "false loops elsewhere than between the look-alike places";
+}
+
+TEST_F(VisionLoopSim, StockLookalikeCorridorTheFalseLoopIsVerified) {
+  // config/sim_lookalike.yaml's world as it is: the twins' loop is verified, among the loops
+  // that its repeating textures produce everywhere (see the corridor test above).
+  const std::string world = std::string(WISP_SOURCE_DIR) + "/config/worlds/corridor_lookalike.yaml";
+  const auto [twins, other] = lookalike_loops(world, *voc_, "lookalike", false);
+  EXPECT_GE(twins, 1) << "the look-alike false loop was not verified";
 }
 
 TEST_F(VisionLoopSim, SevenScenesReportsWhatItFinds) {
