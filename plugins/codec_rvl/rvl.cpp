@@ -429,7 +429,6 @@ class Decoder {
       // bits says where each value starts; all eight slots are computed and `count` kept, so
       // there is no branch per pixel. A longer chain first in the window goes the slow way.
       while (end - out >= 8) {
-        if (r_.overrun()) fail_truncated(base_, size_, left - values);  // no need to go on
         r_.refill();
         const uint32_t w = r_.peek32();
         const Group& g = kGroups[continuation_bits(w)];
@@ -781,7 +780,7 @@ class NibbleBuffer {
 
   uint8_t* at() { return buf_ + n_; }
   void advance(size_t k) { n_ += k; }
-  void put(uint32_t u) {  // one varint, any length
+  void put(uint64_t u) {  // one varint, any length
     do {
       uint8_t nib = u & 7;
       u >>= 3;
@@ -838,8 +837,8 @@ WISP_RVL_SSE void encode_sse(const uint16_t* px, size_t count, uint16_t invalid,
     const size_t z = skip_equal_sse(px, i, count, invalid);
     const size_t k = skip_unequal_sse(px, z, count, invalid);
     nb.maybe_flush();
-    nb.put(static_cast<uint32_t>(z - i));
-    nb.put(static_cast<uint32_t>(k - z));
+    nb.put(z - i);
+    nb.put(k - z);
     size_t j = z;
     for (; j + 8 <= k; j += 8) {
       nb.maybe_flush();
