@@ -18,13 +18,19 @@ struct PoseBlock {
   double q[4];  // x y z w
 };
 
-LocalBaResult adjust(Map& map, const std::set<int>& free_kfs, const std::set<int>& points_in,
+LocalBaResult adjust(Map& map, std::set<int> free_kfs, const std::set<int>& points_in,
                      const std::vector<double>& scales, const LocalBaOptions& o) {
   LocalBaResult res;
   std::set<int> fixed_kfs;
   for (int p : points_in)
     for (const auto& ob : map.points[p].obs)
       if (!free_kfs.count(ob.first) && !map.keyframes[ob.first].bad) fixed_kfs.insert(ob.first);
+  // Without a fixed keyframe the window floats (a 6-DoF gauge freedom the damping alone
+  // resolves arbitrarily: degree-sized jumps of the newest keyframe). The oldest one anchors.
+  if (fixed_kfs.empty() && free_kfs.size() > 1) {
+    fixed_kfs.insert(*free_kfs.begin());
+    free_kfs.erase(free_kfs.begin());
+  }
   std::map<int, PoseBlock> poses;
   for (const std::set<int>* s : std::initializer_list<const std::set<int>*>{&free_kfs, &fixed_kfs})
     for (int k : *s) {

@@ -31,6 +31,7 @@ struct KeyFrame {
   Frame frame;                  ///< pose in frame.T_wc; keypoints, descriptors, depth
   std::vector<int> points;      ///< map point per keypoint, -1 when none
   std::map<int, int> covis;     ///< keyframe id -> shared points
+  int segment = 0;              ///< map segment: a new one starts when tracking re-initialises
   bool bad = false;
 };
 

@@ -34,6 +34,7 @@ TrackResult Tracker::skip(double t) {
   ++frame_id_;
   if (!has_last_) return r;
   r.state = state_ = state_ == TrackState::kNoMap ? TrackState::kNoMap : TrackState::kLost;
+  if (state_ == TrackState::kLost) ++lost_frames_;
   last_.t = t;
   last_.T_wc = predict();
   last_.clear_matches();  // its matches no longer describe where it is
@@ -42,7 +43,7 @@ TrackResult Tracker::skip(double t) {
 }
 
 TrackResult Tracker::track(double t, const cv::Mat& gray, const cv::Mat& depth_m,
-                           const CameraIntrinsics& k) {
+                           const CameraIntrinsics& k, const Eigen::Isometry3d* reinit_pose) {
   TrackResult r;
   auto t0 = std::chrono::steady_clock::now();
   Frame f;
@@ -53,16 +54,28 @@ TrackResult Tracker::track(double t, const cv::Mat& gray, const cv::Mat& depth_m
   ++frame_id_;
   const std::vector<double>& scales = orb_.scales();
 
-  if (state_ == TrackState::kNoMap) {
-    int with_depth = 0;
-    for (float d : f.depth) with_depth += d > 0;
+  int with_depth = 0;
+  for (float d : f.depth) with_depth += d > 0;
+  const bool reinit = reinit_due() && with_depth >= o_.min_init_points;
+  if (state_ == TrackState::kNoMap || reinit) {
     if (with_depth < o_.min_init_points) {
       r.state = TrackState::kNoMap;
       r.timing.track_ms = ms_since(t0);
       return r;
     }
-    f.T_wc = has_last_ ? last_.T_wc : Eigen::Isometry3d::Identity();
+    // A new segment: its first keyframe at the best pose known, tracked from there on. The
+    // old segments stay in the map (relocalisation and loop closure only within the current).
+    if (reinit) {
+      ++segment_;
+      ++reinitialisations;
+      r.reinitialised = true;
+      f.T_wc = reinit_pose ? *reinit_pose : predict();
+    } else {
+      f.T_wc = has_last_ ? last_.T_wc : Eigen::Isometry3d::Identity();
+    }
+    velocity_ = Eigen::Isometry3d::Identity();
     insert_keyframe(f);
+    lost_frames_ = 0;
     state_ = TrackState::kOk;
     r.state = state_;
     r.keyframe = true;
@@ -89,6 +102,7 @@ TrackResult Tracker::track(double t, const cv::Mat& gray, const cv::Mat& depth_m
     Frame best_f;
     const int n = static_cast<int>(map_.keyframes.size());
     for (int i = n - 1; i >= 0 && i >= n - o_.relocalise_keyframes; --i) {
+      if (map_.keyframes[i].segment != segment_) break;
       Frame g = f;
       const int inl = pnp_against_keyframe(g, map_.keyframes[i], map_, scales, o_.matcher, o_.pnp,
                                            o_.pose, o_.seed, nullptr);
@@ -109,8 +123,10 @@ TrackResult Tracker::track(double t, const cv::Mat& gray, const cv::Mat& depth_m
     f.T_wc = have_pose ? f.T_wc : predict();
     f.clear_matches();
     r.pose = PoseResult{};
+    ++lost_frames_;
   } else {
     state_ = inliers >= o_.ok_inliers ? TrackState::kOk : TrackState::kWeak;
+    lost_frames_ = 0;
   }
   r.inliers = inliers;
   r.timing.track_ms = ms_since(t0);
@@ -262,6 +278,7 @@ void Tracker::insert_keyframe(Frame& f) {
   const std::vector<double>& scales = orb_.scales();
   const int kf = map_.add_keyframe(f);
   KeyFrame& k = map_.keyframes[kf];
+  k.segment = segment_;
   // New points from every keypoint with depth that is not already a map point.
   for (size_t i = 0; i < f.size(); ++i) {
     if (k.points[i] >= 0 || !(f.depth[i] > 0)) continue;

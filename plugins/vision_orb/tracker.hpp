@@ -38,6 +38,8 @@ struct TrackerOptions {
                                ///< reference keyframe's well-observed points
   double close_depth_m = 3.0;  ///< "close" points (reliable depth) for the keyframe rule
   int relocalise_keyframes = 5;///< recent keyframes tried when lost
+  int reinit_after_lost = 5;   ///< lost this many frames in a row: start a new map segment
+                               ///< (0: never, only relocalise)
   double cull_found_ratio = 0.25;  ///< a new point found in fewer of the frames it was
                                    ///< predicted in is culled
   int cull_min_observations = 2;   ///< ... or seen by fewer keyframes, 2 keyframes after birth
@@ -53,6 +55,7 @@ struct TrackResult {
   Eigen::Isometry3d T_wc = Eigen::Isometry3d::Identity();
   PoseResult pose;
   bool keyframe = false;
+  bool reinitialised = false;  ///< a new map segment starts at this frame: no motion measured
   int matches_last = 0, inliers = 0;
   TrackTiming timing;
 };
@@ -60,15 +63,23 @@ struct TrackResult {
 class Tracker {
  public:
   explicit Tracker(const TrackerOptions& o);
-  /// Tracks one frame (grey 8-bit image, depth CV_32F metres already validated).
-  TrackResult track(double t, const cv::Mat& gray, const cv::Mat& depth_m, const CameraIntrinsics& k);
+  /// Tracks one frame (grey 8-bit image, depth CV_32F metres already validated). When the
+  /// tracker re-initialises at this frame, the new segment starts at `reinit_pose` if given
+  /// (the caller's best knowledge, e.g. the fused estimate), else at the motion prediction.
+  TrackResult track(double t, const cv::Mat& gray, const cv::Mat& depth_m, const CameraIntrinsics& k,
+                    const Eigen::Isometry3d* reinit_pose = nullptr);
+  /// Whether the next track() call may start a new segment (lost long enough).
+  bool reinit_due() const {
+    return state_ == TrackState::kLost && o_.reinit_after_lost > 0 && lost_frames_ >= o_.reinit_after_lost;
+  }
+  int segment() const { return segment_; }
   /// A frame whose input was unusable: lost, pose predicted by constant velocity.
   TrackResult skip(double t);
 
   const Map& map() const { return map_; }
   const OrbExtractor& extractor() const { return orb_; }
   // Counters for metrics.
-  int pnp_fallbacks = 0, relocalisations = 0, culled_points = 0, ba_runs = 0, ba_removed = 0;
+  int pnp_fallbacks = 0, relocalisations = 0, reinitialisations = 0, culled_points = 0, ba_runs = 0, ba_removed = 0;
 
  private:
   bool track_last_frame(Frame& f);
@@ -87,6 +98,7 @@ class Tracker {
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  ///< last⁻¹ · current
   int ref_kf_ = -1;
   int frame_id_ = 0, last_kf_frame_ = 0;
+  int lost_frames_ = 0, segment_ = 0;
   std::vector<int> recent_points_;
 };
 
