@@ -16,6 +16,7 @@
 #include <set>
 #include <sstream>
 
+#include "fusion_policy.hpp"
 #include "loader.hpp"
 #include "progress.hpp"
 #include "wisp/codec.hpp"
@@ -68,6 +69,7 @@ Schema run_schema() {
   s.add("evaluation.rpe_unit", ValueType::kEnum, "m", "", "Unit of rpe_delta: frames, metres, seconds.")
       .one_of({"f", "m", "s"});
   s.add("outputs.plots", ValueType::kBool, "true", "", "Write the SVG plots.");
+  FusionPolicy::add_schema(s);
   return s;
 }
 
@@ -87,12 +89,13 @@ std::shared_ptr<ConfigNode> load_run_config(const std::string& path,
 
 namespace {
 
-const std::vector<std::string> kReservedPluginKeys{"type", "name", "inputs"};
+const std::vector<std::string> kReservedPluginKeys{"type", "name", "inputs", "enabled"};
 
 struct SensorSlot {
   std::string instance;
   PluginHandle<Sensor> sensor;
   std::set<std::string> inputs;  // empty: every sample the sensor accepts
+  size_t index = 0;              // in the `sensors:` list
   size_t samples = 0, measurements = 0;
 };
 
@@ -135,6 +138,7 @@ struct Run::Impl {
   // Declared after the loader: destroyed before it (each handle also keeps its library).
   std::vector<SourceSlot> sources;
   std::vector<SensorSlot> sensors;
+  std::optional<FusionPolicy> fusion;
   std::vector<CodecSlot> codecs;
   std::map<std::string, const Codec*> codec_by_encoding;
   PluginHandle<Estimator> estimator;
@@ -183,6 +187,16 @@ struct Run::Impl {
     record.plugins.push_back(
         {instance, plugin.descriptor->name, plugin.descriptor->version, kind, plugin.file});
     return loader.create<T>(plugin, Config(root, &section, path, seed));
+  }
+
+  // `enabled: false` leaves a sensor out (e.g. a compare variant without WiFi).
+  static bool disabled(const ConfigNode& section, const std::string& path,
+                       std::vector<std::string>& errors) {
+    const ConfigNode* e = section.find("enabled");
+    if (!e) return false;
+    if (e->is_scalar() && (e->scalar == "true" || e->scalar == "false")) return e->scalar == "false";
+    errors.push_back(e->location.str() + ": " + path + ".enabled: expected true or false");
+    return false;
   }
 
   void build() {
@@ -243,6 +257,8 @@ struct Run::Impl {
       const std::string path = "sensors[" + std::to_string(i) + "]";
       SensorSlot slot;
       ConfigNode& section = list->items[i];
+      if (disabled(section, path, errors)) continue;
+      slot.index = i;
       slot.sensor = make<Sensor>(section, path, PluginKind::kSensor, slot.instance, errors);
       unique_instance(slot.instance, section, path);
       if (!slot.sensor) continue;
@@ -258,6 +274,9 @@ struct Run::Impl {
       }
       sensors.push_back(std::move(slot));
     }
+    std::set<std::string> sensor_names;
+    for (const auto& slot : sensors) sensor_names.insert(slot.instance);
+    fusion.emplace(run, sensor_names, errors);
     estimator = make<Estimator>(*root->find("estimator"), "estimator", PluginKind::kEstimator,
                                 estimator_instance, errors);
     unique_instance(estimator_instance, *root->find("estimator"), "estimator");
@@ -282,15 +301,15 @@ struct Run::Impl {
                            it->second + "' and '" + s.instance + "'; rename one");
       }
     ConfigNode* list = root->find("sensors");
-    for (size_t i = 0; i < sensors.size() && i < list->items.size(); ++i)
-      for (const auto& in : sensors[i].inputs)
+    for (const auto& slot : sensors)
+      for (const auto& in : slot.inputs)
         if (!owner.count(in)) {
           std::string known;
           for (const auto& [name, src] : owner) known += (known.empty() ? "" : ", ") + name;
-          const ConfigNode* inputs = list->items[i].find("inputs");
+          const ConfigNode* inputs = list->items[slot.index].find("inputs");
           errors.push_back((inputs ? inputs->location.str() : list->location.str()) +
-                           ": sensors[" + std::to_string(i) + "].inputs: no source yields a " +
-                           "stream '" + in + "'; the streams are: " + known);
+                           ": sensors[" + std::to_string(slot.index) + "].inputs: no source " +
+                           "yields a stream '" + in + "'; the streams are: " + known);
         }
   }
 
@@ -318,8 +337,22 @@ struct Run::Impl {
       slot.sensor->process(sample, *estimator, out);
       ++slot.samples;
       slot.measurements += out.measurements.size() - before;
+      const std::vector<HealthReport> fresh(out.health.begin() + health_before, out.health.end());
       auto& health = record.health[slot.instance];
-      health.insert(health.end(), out.health.begin() + health_before, out.health.end());
+      health.insert(health.end(), fresh.begin(), fresh.end());
+      fusion->on_health(slot.instance, fresh);
+      // Every other sensor sees what this one measured (e.g. vision keeps the WiFi fix of
+      // each keyframe); the fusion policy then decides what reaches the estimator.
+      for (size_t i = before; i < out.measurements.size(); ++i)
+        for (auto& other : sensors)
+          if (&other != &slot) other.sensor->observe(slot.instance, out.measurements[i]);
+      size_t kept = before;
+      for (size_t i = before; i < out.measurements.size(); ++i) {
+        if (!fusion->pass(slot.instance, out.measurements[i])) continue;
+        if (kept != i) out.measurements[kept] = std::move(out.measurements[i]);  // no self-move
+        ++kept;
+      }
+      out.measurements.resize(kept);
     }
   }
 
@@ -417,6 +450,7 @@ struct Run::Impl {
     }
     for (auto& c : codecs) record.plugin_metrics[c.instance] = c.codec->metrics();
     record.plugin_metrics[estimator_instance] = estimator->metrics();
+    if (fusion->active()) record.plugin_metrics["fusion"] = fusion->metrics();
     record.runtime_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   }
 

@@ -24,6 +24,10 @@ class Sensor : public Plugin {
   /// Processes one sample. `estimator` is the current state, read-only (e.g. the poses WiFi
   /// mapping uses). Appends measurements and health reports to `out`.
   virtual void process(const Sample& sample, const Estimator& estimator, SensorOutput& out) = 0;
+  /// A measurement another sensor instance (`from`) produced, delivered right after that
+  /// sensor's process() and before the run's fusion policy decides whether the estimator gets
+  /// it: e.g. vision keeps the WiFi fix of each keyframe to gate its loop closures.
+  virtual void observe(const std::string& /*from*/, const Measurement& /*m*/) {}
   /// Called once after the last sample, before the estimator's finish().
   virtual void finish(const Estimator& /*estimator*/, SensorOutput& /*out*/) {}
 };

@@ -1,0 +1,67 @@
+#include "fusion_policy.hpp"
+
+#include <cmath>
+
+namespace wisp {
+
+void FusionPolicy::add_schema(Schema& s) {
+  s.add("fusion.mode", ValueType::kEnum, "all", "",
+        "all: every measurement goes to the estimator, which weighs them (loose coupling with "
+        "PoseFix, tight with raw Rssi). degeneracy: the paper's switch: pose fixes of the "
+        "fallback sensors pass only while the primary sensor is degenerate.")
+      .one_of({"all", "degeneracy"});
+  s.optional("fusion.primary", ValueType::kString, "",
+             "Sensor instance whose health decides (degeneracy mode), e.g. vision_orb.");
+  s.add("fusion.fallback", ValueType::kStringList, "[]", "",
+        "Sensor instances whose PoseFix measurements carry the pose while the primary is "
+        "degenerate, e.g. [wifi_rssi].");
+  s.add("fusion.threshold", ValueType::kDouble, "1000", "",
+        "The primary is degenerate below this smallest eigenvalue of JᵀJ (vision_orb reports "
+        "0 when lost and ~1e4-1e5 when tracking well).")
+      .range(0, 1e300);
+  s.add("fusion.max_age_s", ValueType::kDouble, "0.5", "s",
+        "The primary also counts as degenerate when its last health report is older.")
+      .range(0, 1e9);
+}
+
+FusionPolicy::FusionPolicy(const Config& run, const std::set<std::string>& sensors,
+                           std::vector<std::string>& errors) {
+  degeneracy_ = run.get_string("fusion.mode") == "degeneracy";
+  threshold_ = run.get_double("fusion.threshold");
+  max_age_s_ = run.get_double("fusion.max_age_s");
+  if (!degeneracy_) return;
+  const auto where = [&](const std::string& key) { return run.where(key).str() + ": " + key; };
+  if (!run.has("fusion.primary")) {
+    errors.push_back(where("fusion.mode") + ": degeneracy mode needs fusion.primary (a sensor instance)");
+    return;
+  }
+  primary_ = run.get_string("fusion.primary");
+  if (!sensors.count(primary_))
+    errors.push_back(where("fusion.primary") + ": no sensor instance '" + primary_ + "'");
+  for (const auto& f : run.get_strings("fusion.fallback")) {
+    if (!sensors.count(f)) errors.push_back(where("fusion.fallback") + ": no sensor instance '" + f + "'");
+    fallback_.insert(f);
+  }
+  if (fallback_.empty()) errors.push_back(where("fusion.fallback") + ": degeneracy mode needs a fallback sensor");
+}
+
+void FusionPolicy::on_health(const std::string& instance, const std::vector<HealthReport>& reports) {
+  if (!degeneracy_ || instance != primary_ || reports.empty()) return;
+  last_t_ = reports.back().t;
+  last_value_ = reports.back().min_eigenvalue;
+}
+
+bool FusionPolicy::pass(const std::string& instance, const Measurement& m) {
+  if (!degeneracy_ || !fallback_.count(instance) || !std::holds_alternative<PoseFix>(m)) return true;
+  const double t = measurement_time(m);
+  const bool degenerate = !(last_value_ >= threshold_) || std::abs(t - last_t_) > max_age_s_;
+  ++(degenerate ? passed_ : suppressed_);
+  return degenerate;
+}
+
+Metrics FusionPolicy::metrics() const {
+  if (!degeneracy_) return {};
+  return {{"fixes_passed", static_cast<double>(passed_)}, {"fixes_suppressed", static_cast<double>(suppressed_)}};
+}
+
+}  // namespace wisp

@@ -1,0 +1,39 @@
+#pragma once
+// Which sensor measurements reach the estimator. `all` (the default) passes everything: the
+// estimator weighs them (loosely coupled with PoseFix, tightly coupled with raw Rssi). The
+// paper's `degeneracy` mode switches instead: the fallback sensors' pose fixes pass only while
+// the primary sensor is degenerate (its smallest eigenvalue of JᵀJ below a threshold, or no
+// recent health report from it), so good vision is never pulled by metre-level WiFi fixes.
+#include <set>
+#include <string>
+#include <vector>
+
+#include "wisp/config.hpp"
+#include "wisp/measurement.hpp"
+#include "wisp/plugin.hpp"
+
+namespace wisp {
+
+class FusionPolicy {
+ public:
+  static void add_schema(Schema& s);
+  /// Reads the `fusion:` keys; names not among `sensors` become errors of the run.
+  FusionPolicy(const Config& run, const std::set<std::string>& sensors, std::vector<std::string>& errors);
+
+  /// The health reports `instance` produced for the current sample.
+  void on_health(const std::string& instance, const std::vector<HealthReport>& reports);
+  /// Whether a measurement of `instance` goes to the estimator.
+  bool pass(const std::string& instance, const Measurement& m);
+  Metrics metrics() const;
+  bool active() const { return degeneracy_; }
+
+ private:
+  bool degeneracy_ = false;
+  std::string primary_;
+  std::set<std::string> fallback_;
+  double threshold_ = 0, max_age_s_ = 0;
+  double last_t_ = -1e300, last_value_ = 0;
+  size_t passed_ = 0, suppressed_ = 0;
+};
+
+}  // namespace wisp
