@@ -22,7 +22,7 @@ floor_texture: floor
 ceiling_texture: ceiling
 
 textures:
-  - {name: doors, kind: doors, color: [214, 206, 186], contrast: 0.5, scale_m: 0.3}
+  - {name: doors, kind: doors, color: [214, 206, 186], contrast: 1.0, scale_m: 0.3}
   - {name: posters, kind: posters, color: [176, 186, 196], contrast: 0.6, scale_m: 0.2}
   - {name: wall, kind: noise, color: [190, 178, 156], contrast: 0.7, scale_m: 0.12}
   - {name: brick, kind: tiles, color: [170, 96, 72], contrast: 0.5, scale_m: 0.25}

@@ -107,6 +107,18 @@ class VisionOrbSensor : public Sensor {
     s.add("pnp.threshold_px", ValueType::kDouble, "4", "px", "PnP-RANSAC reprojection threshold.").range(0.1, 100);
     s.add("relocalise.keyframes", ValueType::kInt, "5", "keyframes",
           "Recent keyframes tried (PnP-RANSAC) when tracking is lost.").range(1, 10000);
+    s.add("relocalise.reinit_after_frames", ValueType::kInt, "5", "frames",
+          "Lost this many frames in a row: start a new map segment at the next frame with "
+          "depth, placed where the estimator's fused trajectory says the camera is (or by "
+          "constant velocity without one); its first motion is sent with the lost covariance. "
+          "0: never, relocalise only.").range(0, 1000000);
+    s.add("camera.body_from_camera", ValueType::kDoubleList, "[0, 0, 0, 0, 0, 0]", "m, rad",
+          "Camera pose on the robot [tx, ty, tz, rx, ry, rz] (rotation vector), applied after "
+          "camera.optical_forward. Motions are sent in the body frame.");
+    s.add("camera.optical_forward", ValueType::kBool, "false", "",
+          "The camera's optical frame (z forward, x right, y down) looks along the body's x "
+          "axis with its y axis down (a forward-looking robot camera, e.g. the simulator's). "
+          "false: the body frame is the camera frame (datasets whose ground truth is the camera).");
     s.add("emit", ValueType::kEnum, "frames", "",
           "frames: a RelativePose from each tracked frame to the next (the estimator's "
           "trajectory has every frame); keyframes: keyframe to keyframe; both.")
@@ -129,6 +141,7 @@ class VisionOrbSensor : public Sensor {
   }
 
   explicit VisionOrbSensor(const Config& c) : opts_(options(c)), tracker_(opts_) {
+    T_bc_ = body_from_camera(c);
     emit_frames_ = c.get_string("emit") != "keyframes";
     emit_keyframes_ = c.get_string("emit") != "frames";
     cov_scale_ = c.get_double("covariance.scale");
@@ -143,7 +156,7 @@ class VisionOrbSensor : public Sensor {
 
   bool accepts(const Sample& s) const override { return s.as<RgbdFrame>() != nullptr; }
 
-  void process(const Sample& s, const Estimator&, SensorOutput& out) override {
+  void process(const Sample& s, const Estimator& estimator, SensorOutput& out) override {
     const RgbdFrame& f = *s.as<RgbdFrame>();
     ++frames_;
     cv::Mat gray, depth;
@@ -154,7 +167,9 @@ class VisionOrbSensor : public Sensor {
       last_problem_ = problem;
       r = tracker_.skip(s.t);
     } else {
-      r = tracker_.track(s.t, gray, depth, intrinsics(f));
+      std::optional<Eigen::Isometry3d> anchor;
+      if (tracker_.reinit_due()) anchor = reanchor(estimator, s.t);
+      r = tracker_.track(s.t, gray, depth, intrinsics(f), anchor ? &*anchor : nullptr);
       orb_ms_.push_back(r.timing.orb_ms);
       track_ms_.push_back(r.timing.track_ms);
       total_ms_.push_back(r.timing.orb_ms + r.timing.track_ms + r.timing.mapping_ms);
@@ -162,30 +177,20 @@ class VisionOrbSensor : public Sensor {
     }
     ++states_[static_cast<int>(r.state)];
     if (std::getenv("WISP_VISION_DEBUG"))
-      std::fprintf(stderr, "t=%.3f state=%s last=%d inl=%d kf=%d eig=%.3g orb=%.1f trk=%.1f map=%.1f\n", s.t,
+      std::fprintf(stderr, "t=%.3f state=%s last=%d inl=%d kf=%d eig=%.3g orb=%.1f trk=%.1f map=%.1f rot=%.3f deg\n",
+                   s.t,
                    to_string(r.state), r.matches_last, r.inliers, r.keyframe, r.pose.min_eigenvalue,
-                   r.timing.orb_ms, r.timing.track_ms, r.timing.mapping_ms);
+                   r.timing.orb_ms, r.timing.track_ms, r.timing.mapping_ms,
+                   Eigen::AngleAxisd(last_T_.rotation().transpose() * r.T_wc.rotation()).angle() * 57.2958);
     out.health.push_back({s.t, r.state == TrackState::kLost || r.state == TrackState::kNoMap
                                    ? 0.0 : r.pose.min_eigenvalue});
     if (r.state == TrackState::kNoMap) return;
-    const bool lost = r.state == TrackState::kLost;
-    if (emit_frames_ && last_t_) {
-      RelativePose m;
-      m.t_from = *last_t_;
-      m.t_to = s.t;
-      m.delta = to_pose3(last_T_.inverse() * r.T_wc);
-      m.covariance = covariance(r.pose, lost);
-      out.measurements.push_back(m);
-    }
+    // A re-initialised segment's first frame measured no motion: the lost covariance.
+    const bool lost = r.state == TrackState::kLost || r.reinitialised;
+    if (!lost) last_good_ = std::pair{s.t, r.T_wc};
+    if (emit_frames_ && last_t_) out.measurements.push_back(relative(*last_t_, last_T_, s.t, r, lost));
     if (emit_keyframes_ && r.keyframe) {
-      if (kf_t_) {
-        RelativePose m;
-        m.t_from = *kf_t_;
-        m.t_to = s.t;
-        m.delta = to_pose3(kf_T_.inverse() * r.T_wc);
-        m.covariance = covariance(r.pose, false);
-        out.measurements.push_back(m);
-      }
+      if (kf_t_) out.measurements.push_back(relative(*kf_t_, kf_T_, s.t, r, r.reinitialised));
       kf_t_ = s.t;
       kf_T_ = r.T_wc;
     }
@@ -208,6 +213,7 @@ class VisionOrbSensor : public Sensor {
     m["map_points_culled"] = tracker_.culled_points;
     m["pnp_fallbacks"] = tracker_.pnp_fallbacks;
     m["relocalisations"] = tracker_.relocalisations;
+    m["reinitialisations"] = tracker_.reinitialisations;
     m["ba_runs"] = tracker_.ba_runs;
     m["ba_removed_observations"] = tracker_.ba_removed;
     m["time.orb_ms_median"] = median_of(orb_ms_);
@@ -263,8 +269,57 @@ class VisionOrbSensor : public Sensor {
     o.pnp.iterations = static_cast<int>(c.get_int("pnp.iterations"));
     o.pnp.threshold_px = c.get_double("pnp.threshold_px");
     o.relocalise_keyframes = static_cast<int>(c.get_int("relocalise.keyframes"));
+    o.reinit_after_lost = static_cast<int>(c.get_int("relocalise.reinit_after_frames"));
     o.seed = c.seed();
     return o;
+  }
+
+  static Eigen::Isometry3d body_from_camera(const Config& c) {
+    const auto e = c.get_doubles("camera.body_from_camera");
+    if (e.size() != 6) c.fail("camera.body_from_camera", "expected [tx, ty, tz, rx, ry, rz]");
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(e[0], e[1], e[2]);
+    const Eigen::Vector3d rv(e[3], e[4], e[5]);
+    if (rv.norm() > 0) T.linear() = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
+    if (c.get_bool("camera.optical_forward")) {
+      Eigen::Matrix3d R;  // columns: the camera's x (right), y (down), z (forward) in the body
+      R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+      T.linear() = T.linear() * R;
+    }
+    return T;
+  }
+
+  // The motion from (t_from, T_from) to this frame, in the body frame: T_bc ΔT_c T_cb, its
+  // covariance carried through the same change of frame (translation first, rotation vector).
+  RelativePose relative(double t_from, const Eigen::Isometry3d& T_from, double t_to,
+                        const TrackResult& r, bool lost) const {
+    RelativePose m;
+    m.t_from = t_from;
+    m.t_to = t_to;
+    const Eigen::Isometry3d d_c = T_from.inverse() * r.T_wc;
+    m.delta = to_pose3(T_bc_ * d_c * T_bc_.inverse());
+    const Matrix6d c = covariance(r.pose, lost);
+    const Eigen::Matrix3d R_bc = T_bc_.rotation();
+    const Eigen::Vector3d p = T_bc_.inverse().translation();  // -R_cb t_bc
+    Eigen::Matrix3d px;
+    px << 0, -p.z(), p.y(), p.z(), 0, -p.x(), -p.y(), p.x(), 0;
+    Matrix6d J = Matrix6d::Zero();
+    J.topLeftCorner<3, 3>() = R_bc;
+    J.topRightCorner<3, 3>() = -R_bc * d_c.rotation() * px;
+    J.bottomRightCorner<3, 3>() = R_bc;
+    m.covariance = J * c * J.transpose();
+    return m;
+  }
+
+  // Where a new segment's first camera pose goes: the last good camera pose moved by the
+  // estimator's motion of the body since then (the fused trajectory carries the lost stretch).
+  std::optional<Eigen::Isometry3d> reanchor(const Estimator& estimator, double t) const {
+    if (!last_good_) return std::nullopt;
+    const auto a = estimator.pose_at(last_good_->first);
+    const auto b = estimator.latest_pose();
+    if (!a || !b || std::abs(b->t - t) > 1.0) return std::nullopt;
+    const Eigen::Isometry3d motion_b = a->isometry().inverse() * b->pose.isometry();
+    return last_good_->second * T_bc_.inverse() * motion_b * T_bc_;
   }
 
   CameraIntrinsics intrinsics(const RgbdFrame& f) const {
@@ -321,6 +376,8 @@ class VisionOrbSensor : public Sensor {
   bool emit_frames_ = true, emit_keyframes_ = false;
   double cov_scale_ = 1, min_var_m_ = 0, min_var_rad_ = 0, lost_var_m_ = 1, lost_var_rad_ = 1;
   Metrics self_test_;
+  Eigen::Isometry3d T_bc_ = Eigen::Isometry3d::Identity();  ///< camera pose in the body
+  std::optional<std::pair<double, Eigen::Isometry3d>> last_good_;  ///< last tracked frame
   std::optional<double> last_t_, kf_t_;
   Eigen::Isometry3d last_T_ = Eigen::Isometry3d::Identity(), kf_T_ = Eigen::Isometry3d::Identity();
   size_t frames_ = 0, bad_frames_ = 0;
