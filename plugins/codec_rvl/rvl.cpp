@@ -771,6 +771,25 @@ WISP_RVL_SSE void pack_nibbles(const uint8_t* nib, size_t n, uint8_t* dst) {
   }
 }
 
+// Encoder: the nibble bytes (stream order, up to three) of every u < 512 in bytes 0-2, their
+// count in byte 3.
+constexpr std::array<uint32_t, kShortCodes> make_nibble_bytes_table() {
+  std::array<uint32_t, kShortCodes> t{};
+  for (unsigned u = 0; u < kShortCodes; ++u) {
+    unsigned x = u, n = 0;
+    uint32_t bytes = 0;
+    do {
+      uint32_t nib = x & 7;
+      x >>= 3;
+      if (x) nib |= 8;
+      bytes |= nib << (8 * n++);
+    } while (x);
+    t[u] = bytes | n << 24;
+  }
+  return t;
+}
+constexpr auto kNibbleBytes = make_nibble_bytes_table();
+
 /// The SSE encoder's nibble buffer: one nibble a byte, packed into `out` every kFlush nibbles,
 /// so it stays in L1.
 class NibbleBuffer {
@@ -780,6 +799,16 @@ class NibbleBuffer {
 
   uint8_t* at() { return buf_ + n_; }
   void advance(size_t k) { n_ += k; }
+  /// One delta: short ones from the table with one 4-byte store, longer ones nibble by nibble.
+  void put_delta(uint32_t u) {
+    if (u < kShortCodes) {
+      const uint32_t t = kNibbleBytes[u];
+      std::memcpy(buf_ + n_, &t, 4);  // byte 3 is overwritten by what follows
+      n_ += t >> 24;
+    } else {
+      put(u);
+    }
+  }
   void put(uint64_t u) {  // one varint, any length
     do {
       uint8_t nib = u & 7;
@@ -852,7 +881,7 @@ WISP_RVL_SSE void encode_sse(const uint16_t* px, size_t count, uint16_t invalid,
       if (!_mm_testz_si128(_mm_subs_epu16(dist, small), _mm_subs_epu16(dist, small))) {
         for (unsigned q = 0; q < 8; ++q) {  // some |delta| >= 32: one at a time
           const uint16_t x = kSwap ? swap_invalid(px[j + q], invalid) : px[j + q];
-          nb.put(zigzag(x, prev));
+          nb.put_delta(zigzag(x, prev));
           prev = x;
         }
         continue;
@@ -872,7 +901,7 @@ WISP_RVL_SSE void encode_sse(const uint16_t* px, size_t count, uint16_t invalid,
     }
     for (; j < k; ++j) {
       const uint16_t x = kSwap ? swap_invalid(px[j], invalid) : px[j];
-      nb.put(zigzag(x, prev));
+      nb.put_delta(zigzag(x, prev));
       prev = x;
     }
     i = k;
