@@ -24,3 +24,8 @@ if(TARGET bench_vision_7scenes)
     target_include_directories(bench_vision_7scenes PRIVATE ${OpenCV_INCLUDE_DIRS})
   endif()
 endif()
+
+# The ROS link bench needs the ROS bridge (WISP_WITH_ROS=ON).
+if(TARGET wisp_ros)
+  add_subdirectory(ros_link)
+endif()

@@ -250,7 +250,8 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
     }
   }
   auto record = [&](const ros::Publisher& pub, const auto& msg, double t) {
-    if (bag) bag->write(pub.getTopic(), to_ros_time(t), msg);
+    // A bag's record time must be >= ros::TIME_MIN (a simulator starts at t = 0).
+    if (bag) bag->write(pub.getTopic(), std::max(to_ros_time(t), ros::TIME_MIN), msg);
   };
 
   std::map<std::string, StreamStats> stats;

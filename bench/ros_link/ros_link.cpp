@@ -1,0 +1,353 @@
+// bench_ros_link: the remote-SLAM thesis's table over ROS on loopback. 640x480 RGB-D frames
+// of the simulator are published at 30 fps by one node (this process) and received by another
+// (a child process), for each depth encoding: raw (colour raw too), PNG level 1, PNG level 9,
+// RVL (colour JPEG q90 with all three). Per encoding: Mbit/s on the wire, frames/s delivered
+// (both images in and decoded), encode ms per frame (colour + depth), end-to-end latency
+// (capture -> received and decoded) median and p99. Starts its own rosmaster on a free
+// loopback port unless ROS_MASTER_URI is set.
+//
+//   ./build-ros/bench/bench_ros_link [--frames N] [--seconds S] [--fps F] [--sim]
+#include <arpa/inet.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <netinet/in.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CompressedImage.h>
+#include <sensor_msgs/Image.h>
+#include <signal.h>
+#include <std_msgs/String.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "loader.hpp"
+#include "ros_messages.hpp"
+#include "wisp/codec.hpp"
+#include "wisp/source.hpp"
+
+namespace {
+
+using namespace wisp;
+using Clock = std::chrono::steady_clock;
+
+struct Mode {
+  std::string name;   // topic-safe
+  std::string label;  // table row
+  std::string color;  // "", "jpeg"
+  std::string depth;  // "", "png1", "png9", "rvl"
+};
+const std::vector<Mode> kModes = {{"raw", "raw (16-bit + RGB8)", "", ""},
+                                  {"png1", "PNG 1 + JPEG", "jpeg", "png1"},
+                                  {"png9", "PNG 9 + JPEG", "jpeg", "png9"},
+                                  {"rvl", "RVL + JPEG", "jpeg", "rvl"}};
+
+PluginHandle<Codec> codec(PluginLoader& loader, const std::string& name, const std::string& yaml) {
+  auto root = std::make_shared<ConfigNode>(parse_config_string(yaml, "bench"));
+  const FoundPlugin& p = loader.find(name, PluginKind::kCodec);
+  p.descriptor->schema().validate(*root, name);
+  return loader.create<Codec>(p, Config(root, root.get(), name, 0));
+}
+
+double wall_now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+double pct(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+int free_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  const int port = ntohs(a.sin_port);
+  ::close(fd);
+  return port;
+}
+
+// ---- the receiving node (child process): decodes, measures, writes one line a mode ----------
+
+struct Received {
+  std::map<double, int> parts;  // capture stamp -> images in (2: frame complete)
+  std::vector<double> latency_ms;
+  size_t frames = 0;
+  double first = 0, last = 0;
+};
+
+int receiver(int out_fd) {
+  ros::M_string remap;
+  ros::init(remap, "bench_ros_link_server", ros::init_options::NoSigintHandler);
+  ros::NodeHandle nh;
+  PluginLoader loader({WISP_BUILD_PLUGIN_DIR});
+  auto rvl = codec(loader, "codec_rvl", "framing: ros");
+  auto png = codec(loader, "codec_png", "format: png");
+  auto jpeg = codec(loader, "codec_png", "format: jpeg");
+  std::mutex mu;
+  std::map<std::string, Received> got;
+  bool done = false;
+  auto arrive = [&](const std::string& mode, double stamp) {
+    std::lock_guard<std::mutex> lock(mu);
+    Received& r = got[mode];
+    if (++r.parts[stamp] != 2) return;
+    const double now = wall_now();
+    r.latency_ms.push_back(1000 * (now - stamp));
+    if (r.frames++ == 0) r.first = now;
+    r.last = now;
+    r.parts.erase(stamp);
+  };
+  std::vector<ros::Subscriber> subs;
+  const auto hints = ros::TransportHints().tcpNoDelay();
+  for (const Mode& m : kModes) {
+    const std::string name = m.name;
+    if (m.color.empty()) {
+      for (const char* what : {"color", "depth"})
+        subs.push_back(nh.subscribe<sensor_msgs::Image>(
+            "/bench/" + name + "/" + what, 200, [&, name, what](const sensor_msgs::ImageConstPtr& msg) {
+              const Image img = ros1::from_image_msg(*msg, 0.001, what);  // the copy a consumer makes
+              (void)img;
+              arrive(name, ros1::to_seconds(msg->header.stamp));
+            }, ros::VoidConstPtr(), hints));
+    } else {
+      for (const char* what : {"color", "depth"})
+        subs.push_back(nh.subscribe<sensor_msgs::CompressedImage>(
+            "/bench/" + name + "/" + what, 200,
+            [&, name, what](const sensor_msgs::CompressedImageConstPtr& msg) {
+              const Image enc = ros1::from_compressed_msg(*msg, PixelFormat::kRgb8, 0.001, what);
+              const Image raw = (enc.encoding == "rvl" ? rvl : enc.encoding == "png" ? png : jpeg)->decode(enc);
+              (void)raw;
+              arrive(name, ros1::to_seconds(msg->header.stamp));
+            }, ros::VoidConstPtr(), hints));
+    }
+  }
+  subs.push_back(nh.subscribe<std_msgs::String>("/bench/done", 10, [&](const std_msgs::StringConstPtr&) {
+    std::lock_guard<std::mutex> lock(mu);
+    done = true;
+  }));
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  for (int i = 0; i < 6000; ++i) {
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      if (done) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  spinner.stop();
+  std::lock_guard<std::mutex> lock(mu);
+  std::string text;
+  for (const Mode& m : kModes) {
+    const Received& r = got[m.name];
+    char line[256];
+    std::snprintf(line, sizeof line, "%s %zu %.6f %.6f %.6f\n", m.name.c_str(), r.frames,
+                  r.frames > 1 ? (r.frames - 1) / (r.last - r.first) : 0.0,
+                  pct(r.latency_ms, 0.5), pct(r.latency_ms, 0.99));
+    text += line;
+  }
+  if (::write(out_fd, text.data(), text.size()) < 0) return 1;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  size_t frames = 150;
+  bool sim_corpus = false;
+  double seconds = 10, fps = 30;
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--sim") sim_corpus = true;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string f = argv[i];
+    if (f == "--frames") frames = std::stoul(argv[i + 1]);
+    else if (f == "--seconds") seconds = std::stod(argv[i + 1]);
+    else if (f == "--fps") fps = std::stod(argv[i + 1]);
+  }
+  const std::string home = (std::filesystem::temp_directory_path() /
+                            ("bench_ros_link_" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(home);
+  pid_t master = -1;
+  if (!std::getenv("ROS_MASTER_URI") || std::string(std::getenv("ROS_MASTER_URI")).empty()) {
+    const int port = free_port();
+    const std::string uri = "http://127.0.0.1:" + std::to_string(port);
+    ::setenv("ROS_MASTER_URI", uri.c_str(), 1);
+    ::setenv("ROS_IP", "127.0.0.1", 1);
+    ::setenv("ROS_HOME", home.c_str(), 1);
+    master = ::fork();
+    if (master == 0) {
+      ::setpgid(0, 0);
+      const std::string p = std::to_string(port), log = home + "/rosmaster.log";
+      std::freopen(log.c_str(), "w", stdout);
+      std::freopen(log.c_str(), "a", stderr);
+      ::execlp("rosmaster", "rosmaster", "--core", "-p", p.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+  }
+
+  // The frames: 7-Scenes (real Kinect, 640x480) from shared/data when there, else the
+  // simulator's corridor rendered once up front (its depth is noisier: RVL compresses less).
+  PluginLoader loader({WISP_BUILD_PLUGIN_DIR});
+  std::vector<RgbdFrame> corpus;
+  std::string corpus_name = "7-Scenes frames";
+  const std::filesystem::path seven = std::filesystem::path(WISP_DATA_DIR) / "rgbd" / "7scenes";
+  if (!sim_corpus && std::filesystem::exists(seven / "frame-000000.depth.png")) {
+    auto png = codec(loader, "codec_png", "format: png");
+    auto jpg = codec(loader, "codec_png", "format: jpeg");
+    auto load = [&](const Codec& c, const std::filesystem::path& file, PixelFormat f) {
+      std::ifstream in(file, std::ios::binary);
+      Image enc;
+      enc.format = f;
+      enc.encoding = c.encoding();
+      enc.data = std::make_shared<std::vector<uint8_t>>((std::istreambuf_iterator<char>(in)),
+                                                       std::istreambuf_iterator<char>());
+      return c.decode(enc);
+    };
+    for (int i = 0; i < 60; ++i) {
+      char stem[32];
+      std::snprintf(stem, sizeof stem, "frame-%06d", i);
+      if (!std::filesystem::exists(seven / (std::string(stem) + ".depth.png"))) break;
+      RgbdFrame f;
+      f.depth = load(*png, seven / (std::string(stem) + ".depth.png"), PixelFormat::kDepth16);
+      f.color = load(*jpg, seven / (std::string(stem) + ".color.jpg"), PixelFormat::kRgb8);
+      corpus.push_back(f);
+    }
+  }
+  if (corpus.empty()) {
+    corpus_name = "sim corridor frames";
+    auto root = std::make_shared<ConfigNode>(parse_config_string(
+        "world: {file: " + std::string(WISP_SOURCE_DIR) + "/config/worlds/corridor.yaml, "
+        "waypoints: [[5.2, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8]]}\n"
+        "range: {enabled: false}\ncamera: {enabled: true, rate_hz: 15}\nrobot: {max_duration_s: 4}\n",
+        "bench"));
+    const FoundPlugin& p = loader.find("sim", PluginKind::kSource);
+    p.descriptor->schema().validate(*root, "sim");
+    auto sim = loader.create<Source>(p, Config(root, root.get(), "sim", 1));
+    sim->start();
+    while (auto s = sim->next())
+      if (const auto* f = s->as<RgbdFrame>()) corpus.push_back(*f);
+    sim->stop();
+  }
+
+  int fds[2];
+  if (::pipe(fds) != 0) return 1;
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::close(fds[0]);
+    ::_exit(receiver(fds[1]));
+  }
+  ::close(fds[1]);
+  ros::M_string remap;
+  ros::init(remap, "bench_ros_link_robot", ros::init_options::NoSigintHandler);
+  ros::NodeHandle nh;
+  auto jpeg = codec(loader, "codec_png", "format: jpeg\nquality: 90");
+  auto png1 = codec(loader, "codec_png", "format: png\nlevel: 1");
+  auto png9 = codec(loader, "codec_png", "format: png\nlevel: 9");
+  auto rvl = codec(loader, "codec_rvl", "framing: ros");
+
+  struct Sent {
+    size_t frames = 0, bytes = 0;
+    double seconds = 0;
+    std::vector<double> encode_ms;
+  };
+  std::map<std::string, Sent> sent;
+  for (const Mode& m : kModes) {
+    const bool raw = m.color.empty();
+    ros::Publisher cp = raw ? nh.advertise<sensor_msgs::Image>("/bench/" + m.name + "/color", 200)
+                            : nh.advertise<sensor_msgs::CompressedImage>("/bench/" + m.name + "/color", 200);
+    ros::Publisher dp = raw ? nh.advertise<sensor_msgs::Image>("/bench/" + m.name + "/depth", 200)
+                            : nh.advertise<sensor_msgs::CompressedImage>("/bench/" + m.name + "/depth", 200);
+    for (int i = 0; i < 200 && (cp.getNumSubscribers() == 0 || dp.getNumSubscribers() == 0); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // Connections just made: let both ends settle before the timed frames.
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    Sent& s = sent[m.name];
+    const auto start = Clock::now();
+    for (size_t i = 0; i < frames; ++i) {
+      const auto due = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(i / fps));
+      std::this_thread::sleep_until(due);
+      if (std::chrono::duration<double>(Clock::now() - start).count() > seconds) break;
+      const RgbdFrame& f = corpus[i % corpus.size()];
+      const double stamp = wall_now();  // capture
+      const auto e0 = Clock::now();
+      if (raw) {
+        const auto c = ros1::to_image_msg(f.color, stamp, "camera");
+        const auto d = ros1::to_image_msg(f.depth, stamp, "camera");
+        s.encode_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - e0).count());
+        s.bytes += c.data.size() + d.data.size();
+        cp.publish(c);
+        dp.publish(d);
+      } else {
+        const auto c = ros1::to_compressed_msg(jpeg->encode(f.color), stamp, "camera");
+        const Codec& dc = m.depth == "rvl" ? *rvl : m.depth == "png1" ? *png1 : *png9;
+        const auto d = ros1::to_compressed_msg(dc.encode(f.depth), stamp, "camera");
+        s.encode_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - e0).count());
+        s.bytes += c.data.size() + d.data.size();
+        cp.publish(c);
+        dp.publish(d);
+      }
+      ++s.frames;
+    }
+    s.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    std::this_thread::sleep_for(std::chrono::seconds(1));  // let the link drain
+  }
+  ros::Publisher done = nh.advertise<std_msgs::String>("/bench/done", 1, true);
+  for (int i = 0; i < 100 && done.getNumSubscribers() == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std_msgs::String msg;
+  msg.data = "done";
+  done.publish(msg);
+
+  std::string text;
+  char buf[4096];
+  ssize_t n;
+  while ((n = ::read(fds[0], buf, sizeof buf)) > 0) text.append(buf, n);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  if (master > 0) {
+    ::kill(-master, SIGTERM);
+    ::waitpid(master, &status, 0);
+  }
+  std::map<std::string, std::vector<double>> rx;
+  std::istringstream in(text);
+  std::string name;
+  double a, b, c, d;
+  while (in >> name >> a >> b >> c >> d) rx[name] = {a, b, c, d};
+
+  std::cout << "640x480 RGB-D over ROS on loopback, offered at " << fps << " fps (" << frames
+            << " frames or " << seconds << " s a row; " << corpus_name << "; colour JPEG q90)\n";
+  std::cout << "  (Mbit/s: bytes a frame x the offered rate; sent fps: what the encoder kept up with)\n";
+  std::cout << "  stream               Mbit/s  sent fps  delivered fps  delivered  encode ms  "
+               "latency ms median  p99\n";
+  for (const Mode& m : kModes) {
+    const Sent& s = sent[m.name];
+    const auto& r = rx[m.name];
+    // The link a stream needs at the offered rate: its bytes a frame at `fps`.
+    const double mbit = s.frames ? s.bytes * 8.0 / s.frames * fps / 1e6 : 0;
+    std::cout << "  " << std::left << std::setw(20) << m.label << std::right << std::fixed
+              << std::setprecision(1) << std::setw(7) << mbit << std::setw(10)
+              << (s.seconds > 0 ? s.frames / s.seconds : 0) << std::setw(15)
+              << (r.empty() ? 0 : r[1]) << std::setw(7) << (r.empty() ? 0 : r[0]) << "/"
+              << std::left << std::setw(4) << s.frames << std::right << std::setw(9)
+              << std::setprecision(2) << pct(s.encode_ms, 0.5) << std::setw(19)
+              << (r.empty() ? 0 : r[2]) << std::setw(7) << (r.empty() ? 0 : r[3]) << "\n";
+  }
+  std::filesystem::remove_all(home);
+  return 0;
+}
