@@ -21,12 +21,21 @@ height_m: 2.6
 floor_texture: floor
 ceiling_texture: ceiling
 
+# Every wall has its own texture (own pattern seed) with a period longer than the wall, and the
+# floor is noise repeating every 40 m: no two places look alike, so a place-recognition front
+# end that closes a loop more than a few metres off is at fault (corridor_lookalike.yaml adds
+# the one deliberate look-alike pair).
 textures:
-  - {name: doors, kind: doors, color: [214, 206, 186], contrast: 1.0, scale_m: 0.3}
-  - {name: posters, kind: posters, color: [176, 186, 196], contrast: 0.6, scale_m: 0.2}
+  - {name: doors_s, kind: doors, color: [214, 206, 186], contrast: 1.0, scale_m: 0.3, period_m: 36}
+  - {name: doors_n, kind: doors, color: [214, 206, 186], contrast: 1.0, scale_m: 0.3, period_m: 36}
+  - {name: posters_s, kind: posters, color: [176, 186, 196], contrast: 0.6, scale_m: 0.2, period_m: 32}
+  - {name: posters_n, kind: posters, color: [176, 186, 196], contrast: 0.6, scale_m: 0.2, period_m: 32}
   - {name: wall, kind: noise, color: [190, 178, 156], contrast: 0.7, scale_m: 0.12}
-  - {name: brick, kind: tiles, color: [170, 96, 72], contrast: 0.5, scale_m: 0.25}
-  - {name: floor, kind: tiles, color: [118, 112, 104], contrast: 0.2, scale_m: 0.6, period_m: 4.8}
+  - {name: wall_e, kind: noise, color: [190, 178, 156], contrast: 0.7, scale_m: 0.12, period_m: 10}
+  - {name: wall_w, kind: noise, color: [190, 178, 156], contrast: 0.7, scale_m: 0.12, period_m: 10}
+  - {name: brick_e, kind: tiles, color: [170, 96, 72], contrast: 0.5, scale_m: 0.25, period_m: 14}
+  - {name: brick_w, kind: tiles, color: [170, 96, 72], contrast: 0.5, scale_m: 0.25, period_m: 14}
+  - {name: floor, kind: noise, color: [118, 112, 104], contrast: 0.4, scale_m: 0.3, period_m: 40}
   - {name: ceiling, kind: plain, color: [228, 228, 222], period_m: 4}
 
 walls:
@@ -49,15 +58,15 @@ walls:
   - {points: [[21, 6.4], [21, 14.6]]}
   - {points: [[29, 6.4], [29, 14.6]]}
   # Corridor, outer side (A): doors to the rooms.
-  - {points: [[4, 4], [38, 4]], texture: doors}
-  - {points: [[38, 4], [38, 17]], texture: brick}
-  - {points: [[38, 17], [4, 17]], texture: doors}
-  - {points: [[4, 17], [4, 4]], texture: brick}
+  - {points: [[4, 4], [38, 4]], texture: doors_s}
+  - {points: [[38, 4], [38, 17]], texture: brick_e}
+  - {points: [[38, 17], [4, 17]], texture: doors_n}
+  - {points: [[4, 17], [4, 4]], texture: brick_w}
   # Corridor, inner side (B): the inner rooms' walls, with posters along the long sides.
-  - {points: [[6.4, 6.4], [35.6, 6.4]], texture: posters}
-  - {points: [[35.6, 6.4], [35.6, 14.6]], texture: wall}
-  - {points: [[35.6, 14.6], [6.4, 14.6]], texture: posters}
-  - {points: [[6.4, 14.6], [6.4, 6.4]], texture: wall}
+  - {points: [[6.4, 6.4], [35.6, 6.4]], texture: posters_s}
+  - {points: [[35.6, 6.4], [35.6, 14.6]], texture: wall_e}
+  - {points: [[35.6, 14.6], [6.4, 14.6]], texture: posters_n}
+  - {points: [[6.4, 14.6], [6.4, 6.4]], texture: wall_w}
 
 ap_field:
   count: 300

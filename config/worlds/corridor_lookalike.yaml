@@ -5,11 +5,16 @@
 include: corridor.yaml
 description: corridor, two look-alike places (south x 12-18, north x 24-30)
 textures:
-  - {name: doors, kind: doors, color: [214, 206, 186], contrast: 1.0, scale_m: 0.3}
-  - {name: posters, kind: posters, color: [176, 186, 196], contrast: 0.6, scale_m: 0.2}
+  - {name: doors_s, kind: doors, color: [214, 206, 186], contrast: 1.0, scale_m: 0.3, period_m: 36}
+  - {name: doors_n, kind: doors, color: [214, 206, 186], contrast: 1.0, scale_m: 0.3, period_m: 36}
+  - {name: posters_s, kind: posters, color: [176, 186, 196], contrast: 0.6, scale_m: 0.2, period_m: 32}
+  - {name: posters_n, kind: posters, color: [176, 186, 196], contrast: 0.6, scale_m: 0.2, period_m: 32}
   - {name: wall, kind: noise, color: [190, 178, 156], contrast: 0.7, scale_m: 0.12}
-  - {name: brick, kind: tiles, color: [170, 96, 72], contrast: 0.5, scale_m: 0.25}
-  - {name: floor, kind: tiles, color: [118, 112, 104], contrast: 0.2, scale_m: 0.6, period_m: 4.8}
+  - {name: wall_e, kind: noise, color: [190, 178, 156], contrast: 0.7, scale_m: 0.12, period_m: 10}
+  - {name: wall_w, kind: noise, color: [190, 178, 156], contrast: 0.7, scale_m: 0.12, period_m: 10}
+  - {name: brick_e, kind: tiles, color: [170, 96, 72], contrast: 0.5, scale_m: 0.25, period_m: 14}
+  - {name: brick_w, kind: tiles, color: [170, 96, 72], contrast: 0.5, scale_m: 0.25, period_m: 14}
+  - {name: floor, kind: noise, color: [118, 112, 104], contrast: 0.4, scale_m: 0.3, period_m: 40}
   - {name: ceiling, kind: plain, color: [228, 228, 222], period_m: 4}
   - {name: twin, kind: posters, color: [200, 170, 150], contrast: 0.7, scale_m: 0.2, period_m: 6}
 decals:
