@@ -312,6 +312,8 @@ void register_all() {
     add(corpus, "rvl", false, false, 1, p("codec_rvl", ""));
     add(corpus, "rvl invalid=65535", false, false, 1, p("codec_rvl", "invalid_value: 65535"));
     add(corpus, "rvl ros framing", false, false, 1, p("codec_rvl", "framing: ros"));
+    // The portable kernel (what a CPU without SSE4.1 runs); the default row above is `auto`.
+    add(corpus, "rvl scalar", false, false, 1, p("codec_rvl", "kernel: scalar"));
     // codec_zstd's default is predictor: up, level 1.
     add(corpus, "zstd-plane -1", false, false, 1, p("codec_zstd", "level: -1"));
     add(corpus, "zstd-plane 1", false, false, 1, p("codec_zstd", "level: 1"));
@@ -350,10 +352,22 @@ void print_tables() {
   if (rvl && png1)
     std::printf("\nRVL encode speed / PNG level 1 (7-Scenes, this run): %.1fx (bar >= 8x)\n",
                 png1->encode_ms / rvl->encode_ms);
+  const Row* rvl_max = row("7scenes", "rvl invalid=65535");
+  const Row* rvl_scalar = row("7scenes", "rvl scalar");
   if (rvl)
-    std::printf("RVL on 7-Scenes: ratio %.2f (bar >= 3.5), encode %.2f GB/s (bar >= 1), decode "
-                "%.2f GB/s (bar >= 1.2)\n",
-                rvl->ratio, rvl->raw_bytes / 1e6 / rvl->encode_ms, rvl->raw_bytes / 1e6 / rvl->decode_ms);
+    std::printf("RVL on 7-Scenes: ratio %.2f with invalid_value 0, %.2f with invalid_value 65535 "
+                "(bar >= 3.5), encode %.2f GB/s (bar >= 1), decode %.2f GB/s (bar >= 1.2); %s\n",
+                rvl->ratio, rvl_max ? rvl_max->ratio : 0.0, rvl->raw_bytes / 1e6 / rvl->encode_ms,
+                rvl->raw_bytes / 1e6 / rvl->decode_ms,
+                rvl_scalar ? ("scalar kernel: encode " +
+                              std::to_string(rvl_scalar->raw_bytes / 1e6 / rvl_scalar->encode_ms)
+                                  .substr(0, 4) +
+                              " GB/s, decode " +
+                              std::to_string(rvl_scalar->raw_bytes / 1e6 / rvl_scalar->decode_ms)
+                                  .substr(0, 4) +
+                              " GB/s")
+                                 .c_str()
+                           : "");
   if (zp)
     std::printf("codec_zstd level 1 on 7-Scenes: ratio %.2f (bar >= 7.0), encode %.2f GB/s (bar >= "
                 "0.5), decode %.2f GB/s (bar >= 1)%s\n",
