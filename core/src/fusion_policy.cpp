@@ -8,8 +8,10 @@ void FusionPolicy::add_schema(Schema& s) {
   s.add("fusion.mode", ValueType::kEnum, "all", "",
         "all: every measurement goes to the estimator, which weighs them (loose coupling with "
         "PoseFix, tight with raw Rssi). degeneracy: the paper's switch: pose fixes of the "
-        "fallback sensors pass only while the primary sensor is degenerate.")
-      .one_of({"all", "degeneracy"});
+        "fallback sensors pass only while the primary sensor is degenerate. tight: the "
+        "fallback sensors' pose fixes never reach the estimator (other sensors still observe "
+        "them), their raw measurements (e.g. Rssi with emit_rssi) do: one graph weighs them.")
+      .one_of({"all", "degeneracy", "tight"});
   s.optional("fusion.primary", ValueType::kString, "",
              "Sensor instance whose health decides (degeneracy mode), e.g. vision_orb.");
   s.add("fusion.fallback", ValueType::kStringList, "[]", "",
@@ -26,7 +28,16 @@ void FusionPolicy::add_schema(Schema& s) {
 
 FusionPolicy::FusionPolicy(const Config& run, const std::set<std::string>& sensors,
                            std::vector<std::string>& errors) {
-  degeneracy_ = run.get_string("fusion.mode") == "degeneracy";
+  const std::string mode = run.get_string("fusion.mode");
+  degeneracy_ = mode == "degeneracy";
+  tight_ = mode == "tight";
+  if (tight_) {
+    for (const auto& f : run.get_strings("fusion.fallback")) {
+      if (!sensors.count(f)) errors.push_back(run.where("fusion.fallback").str() + ": fusion.fallback: no sensor instance '" + f + "'");
+      fallback_.insert(f);
+    }
+    return;
+  }
   threshold_ = run.get_double("fusion.threshold");
   max_age_s_ = run.get_double("fusion.max_age_s");
   if (!degeneracy_) return;
@@ -52,7 +63,11 @@ void FusionPolicy::on_health(const std::string& instance, const std::vector<Heal
 }
 
 bool FusionPolicy::pass(const std::string& instance, const Measurement& m) {
-  if (!degeneracy_ || !fallback_.count(instance) || !std::holds_alternative<PoseFix>(m)) return true;
+  if (!fallback_.count(instance) || !std::holds_alternative<PoseFix>(m)) return true;
+  if (tight_) {
+    ++suppressed_;
+    return false;
+  }
   const double t = measurement_time(m);
   const bool degenerate = !(last_value_ >= threshold_) || std::abs(t - last_t_) > max_age_s_;
   ++(degenerate ? passed_ : suppressed_);
@@ -60,7 +75,7 @@ bool FusionPolicy::pass(const std::string& instance, const Measurement& m) {
 }
 
 Metrics FusionPolicy::metrics() const {
-  if (!degeneracy_) return {};
+  if (!active()) return {};
   return {{"fixes_passed", static_cast<double>(passed_)}, {"fixes_suppressed", static_cast<double>(suppressed_)}};
 }
 

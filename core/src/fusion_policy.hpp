@@ -4,6 +4,8 @@
 // paper's `degeneracy` mode switches instead: the fallback sensors' pose fixes pass only while
 // the primary sensor is degenerate (its smallest eigenvalue of JᵀJ below a threshold, or no
 // recent health report from it), so good vision is never pulled by metre-level WiFi fixes.
+// `tight` keeps the fallback sensors' pose fixes from the estimator and lets their raw
+// measurements (Rssi) through, so one graph weighs every reading against vision.
 #include <set>
 #include <string>
 #include <vector>
@@ -25,10 +27,10 @@ class FusionPolicy {
   /// Whether a measurement of `instance` goes to the estimator.
   bool pass(const std::string& instance, const Measurement& m);
   Metrics metrics() const;
-  bool active() const { return degeneracy_; }
+  bool active() const { return degeneracy_ || tight_; }
 
  private:
-  bool degeneracy_ = false;
+  bool degeneracy_ = false, tight_ = false;
   std::string primary_;
   std::set<std::string> fallback_;
   double threshold_ = 0, max_age_s_ = 0;

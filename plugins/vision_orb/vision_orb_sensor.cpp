@@ -7,9 +7,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
+#include <memory>
 #include <optional>
+#include <tuple>
 #include <opencv2/imgproc.hpp>
 
+#include "loop_detector.hpp"
 #include "self_test.hpp"
 #include "tracker.hpp"
 #include "wisp/sensor.hpp"
@@ -133,6 +137,35 @@ class VisionOrbSensor : public Sensor {
           "Translation standard deviation of a lost frame's constant-velocity guess.").range(1e-9, 1e6);
     s.add("covariance.lost_sigma_rad", ValueType::kDouble, "1", "rad",
           "Rotation standard deviation of a lost frame's guess.").range(1e-9, 1e6);
+    s.add("loop.enabled", ValueType::kBool, "false", "",
+          "Loop closure: place recognition of each new keyframe against the older ones (bag of "
+          "ORB words), geometric verification (PnP-RANSAC with depth), a LoopClosure "
+          "measurement for the estimator.");
+    s.optional("loop.vocabulary", ValueType::kPath, "",
+               "Vocabulary file (default: the shipped vocabulary/orb_vocabulary.bin next to the plugin).");
+    s.add("loop.min_inliers", ValueType::kInt, "80", "",
+          "PnP inliers a loop needs (true loops on the simulator: 40-700, 10th percentile 78; "
+          "pixel-identical doors: 40-73).").range(6, 100000);
+    s.add("loop.min_gap_s", ValueType::kDouble, "10", "s",
+          "Keyframes closer in time than this are never loop candidates.").range(0, 1e9);
+    s.add("loop.min_score_ratio", ValueType::kDouble, "0.5", "",
+          "A candidate's word score must reach this share of the query's best covisible one.").range(0, 10);
+    s.add("loop.wifi_gate", ValueType::kBool, "true", "",
+          "Reject a verified loop whose two keyframes' WiFi fixes (PoseFix of another sensor, "
+          "the nearest within loop.wifi_max_dt_s) disagree: the position difference left after "
+          "the loop's own offset has a squared Mahalanobis distance above loop.wifi_chi2 under "
+          "the sum of the two fixes' covariances. A keyframe without a fix is not gated (so "
+          "without WiFi the plugin is vision-only).");
+    s.add("loop.wifi_chi2", ValueType::kDouble, "9.21", "",
+          "Gate of loop.wifi_gate: 9.21 is the 99 % quantile of χ² with 2 degrees of freedom, "
+          "so a true loop is rejected 1 time in 100 when the fixes' covariances are right.").range(0, 1e12);
+    s.add("loop.wifi_max_dt_s", ValueType::kDouble, "1.5", "s",
+          "A keyframe's WiFi fix is the nearest in time within this.").range(0, 1e9);
+    s.optional("loop.truth_stream", ValueType::kString, "",
+               "Stream of held-out ground truth (add it to inputs), used ONLY to score loops "
+               "into metrics: a loop is true when its keyframes' true positions are within "
+               "loop.true_radius_m (loop.{accepted,rejected}_{true,false}).");
+    s.add("loop.true_radius_m", ValueType::kDouble, "2", "m", "See loop.truth_stream.").range(0, 1e9);
     s.add("self_test", ValueType::kEnum, "none", "",
           "Run a solver check on a synthetic scene at start and report it in metrics "
           "(pose: motion-only BA and PnP-RANSAC; ba: bundle adjustment of a toy scene).")
@@ -142,6 +175,22 @@ class VisionOrbSensor : public Sensor {
 
   explicit VisionOrbSensor(const Config& c) : opts_(options(c)), tracker_(opts_) {
     T_bc_ = body_from_camera(c);
+    if (c.get_bool("loop.enabled")) {
+      vocabulary_ = std::make_unique<Vocabulary>(
+          load_default_vocabulary(c.has("loop.vocabulary") ? c.get_path("loop.vocabulary") : ""));
+      LoopDetectorOptions lo;
+      lo.min_inliers = static_cast<int>(c.get_int("loop.min_inliers"));
+      lo.min_gap_s = c.get_double("loop.min_gap_s");
+      lo.min_score_ratio = c.get_double("loop.min_score_ratio");
+      lo.level_scales = tracker_.extractor().scales();
+      lo.optimiser.bf = opts_.pose.bf;
+      loops_ = std::make_unique<LoopDetector>(*vocabulary_, lo, c.seed());
+      wifi_gate_ = c.get_bool("loop.wifi_gate");
+      wifi_chi2_ = c.get_double("loop.wifi_chi2");
+      wifi_max_dt_ = c.get_double("loop.wifi_max_dt_s");
+      if (c.has("loop.truth_stream")) truth_stream_ = c.get_string("loop.truth_stream");
+      true_radius_m_ = c.get_double("loop.true_radius_m");
+    }
     emit_frames_ = c.get_string("emit") != "keyframes";
     emit_keyframes_ = c.get_string("emit") != "frames";
     cov_scale_ = c.get_double("covariance.scale");
@@ -154,9 +203,16 @@ class VisionOrbSensor : public Sensor {
     if (st == "ba") self_test_ = self_test_ba(c.seed());
   }
 
-  bool accepts(const Sample& s) const override { return s.as<RgbdFrame>() != nullptr; }
+  bool accepts(const Sample& s) const override {
+    return s.as<RgbdFrame>() != nullptr ||
+           (!truth_stream_.empty() && s.stream == truth_stream_ && s.as<GroundTruthSample>());
+  }
 
   void process(const Sample& s, const Estimator& estimator, SensorOutput& out) override {
+    if (const auto* gt = s.as<GroundTruthSample>()) {
+      truth_.emplace_back(s.t, gt->pose.t.head<2>());
+      return;
+    }
     const RgbdFrame& f = *s.as<RgbdFrame>();
     ++frames_;
     cv::Mat gray, depth;
@@ -189,6 +245,7 @@ class VisionOrbSensor : public Sensor {
     const bool lost = r.state == TrackState::kLost || r.reinitialised;
     if (!lost) last_good_ = std::pair{s.t, r.T_wc};
     if (emit_frames_ && last_t_) out.measurements.push_back(relative(*last_t_, last_T_, s.t, r, lost));
+    if (loops_ && r.keyframe && !lost) close_loops(estimator, out);
     if (emit_keyframes_ && r.keyframe) {
       if (kf_t_) out.measurements.push_back(relative(*kf_t_, kf_T_, s.t, r, r.reinitialised));
       kf_t_ = s.t;
@@ -198,8 +255,37 @@ class VisionOrbSensor : public Sensor {
     last_T_ = r.T_wc;
   }
 
+  void observe(const std::string&, const Measurement& m) override {
+    const auto* fix = std::get_if<PoseFix>(&m);
+    if (!fix || !loops_) return;
+    // The fix's position block: information over [x, y] (WiFi fixes leave the rest free).
+    const Eigen::Matrix2d info = fix->information.topLeftCorner<2, 2>();
+    if (!(info.determinant() > 0)) return;
+    wifi_.push_back({fix->t, fix->pose.t.head<2>(), info.inverse()});
+  }
+
   Metrics metrics() const override {
     Metrics m = self_test_;
+    if (loops_) {
+      m["loop.keyframes"] = loops_->size();
+      m["loop.verified"] = loops_verified_;
+      m["loop.accepted"] = loops_accepted_;
+      m["loop.rejected_wifi"] = loops_rejected_;
+      m["loop.unchecked_no_wifi"] = loops_unchecked_;
+      m["loop.detect_ms_median"] = median_of(loop_ms_);
+      if (!truth_stream_.empty()) {
+        double counts[2][2] = {{0, 0}, {0, 0}};  // [accepted][true]
+        for (const auto& [ta, tb, accepted] : loop_log_) {
+          const auto pa = truth_at(ta), pb = truth_at(tb);
+          if (!pa || !pb) continue;
+          counts[accepted][(*pa - *pb).norm() <= true_radius_m_] += 1;
+        }
+        m["loop.accepted_true"] = counts[1][1];
+        m["loop.accepted_false"] = counts[1][0];
+        m["loop.rejected_true"] = counts[0][1];
+        m["loop.rejected_false"] = counts[0][0];
+      }
+    }
     m["frames"] = frames_;
     m["frames_bad_input"] = bad_frames_;
     m["state.no_map"] = states_[0];
@@ -296,9 +382,12 @@ class VisionOrbSensor : public Sensor {
     RelativePose m;
     m.t_from = t_from;
     m.t_to = t_to;
-    const Eigen::Isometry3d d_c = T_from.inverse() * r.T_wc;
-    m.delta = to_pose3(T_bc_ * d_c * T_bc_.inverse());
-    const Matrix6d c = covariance(r.pose, lost);
+    std::tie(m.delta, m.covariance) = to_body(T_from.inverse() * r.T_wc, covariance(r.pose, lost));
+    return m;
+  }
+
+  // A camera motion and its covariance (translation, rotation vector) in the body frame.
+  std::pair<Pose3, Matrix6d> to_body(const Eigen::Isometry3d& d_c, const Matrix6d& c) const {
     const Eigen::Matrix3d R_bc = T_bc_.rotation();
     const Eigen::Vector3d p = T_bc_.inverse().translation();  // -R_cb t_bc
     Eigen::Matrix3d px;
@@ -307,8 +396,7 @@ class VisionOrbSensor : public Sensor {
     J.topLeftCorner<3, 3>() = R_bc;
     J.topRightCorner<3, 3>() = -R_bc * d_c.rotation() * px;
     J.bottomRightCorner<3, 3>() = R_bc;
-    m.covariance = J * c * J.transpose();
-    return m;
+    return {to_pose3(T_bc_ * d_c * T_bc_.inverse()), J * c * J.transpose()};
   }
 
   // Where a new segment's first camera pose goes: the last good camera pose moved by the
@@ -320,6 +408,72 @@ class VisionOrbSensor : public Sensor {
     if (!a || !b || std::abs(b->t - t) > 1.0) return std::nullopt;
     const Eigen::Isometry3d motion_b = a->isometry().inverse() * b->pose.isometry();
     return last_good_->second * T_bc_.inverse() * motion_b * T_bc_;
+  }
+
+  struct WifiFix {
+    double t;
+    Eigen::Vector2d p;
+    Eigen::Matrix2d cov;
+  };
+
+  const WifiFix* wifi_near(double t) const {
+    const WifiFix* best = nullptr;
+    for (const WifiFix& w : wifi_)
+      if (std::abs(w.t - t) <= wifi_max_dt_ && (!best || std::abs(w.t - t) < std::abs(best->t - t))) best = &w;
+    return best;
+  }
+
+  // Loops of the newest keyframe: verified by the detector, then gated by WiFi, sent as
+  // LoopClosure{t_a: older keyframe, t_b: this one, relative: body motion from a to b}.
+  void close_loops(const Estimator& estimator, SensorOutput& out) {
+    const Map& map = tracker_.map();
+    const KeyFrame& q = map.keyframes.back();
+    std::vector<LoopResult> found = loops_->detect(q, map);
+    loop_ms_.push_back(loops_->last_stats().ms);
+    loops_->add(q);
+    for (const LoopResult& l : found) {
+      ++loops_verified_;
+      const KeyFrame& a = map.keyframes[l.match_kf];
+      Matrix6d cov = cov_scale_ * l.covariance;
+      for (int i = 0; i < 3; ++i) cov(i, i) += min_var_m_, cov(i + 3, i + 3) += min_var_rad_;
+      const auto [delta, delta_cov] = to_body(l.T_match_query, cov);
+      if (wifi_gate_) {
+        const WifiFix* wa = wifi_near(a.frame.t);
+        const WifiFix* wb = wifi_near(q.frame.t);
+        if (!wa || !wb) {
+          ++loops_unchecked_;
+        } else {
+          // Where b should be seen from a: a's heading from the estimator (WiFi has none).
+          const auto pa = estimator.pose_at(a.frame.t);
+          const Eigen::Vector2d offset =
+              pa ? Eigen::Vector2d((pa->q * delta.t).head<2>()) : Eigen::Vector2d::Zero();
+          const Eigen::Vector2d d = wb->p - wa->p - offset;
+          const Eigen::Matrix2d S = wa->cov + wb->cov + delta_cov.topLeftCorner<2, 2>();
+          const double m2 = d.dot(S.ldlt().solve(d));
+          if (!(m2 <= wifi_chi2_)) {
+            ++loops_rejected_;
+            loop_log_.emplace_back(a.frame.t, q.frame.t, false);
+            continue;
+          }
+        }
+      }
+      ++loops_accepted_;
+      loop_log_.emplace_back(a.frame.t, q.frame.t, true);
+      LoopClosure lc;
+      lc.t_a = a.frame.t;
+      lc.t_b = q.frame.t;
+      lc.relative = delta;
+      lc.covariance = delta_cov;
+      out.measurements.push_back(lc);
+      break;  // the best verified loop is enough; more would double-count the same evidence
+    }
+  }
+
+  std::optional<Eigen::Vector2d> truth_at(double t) const {
+    auto it = std::lower_bound(truth_.begin(), truth_.end(), t,
+                               [](const auto& e, double x) { return e.first < x; });
+    if (it == truth_.end() || std::abs(it->first - t) > 0.1) return std::nullopt;
+    return it->second;
   }
 
   CameraIntrinsics intrinsics(const RgbdFrame& f) const {
@@ -377,6 +531,17 @@ class VisionOrbSensor : public Sensor {
   double cov_scale_ = 1, min_var_m_ = 0, min_var_rad_ = 0, lost_var_m_ = 1, lost_var_rad_ = 1;
   Metrics self_test_;
   Eigen::Isometry3d T_bc_ = Eigen::Isometry3d::Identity();  ///< camera pose in the body
+  std::unique_ptr<Vocabulary> vocabulary_;
+  std::unique_ptr<LoopDetector> loops_;
+  bool wifi_gate_ = true;
+  double wifi_chi2_ = 9.21, wifi_max_dt_ = 1.5;
+  std::deque<WifiFix> wifi_;  ///< every WiFi fix seen: the keyframes' WiFi poses by time
+  size_t loops_verified_ = 0, loops_accepted_ = 0, loops_rejected_ = 0, loops_unchecked_ = 0;
+  std::vector<double> loop_ms_;
+  std::string truth_stream_;
+  double true_radius_m_ = 2;
+  std::vector<std::pair<double, Eigen::Vector2d>> truth_;   ///< scoring only
+  std::vector<std::tuple<double, double, bool>> loop_log_;  ///< (t_a, t_b, accepted)
   std::optional<std::pair<double, Eigen::Isometry3d>> last_good_;  ///< last tracked frame
   std::optional<double> last_t_, kf_t_;
   Eigen::Isometry3d last_T_ = Eigen::Isometry3d::Identity(), kf_T_ = Eigen::Isometry3d::Identity();

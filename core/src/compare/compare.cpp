@@ -28,6 +28,9 @@ Schema compare_schema() {
   s.optional("output", ValueType::kString, "",
              "Output folder (relative to the current directory); default out/<file name>.");
   s.add("jobs", ValueType::kInt, "0", "", "Runs in parallel; 0: one per core.").range(0, 1024);
+  s.add("set", ValueType::kStringList, "[]", "",
+        "Overrides applied to every variant before its own (e.g. a shorter run for a quick "
+        "look: `--set 'set=[sources.0.robot.max_duration_s=60]'`).");
   return s;
 }
 
@@ -55,7 +58,9 @@ CompareSpec load_compare_spec(const std::string& path, const std::vector<std::st
                           ": unknown key; a variant has `name` and `set`");
     CompareVariant variant;
     variant.name = v.get_string("name");
-    if (v.has("set")) variant.overrides = v.get_strings("set");
+    variant.overrides = c.get_strings("set");
+    if (v.has("set"))
+      for (const auto& o : v.get_strings("set")) variant.overrides.push_back(o);
     for (const auto& existing : spec.variants)
       if (existing.name == variant.name) v.fail("name", "variant '" + variant.name + "' twice");
     spec.variants.push_back(std::move(variant));

@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""The paper's challenge table (Figs. 16-22) on the simulator: for each scenario, the ATE RMSE
+and max error of vision only, paper-mode fusion, tightly coupled fusion and the EKF backend
+(mean over the compare file's seeds), vision's lost frames, and the loop closures verified,
+accepted and rejected by WiFi gating, with their precision against ground truth.
+
+  /usr/bin/python3 bench/challenges.py [--wisp build/wisp] [--out out/challenges] [--seeds 1,2,3]
+                                        [--scenarios corridor,dark,...] [--reuse]
+
+Each scenario is `wisp compare config/compare_challenge_<name>.yaml` (runs in parallel on the
+cores); --reuse only re-reads existing outputs. Two laps of 640x480 frames per run: expect
+several minutes per scenario and seed on a 2-core machine. Standard library only."""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+SCENARIOS = ["corridor", "dark", "occlusion", "featureless", "lookalike"]
+
+
+def loop_stats(run_dir):
+    """vision_orb's loop counts; with loop.truth_stream set it scores each loop against ground
+    truth (true: keyframes within loop.true_radius_m)."""
+    m = json.load(open(os.path.join(run_dir, "metrics.json")))
+    v = m.get("sensors", {}).get("vision_orb", {})
+    keys = ("verified", "accepted", "rejected_wifi", "accepted_true", "accepted_false",
+            "rejected_true", "rejected_false")
+    out = {k: v.get("loop." + k, 0) for k in keys}
+    out["lost"] = v.get("state.lost", 0)
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--wisp", default="build/wisp")
+    ap.add_argument("--out", default="out/challenges")
+    ap.add_argument("--seeds", default="")
+    ap.add_argument("--scenarios", default=",".join(SCENARIOS))
+    ap.add_argument("--set", action="append", default=[], help="extra key=value for every run")
+    ap.add_argument("--reuse", action="store_true")
+    a = ap.parse_args()
+    rows = []
+    for name in a.scenarios.split(","):
+        out = os.path.join(a.out, name)
+        if not a.reuse:
+            cmd = [a.wisp, "compare", f"config/compare_challenge_{name}.yaml", "--output", out, "--quiet"]
+            if a.seeds:
+                cmd += ["--set", f"seeds=[{a.seeds}]"]
+            if a.set:
+                cmd += ["--set", "set=[" + ", ".join(a.set) + "]"]
+            print("$", " ".join(cmd), file=sys.stderr, flush=True)
+            subprocess.run(cmd, check=True)
+        doc = json.load(open(os.path.join(out, "compare.json")))
+        for v in doc["variants"]:
+            loops = [loop_stats(os.path.join(out, v["name"], f"seed_{r['seed']}")) for r in v["runs"]]
+            tot = {k: sum(l.get(k, 0) for l in loops) for k in loops[0]} if loops else {}
+            rows.append((name, v["name"], v["mean"]["ate_rmse_m"], v["mean"]["ate_max_m"],
+                         len(v["runs"]), tot))
+    print("| scenario | variant | ATE RMSE [m] | max [m] | seeds | lost frames | loops verified |"
+          " accepted (true/false) | rejected by WiFi (true/false) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for name, var, rmse, mx, n, t in rows:
+        tf = f"{t.get('accepted_true', 0):.0f}/{t.get('accepted_false', 0):.0f}"
+        print(f"| {name} | {var} | {rmse:.3f} | {mx:.3f} | {n} | {t.get('lost', 0):.0f} |"
+              f" {t.get('verified', 0):.0f} | {t.get('accepted', 0):.0f} ({tf}) |"
+              f" {t.get('rejected_wifi', 0):.0f} ({t.get('rejected_true', 0):.0f}/{t.get('rejected_false', 0):.0f}) |")
+
+
+if __name__ == "__main__":
+    main()

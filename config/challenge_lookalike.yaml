@@ -1,0 +1,22 @@
+# Challenge: two identical places 10 m apart (south x 12-18 m, north x 24-30 m): vision
+# alone closes a false loop between them; WiFi gating must reject it.
+# Camera and WiFi only (no wheel odometry); paper-mode fusion: WiFi carries the pose while
+# vision is degenerate. Variants side by side: compare_challenge_lookalike.yaml; all scenarios:
+# bench/challenges.py.
+#
+#   ./build/wisp run config/challenge_lookalike.yaml
+include: challenges/common.yaml
+description: "challenge: look-alike places, vision + WiFi fusion (paper mode)"
+run: {name: challenge_lookalike}
+sources:
+  - type: sim
+    world:
+      file: worlds/corridor_lookalike.yaml
+      waypoints: [[5.2, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8]]
+    robot: {speed_mps: 0.6, turn_rate_rps: 0.5, laps: 2}
+    odometry: {rate_hz: 50, noise_trans: 0.02, noise_rot: 0.02, noise_rot_per_m: 0.005,
+               scale_bias: 0.003, yaw_bias_per_m: 0.0005}
+    wifi: {enabled: true, rate_hz: 1, latency_s: 0.3, scan_drop: 0.02, reading_drop: 0.05,
+           noise_sigma_db: 2, shadowing_sigma_db: 4, correlation_m: 3, wall_loss_db: 3}
+    camera: {enabled: true, rate_hz: 15, width: 640, height: 480}
+

@@ -1,0 +1,39 @@
+# What every challenge run shares: the simulated robot with only a camera and a WiFi scanner
+# in use (the paper's setting: no wheel odometry in the main table), vision_orb and wifi_rssi
+# as front ends, the graph backend, and the paper's degeneracy-driven switch. Each
+# challenge_<scenario>.yaml includes this and adds its source (the simulated world); compare_challenge_*.yaml runs
+# the variants (vision only, paper fusion, tight fusion, EKF) side by side.
+run:
+  seed: 1
+
+sensors:
+  - type: vision_orb
+    inputs: [rgbd, groundtruth]   # ground truth only scores the loops (loop.truth_stream)
+    camera: {optical_forward: true, body_from_camera: [0, 0, 1.0, 0, 0, 0]}
+    # A lost frame's motion is the constant-velocity guess with the spread of a robot that
+    # may speed up or turn by ~0.5 m/s² / 0.3 rad/s² over a frame: a smoothness prior, not
+    # a measurement.
+    covariance: {lost_sigma_m: 0.03, lost_sigma_rad: 0.02}
+    loop: {enabled: true, truth_stream: groundtruth}   # gated by the WiFi fixes it observes
+  - type: wifi_rssi
+    inputs: [wifi]
+    pose_source: estimator      # the AP map is built from the fused poses, online
+    rssi_threshold_dbm: -75
+    min_observations: 5
+    mapping: {position_prior_sigma_m: 10}
+
+estimator:
+  type: graph
+  pose: se2
+  mode: batch
+
+fusion:
+  mode: degeneracy              # the paper: WiFi carries the pose while vision is degenerate
+  primary: vision_orb
+  fallback: [wifi_rssi]
+  threshold: 1000
+
+evaluation:
+  align: se3
+  rpe_delta: 1.0
+  rpe_unit: m

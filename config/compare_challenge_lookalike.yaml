@@ -1,0 +1,18 @@
+# The lookalike challenge (challenge_lookalike.yaml), every way of running it on the same samples:
+# vision only, the paper's degeneracy-switched fusion, tightly coupled fusion (RSSI factors
+# with the APs in the graph), and the EKF backend with the paper-mode inputs. 3 seeds.
+#
+#   ./build/wisp compare config/compare_challenge_lookalike.yaml
+#   /usr/bin/python3 bench/challenges.py        # every scenario, one table
+description: "lookalike challenge: vision only vs paper fusion vs tight fusion vs EKF"
+base: challenge_lookalike.yaml
+seeds: [1, 2, 3]
+variants:
+  - name: vision
+    set: ["sensors.1.enabled=false", "fusion.mode=all"]
+  - name: paper
+    set: []
+  - name: tight
+    set: ["fusion.mode=tight", "sensors.1.emit_rssi=true", "estimator.path_loss.estimate=true"]
+  - name: ekf
+    set: ["estimator={type: ekf}"]

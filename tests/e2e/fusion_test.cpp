@@ -1,0 +1,64 @@
+// Vision–WiFi fusion end to end: the challenge configs run, and on real RGB-D data without
+// WiFi the whole fusion stack (degeneracy switch, WiFi-gated loop closure) changes nothing.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "wisp_cli.hpp"
+
+namespace wisp::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(FusionE2E, EveryChallengeConfigRunsInPaperMode) {
+  for (const char* name : {"corridor", "dark", "occlusion", "featureless", "lookalike"}) {
+    TempDir out;
+    const CliResult r = run_wisp(std::string("run config/challenge_") + name +
+                                 ".yaml --quiet --set sources.0.robot.max_duration_s=1.5 --output " + out.str());
+    ASSERT_EQ(r.exit_code, 0) << name << "\n" << r.output;
+    const auto m = nlohmann::json::parse(read_file(out.file("metrics.json")));
+    // Vision tracks from the first frame, so the paper's switch keeps WiFi out.
+    EXPECT_GT(m.at("sensors").at("vision_orb").at("state.ok").get<double>(), 15) << name;
+    EXPECT_TRUE(m.at("other").at("fusion").contains("fixes_suppressed")) << name;
+  }
+}
+
+TEST(FusionE2E, CompareChallengeFilesNameValidVariants) {
+  TempDir out;
+  // One very short run per variant: every variant's overrides are valid for its base config.
+  const CliResult r = run_wisp(
+      "compare config/compare_challenge_dark.yaml --quiet --set seeds=[1] "
+      "--set 'set=[sources.0.robot.max_duration_s=1]' --output " + out.str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto c = nlohmann::json::parse(read_file(out.file("compare.json")));
+  std::vector<std::string> names;
+  for (const auto& v : c.at("variants")) names.push_back(v.at("name"));
+  EXPECT_EQ(names, (std::vector<std::string>{"vision", "paper", "tight", "ekf"}));
+}
+
+TEST(FusionE2E, SevenScenesWithoutWifiBehavesExactlyAsVisionOnly) {
+  const fs::path data = fs::path(WISP_DATA_DIR) / "rgbd/7scenes";
+  if (!fs::exists(data)) GTEST_SKIP() << "no " << data.string() << " (shared data)";
+  TempDir plain, fused;
+  const std::string frames = " --quiet --set sources.0.last=59";
+  ASSERT_EQ(run_wisp("run config/vision_7scenes.yaml" + frames + " --output " + plain.str()).exit_code, 0);
+  // The full fusion stack configured, with a WiFi sensor that never gets a scan.
+  const std::string cfg = fused.write("fused.yaml",
+      "include: " + (fs::path(WISP_SOURCE_DIR) / "config/vision_7scenes.yaml").string() + "\n"
+      "sources:\n"
+      "  - {type: rgbd_7scenes, path: " + data.string() + ", first: 0, last: 59, rate_hz: 30, depth_scale: 1000}\n"
+      "sensors:\n"
+      "  - {type: vision_orb, inputs: [rgbd], loop: {enabled: true, wifi_gate: true}}\n"
+      "  - {type: wifi_rssi, pose_source: estimator}\n"
+      "fusion: {mode: degeneracy, primary: vision_orb, fallback: [wifi_rssi]}\n");
+  const CliResult r = run_wisp("run " + cfg + " --quiet --output " + fused.str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(read_file(plain.file("trajectory.tum")), read_file(fused.file("trajectory.tum")));
+  const auto m = nlohmann::json::parse(read_file(fused.file("metrics.json")));
+  EXPECT_EQ(m.at("sensors").at("vision_orb").at("loop.rejected_wifi").get<double>(), 0);
+}
+
+}  // namespace
+}  // namespace wisp
