@@ -7,8 +7,10 @@
 #   ./build/wisp run config/sim_corridor.yaml
 #   ./build/wisp simulate config/sim_corridor.yaml --output out/sim_corridor_data
 #
-# Until the WiFi and vision front ends land, the run uses odometry and the beacon ranges; the
-# `wifi` and `rgbd` streams are simulated and yielded, and no sensor consumes them yet.
+# This run uses odometry and the beacon ranges (fast: the default that runs anywhere); the
+# `wifi` and `rgbd` streams are simulated and yielded but not consumed. The paper's system on
+# the same world, camera + WiFi fused: config/challenge_corridor.yaml (and _dark, _occlusion,
+# _featureless, _lookalike; bench/challenges.py tabulates them).
 description: the simulated office corridor, clean (odometry + beacons; WiFi and RGB-D yielded)
 
 run:
