@@ -77,9 +77,10 @@ PoseResult optimise_pose(Frame& f, const std::vector<double>& scales, const Pose
         a > 1e-12 ? Eigen::AngleAxisd(a, dr / a).toRotationMatrix() : Eigen::Matrix3d::Identity();
     T.translation() += T.linear() * Eigen::Vector3d(d[0], d[1], d[2]);
     T.linear() = T.linear() * dR;
+    T = orthonormalised(T);
   };
 
-  Eigen::Isometry3d T = f.T_wc;
+  Eigen::Isometry3d T = orthonormalised(f.T_wc);
   std::vector<std::unique_ptr<ceres::CostFunction>> costs(idx.size());
   int inliers = 0;
   for (int round = 0; round < o.rounds; ++round) {

@@ -27,7 +27,7 @@ const char* to_string(TrackState s) {
 
 Tracker::Tracker(const TrackerOptions& o) : o_(o), orb_(o.orb) {}
 
-Eigen::Isometry3d Tracker::predict() const { return last_.T_wc * velocity_; }
+Eigen::Isometry3d Tracker::predict() const { return orthonormalised(last_.T_wc * velocity_); }
 
 TrackResult Tracker::skip(double t) {
   TrackResult r;
@@ -138,7 +138,7 @@ TrackResult Tracker::track(double t, const cv::Mat& gray, const cv::Mat& depth_m
       r.keyframe = true;
     }
     r.timing.mapping_ms = ms_since(t0);
-    velocity_ = last_.T_wc.inverse() * f.T_wc;
+    velocity_ = orthonormalised(last_.T_wc.inverse() * f.T_wc);
   }
   r.state = state_;
   r.T_wc = f.T_wc;
