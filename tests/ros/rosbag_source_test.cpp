@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "loader.hpp"
 #include "wisp/codec.hpp"
@@ -171,6 +172,40 @@ TEST(RosbagSource, ATruncatedBagFailsTheRunWithExitCode3NamingTheFile) {
     EXPECT_EQ(r.exit_code, 3) << "kept " << keep << " bytes: " << r.output;
     EXPECT_NE(r.output.find(dir.file("cut.bag")), std::string::npos) << r.output;
   }
+}
+
+TEST(RosbagSource, PlaysWhatWispStreamOfflineRecords) {
+  TempDir dir;
+  const std::string robot = dir.write(
+      "robot.yaml",
+      "sources:\n  - type: sim\n    robot: {max_duration_s: 1.99}\n    range: {enabled: false}\n"
+      "    camera: {enabled: true, rate_hz: 15, width: 160, height: 120}\n"
+      "    wifi: {enabled: true, rate_hz: 2}\n"
+      "estimator: {type: graph}\n");
+  const CliResult s = run_wisp("stream " + robot + " --offline --bag " + dir.file("sim.bag"));
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  EXPECT_NE(s.output.find("streamed 30 frames"), std::string::npos) << s.output;
+  const std::string play = dir.write(
+      "play.yaml",
+      "sources:\n  - type: rosbag\n    path: sim.bag\n"
+      "    rgbd: {color_topic: /wisp/color, depth_topic: /wisp/depth, color_format: rgb}\n"
+      "    poses: {groundtruth: /wisp/groundtruth}\n    wifi: {topic: /wisp/wifi}\n"
+      "codecs: [{type: codec_rvl}, {type: codec_png, name: jpeg, format: jpeg}]\n"
+      "estimator: {type: graph}\n");
+  const CliResult r = run_wisp("run " + play + " --quiet --output " + dir.file("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto m = nlohmann::json::parse(read_file(dir.file("out/metrics.json")));
+  const auto bag = m["sources"]["rosbag"];
+  EXPECT_EQ(bag["frames"].get<double>(), 30) << bag.dump();
+  EXPECT_EQ(bag["unpaired_images"].get<double>(), 0) << bag.dump();
+  EXPECT_GE(bag["wifi_scans"].get<double>(), 3) << bag.dump();
+  EXPECT_GE(bag["poses"].get<double>(), 30) << bag.dump();
+}
+
+TEST(WispStream, OfflineNeedsABagAndBadFlagsAreUsageErrors) {
+  EXPECT_EQ(run_wisp("stream config/sim_corridor.yaml --offline").exit_code, 2);
+  EXPECT_EQ(run_wisp("stream config/sim_corridor.yaml --depth lz4").exit_code, 2);
+  EXPECT_EQ(run_wisp("stream").exit_code, 2);
 }
 
 }  // namespace

@@ -52,6 +52,7 @@ constexpr const char* kUsage =
     "  --node-name NAME       ROS node name (default wisp_robot)\n"
     "  --subscribers N        subscribers to wait for on each topic (default 1)\n"
     "  --bag FILE             also record every message published to this ROS bag\n"
+    "  --offline              no master, no publishing: only write --bag (default --speed 0)\n"
     "  --source N             which source of CONFIG\n"
     "  --set key=value        override a config key (repeatable)\n"
     "\n"
@@ -67,6 +68,7 @@ struct StreamArgs {
   long source = 0;
   long subscribers = 1;
   std::string bag;
+  bool offline = false, speed_given = false;
 };
 
 double number(const std::string& flag, const std::string& v, double lo, double hi) {
@@ -104,12 +106,15 @@ StreamArgs parse(const std::vector<std::string>& args, bool& help) {
       a.frames = static_cast<long>(number("--frames", v, 0, 1e9));
     } else if (take("--speed")) {
       a.speed = number("--speed", v, 0, 1e6);
+      a.speed_given = true;
     } else if (take("--wait-subscribers")) {
       a.wait_s = number("--wait-subscribers", v, 0, 1e6);
     } else if (take("--prefix")) {
       a.prefix = v;
     } else if (take("--subscribers")) {
       a.subscribers = static_cast<long>(number("--subscribers", v, 1, 1000));
+    } else if (args[i] == "--offline") {
+      a.offline = true;
     } else if (take("--bag")) {
       a.bag = v;
     } else if (take("--node-name")) {
@@ -125,6 +130,9 @@ StreamArgs parse(const std::vector<std::string>& args, bool& help) {
     }
   }
   if (a.config.empty()) throw ConfigError(std::string("wisp stream: expected CONFIG\n") + kUsage);
+  if (a.offline && a.bag.empty())
+    throw ConfigError("wisp stream: --offline publishes nothing, so it needs --bag FILE");
+  if (a.offline && !a.speed_given) a.speed = 0;
   return a;
 }
 
@@ -148,6 +156,15 @@ PluginHandle<Codec> make_codec(PluginLoader& loader, const std::string& name,
   plugin.descriptor->schema().validate(*root, "wisp stream codec (" + name + ")");
   return loader.create<Codec>(plugin, Config(root, root.get(), name, 0));
 }
+
+// Advertises through a node, or (offline: no node) hands out invalid publishers.
+struct Advertiser {
+  ros::NodeHandle* nh;
+  template <typename M>
+  ros::Publisher advertise(const std::string& topic, uint32_t q, bool latch = false) {
+    return nh ? nh->advertise<M>(topic, q, latch) : ros::Publisher();
+  }
+};
 
 struct StreamStats {
   size_t messages = 0, bytes = 0;
@@ -205,8 +222,10 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
   else if (a.depth == "png")
     depth_codec = make_codec(loader, "codec_png", "format: png\nlevel: " + level);
 
-  ensure_node(a.node, 10);
-  ros::NodeHandle nh;
+  // Offline: no node; the publishers stay invalid and only the bag is written.
+  if (!a.offline) ensure_node(a.node, 10);
+  std::unique_ptr<ros::NodeHandle> node = a.offline ? nullptr : std::make_unique<ros::NodeHandle>();
+  Advertiser nh{node.get()};
   const uint32_t q = 2000;  // deep queues: loopback keeps up, a slow link drops the oldest
   ros::Publisher color_pub = color_codec ? nh.advertise<sensor_msgs::CompressedImage>(a.prefix + "/color", q)
                                          : nh.advertise<sensor_msgs::Image>(a.prefix + "/color", q);
@@ -227,7 +246,7 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
   if (has_rgbd) waited = {&color_pub, &depth_pub};
   if (has_wifi) waited.push_back(&wifi_pub);
   for (auto& [stream, pub] : pose_pubs) waited.push_back(&pub);
-  if (a.wait_s > 0) {
+  if (a.wait_s > 0 && !a.offline) {
     const auto deadline = Clock::now() + std::chrono::duration<double>(a.wait_s);
     auto short_of = [&]() -> ros::Publisher* {
       for (ros::Publisher* p : waited)
@@ -249,9 +268,11 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
       throw DataError(a.bag + ": cannot write the bag (" + std::string(e.what()) + ")");
     }
   }
-  auto record = [&](const ros::Publisher& pub, const auto& msg, double t) {
+  // Publishes (online) and records (with --bag) one message.
+  auto send = [&](ros::Publisher& pub, const std::string& topic, const auto& msg, double t) {
+    if (pub) pub.publish(msg);
     // A bag's record time must be >= ros::TIME_MIN (a simulator starts at t = 0).
-    if (bag) bag->write(pub.getTopic(), std::max(to_ros_time(t), ros::TIME_MIN), msg);
+    if (bag) bag->write(topic, std::max(to_ros_time(t), ros::TIME_MIN), msg);
   };
 
   std::map<std::string, StreamStats> stats;
@@ -268,8 +289,9 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
         std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<Clock::duration>(
                                                   std::chrono::duration<double>((s->t - t0) / a.speed)));
       if (const auto* f = s->as<RgbdFrame>()) {
-        auto send = [&](const Image& raw, const PluginHandle<Codec>& codec, ros::Publisher& pub,
-                        const std::string& label) {
+        auto send_image = [&](const Image& raw, const PluginHandle<Codec>& codec,
+                              ros::Publisher& pub, const std::string& topic,
+                              const std::string& label) {
           if (raw.empty()) return;
           StreamStats& st = stats[label];
           const auto e0 = Clock::now();
@@ -278,19 +300,17 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
             const auto msg = to_compressed_msg(enc, s->t, "camera");
             st.encode_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - e0).count());
             st.bytes += msg.data.size();
-            pub.publish(msg);
-            record(pub, msg, s->t);
+            send(pub, topic, msg, s->t);
           } else {
             const auto msg = to_image_msg(raw, s->t, "camera");
             st.encode_ms.push_back(0);
             st.bytes += msg.data.size();
-            pub.publish(msg);
-            record(pub, msg, s->t);
+            send(pub, topic, msg, s->t);
           }
           ++st.messages;
         };
-        send(f->color, color_codec, color_pub, "color " + a.color);
-        send(f->depth, depth_codec, depth_pub, "depth " + a.depth);
+        send_image(f->color, color_codec, color_pub, a.prefix + "/color", "color " + a.color);
+        send_image(f->depth, depth_codec, depth_pub, a.prefix + "/depth", "depth " + a.depth);
         ++frames;
       } else if (const auto* gt = s->as<GroundTruthSample>()) {
         auto it = pose_pubs.find(s->stream);
@@ -300,16 +320,14 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
         m.header.stamp = to_ros_time(s->t);
         m.header.frame_id = "map";
         m.pose = to_pose_msg(gt->pose);
-        it->second.publish(m);
-        record(it->second, m, s->t);
+        send(it->second, a.prefix + "/" + s->stream, m, s->t);
         ++stats["poses"].messages;
       } else if (const auto* w = s->as<WifiScan>()) {
         std_msgs::String m;
         m.data = wifi_to_json(*w, s->t);
         stats["wifi"].bytes += m.data.size();
         ++stats["wifi"].messages;
-        wifi_pub.publish(m);
-        record(wifi_pub, m, s->t);
+        send(wifi_pub, a.prefix + "/wifi", m, s->t);
       }
     }
   } catch (...) {
@@ -320,10 +338,10 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
   const double seconds = std::chrono::duration<double>(Clock::now() - wall0).count();
   std_msgs::String end;
   end.data = std::to_string(frames);
-  end_pub.publish(end);
+  if (end_pub) end_pub.publish(end);
   if (bag) bag->close();
   // roscpp sends asynchronously: give the queues time to drain before the node goes away.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  if (!a.offline) std::this_thread::sleep_for(std::chrono::milliseconds(1500));
 
   out << "streamed " << frames << " frames from '" << instance << "' in " << std::fixed
       << std::setprecision(2) << seconds << " s: " << (seconds > 0 ? frames / seconds : 0)
