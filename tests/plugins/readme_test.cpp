@@ -28,6 +28,11 @@ TEST(PluginReadme, EveryShippedPluginDocumentsEveryKey) {
     const size_t start = at + std::string("wisp_add_plugin(").size();
     const std::string name =
         text_cmake.substr(start, text_cmake.find_first_of(" \t\n)", start) - start);
+    // An optional plugin (its CMakeLists returns early, e.g. ros_bridge without
+    // WISP_WITH_ROS) that this configuration did not build has nothing to check.
+    if (text_cmake.find("return()") != std::string::npos &&
+        !fs::exists(fs::path(WISP_BUILD_PLUGIN_DIR) / ("wisp_plugin_" + name + ".so")))
+      continue;
     const fs::path readme = entry.path() / "README.md";
     ASSERT_TRUE(fs::exists(readme)) << entry.path() << " has no README.md";
     std::stringstream text;
