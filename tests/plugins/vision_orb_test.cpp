@@ -1,14 +1,34 @@
 // vision_orb through the plugin ABI: the solvers on synthetic scenes with a known answer
 // (self_test), bad frames (missing images, wrong-size depth, all-zero depth) become lost
-// frames and never crash, and a whole run on the first 100 7-Scenes frames stays within an
-// ATE bound.
+// frames and never crash, a whole run on the first 100 7-Scenes frames stays within an
+// ATE bound, and on the simulator the heading survives a corner.
 #include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
 
 #include "datasets_support.hpp"
 #include "wisp/sensor.hpp"
 
 namespace wisp {
 namespace {
+
+// Heading (yaw about z, radians) of each pose of a TUM file, by time stamp.
+std::map<double, double> tum_yaw(const std::string& path) {
+  std::map<double, double> out;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    double t, x, y, z, qx, qy, qz, qw;
+    if (ss >> t >> x >> y >> z >> qx >> qy >> qz >> qw)
+      out[t] = std::atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz));
+  }
+  return out;
+}
 
 struct NullEstimator : Estimator {
   void add(const Measurement&) override {}
@@ -93,7 +113,7 @@ TEST(VisionOrb, First100FramesOf7ScenesWithinTheAteBound) {
                                 out.str());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto m = nlohmann::json::parse(test::read_file(out.file("metrics.json")));
-  // Measured 0.041 m (0.034 m median), no lost frame, on frames 0-99.
+  // Measured 0.0074 m (0.041 m before the SO(3) fix), no lost frame, on frames 0-99.
   EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.05);
   EXPECT_EQ(m["matched_poses"].get<int>(), 100);
   const auto& v = m["sensors"]["vision_orb"];
@@ -101,7 +121,8 @@ TEST(VisionOrb, First100FramesOf7ScenesWithinTheAteBound) {
   EXPECT_GE(v["state.ok"].get<double>(), 95);
 }
 
-// The whole 600 frames (about 30 s): measured 0.0636 m, no lost frame.
+// The whole 600 frames (about 20 s): measured 0.033 m (0.0636 m before the tracker kept its
+// poses on SO(3)), no lost frame.
 TEST(VisionOrb, All600FramesOf7ScenesWithinTheAteBoundAndNoLostFrame) {
   WISP_REQUIRE_DATA(dir, "rgbd/7scenes");
   test::TempDir out;
@@ -111,6 +132,54 @@ TEST(VisionOrb, All600FramesOf7ScenesWithinTheAteBoundAndNoLostFrame) {
   EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.08);
   EXPECT_EQ(m["matched_poses"].get<int>(), 600);
   EXPECT_EQ(m["sensors"]["vision_orb"]["state.lost"].get<double>(), 0);
+}
+
+// The simulator's corridor: the end of the south leg facing the east wall (brick tiles, 1.2 m
+// away), the 90-degree turn in place at 0.5 rad/s, then the first 10 s up the east leg. Before
+// the tracker kept its poses on SO(3), the rotation's skew grew 2.4x a frame between keyframes,
+// the prediction went wrong facing the wall and the heading jumped by degrees (measured on this
+// path: -8.2 deg and +6.2 deg of heading error, depending on the build; 0.3 deg after).
+TEST(VisionOrb, SimCornerKeepsTheHeadingWithin2Degrees) {
+  test::TempDir out;
+  const std::string src = WISP_SOURCE_DIR;
+  const std::string cfg = out.write("corner.yaml",
+      "include: " + src + "/config/sim_corridor.yaml\n"
+      "run: {name: vision_corner}\n"
+      "sources:\n"
+      "  - type: sim\n"
+      "    world:\n"
+      "      file: " + src + "/config/worlds/corridor.yaml\n"
+      "      waypoints: [[30, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8], [5.2, 5.2]]\n"
+      "    robot: {speed_mps: 0.6, turn_rate_rps: 0.5, laps: 1, max_duration_s: 25}\n"
+      "    wifi: {enabled: false}\n"
+      "    camera: {enabled: true, rate_hz: 15, width: 640, height: 480}\n"
+      "sensors:\n"
+      "  - type: vision_orb\n"
+      "    inputs: [rgbd]\n"
+      "    camera: {optical_forward: true, body_from_camera: [0, 0, 1.0, 0, 0, 0]}\n"
+      "estimator: {type: graph, pose: se2, solve_every: 0,\n"
+      "            keyframe: {min_translation_m: 0, min_rotation_rad: 0, max_interval_s: 0}}\n");
+  const auto r = test::run_wisp("run " + cfg + " --quiet --output " + out.str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto est = tum_yaw(out.file("trajectory.tum")), ref = tum_yaw(out.file("groundtruth.tum"));
+  ASSERT_GT(est.size(), 350u);
+  // Heading error against the truth at the same time, relative to the first pose's.
+  double offset = 0, worst = 0, end_error = 0, turned = 0;
+  bool first = true;
+  for (const auto& [t, yaw] : est) {
+    auto it = ref.lower_bound(t - 0.01);
+    if (it == ref.end() || std::abs(it->first - t) > 0.01) continue;
+    const double e = std::remainder(yaw - it->second, 2 * M_PI);
+    if (first) offset = e, first = false;
+    end_error = std::remainder(e - offset, 2 * M_PI) * 180 / M_PI;
+    worst = std::max(worst, std::abs(end_error));
+    turned = it->second;
+  }
+  EXPECT_NEAR(turned, M_PI / 2, 0.01) << "the path should end up the east leg";
+  EXPECT_LT(worst, 2.0) << "largest heading error (deg); at the end " << end_error;
+  const auto m = nlohmann::json::parse(test::read_file(out.file("metrics.json")));
+  EXPECT_EQ(m["sensors"]["vision_orb"]["state.lost"].get<double>(), 0);
+  EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.05);  // measured 0.014 m
 }
 
 }  // namespace
