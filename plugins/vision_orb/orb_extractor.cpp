@@ -106,6 +106,20 @@ void OrbExtractor::extract(const cv::Mat& gray, std::vector<cv::KeyPoint>& keypo
   // OpenCV computes the rotated BRIEF descriptors on its own (blurred) pyramid from the
   // octaves and angles set above; keypoints too close to a border are dropped there.
   orb_->compute(gray, keypoints, descriptors);
+  // OpenCV places a level's keypoint at its level coordinate times the scale; the pixel it
+  // came from is centred at (x + 0.5) · (W / W_l) − 0.5 of the full image (the level image is
+  // W_l = round(W / s) wide, resized centre to centre). The plain product is off by up to
+  // 0.5 · (s − 1) plus the rounding of W_l: 1–3 px on the top levels, towards the top left.
+  // A point first seen on a high level and tracked later on a low one then pulls the pose by
+  // that much, the same way every time (measured: heading drift on the simulator).
+  for (cv::KeyPoint& k : keypoints) {
+    const int l = k.octave;
+    if (l <= 0) continue;
+    const double s = scales_[l];
+    const double wl = std::lround(gray.cols / s), hl = std::lround(gray.rows / s);
+    k.pt.x = static_cast<float>((k.pt.x / s + 0.5) * (gray.cols / wl) - 0.5);
+    k.pt.y = static_cast<float>((k.pt.y / s + 0.5) * (gray.rows / hl) - 0.5);
+  }
 }
 
 }  // namespace wisp::vision

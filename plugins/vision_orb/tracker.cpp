@@ -290,7 +290,14 @@ void Tracker::insert_keyframe(Frame& f) {
   map_.update_covisibility(kf);
   cull_points();
   if (o_.local_ba && kf > 0) {
+    const Eigen::Isometry3d before = map_.keyframes[kf].frame.T_wc;
     const LocalBaResult b = local_bundle_adjustment(map_, kf, scales, o_.ba);
+    if (std::getenv("WISP_VISION_DEBUG")) {
+      const Eigen::AngleAxisd d(before.linear().transpose() * map_.keyframes[kf].frame.T_wc.linear());
+      std::fprintf(stderr, "  ba: kf=%d free=%d fixed=%d points=%d obs=%d removed=%d moved %.3f deg axis [%.2f %.2f %.2f] %.4f m\n", kf, b.keyframes,
+                   b.fixed, b.points, b.observations, b.removed, d.angle() * 57.2958, d.axis().x(), d.axis().y(), d.axis().z(),
+                   (before.translation() - map_.keyframes[kf].frame.T_wc.translation()).norm());
+    }
     ++ba_runs;
     ba_removed += b.removed;
     map_.update_covisibility(kf);
