@@ -14,6 +14,10 @@ sensors:
     # may speed up or turn by ~0.5 m/s² / 0.3 rad/s² over a frame: a smoothness prior, not
     # a measurement.
     covariance: {lost_sigma_m: 0.03, lost_sigma_rad: 0.02}
+    # The simulator's depth is ~15x less noisy than a Kinect's: weighing it as such keeps
+    # local BA from trading heading for sideways translation when facing a wall in a turn
+    # (bf 40: 0.6-0.8 deg too much a corner, 2-lap ATE 0.84 m; bf 150: < 0.74 deg, 0.18 m).
+    depth: {bf: 150}
     loop: {enabled: true, truth_stream: groundtruth}   # gated by the WiFi fixes it observes
   - type: wifi_rssi
     inputs: [wifi]
