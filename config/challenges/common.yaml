@@ -25,6 +25,10 @@ sensors:
     rssi_threshold_dbm: -75
     min_observations: 5
     mapping: {position_prior_sigma_m: 10}
+    # Single-scan fixes are ~3x less accurate than their JᵀJ says on this world (bench/
+    # wifi_crb.py: 5.9 m RMSE with the true map against a 1.9 m Cramér–Rao bound, the wall
+    # losses being outside the model), so their information is scaled by ~(1.9/5.9)² ≈ 0.1.
+    tracking: {information_scale: 0.1}
 
 estimator:
   type: graph

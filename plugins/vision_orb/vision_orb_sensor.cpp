@@ -251,6 +251,7 @@ class VisionOrbSensor : public Sensor {
       kf_t_ = s.t;
       kf_T_ = r.T_wc;
     }
+    if (last_t_ && !r.reinitialised) last_delta_c_ = last_T_.inverse() * r.T_wc;
     last_t_ = s.t;
     last_T_ = r.T_wc;
   }
@@ -382,7 +383,12 @@ class VisionOrbSensor : public Sensor {
     RelativePose m;
     m.t_from = t_from;
     m.t_to = t_to;
-    std::tie(m.delta, m.covariance) = to_body(T_from.inverse() * r.T_wc, covariance(r.pose, lost));
+    // A new segment's first frame measured no motion: its map is placed on the fused
+    // trajectory, but what goes to the estimator is the constant-velocity guess with the lost
+    // covariance, like any lost frame (the jump to the anchor is not a measurement).
+    Eigen::Isometry3d d_c = T_from.inverse() * r.T_wc;
+    if (r.reinitialised) d_c = last_delta_c_;
+    std::tie(m.delta, m.covariance) = to_body(d_c, covariance(r.pose, lost));
     return m;
   }
 
@@ -543,6 +549,7 @@ class VisionOrbSensor : public Sensor {
   std::vector<std::pair<double, Eigen::Vector2d>> truth_;   ///< scoring only
   std::vector<std::tuple<double, double, bool>> loop_log_;  ///< (t_a, t_b, accepted)
   std::optional<std::pair<double, Eigen::Isometry3d>> last_good_;  ///< last tracked frame
+  Eigen::Isometry3d last_delta_c_ = Eigen::Isometry3d::Identity();  ///< last frame-to-frame motion
   std::optional<double> last_t_, kf_t_;
   Eigen::Isometry3d last_T_ = Eigen::Isometry3d::Identity(), kf_T_ = Eigen::Isometry3d::Identity();
   size_t frames_ = 0, bad_frames_ = 0;
