@@ -74,16 +74,7 @@ class RosBridgeSource : public Source {
     s.add("rgbd.color_format", ValueType::kEnum, "rgb", "",
           "Pixel order compressed colour is decoded to: rgb or bgr.")
         .one_of({"bgr", "rgb"});
-    s.add("camera.fx", ValueType::kDouble, "525", "px", "Focal length (ROS default camera).")
-        .range(1e-6, 1e7);
-    s.add("camera.fy", ValueType::kDouble, "525", "px", "Focal length.").range(1e-6, 1e7);
-    s.add("camera.cx", ValueType::kDouble, "319.5", "px", "Principal point.");
-    s.add("camera.cy", ValueType::kDouble, "239.5", "px", "Principal point.");
-    s.add("camera.width", ValueType::kInt, "640", "px",
-          "Image width in the intrinsics when the message does not say (compressed colour).")
-        .range(1, 32768);
-    s.add("camera.height", ValueType::kInt, "480", "px", "Image height, likewise.")
-        .range(1, 32768);
+    add_camera_keys(s);
     s.add("poses", ValueType::kMap, "{groundtruth: /wisp/groundtruth}", "",
           "Pose streams as `stream: topic` (geometry_msgs/PoseStamped), yielded as "
           "GroundTruthSample.");
@@ -113,12 +104,7 @@ class RosBridgeSource : public Source {
         wifi_topic_(c.get_string("wifi.topic")),
         wifi_stream_(c.get_string("wifi.stream")),
         pairer_(c.get_double("rgbd.max_dt_s")) {
-    intr_.fx = c.get_double("camera.fx");
-    intr_.fy = c.get_double("camera.fy");
-    intr_.cx = c.get_double("camera.cx");
-    intr_.cy = c.get_double("camera.cy");
-    intr_.width = static_cast<int>(c.get_int("camera.width"));
-    intr_.height = static_cast<int>(c.get_int("camera.height"));
+    intr_ = camera_from_config(c);
     if (color_topic_.empty() && !depth_topic_.empty())
       c.fail("rgbd.color_topic", "expected a colour topic for the depth topic " + depth_topic_);
     if (const ConfigNode* node = c.child("poses").node())

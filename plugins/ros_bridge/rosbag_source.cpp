@@ -47,16 +47,7 @@ class RosbagSource : public PrecomputedSource {
           "Pixel order compressed colour is decoded to: bgr (kBgr8) or rgb (kRgb8). Raw images "
           "keep their own.")
         .one_of({"bgr", "rgb"});
-    s.add("camera.fx", ValueType::kDouble, "525", "px", "Focal length (ROS default camera).")
-        .range(1e-6, 1e7);
-    s.add("camera.fy", ValueType::kDouble, "525", "px", "Focal length.").range(1e-6, 1e7);
-    s.add("camera.cx", ValueType::kDouble, "319.5", "px", "Principal point.");
-    s.add("camera.cy", ValueType::kDouble, "239.5", "px", "Principal point.");
-    s.add("camera.width", ValueType::kInt, "640", "px",
-          "Image width in the intrinsics when the message does not say (compressed colour).")
-        .range(1, 32768);
-    s.add("camera.height", ValueType::kInt, "480", "px", "Image height, likewise.")
-        .range(1, 32768);
+    add_camera_keys(s);
     s.add("poses", ValueType::kMap, "{}", "",
           "Pose streams as `stream: topic` (PoseStamped, PoseWithCovarianceStamped or "
           "Odometry), yielded as GroundTruthSample; e.g. {groundtruth: /groundtruth}. The run "
@@ -79,12 +70,7 @@ class RosbagSource : public PrecomputedSource {
     const double unit = c.get_double("rgbd.depth_unit_m");
     const PixelFormat color_format =
         c.get_string("rgbd.color_format") == "rgb" ? PixelFormat::kRgb8 : PixelFormat::kBgr8;
-    intr_.fx = c.get_double("camera.fx");
-    intr_.fy = c.get_double("camera.fy");
-    intr_.cx = c.get_double("camera.cx");
-    intr_.cy = c.get_double("camera.cy");
-    intr_.width = static_cast<int>(c.get_int("camera.width"));
-    intr_.height = static_cast<int>(c.get_int("camera.height"));
+    intr_ = camera_from_config(c);
     if (color_topic.empty() && !depth_topic.empty())
       c.fail("rgbd.color_topic", "expected a colour topic for the depth topic " + depth_topic +
                                      " (an RgbdFrame needs colour)");

@@ -34,6 +34,18 @@ double p90_of(std::vector<double> v) {
 
 Pose3 to_pose3(const Eigen::Isometry3d& T) { return Pose3::from_isometry(T); }
 
+// The element of a time-sorted container nearest to t (the earlier on a tie), nullptr when
+// none is within max_dt.
+template <typename C, typename TimeOf>
+const typename C::value_type* nearest_in_time(const C& c, double t, double max_dt, TimeOf time_of) {
+  auto it = std::lower_bound(c.begin(), c.end(), t,
+                             [&](const auto& e, double x) { return time_of(e) < x; });
+  const typename C::value_type* best = nullptr;
+  if (it != c.end()) best = &*it;
+  if (it != c.begin() && (!best || t - time_of(*std::prev(it)) <= time_of(*best) - t)) best = &*std::prev(it);
+  return best && std::abs(time_of(*best) - t) <= max_dt ? best : nullptr;
+}
+
 }  // namespace
 
 class VisionOrbSensor : public Sensor {
@@ -423,10 +435,7 @@ class VisionOrbSensor : public Sensor {
   };
 
   const WifiFix* wifi_near(double t) const {
-    const WifiFix* best = nullptr;
-    for (const WifiFix& w : wifi_)
-      if (std::abs(w.t - t) <= wifi_max_dt_ && (!best || std::abs(w.t - t) < std::abs(best->t - t))) best = &w;
-    return best;
+    return nearest_in_time(wifi_, t, wifi_max_dt_, [](const WifiFix& w) { return w.t; });
   }
 
   // Loops of the newest keyframe: verified by the detector, then gated by WiFi, sent as
@@ -476,10 +485,8 @@ class VisionOrbSensor : public Sensor {
   }
 
   std::optional<Eigen::Vector2d> truth_at(double t) const {
-    auto it = std::lower_bound(truth_.begin(), truth_.end(), t,
-                               [](const auto& e, double x) { return e.first < x; });
-    if (it == truth_.end() || std::abs(it->first - t) > 0.1) return std::nullopt;
-    return it->second;
+    const auto* e = nearest_in_time(truth_, t, 0.1, [](const auto& x) { return x.first; });
+    return e ? std::optional<Eigen::Vector2d>(e->second) : std::nullopt;
   }
 
   CameraIntrinsics intrinsics(const RgbdFrame& f) const {
