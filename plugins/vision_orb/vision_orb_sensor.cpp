@@ -13,6 +13,7 @@
 #include <tuple>
 #include <opencv2/imgproc.hpp>
 
+#include "depth_icp.hpp"
 #include "loop_detector.hpp"
 #include "self_test.hpp"
 #include "tracker.hpp"
@@ -149,6 +150,25 @@ class VisionOrbSensor : public Sensor {
           "Translation standard deviation of a lost frame's constant-velocity guess.").range(1e-9, 1e6);
     s.add("covariance.lost_sigma_rad", ValueType::kDouble, "1", "rad",
           "Rotation standard deviation of a lost frame's guess.").range(1e-9, 1e6);
+    s.add("covariance.lost_growth", ValueType::kEnum, "random_walk", "",
+          "random_walk: the k-th lost frame in a row has k times the lost variances (the "
+          "velocity the guess carries forward drifts as a random walk, so a long lost stretch "
+          "constrains little and the other sensors place it); constant: every lost frame the same.")
+        .one_of({"random_walk", "constant"});
+    s.add("icp.enabled", ValueType::kBool, "false", "",
+          "Depth fallback: a frame the ORB tracker loses is aligned to the previous one by "
+          "point-to-plane ICP on the depth images (depth_icp.hpp), pulled toward the "
+          "constant-velocity guess by the lost covariance; its motion goes out with the "
+          "information the geometry gives (a plain corridor leaves its axis to the guess). "
+          "The frame still reports the lost state and eigenvalue 0.");
+    s.add("icp.stride", ValueType::kInt, "4", "px", "Every stride-th pixel is an ICP point.").range(1, 64);
+    s.add("icp.iterations", ValueType::kInt, "12", "", "Gauss-Newton iterations.").range(1, 1000);
+    s.add("icp.max_depth_m", ValueType::kDouble, "6", "m", "Points further away are left out.").range(0.1, 100);
+    s.add("icp.max_distance_m", ValueType::kDouble, "0.15", "m",
+          "Associations further apart are rejected.").range(1e-4, 10);
+    s.add("icp.information_scale", ValueType::kDouble, "0.01", "",
+          "Multiplies the ICP information (per-pixel depth noise) before it goes out: "
+          "neighbouring residuals are correlated, so their JᵀJ is over-confident.").range(0, 1e6);
     s.add("loop.enabled", ValueType::kBool, "false", "",
           "Loop closure: place recognition of each new keyframe against the older ones (bag of "
           "ORB words), geometric verification (PnP-RANSAC with depth), a LoopClosure "
@@ -210,6 +230,13 @@ class VisionOrbSensor : public Sensor {
     min_var_rad_ = std::pow(c.get_double("covariance.min_sigma_rad"), 2);
     lost_var_m_ = std::pow(c.get_double("covariance.lost_sigma_m"), 2);
     lost_var_rad_ = std::pow(c.get_double("covariance.lost_sigma_rad"), 2);
+    lost_growth_ = c.get_string("covariance.lost_growth") == "random_walk";
+    icp_enabled_ = c.get_bool("icp.enabled");
+    icp_.stride = static_cast<int>(c.get_int("icp.stride"));
+    icp_.iterations = static_cast<int>(c.get_int("icp.iterations"));
+    icp_.max_depth_m = c.get_double("icp.max_depth_m");
+    icp_.max_distance_m = c.get_double("icp.max_distance_m");
+    icp_scale_ = c.get_double("icp.information_scale");
     const std::string st = c.get_string("self_test");
     if (st == "pose") self_test_ = self_test_pose(c.seed());
     if (st == "ba") self_test_ = self_test_ba(c.seed());
@@ -255,7 +282,31 @@ class VisionOrbSensor : public Sensor {
     if (r.state == TrackState::kNoMap) return;
     // A re-initialised segment's first frame measured no motion: the lost covariance.
     const bool lost = r.state == TrackState::kLost || r.reinitialised;
+    lost_run_ = lost ? lost_run_ + 1 : 0;
     if (!lost) last_good_ = std::pair{s.t, r.T_wc};
+    // With the depth fallback a lost frame's motion is ICP's (or the guess when ICP fails),
+    // chained from the last frame's pose, instead of the tracker's constant-velocity pose.
+    const bool depth_carried = icp_enabled_ && r.state == TrackState::kLost && !r.reinitialised;
+    std::optional<DepthIcpResult> icp;
+    if (depth_carried && last_t_ && !prev_depth_.empty()) icp = depth_motion(depth, intrinsics(f));
+    if (icp_enabled_ && problem.empty()) prev_depth_ = depth;
+    if (depth_carried && last_t_) {
+      const Eigen::Isometry3d d_c = icp ? icp->motion : last_delta_c_;
+      if (std::getenv("WISP_VISION_DEBUG")) {
+        const Eigen::Isometry3d d_b = T_bc_ * d_c * T_bc_.inverse();
+        const auto a = truth_at(*last_t_), b = truth_at(s.t);
+        std::fprintf(stderr, "icp t=%.3f ok=%d pts=%d eig=%.3g body dx=%.4f dy=%.4f dyaw=%.3f deg | truth step %.4f\n",
+                     s.t, icp.has_value(), icp ? icp->points : 0, icp ? icp->min_eigenvalue : 0.0,
+                     d_b.translation().x(), d_b.translation().y(),
+                     std::atan2(d_b.rotation()(1, 0), d_b.rotation()(0, 0)) * 57.2958,
+                     a && b ? (*b - *a).norm() : -1.0);
+      }
+      if (emit_frames_) out.measurements.push_back(lost_relative(*last_t_, s.t, d_c, icp ? &*icp : nullptr));
+      last_delta_c_ = d_c;
+      last_T_ = last_T_ * d_c;
+      last_t_ = s.t;
+      return;
+    }
     if (emit_frames_ && last_t_) out.measurements.push_back(relative(*last_t_, last_T_, s.t, r, lost));
     if (loops_ && r.keyframe && !lost) close_loops(estimator, out);
     if (emit_keyframes_ && r.keyframe) {
@@ -300,6 +351,11 @@ class VisionOrbSensor : public Sensor {
       }
     }
     m["frames"] = frames_;
+    if (icp_enabled_) {
+      m["icp.frames"] = icp_frames_;
+      m["icp.failed"] = icp_failed_;
+      m["icp.min_eigenvalue_median"] = median_of(icp_eigen_);
+    }
     m["frames_bad_input"] = bad_frames_;
     m["state.no_map"] = states_[0];
     m["state.ok"] = states_[1];
@@ -402,6 +458,31 @@ class VisionOrbSensor : public Sensor {
     if (r.reinitialised) d_c = last_delta_c_;
     std::tie(m.delta, m.covariance) = to_body(d_c, covariance(r.pose, lost));
     return m;
+  }
+
+  // The depth-carried motion of a lost frame: ICP's with its information plus the lost prior,
+  // or the constant-velocity guess with the lost covariance alone.
+  RelativePose lost_relative(double t_from, double t_to, const Eigen::Isometry3d& d_c,
+                             const DepthIcpResult* icp) const {
+    RelativePose m;
+    m.t_from = t_from;
+    m.t_to = t_to;
+    Matrix6d cov = covariance(PoseResult{}, true);
+    if (icp) cov = (icp_scale_ * icp->information + cov.inverse()).inverse();
+    std::tie(m.delta, m.covariance) = to_body(d_c, cov);
+    return m;
+  }
+
+  std::optional<DepthIcpResult> depth_motion(const cv::Mat& depth, const CameraIntrinsics& k) {
+    const Matrix6d prior = covariance(PoseResult{}, true).inverse();
+    DepthIcpResult res = align_depth(prev_depth_, depth, k, last_delta_c_, prior, icp_);
+    if (!res.ok) {
+      ++icp_failed_;
+      return std::nullopt;
+    }
+    ++icp_frames_;
+    icp_eigen_.push_back(icp_scale_ * res.min_eigenvalue);
+    return res;
   }
 
   // A camera motion and its covariance (translation, rotation vector) in the body frame.
@@ -529,9 +610,10 @@ class VisionOrbSensor : public Sensor {
   Matrix6d covariance(const PoseResult& p, bool lost) const {
     Matrix6d c = Matrix6d::Zero();
     if (lost) {
+      const double k = lost_growth_ ? std::max(1, lost_run_) : 1;
       Vector6d d;
       d << lost_var_m_, lost_var_m_, lost_var_m_, lost_var_rad_, lost_var_rad_, lost_var_rad_;
-      return d.asDiagonal();
+      return (k * d).asDiagonal();
     }
     if (p.min_eigenvalue > 1e-9) c = cov_scale_ * p.covariance;
     for (int i = 0; i < 3; ++i) c(i, i) += min_var_m_, c(i + 3, i + 3) += min_var_rad_;
@@ -542,6 +624,14 @@ class VisionOrbSensor : public Sensor {
   Tracker tracker_;
   bool emit_frames_ = true, emit_keyframes_ = false;
   double cov_scale_ = 1, min_var_m_ = 0, min_var_rad_ = 0, lost_var_m_ = 1, lost_var_rad_ = 1;
+  bool lost_growth_ = true;
+  bool icp_enabled_ = false;
+  DepthIcpOptions icp_;
+  double icp_scale_ = 0.01;
+  cv::Mat prev_depth_;             ///< the last decoded depth (metres), for ICP
+  int icp_frames_ = 0, icp_failed_ = 0;
+  std::vector<double> icp_eigen_;  ///< smallest eigenvalue of each ICP motion's information
+  int lost_run_ = 0;  ///< lost frames in a row, this one included
   Metrics self_test_;
   Eigen::Isometry3d T_bc_ = Eigen::Isometry3d::Identity();  ///< camera pose in the body
   std::unique_ptr<Vocabulary> vocabulary_;

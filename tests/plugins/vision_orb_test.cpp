@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -180,6 +181,71 @@ TEST(VisionOrb, SimCornerKeepsTheHeadingWithin2Degrees) {
   const auto m = nlohmann::json::parse(test::read_file(out.file("metrics.json")));
   EXPECT_EQ(m["sensors"]["vision_orb"]["state.lost"].get<double>(), 0);
   EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.05);  // measured 0.014 m
+}
+
+// The featureless east leg (plain walls, floor and ceiling; worlds/corridor_featureless.yaml):
+// from the end of the south leg, the turn, the whole leg north, the next turn and 6 s west.
+// ORB finds nothing to hold; the depth fallback (icp.enabled) carries the motion on the
+// walls' shape, leaving the corridor's axis to the constant-velocity guess.
+struct FeaturelessLeg {
+  double ate_m = 0, heading_error_deg = 0, lost = 0, icp_frames = 0;
+};
+
+FeaturelessLeg run_featureless_leg(bool icp) {
+  test::TempDir out;
+  const std::string src = WISP_SOURCE_DIR;
+  const std::string cfg = out.write("featureless.yaml",
+      "include: " + src + "/config/sim_corridor.yaml\n"
+      "run: {name: vision_featureless}\n"
+      "sources:\n"
+      "  - type: sim\n"
+      "    world:\n"
+      "      file: " + src + "/config/worlds/corridor_featureless.yaml\n"
+      "      waypoints: [[30, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8], [5.2, 5.2]]\n"
+      "    robot: {speed_mps: 0.6, turn_rate_rps: 0.5, laps: 1, max_duration_s: 45}\n"
+      "    wifi: {enabled: false}\n"
+      "    camera: {enabled: true, rate_hz: 15, width: 640, height: 480}\n"
+      "sensors:\n"
+      "  - type: vision_orb\n"
+      "    inputs: [rgbd]\n"
+      "    camera: {optical_forward: true, body_from_camera: [0, 0, 1.0, 0, 0, 0]}\n"
+      "    covariance: {lost_sigma_m: 0.03, lost_sigma_rad: 0.02}\n"
+      "    depth: {bf: 150}\n"
+      "    icp: {enabled: " + std::string(icp ? "true" : "false") + "}\n"
+      "estimator: {type: graph, pose: se2, solve_every: 0,\n"
+      "            keyframe: {min_translation_m: 0, min_rotation_rad: 0, max_interval_s: 0}}\n");
+  const auto r = test::run_wisp("run " + cfg + " --quiet --output " + out.str());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  FeaturelessLeg leg;
+  const auto m = nlohmann::json::parse(test::read_file(out.file("metrics.json")));
+  leg.ate_m = m["ate_rmse_m"].get<double>();
+  leg.lost = m["sensors"]["vision_orb"]["state.lost"].get<double>();
+  leg.icp_frames = m["sensors"]["vision_orb"].value("icp.frames", 0.0);
+  const auto est = tum_yaw(out.file("trajectory.tum")), ref = tum_yaw(out.file("groundtruth.tum"));
+  if (est.empty()) return leg;
+  const auto first = ref.lower_bound(est.begin()->first - 0.01);
+  const auto last = ref.lower_bound(est.rbegin()->first - 0.01);
+  if (first == ref.end() || last == ref.end()) return leg;
+  const double start = std::remainder(est.begin()->second - first->second, 2 * M_PI);
+  const double end = std::remainder(est.rbegin()->second - last->second, 2 * M_PI);
+  leg.heading_error_deg = std::abs(std::remainder(end - start, 2 * M_PI)) * 180 / M_PI;
+  return leg;
+}
+
+TEST(VisionOrb, DepthFallbackCarriesTheFeaturelessLegThroughBothTurns) {
+  const FeaturelessLeg orb = run_featureless_leg(false), icp = run_featureless_leg(true);
+  // ORB alone: lost up the leg, the constant-velocity guess misses both turns.
+  EXPECT_GT(orb.lost, 200);
+  EXPECT_GT(orb.heading_error_deg, 45);
+  EXPECT_GT(orb.ate_m, 1.0);
+  // With the depth fallback: the same frames lost to ORB, every one carried by ICP.
+  EXPECT_GT(icp.lost, 200);
+  EXPECT_EQ(icp.icp_frames, icp.lost);
+  EXPECT_LT(icp.heading_error_deg, 3.0);
+  EXPECT_LT(icp.ate_m, 0.5 * orb.ate_m);
+  std::printf("featureless leg: ORB only ATE %.3f m, heading %.2f deg, %g lost; with ICP ATE %.3f m, "
+              "heading %.2f deg\n", orb.ate_m, orb.heading_error_deg, orb.lost, icp.ate_m,
+              icp.heading_error_deg);
 }
 
 }  // namespace
