@@ -24,6 +24,12 @@ void FusionPolicy::add_schema(Schema& s) {
   s.add("fusion.max_age_s", ValueType::kDouble, "0.5", "s",
         "The primary also counts as degenerate when its last health report is older.")
       .range(0, 1e9);
+  s.add("fusion.fix_information_scale", ValueType::kDouble, "1", "",
+        "Multiplies the information of each fallback PoseFix that reaches the estimator. The "
+        "fix's own information says how accurate one fix is (what other sensors gate on); "
+        "consecutive WiFi fixes share the errors of one AP map, so n of them are worth far "
+        "fewer than n independent ones to the estimator. degeneracy and all modes.")
+      .range(0, 1e6);
 }
 
 FusionPolicy::FusionPolicy(const Config& run, const std::set<std::string>& sensors,
@@ -31,17 +37,15 @@ FusionPolicy::FusionPolicy(const Config& run, const std::set<std::string>& senso
   const std::string mode = run.get_string("fusion.mode");
   degeneracy_ = mode == "degeneracy";
   tight_ = mode == "tight";
-  if (tight_) {
-    for (const auto& f : run.get_strings("fusion.fallback")) {
-      if (!sensors.count(f)) errors.push_back(run.where("fusion.fallback").str() + ": fusion.fallback: no sensor instance '" + f + "'");
-      fallback_.insert(f);
-    }
-    return;
+  const auto where = [&](const std::string& key) { return run.where(key).str() + ": " + key; };
+  for (const auto& f : run.get_strings("fusion.fallback")) {
+    if (!sensors.count(f)) errors.push_back(where("fusion.fallback") + ": no sensor instance '" + f + "'");
+    fallback_.insert(f);
   }
   threshold_ = run.get_double("fusion.threshold");
   max_age_s_ = run.get_double("fusion.max_age_s");
+  fix_scale_ = run.get_double("fusion.fix_information_scale");
   if (!degeneracy_) return;
-  const auto where = [&](const std::string& key) { return run.where(key).str() + ": " + key; };
   if (!run.has("fusion.primary")) {
     errors.push_back(where("fusion.mode") + ": degeneracy mode needs fusion.primary (a sensor instance)");
     return;
@@ -49,10 +53,6 @@ FusionPolicy::FusionPolicy(const Config& run, const std::set<std::string>& senso
   primary_ = run.get_string("fusion.primary");
   if (!sensors.count(primary_))
     errors.push_back(where("fusion.primary") + ": no sensor instance '" + primary_ + "'");
-  for (const auto& f : run.get_strings("fusion.fallback")) {
-    if (!sensors.count(f)) errors.push_back(where("fusion.fallback") + ": no sensor instance '" + f + "'");
-    fallback_.insert(f);
-  }
   if (fallback_.empty()) errors.push_back(where("fusion.fallback") + ": degeneracy mode needs a fallback sensor");
 }
 
@@ -62,20 +62,22 @@ void FusionPolicy::on_health(const std::string& instance, const std::vector<Heal
   last_value_ = reports.back().min_eigenvalue;
 }
 
-bool FusionPolicy::pass(const std::string& instance, const Measurement& m) {
-  if (!fallback_.count(instance) || !std::holds_alternative<PoseFix>(m)) return true;
+bool FusionPolicy::pass(const std::string& instance, Measurement& m) {
+  auto* fix = std::get_if<PoseFix>(&m);
+  if (!fallback_.count(instance) || !fix) return true;
   if (tight_) {
     ++suppressed_;
     return false;
   }
   const double t = measurement_time(m);
-  const bool degenerate = !(last_value_ >= threshold_) || std::abs(t - last_t_) > max_age_s_;
+  const bool degenerate = !degeneracy_ || !(last_value_ >= threshold_) || std::abs(t - last_t_) > max_age_s_;
   ++(degenerate ? passed_ : suppressed_);
+  if (degenerate) fix->information *= fix_scale_;
   return degenerate;
 }
 
 Metrics FusionPolicy::metrics() const {
-  if (!active()) return {};
+  if (!active() && fallback_.empty()) return {};
   return {{"fixes_passed", static_cast<double>(passed_)}, {"fixes_suppressed", static_cast<double>(suppressed_)}};
 }
 

@@ -24,8 +24,9 @@ class FusionPolicy {
 
   /// The health reports `instance` produced for the current sample.
   void on_health(const std::string& instance, const std::vector<HealthReport>& reports);
-  /// Whether a measurement of `instance` goes to the estimator.
-  bool pass(const std::string& instance, const Measurement& m);
+  /// Whether a measurement of `instance` goes to the estimator; a fallback PoseFix that
+  /// does is scaled by fusion.fix_information_scale.
+  bool pass(const std::string& instance, Measurement& m);
   Metrics metrics() const;
   bool active() const { return degeneracy_ || tight_; }
 
@@ -33,7 +34,7 @@ class FusionPolicy {
   bool degeneracy_ = false, tight_ = false;
   std::string primary_;
   std::set<std::string> fallback_;
-  double threshold_ = 0, max_age_s_ = 0;
+  double threshold_ = 0, max_age_s_ = 0, fix_scale_ = 1;
   double last_t_ = -1e300, last_value_ = 0;
   size_t passed_ = 0, suppressed_ = 0;
 };
