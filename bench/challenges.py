@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """The paper's challenge table (Figs. 16-22) on the simulator: for each scenario, the ATE RMSE
-and max error of vision only, paper-mode fusion, tightly coupled fusion and the EKF backend
-(mean over the compare file's seeds), vision's lost frames, and the loop closures verified,
-accepted and rejected by WiFi gating, with their precision against ground truth.
+and max error of vision only (ORB alone; ORB with its depth fallback), paper-mode fusion,
+tightly coupled fusion and the EKF backend (mean over the compare file's seeds), vision's lost
+frames, and the loop closures verified, accepted and rejected by WiFi gating, with their
+precision against ground truth. "wifi only" is the error of the paper run's own WiFi fixes
+(single scans against the AP map built online; world frame, no alignment).
 
   /usr/bin/python3 bench/challenges.py [--wisp build/wisp] [--out out/challenges] [--seeds 1,2,3]
                                         [--scenarios corridor,dark,...] [--reuse]
@@ -31,6 +33,15 @@ def loop_stats(run_dir):
     return out
 
 
+def wifi_only(run_dir):
+    """The WiFi fixes' own error against ground truth in that run (wifi_rssi scores them
+    when it reads the truth stream): WiFi tracking alone, on the AP map built online."""
+    w = json.load(open(os.path.join(run_dir, "metrics.json"))).get("sensors", {}).get("wifi_rssi", {})
+    if "tracking_rmse_m" not in w:
+        return None
+    return w["tracking_rmse_m"], w["tracking_max_m"]
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--wisp", default="build/wisp")
@@ -57,6 +68,13 @@ def main():
             tot = {k: sum(l.get(k, 0) for l in loops) for k in loops[0]} if loops else {}
             rows.append((name, v["name"], v["mean"]["ate_rmse_m"], v["mean"]["ate_max_m"],
                          len(v["runs"]), tot))
+            if v["name"] == "paper":
+                fixes = [wifi_only(os.path.join(out, v["name"], f"seed_{r['seed']}")) for r in v["runs"]]
+                fixes = [f for f in fixes if f]
+                if fixes:
+                    rows.append((name, "wifi only (paper run's fixes)",
+                                 sum(f[0] for f in fixes) / len(fixes),
+                                 sum(f[1] for f in fixes) / len(fixes), len(fixes), {}))
     print("| scenario | variant | ATE RMSE [m] | max [m] | seeds | lost frames | loops verified |"
           " accepted (true/false) | rejected by WiFi (true/false) |")
     print("|---|---|---|---|---|---|---|---|---|")

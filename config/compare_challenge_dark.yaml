@@ -1,14 +1,17 @@
 # The dark challenge (challenge_dark.yaml), every way of running it on the same samples:
-# vision only, the paper's degeneracy-switched fusion, tightly coupled fusion (RSSI factors
-# with the APs in the graph), and the EKF backend with the paper-mode inputs. 3 seeds.
+# vision only (ORB alone, as the paper's ORB-SLAM3), vision with its depth fallback (ICP), the
+# paper's degeneracy-switched fusion, tightly coupled fusion (RSSI factors with the APs in the
+# graph), and the EKF backend with the paper-mode inputs. 3 seeds.
 #
 #   ./build/wisp compare config/compare_challenge_dark.yaml
 #   /usr/bin/python3 bench/challenges.py        # every scenario, one table
-description: "dark challenge: vision only vs paper fusion vs tight fusion vs EKF"
+description: "dark challenge: vision (ORB) vs vision + depth vs paper fusion vs tight fusion vs EKF"
 base: challenge_dark.yaml
 seeds: [1, 2, 3]
 variants:
   - name: vision
+    set: ["sensors.1.enabled=false", "fusion.mode=all", "sensors.0.icp.enabled=false"]
+  - name: vision_depth
     set: ["sensors.1.enabled=false", "fusion.mode=all"]
   - name: paper
     set: []

@@ -19,15 +19,21 @@ sensors:
     # (bf 40: 0.6-0.8 deg too much a corner, 2-lap ATE 0.84 m; bf 150: < 0.74 deg, 0.18 m).
     depth: {bf: 150}
     loop: {enabled: true, truth_stream: groundtruth}   # gated by the WiFi fixes it observes
+    # A frame ORB loses (no texture, no light) is carried by ICP on the depth images: the
+    # walls' shape gives the turns and the sideways motion, the corridor's axis is left to
+    # the constant-velocity guess (and WiFi). The "vision" variants of compare_challenge_*
+    # turn it off to show ORB alone, as the paper's ORB-SLAM3.
+    icp: {enabled: true}
   - type: wifi_rssi
-    inputs: [wifi]
+    inputs: [wifi, groundtruth]  # ground truth only scores the fixes (tracking.*_m metrics)
     pose_source: estimator      # the AP map is built from the fused poses, online
     rssi_threshold_dbm: -75
     min_observations: 5
     mapping: {position_prior_sigma_m: 10}
     # Single-scan fixes are ~3x less accurate than their JᵀJ says on this world (bench/
     # wifi_crb.py: 5.9 m RMSE with the true map against a 1.9 m Cramér–Rao bound, the wall
-    # losses being outside the model), so their information is scaled by ~(1.9/5.9)² ≈ 0.1.
+    # losses being outside the model), so their information is scaled by ~(1.9/5.9)² ≈ 0.1:
+    # what one fix is worth, e.g. to gate a loop closure.
     tracking: {information_scale: 0.1}
 
 estimator:
@@ -40,6 +46,10 @@ fusion:
   primary: vision_orb
   fallback: [wifi_rssi]
   threshold: 1000
+  # Consecutive fixes share the errors of one online AP map (built from these very poses):
+  # to the estimator they are worth ~10x fewer independent fixes. Measured on seed 1, 2 laps:
+  # featureless ATE 1.22 m at 1 (no extra scale), 0.36 m at 0.1; dark 0.91 m vs 0.46 m.
+  fix_information_scale: 0.1
 
 evaluation:
   align: se3
