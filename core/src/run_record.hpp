@@ -48,6 +48,7 @@ struct RunRecord {
   std::map<std::string, std::pair<size_t, size_t>> sensor_counts;
 
   size_t samples = 0;              ///< samples processed
+  size_t frames_undecodable = 0;   ///< frames of live sources dropped because a codec failed
   std::vector<double> step_ms;     ///< wall time of each step (one sample through sensors+estimator)
   double runtime_s = 0;            ///< wall time of the whole run (excluding output writing)
 

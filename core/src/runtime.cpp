@@ -328,10 +328,35 @@ struct Run::Impl {
     }
   }
 
-  void dispatch(const Sample& sample, SensorOutput& out) {
+  // Decodes the sample's images; false when a live source's frame cannot be decoded (it is
+  // dropped and counted: a network stream cannot be read again). In a file it stays an error.
+  bool decode_or_drop(Sample& sample, const SourceSlot& from, std::ostream& log) {
+    const auto where = [&] {
+      std::ostringstream w;
+      w << "source '" << from.instance << "', stream '" << sample.stream << "' at t=" << sample.t
+        << " s";
+      return w.str();
+    };
+    try {
+      decode_images(sample);
+      return true;
+    } catch (const DataError& e) {
+      if (!from.source->live()) throw DataError(where() + ": " + e.what());
+      constexpr size_t kWarnings = 10;  // then only counted, so a broken stream cannot flood
+      if (++record.frames_undecodable <= kWarnings)
+        log << "warning: " << where() << ": dropped an undecodable frame: " << e.what()
+            << (record.frames_undecodable == kWarnings ? " (further ones are only counted)" : "")
+            << "\n";
+      return false;
+    }
+  }
+
+  // Runs the sensors that want `sample`; `saw` receives them (for after_update()).
+  void dispatch(const Sample& sample, SensorOutput& out, std::vector<SensorSlot*>& saw) {
     for (auto& slot : sensors) {
       if (!slot.inputs.empty() && !slot.inputs.count(sample.stream)) continue;
       if (!slot.sensor->accepts(sample)) continue;
+      saw.push_back(&slot);
       const size_t before = out.measurements.size();
       const size_t health_before = out.health.size();
       slot.sensor->process(sample, *estimator, out);
@@ -409,13 +434,18 @@ struct Run::Impl {
       queue.pop();
       Sample sample = std::move(*head[p.source]);
       const auto t0 = Clock::now();
-      decode_images(sample);
+      if (!decode_or_drop(sample, sources[p.source], log)) {
+        pull(p.source);
+        continue;
+      }
       if (const auto* gt = sample.as<GroundTruthSample>())
         if (groundtruth_streams.count(sample.stream))
           record.groundtruth.push_back({sample.t, gt->pose});
       SensorOutput out;
-      dispatch(sample, out);
+      std::vector<SensorSlot*> saw;
+      dispatch(sample, out, saw);
       feed(out);
+      for (SensorSlot* slot : saw) slot->sensor->after_update(sample, *estimator);
       if (!out.measurements.empty())
         if (auto pose = estimator->latest_pose())
           if (record.online.empty() || pose->t > record.online.back().t)

@@ -1,4 +1,5 @@
-// The runtime decodes encoded image streams with the codec configured for their encoding.
+// The runtime decodes encoded image streams with the codec configured for their encoding; a
+// frame it cannot decode stops a file's run and is dropped (counted) from a live source's.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -8,13 +9,13 @@
 namespace wisp::test {
 namespace {
 
-std::string config(bool with_codec, bool truncate) {
+std::string config(bool with_codec, bool truncate, const std::string& source_extra = "") {
   std::string y = std::string("plugin_path: [") + WISP_TEST_PLUGIN_DIR + "]\n" +
                   "sources:\n  - type: encoded_frames\n    frames: 12\n    truncate: " +
-                  (truncate ? "true" : "false") + "\n";
+                  (truncate ? "true" : "false") + "\n" + source_extra;
   if (with_codec) y += "codecs:\n  - type: xor_codec\n";
-  y += "sensors:\n  - type: depth_check\nestimator:\n  type: graph\n  pose: se3\n"
-       "evaluation: {align: none}\n";
+  y += "sensors:\n  - type: depth_check\n  - type: pose_probe\n"
+       "estimator:\n  type: graph\n  pose: se3\nevaluation: {align: none}\n";
   return y;
 }
 
@@ -45,6 +46,48 @@ TEST(CodecPathE2E, CorruptStreamIsAnInputDataErrorWithTheOffset) {
                                " --quiet --output " + dir.file("out"));
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("byte offset 63"), std::string::npos) << r.output;
+}
+
+TEST(CodecPathE2E, ACorruptFrameOfAFileStopsTheRunNamingStreamAndTime) {
+  TempDir dir;
+  const CliResult r = run_wisp("run " + dir.write("c.yaml", config(true, false, "    corrupt_every: 4\n")) +
+                               " --quiet --output " + dir.file("out"));
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("source 'encoded_frames', stream 'rgbd' at t=0.3 s"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("byte offset 63"), std::string::npos) << r.output;
+}
+
+TEST(CodecPathE2E, ACorruptFrameOfALiveSourceIsDroppedCountedAndTheRunGoesOn) {
+  TempDir dir;
+  const CliResult r = run_wisp(
+      "run " + dir.write("c.yaml", config(true, false, "    corrupt_every: 4\n    live: true\n")) +
+      " --quiet --output " + dir.file("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Frames 3, 7 and 11 of 12 are cut short: dropped with a warning each, the rest decode.
+  EXPECT_NE(r.output.find("warning: source 'encoded_frames', stream 'rgbd' at t=0.7 s: dropped "
+                          "an undecodable frame"),
+            std::string::npos)
+      << r.output;
+  const auto m = nlohmann::json::parse(read_file(dir.file("out/metrics.json")));
+  EXPECT_EQ(m.at("frames_undecodable").get<int>(), 3) << m.dump(2);
+  EXPECT_EQ(m["sensors"]["depth_check"]["frames_ok"].get<double>(), 9) << m.dump(2);
+  EXPECT_EQ(m["sensors"]["depth_check"]["frames_bad"].get<double>(), 0) << m.dump(2);
+  EXPECT_EQ(m["codecs"]["xor_codec"]["decoded"].get<double>(), 9) << m.dump(2);
+  EXPECT_LT(m.at("ate_rmse_m").get<double>(), 0.01);
+}
+
+// A sensor's after_update() sees the estimate of its own sample; its process() the one before.
+TEST(CodecPathE2E, AfterUpdateSeesTheEstimateOfItsSample) {
+  TempDir dir;
+  const CliResult r = run_wisp("run " + dir.write("c.yaml", config(true, false)) +
+                               " --quiet --output " + dir.file("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto m = nlohmann::json::parse(read_file(dir.file("out/metrics.json")));
+  const auto& probe = m["sensors"]["pose_probe"];
+  EXPECT_EQ(probe["after_update_calls"].get<double>(), 12) << probe.dump();
+  EXPECT_EQ(probe["pose_of_sample_after_update"].get<double>(), 12) << probe.dump();
+  EXPECT_EQ(probe["pose_of_sample_in_process"].get<double>(), 0) << probe.dump();
 }
 
 }  // namespace

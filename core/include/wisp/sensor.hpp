@@ -28,6 +28,10 @@ class Sensor : public Plugin {
   /// sensor's process() and before the run's fusion policy decides whether the estimator gets
   /// it: e.g. vision keeps the WiFi fix of each keyframe to gate its loop closures.
   virtual void observe(const std::string& /*from*/, const Measurement& /*m*/) {}
+  /// Called after the estimator consumed the measurements of `sample` (all sensors' process(),
+  /// the estimator's add() and update()), for every sensor whose process() saw the sample:
+  /// the place to read the estimate *at* this sample, e.g. to publish it.
+  virtual void after_update(const Sample& /*sample*/, const Estimator& /*estimator*/) {}
   /// Called once after the last sample, before the estimator's finish().
   virtual void finish(const Estimator& /*estimator*/, SensorOutput& /*out*/) {}
 };

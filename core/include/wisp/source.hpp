@@ -21,6 +21,10 @@ class Source : public Plugin {
   virtual std::optional<size_t> size_hint() const { return std::nullopt; }
   /// Ground-truth landmark (access point, beacon) positions when the source knows them.
   virtual std::vector<LandmarkEstimate> groundtruth_landmarks() const { return {}; }
+  /// Whether this source is live (a network stream that cannot be read again). A sample of a
+  /// live source that its codec cannot decode is dropped and counted (`frames_undecodable`)
+  /// and the run goes on; in a file (not live) it is a DataError that stops the run.
+  virtual bool live() const { return false; }
 };
 
 /// A source that reads or computes all its samples up front (dataset files, a simulated

@@ -133,6 +133,7 @@ std::string metrics_json(const RunRecord& record, const RunEvaluation& evaluatio
   doc["frames"] = record.estimate.size();
   doc["online_frames"] = record.online.size();
   doc["samples"] = record.samples;
+  doc["frames_undecodable"] = record.frames_undecodable;
   doc["landmarks"] = landmarks_json(record, evaluation);
   doc["sensors"] = sensors_json(record, evaluation);
   put_plugins(doc, record, evaluation);

@@ -64,6 +64,9 @@ void trajectory(std::ostream& out, const RunRecord& record, const RunEvaluation&
       << record.estimate.size() << " estimated poses (" << record.online.size()
       << " online), " << record.samples << " samples, " << record.groundtruth.size()
       << " ground-truth poses.\n\n";
+  if (record.frames_undecodable > 0)
+    out << record.frames_undecodable
+        << " frames of live sources could not be decoded and were dropped.\n\n";
   out << "### Absolute trajectory error\n\n";
   if (!e.has_ate) {
     out << "Not computed: " << e.ate_note << ".\n\n";
