@@ -3,7 +3,8 @@
 // depth), pose topics and WiFi scans (std_msgs/String JSON), pairs colour and depth by
 // timestamp and yields the samples in time order. Compressed images stay encoded for the run's
 // codecs. A message that cannot be read (bad framing, wrong encoding, malformed JSON) is
-// counted as lost and the run goes on.
+// counted as lost and the run goes on; so is a frame the codec cannot decode (the runtime
+// drops it, since this source is live()).
 //
 // The run ends when the robot's end marker arrives (std_msgs/String on end_topic, holding the
 // number of frames sent), after idle_timeout_s without messages, or after max_frames frames.
@@ -123,6 +124,9 @@ class RosBridgeSource : public Source {
       s.push_back({stream, payload_index_of<GroundTruthSample>(), 0});
     return s;
   }
+
+  // A live stream: a frame whose payload its codec cannot decode is dropped, not fatal.
+  bool live() const override { return true; }
 
   void start() override {
     ensure_node(node_name_, master_timeout_s_);

@@ -12,11 +12,13 @@
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <atomic>
 #include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "loader.hpp"
+#include "live_configs.hpp"
 #include "ros_support.hpp"
 #include "runtime.hpp"
 #include "wisp/codec.hpp"
@@ -26,45 +28,6 @@ namespace wisp::test {
 namespace {
 
 constexpr int kFrames = 300;
-
-// 20 s of the corridor's south-east corner at 15 Hz: a straight leg, a turn, a straight leg.
-std::string robot_config(int seconds_x100 = 1999) {
-  return "run: {name: robot, seed: 1}\n"
-         "sources:\n"
-         "  - type: sim\n"
-         "    world:\n"
-         "      file: " + std::string(WISP_SOURCE_DIR) + "/config/worlds/corridor.yaml\n"
-         "      waypoints: [[31, 5.2], [36.8, 5.2], [36.8, 15.8], [31, 15.8]]\n"
-         "    robot: {speed_mps: 0.6, turn_rate_rps: 0.5, laps: 1, max_duration_s: " +
-         std::to_string(seconds_x100 / 100.0) + "}\n"
-         "    range: {enabled: false}\n"
-         "    groundtruth: {rate_hz: 15}\n"
-         "    camera: {enabled: true, rate_hz: 15, width: 640, height: 480}\n"
-         "sensors: [{type: vision_orb, inputs: [rgbd]}]\n"
-         "estimator: {type: graph, pose: se3, mode: batch}\n"
-         "evaluation: {align: se3}\n";
-}
-
-const char* kCodecs =
-    "codecs:\n"
-    "  - {type: codec_rvl}\n"
-    "  - {type: codec_png, name: jpeg, format: jpeg}\n";
-
-std::string server_config(bool vision, const std::string& source_extra = "") {
-  return std::string("run: {name: server, seed: 1}\n"
-                     "sources:\n"
-                     "  - type: ros_bridge\n"
-                     "    idle_timeout_s: 20\n") +
-         source_extra + kCodecs +
-         (vision ? "sensors: [{type: vision_orb, inputs: [rgbd]}, {type: ros_publisher}]\n"
-                 : "sensors: []\n") +
-         "estimator: {type: graph, pose: se3, mode: batch}\n"
-         "evaluation: {align: se3}\n";
-}
-
-nlohmann::json metrics(const std::string& dir) {
-  return nlohmann::json::parse(read_file(dir + "/metrics.json"));
-}
 
 // The simulator's raw depth frames, made again here from the same config section and seed.
 std::vector<std::vector<uint8_t>> simulated_depth(const std::string& config_file, size_t n) {
@@ -224,10 +187,11 @@ TEST(RemoteSlamFaults, AServerStartingAfterTheRobotStillGetsEveryFrame) {
   EXPECT_GT(bridge["poses"].get<double>(), 55) << bridge.dump();
 }
 
-TEST(RemoteSlamFaults, ACorruptCompressedFrameIsCountedLostAndTheRunGoesOn) {
-  TempDir dir;
-  RosMaster& master = process_master();
-  if (!master.ok()) GTEST_SKIP() << master.why();
+// Starts a server (colour raw, depth compressedDepth RVL, no sensors) and publishes `sent`
+// tiny frames at t = 50.0, 50.1, ...; frame `spoiled` has its depth message passed through
+// `spoil` first. Then the end marker. The server's exit code; its output is in `dir`/out.
+int serve_tiny_frames(TempDir& dir, int sent, int spoiled,
+                      const std::function<void(std::vector<uint8_t>&)>& spoil) {
   const std::string server = dir.write(
       "server.yaml", server_config(false, "    rgbd: {color_transport: raw}\n"));
   const pid_t server_pid = spawn(shell_quote(WISP_EXE) + " run " + shell_quote(server) +
@@ -243,7 +207,10 @@ TEST(RemoteSlamFaults, ACorruptCompressedFrameIsCountedLostAndTheRunGoesOn) {
   auto end = nh.advertise<std_msgs::String>("/wisp/end", 1, true);
   for (int i = 0; i < 200 && (color.getNumSubscribers() == 0 || depth.getNumSubscribers() == 0); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_GT(depth.getNumSubscribers(), 0u) << read_file(dir.file("server.log"));
+  if (depth.getNumSubscribers() == 0) {
+    ADD_FAILURE() << "the server never subscribed: " << read_file(dir.file("server.log"));
+    return wait_for(server_pid, 1);
+  }
   PluginLoader loader({WISP_BUILD_PLUGIN_DIR});
   auto root = std::make_shared<ConfigNode>(parse_config_string("framing: ros", "test"));
   const FoundPlugin& rvl_plugin = loader.find("codec_rvl", PluginKind::kCodec);
@@ -255,8 +222,7 @@ TEST(RemoteSlamFaults, ACorruptCompressedFrameIsCountedLostAndTheRunGoesOn) {
   for (size_t k = 0; k < px.size(); k += 2) px[k] = static_cast<uint8_t>(k);  // some zeros too
   d.data = std::make_shared<std::vector<uint8_t>>(px);
   const std::vector<uint8_t> good = *rvl->encode(d).data;
-  constexpr int kSent = 10, kCorrupt = 4;
-  for (int i = 0; i < kSent; ++i) {
+  for (int i = 0; i < sent; ++i) {
     const ros::Time t(50.0 + 0.1 * i);
     sensor_msgs::Image c;
     c.header.stamp = t;
@@ -266,20 +232,52 @@ TEST(RemoteSlamFaults, ACorruptCompressedFrameIsCountedLostAndTheRunGoesOn) {
     z.header.stamp = t;
     z.format = "16UC1; compressedDepth rvl";
     z.data = good;
-    if (i == kCorrupt) z.data.resize(9);  // cut inside the 20-byte header
+    if (i == spoiled) spoil(z.data);
     color.publish(c);
     depth.publish(z);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std_msgs::String e;
-  e.data = std::to_string(kSent);
+  e.data = std::to_string(sent);
   end.publish(e);
-  const int rc = wait_for(server_pid, 120);
+  return wait_for(server_pid, 120);
+}
+
+TEST(RemoteSlamFaults, ACorruptCompressedFrameIsCountedLostAndTheRunGoesOn) {
+  TempDir dir;
+  RosMaster& master = process_master();
+  if (!master.ok()) GTEST_SKIP() << master.why();
+  constexpr int kSent = 10;
+  // Cut inside the 20-byte compressedDepth header: the bridge finds the bad framing.
+  const int rc = serve_tiny_frames(dir, kSent, 4, [](std::vector<uint8_t>& z) { z.resize(9); });
   ASSERT_EQ(rc, 0) << read_file(dir.file("server.log"));
   const nlohmann::json bridge = metrics(dir.file("out"))["sources"]["ros_bridge"];
   EXPECT_EQ(bridge["lost_messages"].get<double>(), 1) << bridge.dump();
   EXPECT_EQ(bridge["frames"].get<double>(), kSent - 1) << bridge.dump();
   EXPECT_EQ(bridge["unpaired_images"].get<double>(), 1) << bridge.dump();  // its colour image
+}
+
+// Well framed (the header is whole) but the RVL payload is cut short: only the codec, in the
+// runtime, finds it. A live source's frame is dropped and counted; the others decode.
+TEST(RemoteSlamFaults, ACorruptPayloadInAWellFramedFrameIsDroppedCountedAndTheRunGoesOn) {
+  TempDir dir;
+  RosMaster& master = process_master();
+  if (!master.ok()) GTEST_SKIP() << master.why();
+  constexpr int kSent = 10;
+  const int rc = serve_tiny_frames(dir, kSent, 4, [](std::vector<uint8_t>& z) {
+    ASSERT_GT(z.size(), 24u);
+    z.resize(24);  // the 20-byte header and 4 bytes of the RVL stream
+  });
+  const std::string log = read_file(dir.file("server.log"));
+  ASSERT_EQ(rc, 0) << log;
+  const nlohmann::json m = metrics(dir.file("out"));
+  const nlohmann::json& bridge = m["sources"]["ros_bridge"];
+  EXPECT_EQ(bridge["lost_messages"].get<double>(), 0) << bridge.dump();
+  EXPECT_EQ(bridge["frames"].get<double>(), kSent) << bridge.dump();  // all arrived and paired
+  EXPECT_EQ(m["frames_undecodable"].get<double>(), 1) << m.dump(2);
+  EXPECT_EQ(m["samples"].get<double>(), kSent - 1) << m.dump(2);  // the others went through
+  EXPECT_NE(log.find("stream 'rgbd' at t=50.4 s: dropped an undecodable frame"), std::string::npos)
+      << log;
 }
 
 }  // namespace
