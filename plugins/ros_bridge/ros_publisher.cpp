@@ -1,9 +1,8 @@
 // ros_publisher: publishes what the estimator knows, as a ROS node would: the latest pose
 // (geometry_msgs/PoseStamped), the trajectory (nav_msgs/Path), the landmark/AP map
 // (visualization_msgs/MarkerArray: a sphere and a text label per AP) and the tf transform
-// map_frame -> base_frame. A sensor plugin, so it sees the estimator after every sample it
-// accepts; it adds no measurements. The pose it publishes on a sample is the estimate before
-// that sample's measurements (the runtime updates the estimator after its sensors ran).
+// map_frame -> base_frame. A sensor plugin that adds no measurements: it publishes in
+// after_update(), so the pose of a sample is the estimate after that sample's measurements.
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
@@ -65,15 +64,15 @@ class RosPublisher : public Sensor {
 
   bool accepts(const Sample&) const override { return true; }
 
-  void process(const Sample&, const Estimator& estimator, SensorOutput&) override {
+  void process(const Sample&, const Estimator&, SensorOutput&) override {}
+
+  void after_update(const Sample&, const Estimator& estimator) override {
     if (const auto p = estimator.latest_pose()) publish_pose(*p);
     if (++samples_ % path_every_ == 0) publish_path_and_map(estimator);
   }
 
-  void finish(const Estimator& estimator, SensorOutput&) override {
-    if (const auto p = estimator.latest_pose()) publish_pose(*p);
-    publish_path_and_map(estimator);
-  }
+  // Each sample's pose went out in its after_update(): the last Path and map are what is left.
+  void finish(const Estimator& estimator, SensorOutput&) override { publish_path_and_map(estimator); }
 
   Metrics metrics() const override {
     return {{"poses_published", static_cast<double>(poses_)},
