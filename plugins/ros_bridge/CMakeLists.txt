@@ -3,8 +3,8 @@
 #   ros_bridge    (source)  live topics: colour, depth (raw or compressedDepth RVL/PNG), WiFi
 #   rosbag        (source)  a ROS 1 bag played straight into a run, no master needed
 #   ros_publisher (sensor)  publishes the estimate: PoseStamped, Path, MarkerArray of APs, tf
-#   wisp_ros      (static)  message conversion shared by the three, the bag trajectory reader
-#                           of `wisp eval --format bag` and the `wisp stream` command
+#   wisp_ros      (static)  message conversion shared by the three, the master watchdog, the bag
+#                           trajectory reader of `wisp eval --format bag` and `wisp stream`
 if(NOT WISP_WITH_ROS)
   message(STATUS "ros_bridge: skipped (WISP_WITH_ROS=OFF; ./setup.sh --with-ros builds it)")
   return()
@@ -54,7 +54,7 @@ target_link_libraries(wisp_ros_deps INTERFACE PkgConfig::WISP_ROSCPP ${WISP_ROSB
 target_include_directories(wisp_ros_deps SYSTEM INTERFACE ${WISP_ROS_MSGS_INCLUDE}
                                                           ${_wisp_ros_extra_includes})
 
-add_library(wisp_ros STATIC ros_messages.cpp bag_io.cpp ros_node.cpp)
+add_library(wisp_ros STATIC ros_messages.cpp bag_io.cpp ros_node.cpp master_watchdog.cpp)
 target_include_directories(wisp_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(wisp_ros PUBLIC wisp_core wisp_ros_deps)
 target_compile_options(wisp_ros PRIVATE -Wall -Wextra)

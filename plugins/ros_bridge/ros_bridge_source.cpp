@@ -13,6 +13,7 @@
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 
+#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <map>
@@ -20,6 +21,7 @@
 
 #include "bag_io.hpp"
 #include "ros_messages.hpp"
+#include "master_watchdog.hpp"
 #include "ros_node.hpp"
 #include "wisp/error.hpp"
 #include "wisp/source.hpp"
@@ -200,10 +202,13 @@ class RosBridgeSource : public Source {
               frames_announced_ = -1;
             }
           }, ros::VoidConstPtr(), hints));
+    watchdog_ = std::make_unique<MasterWatchdog>();
     started_at_ = Clock::now();
   }
 
   void stop() override {
+    if (watchdog_) reregistrations_ = watchdog_->reregistrations();
+    watchdog_.reset();
     subs_.clear();
     nh_.reset();
   }
@@ -238,8 +243,16 @@ class RosBridgeSource : public Source {
   }
 
   Metrics metrics() const override {
+    // Frames the robot announced that never became a sample: lost, unpaired, or not received
+    // at all (a dropped connection, a full queue).
+    const double missing =
+        frames_announced_ >= 0 ? std::max(0.0, frames_announced_ - static_cast<double>(frames_))
+                               : 0.0;
     return {{"frames", static_cast<double>(frames_)},
             {"frames_announced", frames_announced_},
+            {"frames_missing", missing},
+            {"master_reregistrations",
+             static_cast<double>(watchdog_ ? watchdog_->reregistrations() : reregistrations_)},
             {"lost_messages", static_cast<double>(lost_)},
             {"unpaired_images", static_cast<double>(pairer_.dropped())},
             {"late_samples", static_cast<double>(late_)},
@@ -337,6 +350,8 @@ class RosBridgeSource : public Source {
   ros::CallbackQueue queue_;
   std::unique_ptr<ros::NodeHandle> nh_;
   std::vector<ros::Subscriber> subs_;
+  std::unique_ptr<MasterWatchdog> watchdog_;
+  size_t reregistrations_ = 0;
 
   std::multimap<double, Sample> held_;
   std::deque<Sample> ready_;

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "ros_messages.hpp"
+#include "master_watchdog.hpp"
 #include "ros_node.hpp"
 #include "wisp/sensor.hpp"
 
@@ -58,9 +59,14 @@ class RosPublisher : public Sensor {
     path_pub_ = nh_->advertise<nav_msgs::Path>(path_topic_, 2, true);
     map_pub_ = nh_->advertise<visualization_msgs::MarkerArray>(map_topic_, 2, true);
     if (tf_) tf_pub_ = nh_->advertise<tf2_msgs::TFMessage>("/tf", 100);
+    watchdog_ = std::make_unique<MasterWatchdog>();
   }
 
-  void stop() override { nh_.reset(); }
+  void stop() override {
+    if (watchdog_) reregistrations_ = watchdog_->reregistrations();
+    watchdog_.reset();
+    nh_.reset();
+  }
 
   bool accepts(const Sample&) const override { return true; }
 
@@ -76,7 +82,9 @@ class RosPublisher : public Sensor {
 
   Metrics metrics() const override {
     return {{"poses_published", static_cast<double>(poses_)},
-            {"paths_published", static_cast<double>(paths_)}};
+            {"paths_published", static_cast<double>(paths_)},
+            {"master_reregistrations",
+             static_cast<double>(watchdog_ ? watchdog_->reregistrations() : reregistrations_)}};
   }
 
  private:
@@ -146,6 +154,8 @@ class RosPublisher : public Sensor {
   size_t path_every_;
   std::unique_ptr<ros::NodeHandle> nh_;
   ros::Publisher pose_pub_, path_pub_, map_pub_, tf_pub_;
+  std::unique_ptr<MasterWatchdog> watchdog_;  // a ros_bridge in the same run has one too: harmless
+  size_t reregistrations_ = 0;
   size_t samples_ = 0, poses_ = 0, paths_ = 0;
   double last_t_ = -1e300;
 };

@@ -18,6 +18,7 @@
 #include "commands.hpp"
 #include "loader.hpp"
 #include "ros_messages.hpp"
+#include "master_watchdog.hpp"
 #include "ros_node.hpp"
 #include "runtime.hpp"
 #include "wisp/codec.hpp"
@@ -225,6 +226,8 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
   // Offline: no node; the publishers stay invalid and only the bag is written.
   if (!a.offline) ensure_node(a.node, 10);
   std::unique_ptr<ros::NodeHandle> node = a.offline ? nullptr : std::make_unique<ros::NodeHandle>();
+  // Declared after the node: stops before it. Registers the topics again with a restarted master.
+  std::unique_ptr<MasterWatchdog> watchdog = a.offline ? nullptr : std::make_unique<MasterWatchdog>();
   Advertiser nh{node.get()};
   const uint32_t q = 2000;  // deep queues: loopback keeps up, a slow link drops the oldest
   ros::Publisher color_pub = color_codec ? nh.advertise<sensor_msgs::CompressedImage>(a.prefix + "/color", q)
@@ -358,6 +361,9 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
     out << "\n";
   }
   out << "  total                     " << std::setw(10) << std::setprecision(2) << total << "\n";
+  if (watchdog && watchdog->reregistrations() > 0)
+    out << "  topics registered again with a restarted master " << watchdog->reregistrations()
+        << " time(s)\n";
   return kExitOk;
 }
 
