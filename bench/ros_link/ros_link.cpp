@@ -6,7 +6,12 @@
 // (capture -> received and decoded) median and p99. Starts its own rosmaster on a free
 // loopback port unless ROS_MASTER_URI is set.
 //
-//   ./build-ros/bench/bench_ros_link [--frames N] [--seconds S] [--fps F] [--sim]
+// A second table splits each stream's time into stages (encode, publish, transport, callback
+// queue, decode). Colour and depth are encoded at once (as `wisp stream` does) unless
+// --serial-encode.
+//
+//   ./build-ros/bench/ros_link/bench_ros_link [--frames N] [--seconds S] [--fps F] [--sim]
+//                                              [--serial-encode]
 #include <arpa/inet.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <netinet/in.h>
@@ -32,6 +37,7 @@
 #include <thread>
 
 #include "loader.hpp"
+#include "pair_encoder.hpp"
 #include "ros_messages.hpp"
 #include "wisp/codec.hpp"
 #include "wisp/source.hpp"
@@ -87,6 +93,9 @@ int free_port() {
 struct Received {
   std::map<double, int> parts;  // capture stamp -> images in (2: frame complete)
   std::vector<double> latency_ms;
+  // Per message: capture -> read off the socket (encode + publish + transport), read -> its
+  // callback starts (the callback queue's wait), the callback's conversion and decode.
+  std::vector<double> to_receipt_ms, queue_ms, decode_ms;
   size_t frames = 0;
   double first = 0, last = 0;
 };
@@ -102,11 +111,14 @@ int receiver(int out_fd) {
   std::mutex mu;
   std::map<std::string, Received> got;
   bool done = false;
-  auto arrive = [&](const std::string& mode, double stamp) {
+  auto arrive = [&](const std::string& mode, double stamp, double receipt, double start) {
+    const double now = wall_now();
     std::lock_guard<std::mutex> lock(mu);
     Received& r = got[mode];
+    r.to_receipt_ms.push_back(1000 * (receipt - stamp));
+    r.queue_ms.push_back(1000 * (start - receipt));
+    r.decode_ms.push_back(1000 * (now - start));
     if (++r.parts[stamp] != 2) return;
-    const double now = wall_now();
     r.latency_ms.push_back(1000 * (now - stamp));
     if (r.frames++ == 0) r.first = now;
     r.last = now;
@@ -116,24 +128,38 @@ int receiver(int out_fd) {
   const auto hints = ros::TransportHints().tcpNoDelay();
   for (const Mode& m : kModes) {
     const std::string name = m.name;
+    // MessageEvent callbacks: they carry the time roscpp read the message off the socket.
     if (m.color.empty()) {
-      for (const char* what : {"color", "depth"})
-        subs.push_back(nh.subscribe<sensor_msgs::Image>(
-            "/bench/" + name + "/" + what, 200, [&, name, what](const sensor_msgs::ImageConstPtr& msg) {
-              const Image img = ros1::from_image_msg(*msg, 0.001, what);  // the copy a consumer makes
+      for (const char* what : {"color", "depth"}) {
+        using Event = ros::MessageEvent<sensor_msgs::Image const>;
+        ros::SubscribeOptions ops;
+        ops.initByFullCallbackType<const Event&>(
+            "/bench/" + name + "/" + what, 200, [&, name, what](const Event& ev) {
+              const double start = wall_now();
+              const Image img = ros1::from_image_msg(*ev.getMessage(), 0.001, what);  // the copy a consumer makes
               (void)img;
-              arrive(name, ros1::to_seconds(msg->header.stamp));
-            }, ros::VoidConstPtr(), hints));
+              arrive(name, ros1::to_seconds(ev.getMessage()->header.stamp),
+                     ev.getReceiptTime().toSec(), start);
+            });
+        ops.transport_hints = hints;
+        subs.push_back(nh.subscribe(ops));
+      }
     } else {
-      for (const char* what : {"color", "depth"})
-        subs.push_back(nh.subscribe<sensor_msgs::CompressedImage>(
-            "/bench/" + name + "/" + what, 200,
-            [&, name, what](const sensor_msgs::CompressedImageConstPtr& msg) {
-              const Image enc = ros1::from_compressed_msg(*msg, PixelFormat::kRgb8, 0.001, what);
+      for (const char* what : {"color", "depth"}) {
+        using Event = ros::MessageEvent<sensor_msgs::CompressedImage const>;
+        ros::SubscribeOptions ops;
+        ops.initByFullCallbackType<const Event&>(
+            "/bench/" + name + "/" + what, 200, [&, name, what](const Event& ev) {
+              const double start = wall_now();
+              const Image enc = ros1::from_compressed_msg(*ev.getMessage(), PixelFormat::kRgb8, 0.001, what);
               const Image raw = (enc.encoding == "rvl" ? rvl : enc.encoding == "png" ? png : jpeg)->decode(enc);
               (void)raw;
-              arrive(name, ros1::to_seconds(msg->header.stamp));
-            }, ros::VoidConstPtr(), hints));
+              arrive(name, ros1::to_seconds(ev.getMessage()->header.stamp),
+                     ev.getReceiptTime().toSec(), start);
+            });
+        ops.transport_hints = hints;
+        subs.push_back(nh.subscribe(ops));
+      }
     }
   }
   subs.push_back(nh.subscribe<std_msgs::String>("/bench/done", 10, [&](const std_msgs::StringConstPtr&) {
@@ -155,10 +181,13 @@ int receiver(int out_fd) {
   std::string text;
   for (const Mode& m : kModes) {
     const Received& r = got[m.name];
-    char line[256];
-    std::snprintf(line, sizeof line, "%s %zu %.6f %.6f %.6f\n", m.name.c_str(), r.frames,
+    char line[512];
+    std::snprintf(line, sizeof line, "%s %zu %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n",
+                  m.name.c_str(), r.frames,
                   r.frames > 1 ? (r.frames - 1) / (r.last - r.first) : 0.0,
-                  pct(r.latency_ms, 0.5), pct(r.latency_ms, 0.99));
+                  pct(r.latency_ms, 0.5), pct(r.latency_ms, 0.99), pct(r.to_receipt_ms, 0.5),
+                  pct(r.to_receipt_ms, 0.99), pct(r.queue_ms, 0.5), pct(r.queue_ms, 0.99),
+                  pct(r.decode_ms, 0.5), pct(r.decode_ms, 0.99));
     text += line;
   }
   if (::write(out_fd, text.data(), text.size()) < 0) return 1;
@@ -171,13 +200,20 @@ int main(int argc, char** argv) {
   size_t frames = 150;
   bool sim_corpus = false;
   double seconds = 10, fps = 30;
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--sim") sim_corpus = true;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  bool serial = false;  // encode colour then depth (default: both at once, PairEncoder)
+  for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
-    if (f == "--frames") frames = std::stoul(argv[i + 1]);
-    else if (f == "--seconds") seconds = std::stod(argv[i + 1]);
-    else if (f == "--fps") fps = std::stod(argv[i + 1]);
+    const bool has_value = i + 1 < argc;
+    if (f == "--sim") sim_corpus = true;
+    else if (f == "--serial-encode") serial = true;
+    else if (f == "--frames" && has_value) frames = std::stoul(argv[++i]);
+    else if (f == "--seconds" && has_value) seconds = std::stod(argv[++i]);
+    else if (f == "--fps" && has_value) fps = std::stod(argv[++i]);
+    else {
+      std::cerr << "bench_ros_link: unknown option '" << f
+                << "' (expected --frames N, --seconds S, --fps F, --sim, --serial-encode)\n";
+      return 2;
+    }
   }
   const std::string home = (std::filesystem::temp_directory_path() /
                             ("bench_ros_link_" + std::to_string(::getpid()))).string();
@@ -264,8 +300,9 @@ int main(int argc, char** argv) {
   struct Sent {
     size_t frames = 0, bytes = 0;
     double seconds = 0;
-    std::vector<double> encode_ms;
+    std::vector<double> encode_ms, publish_ms;
   };
+  ros1::PairEncoder pair_encoder;
   std::map<std::string, Sent> sent;
   for (const Mode& m : kModes) {
     const bool raw = m.color.empty();
@@ -291,16 +328,29 @@ int main(int argc, char** argv) {
         const auto d = ros1::to_image_msg(f.depth, stamp, "camera");
         s.encode_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - e0).count());
         s.bytes += c.data.size() + d.data.size();
+        const auto p0 = Clock::now();
         cp.publish(c);
         dp.publish(d);
+        s.publish_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - p0).count());
       } else {
-        const auto c = ros1::to_compressed_msg(jpeg->encode(f.color), stamp, "camera");
         const Codec& dc = m.depth == "rvl" ? *rvl : m.depth == "png1" ? *png1 : *png9;
-        const auto d = ros1::to_compressed_msg(dc.encode(f.depth), stamp, "camera");
+        Image ce, de;
+        if (serial) {
+          ce = jpeg->encode(f.color);
+          de = dc.encode(f.depth);
+        } else {
+          auto both = pair_encoder.encode(jpeg.get(), f.color, &dc, f.depth);
+          ce = std::move(both.color);
+          de = std::move(both.depth);
+        }
+        const auto c = ros1::to_compressed_msg(ce, stamp, "camera");
+        const auto d = ros1::to_compressed_msg(de, stamp, "camera");
         s.encode_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - e0).count());
         s.bytes += c.data.size() + d.data.size();
+        const auto p0 = Clock::now();
         cp.publish(c);
         dp.publish(d);
+        s.publish_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - p0).count());
       }
       ++s.frames;
     }
@@ -326,9 +376,16 @@ int main(int argc, char** argv) {
   }
   std::map<std::string, std::vector<double>> rx;
   std::istringstream in(text);
-  std::string name;
-  double a, b, c, d;
-  while (in >> name >> a >> b >> c >> d) rx[name] = {a, b, c, d};
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string name;
+    fields >> name;
+    std::vector<double>& v = rx[name];
+    double x;
+    while (fields >> x) v.push_back(x);
+    if (v.size() < 10) v.resize(10, 0.0);
+  }
 
   std::cout << "640x480 RGB-D over ROS on loopback, offered at " << fps << " fps (" << frames
             << " frames or " << seconds << " s a row; " << corpus_name << "; colour JPEG q90)\n";
@@ -347,6 +404,27 @@ int main(int argc, char** argv) {
               << std::left << std::setw(4) << s.frames << std::right << std::setw(9)
               << std::setprecision(2) << pct(s.encode_ms, 0.5) << std::setw(19)
               << (r.empty() ? 0 : r[2]) << std::setw(7) << (r.empty() ? 0 : r[3]) << "\n";
+  }
+  // Where a frame's time goes, per message (colour and depth each) but encode and publish,
+  // which are per frame; latency runs from capture to the second image of a frame decoded.
+  std::cout << "\n  stages, ms median / p99 (" << (serial ? "colour then depth encoded" : "colour and depth encoded at once")
+            << "; capture->read: encode + publish + transport until roscpp read it off the socket)\n";
+  std::cout << "  stream                 encode        publish   capture->read     queue wait"
+               "         decode        latency\n";
+  auto cell = [](double med, double p99) {
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(2) << std::setw(6) << med << " /" << std::setw(6) << p99;
+    return o.str();
+  };
+  for (const Mode& m : kModes) {
+    const Sent& s = sent[m.name];
+    const auto& r = rx[m.name];
+    if (r.empty()) continue;
+    std::cout << "  " << std::left << std::setw(20) << m.label << std::right << "  "
+              << cell(pct(s.encode_ms, 0.5), pct(s.encode_ms, 0.99)) << "  "
+              << cell(pct(s.publish_ms, 0.5), pct(s.publish_ms, 0.99)) << "  "
+              << cell(r[4], r[5]) << "  " << cell(r[6], r[7]) << "  " << cell(r[8], r[9]) << "  "
+              << cell(r[2], r[3]) << "\n";
   }
   std::filesystem::remove_all(home);
   return 0;

@@ -19,6 +19,7 @@
 #include "loader.hpp"
 #include "ros_messages.hpp"
 #include "master_watchdog.hpp"
+#include "pair_encoder.hpp"
 #include "ros_node.hpp"
 #include "runtime.hpp"
 #include "wisp/codec.hpp"
@@ -279,6 +280,7 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
   };
 
   std::map<std::string, StreamStats> stats;
+  PairEncoder encoder;
   size_t frames = 0;
   bool have_t0 = false;
   double t0 = 0;
@@ -292,28 +294,29 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
         std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<Clock::duration>(
                                                   std::chrono::duration<double>((s->t - t0) / a.speed)));
       if (const auto* f = s->as<RgbdFrame>()) {
-        auto send_image = [&](const Image& raw, const PluginHandle<Codec>& codec,
+        // Colour and depth are encoded at once (the frame costs the slower encode).
+        const auto e = encoder.encode(color_codec.get(), f->color, depth_codec.get(), f->depth);
+        auto send_image = [&](const Image& raw, const Image& enc, double encode_ms, bool coded,
                               ros::Publisher& pub, const std::string& topic,
                               const std::string& label) {
           if (raw.empty()) return;
           StreamStats& st = stats[label];
-          const auto e0 = Clock::now();
-          if (codec) {
-            const Image enc = codec->encode(raw);
+          st.encode_ms.push_back(coded ? encode_ms : 0);
+          if (coded) {
             const auto msg = to_compressed_msg(enc, s->t, "camera");
-            st.encode_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - e0).count());
             st.bytes += msg.data.size();
             send(pub, topic, msg, s->t);
           } else {
             const auto msg = to_image_msg(raw, s->t, "camera");
-            st.encode_ms.push_back(0);
             st.bytes += msg.data.size();
             send(pub, topic, msg, s->t);
           }
           ++st.messages;
         };
-        send_image(f->color, color_codec, color_pub, a.prefix + "/color", "color " + a.color);
-        send_image(f->depth, depth_codec, depth_pub, a.prefix + "/depth", "depth " + a.depth);
+        send_image(f->color, e.color, e.color_ms, static_cast<bool>(color_codec), color_pub,
+                   a.prefix + "/color", "color " + a.color);
+        send_image(f->depth, e.depth, e.depth_ms, static_cast<bool>(depth_codec), depth_pub,
+                   a.prefix + "/depth", "depth " + a.depth);
         ++frames;
       } else if (const auto* gt = s->as<GroundTruthSample>()) {
         auto it = pose_pubs.find(s->stream);
