@@ -96,6 +96,8 @@ struct Received {
   // Per message: capture -> read off the socket (encode + publish + transport), read -> its
   // callback starts (the callback queue's wait), the callback's conversion and decode.
   std::vector<double> to_receipt_ms, queue_ms, decode_ms;
+  std::map<double, std::string> part_stages;            // capture stamp -> its first image's
+  std::vector<std::pair<double, std::string>> slowest;  // latency ms, stamp and both images'
   size_t frames = 0;
   double first = 0, last = 0;
 };
@@ -111,14 +113,25 @@ int receiver(int out_fd) {
   std::mutex mu;
   std::map<std::string, Received> got;
   bool done = false;
-  auto arrive = [&](const std::string& mode, double stamp, double receipt, double start) {
+  auto arrive = [&](const std::string& mode, const char* what, double stamp, double receipt,
+                    double start) {
     const double now = wall_now();
     std::lock_guard<std::mutex> lock(mu);
     Received& r = got[mode];
     r.to_receipt_ms.push_back(1000 * (receipt - stamp));
     r.queue_ms.push_back(1000 * (start - receipt));
     r.decode_ms.push_back(1000 * (now - start));
-    if (++r.parts[stamp] != 2) return;
+    char stages[160];
+    std::snprintf(stages, sizeof stages, " %s read %.2f queue %.2f decode %.2f", what,
+                  1000 * (receipt - stamp), 1000 * (start - receipt), 1000 * (now - start));
+    if (++r.parts[stamp] != 2) {
+      r.part_stages[stamp] = stages;
+      return;
+    }
+    char key[64];
+    std::snprintf(key, sizeof key, "%.6f", stamp);
+    r.slowest.emplace_back(1000 * (now - stamp), key + r.part_stages[stamp] + stages);
+    r.part_stages.erase(stamp);
     r.latency_ms.push_back(1000 * (now - stamp));
     if (r.frames++ == 0) r.first = now;
     r.last = now;
@@ -138,7 +151,7 @@ int receiver(int out_fd) {
               const double start = wall_now();
               const Image img = ros1::from_image_msg(*ev.getMessage(), 0.001, what);  // the copy a consumer makes
               (void)img;
-              arrive(name, ros1::to_seconds(ev.getMessage()->header.stamp),
+              arrive(name, what, ros1::to_seconds(ev.getMessage()->header.stamp),
                      ev.getReceiptTime().toSec(), start);
             });
         ops.transport_hints = hints;
@@ -154,7 +167,7 @@ int receiver(int out_fd) {
               const Image enc = ros1::from_compressed_msg(*ev.getMessage(), PixelFormat::kRgb8, 0.001, what);
               const Image raw = (enc.encoding == "rvl" ? rvl : enc.encoding == "png" ? png : jpeg)->decode(enc);
               (void)raw;
-              arrive(name, ros1::to_seconds(ev.getMessage()->header.stamp),
+              arrive(name, what, ros1::to_seconds(ev.getMessage()->header.stamp),
                      ev.getReceiptTime().toSec(), start);
             });
         ops.transport_hints = hints;
@@ -189,6 +202,16 @@ int receiver(int out_fd) {
                   pct(r.to_receipt_ms, 0.99), pct(r.queue_ms, 0.5), pct(r.queue_ms, 0.99),
                   pct(r.decode_ms, 0.5), pct(r.decode_ms, 0.99));
     text += line;
+  }
+  // The three slowest frames of each stream, stage by stage.
+  for (const Mode& m : kModes) {
+    auto slowest = got[m.name].slowest;
+    std::sort(slowest.begin(), slowest.end(), std::greater<>());
+    for (size_t i = 0; i < std::min<size_t>(3, slowest.size()); ++i) {
+      char lat[32];
+      std::snprintf(lat, sizeof lat, "%.2f", slowest[i].first);
+      text += "slow " + m.name + " " + lat + " " + slowest[i].second + "\n";
+    }
   }
   if (::write(out_fd, text.data(), text.size()) < 0) return 1;
   return 0;
@@ -301,6 +324,7 @@ int main(int argc, char** argv) {
     size_t frames = 0, bytes = 0;
     double seconds = 0;
     std::vector<double> encode_ms, publish_ms;
+    std::map<std::string, std::string> stages;  // capture stamp (%.6f) -> encode and publish
   };
   ros1::PairEncoder pair_encoder;
   std::map<std::string, Sent> sent;
@@ -322,6 +346,7 @@ int main(int argc, char** argv) {
       if (std::chrono::duration<double>(Clock::now() - start).count() > seconds) break;
       const RgbdFrame& f = corpus[i % corpus.size()];
       const double stamp = wall_now();  // capture
+      double colour_ms = 0;  // of the encode
       const auto e0 = Clock::now();
       if (raw) {
         const auto c = ros1::to_image_msg(f.color, stamp, "camera");
@@ -337,11 +362,13 @@ int main(int argc, char** argv) {
         Image ce, de;
         if (serial) {
           ce = jpeg->encode(f.color);
+          colour_ms = std::chrono::duration<double, std::milli>(Clock::now() - e0).count();
           de = dc.encode(f.depth);
         } else {
           auto both = pair_encoder.encode(jpeg.get(), f.color, &dc, f.depth);
           ce = std::move(both.color);
           de = std::move(both.depth);
+          colour_ms = both.color_ms;
         }
         const auto c = ros1::to_compressed_msg(ce, stamp, "camera");
         const auto d = ros1::to_compressed_msg(de, stamp, "camera");
@@ -352,6 +379,11 @@ int main(int argc, char** argv) {
         dp.publish(d);
         s.publish_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - p0).count());
       }
+      char key[64], stages[96];
+      std::snprintf(key, sizeof key, "%.6f", stamp);
+      std::snprintf(stages, sizeof stages, "encode %.2f (colour %.2f) publish %.2f",
+                    s.encode_ms.back(), colour_ms, s.publish_ms.back());
+      s.stages[key] = stages;
       ++s.frames;
     }
     s.seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -377,10 +409,19 @@ int main(int argc, char** argv) {
   std::map<std::string, std::vector<double>> rx;
   std::istringstream in(text);
   std::string line;
+  std::map<std::string, std::vector<std::string>> slow_frames;  // mode -> receiver's lines
   while (std::getline(in, line)) {
     std::istringstream fields(line);
     std::string name;
     fields >> name;
+    if (name == "slow") {
+      std::string mode;
+      fields >> mode;
+      std::string rest;
+      std::getline(fields, rest);
+      slow_frames[mode].push_back(rest);
+      continue;
+    }
     std::vector<double>& v = rx[name];
     double x;
     while (fields >> x) v.push_back(x);
@@ -426,6 +467,19 @@ int main(int argc, char** argv) {
               << cell(r[4], r[5]) << "  " << cell(r[6], r[7]) << "  " << cell(r[8], r[9]) << "  "
               << cell(r[2], r[3]) << "\n";
   }
+  std::cout << "\n  slowest frames, ms (read: capture -> roscpp read the image off the socket)\n";
+  for (const Mode& m : kModes)
+    for (const std::string& f : slow_frames[m.name]) {
+      std::istringstream fields(f);
+      std::string stamp;
+      double latency = 0;
+      fields >> latency >> stamp;
+      std::string rest;
+      std::getline(fields, rest);
+      std::cout << "  " << std::left << std::setw(20) << m.label << std::right << std::fixed
+                << std::setprecision(2) << std::setw(7) << latency << ": "
+                << sent[m.name].stages[stamp] << " |" << rest << "\n";
+    }
   std::filesystem::remove_all(home);
   return 0;
 }
