@@ -3,7 +3,8 @@
 // depth), pose topics and WiFi scans (std_msgs/String JSON), pairs colour and depth by
 // timestamp and yields the samples in time order. Compressed images stay encoded for the run's
 // codecs. A message that cannot be read (bad framing, wrong encoding, malformed JSON) is
-// counted as lost and the run goes on.
+// counted as lost and the run goes on; so is a frame the codec cannot decode (the runtime
+// drops it, since this source is live()).
 //
 // The run ends when the robot's end marker arrives (std_msgs/String on end_topic, holding the
 // number of frames sent), after idle_timeout_s without messages, or after max_frames frames.
@@ -12,6 +13,7 @@
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 
+#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <map>
@@ -19,6 +21,7 @@
 
 #include "bag_io.hpp"
 #include "ros_messages.hpp"
+#include "master_watchdog.hpp"
 #include "ros_node.hpp"
 #include "wisp/error.hpp"
 #include "wisp/source.hpp"
@@ -124,6 +127,9 @@ class RosBridgeSource : public Source {
     return s;
   }
 
+  // A live stream: a frame whose payload its codec cannot decode is dropped, not fatal.
+  bool live() const override { return true; }
+
   void start() override {
     ensure_node(node_name_, master_timeout_s_);
     nh_ = std::make_unique<ros::NodeHandle>();
@@ -196,10 +202,13 @@ class RosBridgeSource : public Source {
               frames_announced_ = -1;
             }
           }, ros::VoidConstPtr(), hints));
+    watchdog_ = std::make_unique<MasterWatchdog>();
     started_at_ = Clock::now();
   }
 
   void stop() override {
+    if (watchdog_) reregistrations_ = watchdog_->reregistrations();
+    watchdog_.reset();
     subs_.clear();
     nh_.reset();
   }
@@ -234,8 +243,16 @@ class RosBridgeSource : public Source {
   }
 
   Metrics metrics() const override {
+    // Frames the robot announced that never became a sample: lost, unpaired, or not received
+    // at all (a dropped connection, a full queue).
+    const double missing =
+        frames_announced_ >= 0 ? std::max(0.0, frames_announced_ - static_cast<double>(frames_))
+                               : 0.0;
     return {{"frames", static_cast<double>(frames_)},
             {"frames_announced", frames_announced_},
+            {"frames_missing", missing},
+            {"master_reregistrations",
+             static_cast<double>(watchdog_ ? watchdog_->reregistrations() : reregistrations_)},
             {"lost_messages", static_cast<double>(lost_)},
             {"unpaired_images", static_cast<double>(pairer_.dropped())},
             {"late_samples", static_cast<double>(late_)},
@@ -333,6 +350,8 @@ class RosBridgeSource : public Source {
   ros::CallbackQueue queue_;
   std::unique_ptr<ros::NodeHandle> nh_;
   std::vector<ros::Subscriber> subs_;
+  std::unique_ptr<MasterWatchdog> watchdog_;
+  size_t reregistrations_ = 0;
 
   std::multimap<double, Sample> held_;
   std::deque<Sample> ready_;

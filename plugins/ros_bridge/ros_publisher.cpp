@@ -1,9 +1,8 @@
 // ros_publisher: publishes what the estimator knows, as a ROS node would: the latest pose
 // (geometry_msgs/PoseStamped), the trajectory (nav_msgs/Path), the landmark/AP map
 // (visualization_msgs/MarkerArray: a sphere and a text label per AP) and the tf transform
-// map_frame -> base_frame. A sensor plugin, so it sees the estimator after every sample it
-// accepts; it adds no measurements. The pose it publishes on a sample is the estimate before
-// that sample's measurements (the runtime updates the estimator after its sensors ran).
+// map_frame -> base_frame. A sensor plugin that adds no measurements: it publishes in
+// after_update(), so the pose of a sample is the estimate after that sample's measurements.
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
@@ -13,6 +12,7 @@
 #include <memory>
 
 #include "ros_messages.hpp"
+#include "master_watchdog.hpp"
 #include "ros_node.hpp"
 #include "wisp/sensor.hpp"
 
@@ -59,25 +59,32 @@ class RosPublisher : public Sensor {
     path_pub_ = nh_->advertise<nav_msgs::Path>(path_topic_, 2, true);
     map_pub_ = nh_->advertise<visualization_msgs::MarkerArray>(map_topic_, 2, true);
     if (tf_) tf_pub_ = nh_->advertise<tf2_msgs::TFMessage>("/tf", 100);
+    watchdog_ = std::make_unique<MasterWatchdog>();
   }
 
-  void stop() override { nh_.reset(); }
+  void stop() override {
+    if (watchdog_) reregistrations_ = watchdog_->reregistrations();
+    watchdog_.reset();
+    nh_.reset();
+  }
 
   bool accepts(const Sample&) const override { return true; }
 
-  void process(const Sample&, const Estimator& estimator, SensorOutput&) override {
+  void process(const Sample&, const Estimator&, SensorOutput&) override {}
+
+  void after_update(const Sample&, const Estimator& estimator) override {
     if (const auto p = estimator.latest_pose()) publish_pose(*p);
     if (++samples_ % path_every_ == 0) publish_path_and_map(estimator);
   }
 
-  void finish(const Estimator& estimator, SensorOutput&) override {
-    if (const auto p = estimator.latest_pose()) publish_pose(*p);
-    publish_path_and_map(estimator);
-  }
+  // Each sample's pose went out in its after_update(): the last Path and map are what is left.
+  void finish(const Estimator& estimator, SensorOutput&) override { publish_path_and_map(estimator); }
 
   Metrics metrics() const override {
     return {{"poses_published", static_cast<double>(poses_)},
-            {"paths_published", static_cast<double>(paths_)}};
+            {"paths_published", static_cast<double>(paths_)},
+            {"master_reregistrations",
+             static_cast<double>(watchdog_ ? watchdog_->reregistrations() : reregistrations_)}};
   }
 
  private:
@@ -147,6 +154,8 @@ class RosPublisher : public Sensor {
   size_t path_every_;
   std::unique_ptr<ros::NodeHandle> nh_;
   ros::Publisher pose_pub_, path_pub_, map_pub_, tf_pub_;
+  std::unique_ptr<MasterWatchdog> watchdog_;  // a ros_bridge in the same run has one too: harmless
+  size_t reregistrations_ = 0;
   size_t samples_ = 0, poses_ = 0, paths_ = 0;
   double last_t_ = -1e300;
 };
