@@ -17,6 +17,7 @@
 #include "loop_detector.hpp"
 #include "self_test.hpp"
 #include "tracker.hpp"
+#include "wifi_fingerprint.hpp"
 #include "wisp/sensor.hpp"
 
 namespace wisp::vision {
@@ -193,6 +194,20 @@ class VisionOrbSensor : public Sensor {
           "so a true loop is rejected 1 time in 100 when the fixes' covariances are right.").range(0, 1e12);
     s.add("loop.wifi_max_dt_s", ValueType::kDouble, "1.5", "s",
           "A keyframe's WiFi fix is the nearest in time within this.").range(0, 1e9);
+    s.optional("loop.wifi_stream", ValueType::kString, "",
+               "Stream of WiFi scans (add it to inputs) whose fingerprints also gate loops: a "
+               "verified loop is rejected when the scans nearest its two keyframes (within "
+               "loop.wifi_max_dt_s) differ by more than loop.fingerprint_max_db RMS over their "
+               "strongest APs. Position fixes cannot tell places ~15 m apart; their radio can.");
+    s.add("loop.fingerprint_max_db", ValueType::kDouble, "20", "dB",
+          "Gate of loop.wifi_stream. On the simulator's look-alike corridor (2 dB noise, 4 dB "
+          "shadowing, APs unheard counted at the floor) true loops differed by at most 16.6 dB, "
+          "the false ones (places 16 m apart) by at least 24.5 dB "
+          "(loop.fingerprint_db_true_max / _false_min in metrics).").range(0, 1e6);
+    s.add("loop.fingerprint_top_k", ValueType::kInt, "10", "APs",
+          "The strongest APs of each scan that are compared.").range(1, 100000);
+    s.add("loop.fingerprint_floor_dbm", ValueType::kDouble, "-95", "dBm",
+          "An AP one scan did not hear counts at this level (and no reading below it).").range(-200, 0);
     s.optional("loop.truth_stream", ValueType::kString, "",
                "Stream of held-out ground truth (add it to inputs), used ONLY to score loops "
                "into metrics: a loop is true when its keyframes' true positions are within "
@@ -220,6 +235,10 @@ class VisionOrbSensor : public Sensor {
       wifi_gate_ = c.get_bool("loop.wifi_gate");
       wifi_chi2_ = c.get_double("loop.wifi_chi2");
       wifi_max_dt_ = c.get_double("loop.wifi_max_dt_s");
+      if (c.has("loop.wifi_stream")) wifi_stream_ = c.get_string("loop.wifi_stream");
+      fingerprint_max_db_ = c.get_double("loop.fingerprint_max_db");
+      fingerprint_top_k_ = static_cast<int>(c.get_int("loop.fingerprint_top_k"));
+      fingerprint_floor_dbm_ = c.get_double("loop.fingerprint_floor_dbm");
       if (c.has("loop.truth_stream")) truth_stream_ = c.get_string("loop.truth_stream");
       true_radius_m_ = c.get_double("loop.true_radius_m");
     }
@@ -244,12 +263,17 @@ class VisionOrbSensor : public Sensor {
 
   bool accepts(const Sample& s) const override {
     return s.as<RgbdFrame>() != nullptr ||
-           (!truth_stream_.empty() && s.stream == truth_stream_ && s.as<GroundTruthSample>());
+           (!truth_stream_.empty() && s.stream == truth_stream_ && s.as<GroundTruthSample>()) ||
+           (!wifi_stream_.empty() && s.stream == wifi_stream_ && s.as<WifiScan>());
   }
 
   void process(const Sample& s, const Estimator& estimator, SensorOutput& out) override {
     if (const auto* gt = s.as<GroundTruthSample>()) {
       truth_.emplace_back(s.t, gt->pose.t.head<2>());
+      return;
+    }
+    if (const auto* scan = s.as<WifiScan>()) {
+      fingerprints_.emplace_back(s.t, fingerprint_of(*scan));
       return;
     }
     const RgbdFrame& f = *s.as<RgbdFrame>();
@@ -348,7 +372,18 @@ class VisionOrbSensor : public Sensor {
         m["loop.accepted_false"] = counts[1][0];
         m["loop.rejected_true"] = counts[0][1];
         m["loop.rejected_false"] = counts[0][0];
+        // How far apart the radio of true and false loops is: the gate's margin.
+        double true_max = -1, false_min = -1;
+        for (const auto& [ta, tb, db] : fingerprint_log_) {
+          const auto pa = truth_at(ta), pb = truth_at(tb);
+          if (!pa || !pb) continue;
+          if ((*pa - *pb).norm() <= true_radius_m_) true_max = std::max(true_max, db);
+          else false_min = false_min < 0 ? db : std::min(false_min, db);
+        }
+        if (true_max >= 0) m["loop.fingerprint_db_true_max"] = true_max;
+        if (false_min >= 0) m["loop.fingerprint_db_false_min"] = false_min;
       }
+      if (!wifi_stream_.empty()) m["loop.rejected_fingerprint"] = loops_rejected_fingerprint_;
     }
     m["frames"] = frames_;
     if (icp_enabled_) {
@@ -553,6 +588,18 @@ class VisionOrbSensor : public Sensor {
           }
         }
       }
+      if (!wifi_stream_.empty()) {
+        const auto* fa = fingerprint_near(a.frame.t);
+        const auto* fb = fingerprint_near(q.frame.t);
+        const double db = fa && fb ? fingerprint_distance_db(fa->second, fb->second, fingerprint_top_k_,
+                                                             fingerprint_floor_dbm_) : -1;
+        if (db >= 0) fingerprint_log_.emplace_back(a.frame.t, q.frame.t, db);
+        if (db > fingerprint_max_db_) {
+          ++loops_rejected_fingerprint_;
+          loop_log_.emplace_back(a.frame.t, q.frame.t, false);
+          continue;
+        }
+      }
       ++loops_accepted_;
       loop_log_.emplace_back(a.frame.t, q.frame.t, true);
       LoopClosure lc;
@@ -563,6 +610,10 @@ class VisionOrbSensor : public Sensor {
       out.measurements.push_back(lc);
       break;  // the best verified loop is enough; more would double-count the same evidence
     }
+  }
+
+  const std::pair<double, Fingerprint>* fingerprint_near(double t) const {
+    return nearest_in_time(fingerprints_, t, wifi_max_dt_, [](const auto& f) { return f.first; });
   }
 
   std::optional<Eigen::Vector2d> truth_at(double t) const {
@@ -645,6 +696,12 @@ class VisionOrbSensor : public Sensor {
   double true_radius_m_ = 2;
   std::vector<std::pair<double, Eigen::Vector2d>> truth_;   ///< scoring only
   std::vector<std::tuple<double, double, bool>> loop_log_;  ///< (t_a, t_b, accepted)
+  std::string wifi_stream_;
+  double fingerprint_max_db_ = 20, fingerprint_floor_dbm_ = -95;
+  int fingerprint_top_k_ = 10;
+  std::deque<std::pair<double, Fingerprint>> fingerprints_;  ///< every scan's, by time
+  std::vector<std::tuple<double, double, double>> fingerprint_log_;  ///< (t_a, t_b, dB) per verified loop
+  size_t loops_rejected_fingerprint_ = 0;
   std::optional<std::pair<double, Eigen::Isometry3d>> last_good_;  ///< last tracked frame
   Eigen::Isometry3d last_delta_c_ = Eigen::Isometry3d::Identity();  ///< last frame-to-frame motion
   std::optional<double> last_t_, kf_t_;
