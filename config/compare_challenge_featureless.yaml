@@ -10,9 +10,10 @@ base: challenge_featureless.yaml
 seeds: [1, 2, 3]
 variants:
   - name: vision
-    set: ["sensors.1.enabled=false", "fusion.mode=all", "sensors.0.icp.enabled=false"]
+    set: ["sensors.1.enabled=false", "fusion.mode=all", "sensors.0.loop.wifi_stream=''",
+          "sensors.0.icp.enabled=false"]
   - name: vision_depth
-    set: ["sensors.1.enabled=false", "fusion.mode=all"]
+    set: ["sensors.1.enabled=false", "fusion.mode=all", "sensors.0.loop.wifi_stream=''"]
   - name: paper
     set: []
   - name: tight

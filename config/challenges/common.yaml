@@ -8,7 +8,7 @@ run:
 
 sensors:
   - type: vision_orb
-    inputs: [rgbd, groundtruth]   # ground truth only scores the loops (loop.truth_stream)
+    inputs: [rgbd, groundtruth, wifi]   # ground truth only scores the loops (loop.truth_stream)
     camera: {optical_forward: true, body_from_camera: [0, 0, 1.0, 0, 0, 0]}
     # A lost frame's motion is the constant-velocity guess with the spread of a robot that
     # may speed up or turn by ~0.5 m/s² / 0.3 rad/s² over a frame: a smoothness prior, not
@@ -18,7 +18,9 @@ sensors:
     # local BA from trading heading for sideways translation when facing a wall in a turn
     # (bf 40: 0.6-0.8 deg too much a corner, 2-lap ATE 0.84 m; bf 150: < 0.74 deg, 0.18 m).
     depth: {bf: 150}
-    loop: {enabled: true, truth_stream: groundtruth}   # gated by the WiFi fixes it observes
+    # Loops are gated by the WiFi fixes vision observes and by the fingerprints of the scans
+    # nearest its keyframes (loop.wifi_stream).
+    loop: {enabled: true, truth_stream: groundtruth, wifi_stream: wifi}
     # A frame ORB loses (no texture, no light) is carried by ICP on the depth images: the
     # walls' shape gives the turns and the sideways motion, the corridor's axis is left to
     # the constant-velocity guess (and WiFi). The "vision" variants of compare_challenge_*

@@ -38,8 +38,11 @@ FusionPolicy::FusionPolicy(const Config& run, const std::set<std::string>& senso
   degeneracy_ = mode == "degeneracy";
   tight_ = mode == "tight";
   const auto where = [&](const std::string& key) { return run.where(key).str() + ": " + key; };
+  // In `all` mode the list only scales fixes, so a sensor left out (enabled: false, as in a
+  // compare variant without WiFi) is no error there.
   for (const auto& f : run.get_strings("fusion.fallback")) {
-    if (!sensors.count(f)) errors.push_back(where("fusion.fallback") + ": no sensor instance '" + f + "'");
+    if (!sensors.count(f) && (degeneracy_ || tight_))
+      errors.push_back(where("fusion.fallback") + ": no sensor instance '" + f + "'");
     fallback_.insert(f);
   }
   threshold_ = run.get_double("fusion.threshold");

@@ -35,7 +35,18 @@ TEST(FusionE2E, CompareChallengeFilesNameValidVariants) {
   const auto c = nlohmann::json::parse(read_file(out.file("compare.json")));
   std::vector<std::string> names;
   for (const auto& v : c.at("variants")) names.push_back(v.at("name"));
-  EXPECT_EQ(names, (std::vector<std::string>{"vision", "paper", "tight", "ekf"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"vision", "vision_depth", "paper", "tight", "ekf"}));
+  // "vision" is ORB alone (the paper's vision-only: no depth fallback, no WiFi anywhere, not
+  // even the fingerprints gating loops); the fusion variants have both.
+  const auto metrics = [&](const std::string& variant) {
+    return nlohmann::json::parse(read_file(out.file(variant + "/seed_1/metrics.json"))).at("sensors").at("vision_orb");
+  };
+  for (const std::string v : {"vision", "vision_depth"}) {
+    EXPECT_FALSE(metrics(v).contains("loop.rejected_fingerprint")) << v;
+    EXPECT_EQ(metrics(v).contains("icp.frames"), v == "vision_depth") << v;
+  }
+  EXPECT_TRUE(metrics("paper").contains("loop.rejected_fingerprint"));
+  EXPECT_TRUE(metrics("paper").contains("icp.frames"));
 }
 
 TEST(FusionE2E, SevenScenesWithoutWifiBehavesExactlyAsVisionOnly) {
