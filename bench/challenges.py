@@ -26,10 +26,11 @@ def loop_stats(run_dir):
     truth (true: keyframes within loop.true_radius_m)."""
     m = json.load(open(os.path.join(run_dir, "metrics.json")))
     v = m.get("sensors", {}).get("vision_orb", {})
-    keys = ("verified", "accepted", "rejected_wifi", "accepted_true", "accepted_false",
-            "rejected_true", "rejected_false")
+    keys = ("verified", "accepted", "rejected_wifi", "rejected_fingerprint", "accepted_true",
+            "accepted_false", "rejected_true", "rejected_false")
     out = {k: v.get("loop." + k, 0) for k in keys}
     out["lost"] = v.get("state.lost", 0)
+    out["rejected_wifi"] += out.pop("rejected_fingerprint")  # by the fixes or by the radio
     return out
 
 
@@ -76,7 +77,7 @@ def main():
                                  sum(f[0] for f in fixes) / len(fixes),
                                  sum(f[1] for f in fixes) / len(fixes), len(fixes), {}))
     print("| scenario | variant | ATE RMSE [m] | max [m] | seeds | lost frames | loops verified |"
-          " accepted (true/false) | rejected by WiFi (true/false) |")
+          " accepted (true/false) | rejected by WiFi fixes or fingerprints (true/false) |")
     print("|---|---|---|---|---|---|---|---|---|")
     for name, var, rmse, mx, n, t in rows:
         tf = f"{t.get('accepted_true', 0):.0f}/{t.get('accepted_false', 0):.0f}"

@@ -10,6 +10,7 @@
 #include "wisp/evaluation.hpp"
 #include "wisp/measurement.hpp"
 #include "wisp/plugin.hpp"
+#include "wisp/source.hpp"
 
 namespace wisp {
 
@@ -36,6 +37,7 @@ struct RunRecord {
   Trajectory groundtruth;  ///< ground-truth samples of the sources, if any
   std::vector<LandmarkEstimate> landmarks;
   std::vector<LandmarkEstimate> groundtruth_landmarks;
+  std::vector<MarkedSpan> marked_spans;  ///< the sources' marked stretches, for the plots
 
   /// Per sensor instance: its health reports (smallest eigenvalue over time).
   std::map<std::string, std::vector<HealthReport>> health;

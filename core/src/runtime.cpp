@@ -473,6 +473,8 @@ struct Run::Impl {
       record.groundtruth_landmarks.insert(record.groundtruth_landmarks.end(), gt.begin(),
                                           gt.end());
       record.plugin_metrics[s.instance] = s.source->metrics();
+      const auto spans = s.source->marked_spans();
+      record.marked_spans.insert(record.marked_spans.end(), spans.begin(), spans.end());
     }
     for (auto& s : sensors) {
       record.plugin_metrics[s.instance] = s.sensor->metrics();

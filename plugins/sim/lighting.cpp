@@ -1,6 +1,9 @@
 #include "lighting.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <optional>
 
 namespace wisp::sim {
 
@@ -47,6 +50,38 @@ std::vector<PlacedBox> occluders_at(const World& world, double t, const Pose2& r
     }
     out.push_back({p, yaw, o.size, o.color});
   }
+  return out;
+}
+
+std::vector<MarkedSpan> hard_stretches(const World& world, const std::function<Pose2(double)>& pose_at,
+                                       double end_s, double step_s) {
+  std::map<int, int> decals_per_texture;
+  for (const Decal& d : world.decals) ++decals_per_texture[d.texture];
+  const char* labels[] = {"dark", "featureless", "occluded", "look-alike"};
+  std::vector<MarkedSpan> out;
+  std::optional<double> open[4];
+  const auto n = static_cast<long>(std::floor(end_s / step_s + 1e-9));
+  for (long i = 0; i <= n + 1; ++i) {
+    const double t = std::min(static_cast<double>(i) * step_s, end_s);
+    bool in[4] = {false, false, false, false};
+    if (i <= n) {
+      const Pose2 pose = pose_at(t);
+      const Eigen::Vector2d p(pose.x, pose.y);
+      in[0] = light_gain(world, p, t) < 0.2;
+      in[1] = is_featureless(world, p);
+      in[2] = !occluders_at(world, t, pose).empty();
+      for (const Decal& d : world.decals)
+        in[3] = in[3] || (decals_per_texture[d.texture] > 1 && d.box.contains(p));
+    }
+    for (int k = 0; k < 4; ++k) {
+      if (in[k] && !open[k]) open[k] = t;
+      if (!in[k] && open[k]) {
+        out.push_back({*open[k], t, labels[k]});
+        open[k].reset();
+      }
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const MarkedSpan& a, const MarkedSpan& b) { return a.from_s < b.from_s; });
   return out;
 }
 

@@ -1,9 +1,11 @@
 #pragma once
 // What changes over time in the world: the camera's light gain (dark regions and time
 // windows) and where the occluders are.
+#include <functional>
 #include <vector>
 
 #include "world.hpp"
+#include "wisp/source.hpp"
 
 namespace wisp::sim {
 
@@ -24,5 +26,12 @@ std::vector<PlacedBox> occluders_at(const World& world, double t, const Pose2& r
 
 /// True when p lies in a featureless region.
 bool is_featureless(const World& world, const Eigen::Vector2d& p);
+
+/// The stretches of a drive through `world` along `pose_at` (0..end_s) where the robot is in a
+/// hard place for a camera: "dark" (light gain below 0.2), "featureless", "occluded" (an
+/// occluder present), "look-alike" (inside a decal whose texture another decal wears).
+/// Sampled every `step_s`; each label's runs merged into spans.
+std::vector<MarkedSpan> hard_stretches(const World& world, const std::function<Pose2(double)>& pose_at,
+                                       double end_s, double step_s = 0.1);
 
 }  // namespace wisp::sim

@@ -245,6 +245,11 @@ class SimSource : public Source {
     return light_.size() + frame_times_.size();
   }
 
+  std::vector<MarkedSpan> marked_spans() const override {
+    if (!world_) return {};
+    return hard_stretches(*world_, [this](double t) { return path_->at(t); }, end_t_);
+  }
+
   std::vector<LandmarkEstimate> groundtruth_landmarks() const override {
     std::vector<LandmarkEstimate> out;
     for (const auto& b : beacons_) {

@@ -25,6 +25,21 @@ TEST(FusionE2E, EveryChallengeConfigRunsInPaperMode) {
   }
 }
 
+TEST(FusionE2E, PlotsMarkTheHardStretchOfTheDrive) {
+  // The dark challenge's unlit north stretch (x 10-30 m, ~88-121 s into the lap) shaded and
+  // labelled in the eigenvalue plot (and the error plot, when it has data); no camera needed
+  // to know where the robot is.
+  TempDir out;
+  const CliResult r = run_wisp(
+      "run config/challenge_dark.yaml --quiet --set sources.0.robot.max_duration_s=130 "
+      "--set sources.0.camera.enabled=false --set sensors.0.enabled=false --set fusion.mode=all "
+      "--set sensors.1.pose_source=estimator --output " + out.str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string svg = read_file(out.file("eigen.svg"));
+  EXPECT_NE(svg.find(">dark</text>"), std::string::npos);
+  EXPECT_EQ(svg.find(">featureless</text>"), std::string::npos);
+}
+
 TEST(FusionE2E, CompareChallengeFilesNameValidVariants) {
   TempDir out;
   // One very short run per variant: every variant's overrides are valid for its base config.

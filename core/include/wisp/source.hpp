@@ -1,6 +1,7 @@
 #pragma once
 // Source plugins yield samples (sensor data and ground truth) in time order.
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "wisp/estimate.hpp"
@@ -8,6 +9,12 @@
 #include "wisp/sample.hpp"
 
 namespace wisp {
+
+/// A stretch of time a source marks for the plots, e.g. {88.2, 121.5, "dark"}.
+struct MarkedSpan {
+  double from_s = 0, to_s = 0;
+  std::string label;
+};
 
 class Source : public Plugin {
  public:
@@ -25,6 +32,9 @@ class Source : public Plugin {
   /// live source that its codec cannot decode is dropped and counted (`frames_undecodable`)
   /// and the run goes on; in a file (not live) it is a DataError that stops the run.
   virtual bool live() const { return false; }
+  /// Stretches of the run worth marking in its plots (a simulator's dark or featureless
+  /// stretch, an occlusion), known once the source is exhausted.
+  virtual std::vector<MarkedSpan> marked_spans() const { return {}; }
 };
 
 /// A source that reads or computes all its samples up front (dataset files, a simulated

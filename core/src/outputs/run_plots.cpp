@@ -95,6 +95,11 @@ std::vector<Series> eigen_series(const RunRecord& record, double t0) {
   return all;
 }
 
+// The sources' marked stretches (e.g. the simulator's dark corridor) as shaded bands.
+void mark_spans(const RunRecord& record, double t0, svg::Plot& plot) {
+  for (const MarkedSpan& s : record.marked_spans) plot.add_band(s.label, s.from_s - t0, s.to_s - t0);
+}
+
 // Log scale when the positive values span more than two decades or some value is <= 0 (a
 // collapsed eigenvalue next to healthy ones); the floor sits two decades below the smallest
 // positive value so a collapse shows as a drop to the bottom.
@@ -158,6 +163,7 @@ std::string error_svg(const RunRecord& record, const RunEvaluation& e) {
   const double t0 = start_time(record);
   std::vector<double> t;
   for (double time : e.ate.times) t.push_back(time - t0);
+  mark_spans(record, t0, plot);
   plot.add_line("translation error", t, e.ate.errors, {svg::palette_colour(0), 1.5, false});
   plot.add_hline("rmse", e.ate.stats.rmse, {svg::palette_colour(1), 1.0, true});
   return plot.render();
@@ -173,6 +179,7 @@ std::string eigen_svg(const RunRecord& record) {
   choose_y_scale(all, options);
   if (options.log_y) options.y_label += " (log scale)";
   svg::Plot plot(options);
+  mark_spans(record, start_time(record), plot);
   for (const Series& s : all) plot.add_line(s.label, s.t, s.value);
   return plot.render();
 }

@@ -382,6 +382,11 @@ void Plot::add_hline(const std::string& label, double y, LineStyle style) {
   series_.push_back(std::move(s));
 }
 
+void Plot::add_band(const std::string& label, double x_from, double x_to, const std::string& colour) {
+  if (std::isfinite(x_from) && std::isfinite(x_to) && x_to > x_from)
+    bands_.push_back({label, colour, x_from, x_to});
+}
+
 bool Plot::empty() const {
   for (const PlotSeries& s : series_) {
     if (s.kind == Kind::kHline) continue;  // a reference line alone is not data
@@ -422,6 +427,15 @@ std::string Plot::render() const {
     out << "<text x=\"" << px(f.left + f.width / 2) << "\" y=\"20\" text-anchor=\"middle\" "
         << "font-size=\"14\">" << xml_escape(options_.title) << "</text>\n";
   draw_axes(f, options_, out);
+  for (const Band& b : bands_) {
+    const double x0 = std::max(f.sx(b.from), f.left), x1 = std::min(f.sx(b.to), f.left + f.width);
+    if (!(x1 > x0)) continue;
+    out << "<rect x=\"" << px(x0) << "\" y=\"" << px(f.top) << "\" width=\"" << px(x1 - x0)
+        << "\" height=\"" << px(f.height) << "\" fill=\"" << b.colour << "\" fill-opacity=\"0.25\"/>\n";
+    if (!b.label.empty())
+      out << "<text x=\"" << px((x0 + x1) / 2) << "\" y=\"" << px(f.top + 12)
+          << "\" text-anchor=\"middle\" font-size=\"10\">" << xml_escape(b.label) << "</text>\n";
+  }
   for (const PlotSeries& s : series_) {  // in the order added: later series on top
     if (s.kind == Kind::kHline) draw_hline(f, s, out);
     if (s.kind == Kind::kLine) draw_line(f, s, out);

@@ -58,6 +58,9 @@ class Plot {
                    const std::vector<std::string>& point_labels = {});
   /// A horizontal line across the plot at y (e.g. an rmse). It counts for the y range.
   void add_hline(const std::string& label, double y, LineStyle style = {});
+  /// A shaded vertical band from x_from to x_to under the series (e.g. a hard stretch of a
+  /// run), `label` written at its top. It does not count for the axes' ranges.
+  void add_band(const std::string& label, double x_from, double x_to, const std::string& colour = "#bbbbbb");
 
   /// True when no series has a drawable point.
   bool empty() const;
@@ -69,6 +72,11 @@ class Plot {
 
   PlotOptions options_;
   std::vector<PlotSeries> series_;
+  struct Band {
+    std::string label, colour;
+    double from = 0, to = 0;
+  };
+  std::vector<Band> bands_;
   size_t colours_used_ = 0;
 };
 
