@@ -50,7 +50,7 @@ fusion:
   threshold: 1000
   # Consecutive fixes share the errors of one online AP map (built from these very poses):
   # to the estimator they are worth ~10x fewer independent fixes. Measured on seed 1, 2 laps:
-  # featureless ATE 1.22 m at 1 (no extra scale), 0.36 m at 0.1; dark 0.91 m vs 0.46 m.
+  # featureless ATE 1.22 m without this scale, 0.46 m with it; dark 0.91 m vs 0.46 m.
   fix_information_scale: 0.1
 
 evaluation:
