@@ -429,6 +429,7 @@ struct Run::Impl {
     };
     for (size_t i = 0; i < sources.size(); ++i) pull(i);
 
+    std::vector<SensorSlot*> saw;  // the sensors of the current sample, reused step to step
     while (!queue.empty() && (max_samples == 0 || record.samples < max_samples)) {
       const Pending p = queue.top();
       queue.pop();
@@ -442,7 +443,7 @@ struct Run::Impl {
         if (groundtruth_streams.count(sample.stream))
           record.groundtruth.push_back({sample.t, gt->pose});
       SensorOutput out;
-      std::vector<SensorSlot*> saw;
+      saw.clear();
       dispatch(sample, out, saw);
       feed(out);
       for (SensorSlot* slot : saw) slot->sensor->after_update(sample, *estimator);

@@ -316,15 +316,7 @@ class VisionOrbSensor : public Sensor {
     if (icp_enabled_ && problem.empty()) prev_depth_ = depth;
     if (depth_carried && last_t_) {
       const Eigen::Isometry3d d_c = icp ? icp->motion : last_delta_c_;
-      if (std::getenv("WISP_VISION_DEBUG")) {
-        const Eigen::Isometry3d d_b = T_bc_ * d_c * T_bc_.inverse();
-        const auto a = truth_at(*last_t_), b = truth_at(s.t);
-        std::fprintf(stderr, "icp t=%.3f ok=%d pts=%d eig=%.3g body dx=%.4f dy=%.4f dyaw=%.3f deg | truth step %.4f\n",
-                     s.t, icp.has_value(), icp ? icp->points : 0, icp ? icp->min_eigenvalue : 0.0,
-                     d_b.translation().x(), d_b.translation().y(),
-                     std::atan2(d_b.rotation()(1, 0), d_b.rotation()(0, 0)) * 57.2958,
-                     a && b ? (*b - *a).norm() : -1.0);
-      }
+      if (std::getenv("WISP_VISION_DEBUG")) print_depth_motion(s.t, d_c, icp ? &*icp : nullptr);
       if (emit_frames_) out.measurements.push_back(lost_relative(*last_t_, s.t, d_c, icp ? &*icp : nullptr));
       last_delta_c_ = d_c;
       last_T_ = last_T_ * d_c;
@@ -363,11 +355,8 @@ class VisionOrbSensor : public Sensor {
       m["loop.detect_ms_median"] = median_of(loop_ms_);
       if (!truth_stream_.empty()) {
         double counts[2][2] = {{0, 0}, {0, 0}};  // [accepted][true]
-        for (const auto& [ta, tb, accepted] : loop_log_) {
-          const auto pa = truth_at(ta), pb = truth_at(tb);
-          if (!pa || !pb) continue;
-          counts[accepted][(*pa - *pb).norm() <= true_radius_m_] += 1;
-        }
+        for (const auto& [ta, tb, accepted] : loop_log_)
+          if (const auto truly = true_loop(ta, tb)) counts[accepted][*truly] += 1;
         m["loop.accepted_true"] = counts[1][1];
         m["loop.accepted_false"] = counts[1][0];
         m["loop.rejected_true"] = counts[0][1];
@@ -375,9 +364,9 @@ class VisionOrbSensor : public Sensor {
         // How far apart the radio of true and false loops is: the gate's margin.
         double true_max = -1, false_min = -1;
         for (const auto& [ta, tb, db] : fingerprint_log_) {
-          const auto pa = truth_at(ta), pb = truth_at(tb);
-          if (!pa || !pb) continue;
-          if ((*pa - *pb).norm() <= true_radius_m_) true_max = std::max(true_max, db);
+          const auto truly = true_loop(ta, tb);
+          if (!truly) continue;
+          if (*truly) true_max = std::max(true_max, db);
           else false_min = false_min < 0 ? db : std::min(false_min, db);
         }
         if (true_max >= 0) m["loop.fingerprint_db_true_max"] = true_max;
@@ -508,6 +497,17 @@ class VisionOrbSensor : public Sensor {
     return m;
   }
 
+  // One debug line per depth-carried frame: its body motion against the true step length.
+  void print_depth_motion(double t, const Eigen::Isometry3d& d_c, const DepthIcpResult* icp) const {
+    const Eigen::Isometry3d d_b = T_bc_ * d_c * T_bc_.inverse();
+    const auto a = truth_at(*last_t_), b = truth_at(t);
+    std::fprintf(stderr, "icp t=%.3f ok=%d pts=%d eig=%.3g body dx=%.4f dy=%.4f dyaw=%.3f deg | truth step %.4f\n",
+                 t, icp != nullptr, icp ? icp->points : 0, icp ? icp->min_eigenvalue : 0.0,
+                 d_b.translation().x(), d_b.translation().y(),
+                 std::atan2(d_b.rotation()(1, 0), d_b.rotation()(0, 0)) * 57.2958,
+                 a && b ? (*b - *a).norm() : -1.0);
+  }
+
   std::optional<DepthIcpResult> depth_motion(const cv::Mat& depth, const CameraIntrinsics& k) {
     const Matrix6d prior = covariance(PoseResult{}, true).inverse();
     DepthIcpResult res = align_depth(prev_depth_, depth, k, last_delta_c_, prior, icp_);
@@ -614,6 +614,13 @@ class VisionOrbSensor : public Sensor {
 
   const std::pair<double, Fingerprint>* fingerprint_near(double t) const {
     return nearest_in_time(fingerprints_, t, wifi_max_dt_, [](const auto& f) { return f.first; });
+  }
+
+  // Whether keyframes at t_a and t_b truly are one place (scoring only); none without truth.
+  std::optional<bool> true_loop(double t_a, double t_b) const {
+    const auto pa = truth_at(t_a), pb = truth_at(t_b);
+    if (!pa || !pb) return std::nullopt;
+    return (*pa - *pb).norm() <= true_radius_m_;
   }
 
   std::optional<Eigen::Vector2d> truth_at(double t) const {

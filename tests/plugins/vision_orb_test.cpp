@@ -140,26 +140,36 @@ TEST(VisionOrb, All600FramesOf7ScenesWithinTheAteBoundAndNoLostFrame) {
 // the tracker kept its poses on SO(3), the rotation's skew grew 2.4x a frame between keyframes,
 // the prediction went wrong facing the wall and the heading jumped by degrees (measured on this
 // path: -8.2 deg and +6.2 deg of heading error, depending on the build; 0.3 deg after).
-TEST(VisionOrb, SimCornerKeepsTheHeadingWithin2Degrees) {
-  test::TempDir out;
+// A run of vision_orb alone from the end of the simulator's south leg (x 30 m) round the first
+// corner and up the east leg of `world`, for `seconds`; `vision_keys` are extra YAML lines of
+// the vision_orb section. Every frame is a graph node.
+std::string corner_drive(test::TempDir& out, const std::string& world, double seconds,
+                         const std::string& vision_keys = "") {
   const std::string src = WISP_SOURCE_DIR;
-  const std::string cfg = out.write("corner.yaml",
+  return out.write("drive.yaml",
       "include: " + src + "/config/sim_corridor.yaml\n"
       "run: {name: vision_corner}\n"
       "sources:\n"
       "  - type: sim\n"
       "    world:\n"
-      "      file: " + src + "/config/worlds/corridor.yaml\n"
+      "      file: " + src + "/config/worlds/" + world + "\n"
       "      waypoints: [[30, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8], [5.2, 5.2]]\n"
-      "    robot: {speed_mps: 0.6, turn_rate_rps: 0.5, laps: 1, max_duration_s: 25}\n"
+      "    robot: {speed_mps: 0.6, turn_rate_rps: 0.5, laps: 1, max_duration_s: " +
+      std::to_string(seconds) + "}\n"
       "    wifi: {enabled: false}\n"
       "    camera: {enabled: true, rate_hz: 15, width: 640, height: 480}\n"
       "sensors:\n"
       "  - type: vision_orb\n"
       "    inputs: [rgbd]\n"
-      "    camera: {optical_forward: true, body_from_camera: [0, 0, 1.0, 0, 0, 0]}\n"
+      "    camera: {optical_forward: true, body_from_camera: [0, 0, 1.0, 0, 0, 0]}\n" +
+      vision_keys +
       "estimator: {type: graph, pose: se2, solve_every: 0,\n"
       "            keyframe: {min_translation_m: 0, min_rotation_rad: 0, max_interval_s: 0}}\n");
+}
+
+TEST(VisionOrb, SimCornerKeepsTheHeadingWithin2Degrees) {
+  test::TempDir out;
+  const std::string cfg = corner_drive(out, "corridor.yaml", 25);
   const auto r = test::run_wisp("run " + cfg + " --quiet --output " + out.str());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto est = tum_yaw(out.file("trajectory.tum")), ref = tum_yaw(out.file("groundtruth.tum"));
@@ -193,27 +203,10 @@ struct FeaturelessLeg {
 
 FeaturelessLeg run_featureless_leg(bool icp) {
   test::TempDir out;
-  const std::string src = WISP_SOURCE_DIR;
-  const std::string cfg = out.write("featureless.yaml",
-      "include: " + src + "/config/sim_corridor.yaml\n"
-      "run: {name: vision_featureless}\n"
-      "sources:\n"
-      "  - type: sim\n"
-      "    world:\n"
-      "      file: " + src + "/config/worlds/corridor_featureless.yaml\n"
-      "      waypoints: [[30, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8], [5.2, 5.2]]\n"
-      "    robot: {speed_mps: 0.6, turn_rate_rps: 0.5, laps: 1, max_duration_s: 45}\n"
-      "    wifi: {enabled: false}\n"
-      "    camera: {enabled: true, rate_hz: 15, width: 640, height: 480}\n"
-      "sensors:\n"
-      "  - type: vision_orb\n"
-      "    inputs: [rgbd]\n"
-      "    camera: {optical_forward: true, body_from_camera: [0, 0, 1.0, 0, 0, 0]}\n"
+  const std::string cfg = corner_drive(out, "corridor_featureless.yaml", 45,
       "    covariance: {lost_sigma_m: 0.03, lost_sigma_rad: 0.02}\n"
       "    depth: {bf: 150}\n"
-      "    icp: {enabled: " + std::string(icp ? "true" : "false") + "}\n"
-      "estimator: {type: graph, pose: se2, solve_every: 0,\n"
-      "            keyframe: {min_translation_m: 0, min_rotation_rad: 0, max_interval_s: 0}}\n");
+      "    icp: {enabled: " + std::string(icp ? "true" : "false") + "}\n");
   const auto r = test::run_wisp("run " + cfg + " --quiet --output " + out.str());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   FeaturelessLeg leg;
