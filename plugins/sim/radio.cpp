@@ -6,27 +6,12 @@
 #include "wisp/residuals/rssi.hpp"
 
 namespace wisp::sim {
-namespace {
-
-double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
-
-// Proper intersection of segments p-p2 and q-q2 (touching at an end does not count twice).
-bool crosses(const Eigen::Vector2d& p, const Eigen::Vector2d& p2, const Eigen::Vector2d& q,
-             const Eigen::Vector2d& q2) {
-  const Eigen::Vector2d r = p2 - p, s = q2 - q;
-  const double denom = cross(r, s);
-  if (std::abs(denom) < 1e-12) return false;
-  const double t = cross(q - p, s) / denom;
-  const double u = cross(q - p, r) / denom;
-  return t > 0 && t < 1 && u >= 0 && u < 1;
-}
-
-}  // namespace
 
 RadioModel::RadioModel(const World& world, const RadioOptions& options, uint64_t seed)
     : world_(world), options_(options) {
+  std::vector<WallSegment> walls;
+  for (const Wall& w : world.walls) walls.push_back({w.a, w.b, w.loss_db});
+  walls_ = FloorPlan(std::move(walls), options.wall_loss_db);
   std::mt19937_64 rng(seed);
   fields_.reserve(world.aps.size());
   for (size_t i = 0; i < world.aps.size(); ++i)
@@ -35,15 +20,7 @@ RadioModel::RadioModel(const World& world, const RadioOptions& options, uint64_t
 
 double RadioModel::wall_loss_db(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                 int* count) const {
-  double loss = 0;
-  int n = 0;
-  for (const Wall& w : world_.walls) {
-    if (!crosses(a, b, w.a, w.b)) continue;
-    ++n;
-    loss += w.loss_db >= 0 ? w.loss_db : options_.wall_loss_db;
-  }
-  if (count) *count = n;
-  return loss;
+  return walls_.loss_db(a, b, count);
 }
 
 double RadioModel::mean_dbm(size_t i, const Eigen::Vector2d& p) const {
@@ -53,7 +30,7 @@ double RadioModel::mean_dbm(size_t i, const Eigen::Vector2d& p) const {
   // Never closer than 0.1 d0: the log model has no meaning at the antenna.
   const double d = std::max(std::sqrt((ap_xy - p).squaredNorm() + dz * dz), 0.1 * options_.d0_m);
   double dbm = path_loss_dbm(ap.p0_dbm, ap.eta, d, options_.d0_m);
-  if (!world_.walls.empty()) dbm -= wall_loss_db(ap_xy, p, nullptr);
+  dbm -= walls_.loss_db(ap_xy, p);
   return dbm + fields_[i].at(p);
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "shadowing_field.hpp"
+#include "wisp/floor_plan.hpp"
 #include "wisp/sample.hpp"
 #include "world.hpp"
 
@@ -38,6 +39,7 @@ class RadioModel {
  private:
   const World& world_;
   RadioOptions options_;
+  FloorPlan walls_;  // the world's walls with their radio losses
   std::vector<ShadowingField> fields_;
 };
 

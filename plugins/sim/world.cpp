@@ -7,6 +7,7 @@
 #include <random>
 
 #include "wisp/error.hpp"
+#include "wisp/floor_plan.hpp"
 
 namespace wisp::sim {
 namespace {
@@ -124,29 +125,6 @@ Eigen::Vector2d point_of(const Config& c, const std::string& key) {
   const auto v = c.get_doubles(key);
   if (v.size() != 2) c.fail(key, "expected [x, y], found " + std::to_string(v.size()) + " numbers");
   return {v[0], v[1]};
-}
-
-std::vector<Eigen::Vector2d> polyline_of(const Config& c, const std::string& key) {
-  std::vector<Eigen::Vector2d> out;
-  for (const Config& item : c.items(key)) {
-    const ConfigNode* n = item.node();
-    if (!n || !n->is_sequence() || n->items.size() != 2)
-      throw ConfigError(item.where().str() + ": " + item.path() + ": expected a point [x, y]");
-    double v[2];
-    for (int k = 0; k < 2; ++k) {
-      try {
-        size_t used = 0;
-        v[k] = std::stod(n->items[k].scalar, &used);
-        if (used != n->items[k].scalar.size() || !std::isfinite(v[k])) throw std::exception();
-      } catch (const std::exception&) {
-        throw ConfigError(item.where().str() + ": " + item.path() +
-                          ": expected a point [x, y] of two numbers");
-      }
-    }
-    out.emplace_back(v[0], v[1]);
-  }
-  if (out.size() < 2) c.fail(key, "expected at least 2 points, found " + std::to_string(out.size()));
-  return out;
 }
 
 Box2 box_of(const Config& c) {
@@ -373,7 +351,7 @@ World load_world(ConfigNode tree, const std::string& path, uint64_t seed) {
   const auto wall_items = c.items("walls");
   for (size_t i = 0; i < wall_items.size(); ++i) {
     const Config& wc = wall_items[i];
-    auto pts = polyline_of(wc, "points");
+    auto pts = points_of(wc, "points");
     if (wc.get_bool("closed")) pts.push_back(pts.front());
     const int tex = texture_ref(wc, "texture");
     // Golden-ratio offsets: polylines sharing a texture show different parts of it.
@@ -402,7 +380,7 @@ World load_world(ConfigNode tree, const std::string& path, uint64_t seed) {
   }
   for (const Config& o : c.items("occluders")) {
     Occluder occ;
-    occ.path = polyline_of(o, "path");
+    occ.path = points_of(o, "path");
     occ.robot_frame = o.get_string("frame") == "robot";
     const auto size = o.get_doubles("size");
     if (size.size() != 3) o.fail("size", "expected [width, depth, height]");

@@ -1,0 +1,53 @@
+#pragma once
+// A floor plan for radio propagation: wall segments, each with the attenuation of one
+// crossing. The multi-wall (Motley–Keenan) model subtracts the losses of the walls that the
+// straight line between an AP and a receiver crosses from the log-distance prediction. The
+// simulator draws its WiFi through such a plan, and wifi_rssi can model it from the same file.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "wisp/config.hpp"
+
+namespace wisp {
+
+struct WallSegment {
+  Eigen::Vector2d a, b;
+  double loss_db = -1;  ///< attenuation of one crossing; < 0: the plan's default
+};
+
+/// True when segments p-p2 and q-q2 properly intersect (a segment touching q-q2 at q counts,
+/// at q2 does not, so a line through a polyline's joint crosses it once).
+bool segments_cross(const Eigen::Vector2d& p, const Eigen::Vector2d& p2,
+                    const Eigen::Vector2d& q, const Eigen::Vector2d& q2);
+
+class FloorPlan {
+ public:
+  FloorPlan() = default;
+  FloorPlan(std::vector<WallSegment> walls, double default_loss_db);
+  /// Summed loss of the walls the segment a-b crosses, dB; `count` gets how many.
+  double loss_db(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* count = nullptr) const;
+  const std::vector<WallSegment>& walls() const { return walls_; }
+  bool empty() const { return walls_.empty(); }
+  /// Corners of the box around every wall (zero for an empty plan).
+  const Eigen::Vector2d& lo() const { return lo_; }
+  const Eigen::Vector2d& hi() const { return hi_; }
+
+ private:
+  std::vector<WallSegment> walls_;
+  Eigen::Vector2d lo_ = Eigen::Vector2d::Zero(), hi_ = Eigen::Vector2d::Zero();  // walls' box
+  double default_loss_db_ = 0;
+};
+
+/// The polyline under `key`: a list of at least two [x, y] points; ConfigError naming the
+/// file and line of a malformed point.
+std::vector<Eigen::Vector2d> points_of(const Config& c, const std::string& key);
+
+/// Reads the `walls:` list of a YAML file (the simulator's world files are such files; other
+/// keys are ignored): each item {points: [[x, y], ...], closed: bool, loss_db: dB}. Walls
+/// without a loss_db (or with a negative one) get `default_loss_db`. Throws ConfigError with
+/// file:line on a missing or malformed file or item.
+FloorPlan load_floor_plan(const std::string& path, double default_loss_db);
+
+}  // namespace wisp
