@@ -119,7 +119,8 @@ void ApMapper::solve(const std::string& id, const Track& track) {
     const double dx = ap[0] - r.x, dy = ap[1] - r.y;
     const double d2 = dx * dx + dy * dy + mo.height_m * mo.height_m +
                       mo.min_distance_m * mo.min_distance_m;
-    const double pred = path_loss_dbm(pl[0], pl[1], std::sqrt(d2), mo.d0_m);
+    const double pred = path_loss_dbm(pl[0], pl[1], std::sqrt(d2), mo.d0_m) -
+                        mo.wall_loss_db({ap[0], ap[1]}, {r.x, r.y});
     ss += (r.rssi_dbm - pred) * (r.rssi_dbm - pred);
     // d(pred)/d[ax, ay, p0, eta], whitened.
     Eigen::Vector4d j(-pl[1] * k * dx / d2, -pl[1] * k * dy / d2, 1.0,

@@ -1,11 +1,13 @@
 #pragma once
 // The measurement model shared by mapping and tracking: core's RssiResidual<2> with one side
-// of it held constant, and the robust loss both use.
+// of it held constant, the robust loss both use and, given a floor plan, the losses of the
+// walls between AP and receiver (multi-wall model).
 #include <memory>
 #include <string>
 
 #include <ceres/ceres.h>
 
+#include "wisp/floor_plan.hpp"
 #include "wisp/residuals/rssi.hpp"
 
 namespace wisp::wifi {
@@ -17,7 +19,21 @@ struct RssiModelOptions {
   double height_m = 0.0;        ///< AP height above the receiver
   std::string loss = "huber";   ///< none, huber or cauchy, on whitened residuals
   double loss_scale = 1.5;      ///< in sigmas
+  /// Walls whose losses the prediction subtracts; none: the plain log-distance model.
+  std::shared_ptr<const FloorPlan> floor_plan;
+
+  /// Summed loss of the walls between AP and receiver, dB (0 without a floor plan).
+  double wall_loss_db(const Eigen::Vector2d& ap, const Eigen::Vector2d& receiver) const {
+    return floor_plan ? floor_plan->loss_db(ap, receiver) : 0.0;
+  }
 };
+
+/// The value of a scalar or of a ceres::Jet (its real part).
+inline double value_of(double v) { return v; }
+template <typename T>
+double value_of(const T& jet) {
+  return jet.a;
+}
 
 /// A new robust loss per the options (nullptr for "none"); the caller owns it.
 inline ceres::LossFunction* make_loss(const RssiModelOptions& o) {
@@ -29,31 +45,52 @@ inline ceres::LossFunction* make_loss(const RssiModelOptions& o) {
 /// Mapping: the pose a reading was taken from is fixed; solves AP position and path loss.
 struct ApSideResidual {
   ApSideResidual(const RssiModelOptions& o, double rssi_dbm, double x, double y)
-      : model(rssi_dbm, o.sigma_db, o.d0_m, o.min_distance_m, o.height_m), robot{x, y} {}
+      : model(rssi_dbm, o.sigma_db, o.d0_m, o.min_distance_m, o.height_m),
+        robot{x, y},
+        walls(o.floor_plan),
+        sigma_db(o.sigma_db) {}
   template <typename T>
   bool operator()(const T* ap, const T* path_loss, T* residual) const {
     const T r[2] = {T(robot[0]), T(robot[1])};
-    return model(r, ap, path_loss, residual);
+    if (!model(r, ap, path_loss, residual)) return false;
+    // The walls crossed are counted at the current AP estimate: piecewise constant, no
+    // gradient; the solver sees each wall as a step in the cost and does not step across
+    // one that makes the fit worse.
+    if (walls)
+      residual[0] += T(walls->loss_db({value_of(ap[0]), value_of(ap[1])}, {robot[0], robot[1]}) /
+                       sigma_db);
+    return true;
   }
   RssiResidual<2> model;
   double robot[2];
+  std::shared_ptr<const FloorPlan> walls;
+  double sigma_db;
 };
 
-/// Tracking: the AP and its path loss are fixed; solves the receiver position.
+/// Tracking: the AP and its path loss are fixed; solves the receiver position. Walls are
+/// counted at the current estimate, as in mapping.
 struct PoseSideResidual {
   PoseSideResidual(const RssiModelOptions& o, double rssi_dbm, const double* ap_xy,
                    double p0_dbm, double eta)
       : model(rssi_dbm, o.sigma_db, o.d0_m, o.min_distance_m, o.height_m),
         ap{ap_xy[0], ap_xy[1]},
-        path_loss{p0_dbm, eta} {}
+        path_loss{p0_dbm, eta},
+        walls(o.floor_plan),
+        sigma_db(o.sigma_db) {}
   template <typename T>
   bool operator()(const T* robot, T* residual) const {
     const T a[2] = {T(ap[0]), T(ap[1])};
     const T pl[2] = {T(path_loss[0]), T(path_loss[1])};
-    return model(robot, a, pl, residual);
+    if (!model(robot, a, pl, residual)) return false;
+    if (walls)
+      residual[0] += T(walls->loss_db({ap[0], ap[1]}, {value_of(robot[0]), value_of(robot[1])}) /
+                       sigma_db);
+    return true;
   }
   RssiResidual<2> model;
   double ap[2], path_loss[2];
+  std::shared_ptr<const FloorPlan> walls;
+  double sigma_db;
 };
 
 }  // namespace wisp::wifi

@@ -1,6 +1,8 @@
 #include "tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include <Eigen/Eigenvalues>
@@ -36,6 +38,52 @@ double solve_from(const TrackerOptions& o, const std::vector<Observed>& obs, dou
   return summary.final_cost;
 }
 
+// Ceres' cost, ½ Σ ρ(r²), at xy, without a solve.
+double cost_at(const TrackerOptions& o, const std::vector<Observed>& obs, const double* xy) {
+  std::unique_ptr<ceres::LossFunction> loss(make_loss(o.model));
+  double cost = 0;
+  for (const Observed& ob : obs) {
+    const PoseSideResidual r(o.model, ob.rssi_dbm, ob.ap->position.data(), ob.ap->p0_dbm,
+                             ob.ap->eta);
+    double e = 0;
+    r(xy, &e);
+    double rho[3] = {e * e, 1, 0};
+    if (loss) loss->Evaluate(e * e, rho);
+    cost += 0.5 * rho[0];
+  }
+  return cost;
+}
+
+// With walls the cost has a step at each wall, and a local solve does not leave the room it
+// starts in: the best few points of a grid over the APs heard (within the building) are
+// starts too.
+void add_grid_starts(const TrackerOptions& o, const std::vector<Observed>& obs,
+                     std::vector<Eigen::Vector2d>& starts) {
+  constexpr int kCells = 400, kKept = 3;
+  Eigen::Vector2d lo = obs.front().ap->position, hi = lo;
+  for (const Observed& ob : obs) {
+    lo = lo.cwiseMin(ob.ap->position);
+    hi = hi.cwiseMax(ob.ap->position);
+  }
+  if (!o.model.floor_plan->empty()) {  // the receiver is in the building, near the APs
+    lo = lo.cwiseMax(o.model.floor_plan->lo());
+    hi = hi.cwiseMin(o.model.floor_plan->hi());
+    if ((hi.array() < lo.array()).any()) return;
+  }
+  const Eigen::Vector2d size = hi - lo;
+  const double step = std::max(0.5, std::sqrt(std::max(size.prod(), 1.0) / kCells));
+  std::vector<std::pair<double, Eigen::Vector2d>> scored;
+  for (double x = lo.x() + step / 2; x < hi.x() + step / 2; x += step)
+    for (double y = lo.y() + step / 2; y < hi.y() + step / 2; y += step) {
+      double xy[2] = {x, y};
+      scored.emplace_back(cost_at(o, obs, xy), Eigen::Vector2d(x, y));
+    }
+  const size_t kept = std::min<size_t>(kKept, scored.size());
+  std::partial_sort(scored.begin(), scored.begin() + kept, scored.end(),
+                    [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (size_t i = 0; i < kept; ++i) starts.push_back(scored[i].second);
+}
+
 }  // namespace
 
 TrackResult Tracker::locate(const std::vector<UsableReading>& scan,
@@ -65,6 +113,7 @@ TrackResult Tracker::locate(const std::vector<UsableReading>& scan,
       t >= previous_->first)
     starts.push_back(previous_->second);
   if (extra_guess && extra_guess->allFinite()) starts.push_back(*extra_guess);
+  if (options_.model.floor_plan) add_grid_starts(options_, obs, starts);
 
   double best_cost = std::numeric_limits<double>::infinity();
   for (const auto& s : starts) {
@@ -87,7 +136,8 @@ TrackResult Tracker::locate(const std::vector<UsableReading>& scan,
     const Eigen::Vector2d d = res.position - ob.ap->position;
     const double d2 = d.squaredNorm() + mo.height_m * mo.height_m +
                       mo.min_distance_m * mo.min_distance_m;
-    const double pred = path_loss_dbm(ob.ap->p0_dbm, ob.ap->eta, std::sqrt(d2), mo.d0_m);
+    const double pred = path_loss_dbm(ob.ap->p0_dbm, ob.ap->eta, std::sqrt(d2), mo.d0_m) -
+                        mo.wall_loss_db(ob.ap->position, res.position);
     ss += (ob.rssi_dbm - pred) * (ob.rssi_dbm - pred);
     const Eigen::Vector2d j = (ob.ap->eta * k / (d2 * mo.sigma_db)) * d;
     H += j * j.transpose();

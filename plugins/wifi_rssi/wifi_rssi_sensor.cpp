@@ -92,6 +92,13 @@ class WifiRssiSensor : public Sensor {
         .one_of({"none", "huber", "cauchy"});
     s.add("model.loss_scale", ValueType::kDouble, "1.5", "sigma", "Scale of the robust loss.")
         .range(1e-3, 1e3);
+    s.optional("model.floor_plan", ValueType::kPath, "",
+               "YAML file with a walls: list (points, closed, loss_db; a simulator world file "
+               "is one): mapping and tracking subtract the losses of the walls between AP and "
+               "receiver (multi-wall model). The raw Rssi sent to a tight estimator do not.");
+    s.add("model.wall_loss_db", ValueType::kDouble, "3", "dB",
+          "Loss of one crossing of a floor-plan wall that gives none of its own.")
+        .range(0, 100);
     s.add("mapping.p0_prior_dbm", ValueType::kDouble, "-40", "dBm", "Prior mean of P(d0).")
         .range(-200, 50);
     s.add("mapping.p0_prior_sigma_db", ValueType::kDouble, "10", "dB", "Prior sigma of P(d0).")
@@ -335,6 +342,9 @@ class WifiRssiSensor : public Sensor {
     o.height_m = c.get_double("model.ap_height_m");
     o.loss = c.get_string("model.loss");
     o.loss_scale = c.get_double("model.loss_scale");
+    if (c.has("model.floor_plan"))
+      o.floor_plan = std::make_shared<const FloorPlan>(
+          load_floor_plan(c.get_path("model.floor_plan"), c.get_double("model.wall_loss_db")));
     return o;
   }
   static wifi::ApMapperOptions mapper_options(const Config& c) {

@@ -3,6 +3,7 @@
 // degenerate scans, data anomalies and the save / load round trip.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 
 #include "loader.hpp"
 #include "wisp/error.hpp"
+#include "wisp/floor_plan.hpp"
 #include "wisp/residuals/rssi.hpp"
 #include "wisp/sensor.hpp"
 
@@ -37,10 +39,11 @@ struct TrueAp {
   double p0, eta;
 };
 
-// A 40 m x 30 m floor with 12 APs, path loss varying per AP, shadowing sigma 4 dB.
+// A 40 m x 30 m floor with 12 APs, path loss varying per AP, shadowing sigma 4 dB, and the
+// losses of the walls of `walls` if given.
 class World {
  public:
-  explicit World(uint64_t seed) : rng_(seed) {
+  explicit World(uint64_t seed, const FloorPlan* walls = nullptr) : walls_(walls), rng_(seed) {
     std::uniform_real_distribution<double> ux(0, 40), uy(0, 30), up0(-45, -35), ueta(2.0, 3.0);
     for (int i = 0; i < 12; ++i) {
       char id[32];
@@ -53,7 +56,8 @@ class World {
     WifiScan s;
     for (const auto& ap : aps) {
       const double d = std::sqrt((ap.p - at).squaredNorm() + 1.0);
-      const double rssi = path_loss_dbm(ap.p0, ap.eta, d, 1.0) + noise(rng_);
+      double rssi = path_loss_dbm(ap.p0, ap.eta, d, 1.0) + noise(rng_);
+      if (walls_) rssi -= walls_->loss_db(ap.p, at);
       if (rssi < -95) continue;  // not heard
       s.readings.push_back({ap.bssid, "net", std::round(rssi), 2437, 0});
     }
@@ -62,6 +66,7 @@ class World {
   std::vector<TrueAp> aps;
 
  private:
+  const FloorPlan* walls_;
   std::mt19937_64 rng_;
 };
 
@@ -212,6 +217,58 @@ TEST_F(WifiRssiTest, TracksHeldOutScansAndScoresTheBaselines) {
   }
   ASSERT_EQ(health_.size(), 100u);
   for (const auto& h : health_) EXPECT_GT(h.min_eigenvalue, 0);
+}
+
+TEST_F(WifiRssiTest, AFloorPlanModelsTheWallsTheReadingsCrossed) {
+  // Offices 10 m x 15 m: partitions of 5 dB, losses the plain model mistakes for distance.
+  const fs::path plan = temp_dir("plan").string() + ".yaml";
+  std::ofstream(plan) << "walls:\n"
+                         "  - {points: [[10, 0], [10, 30]], loss_db: 5}\n"
+                         "  - {points: [[20, 0], [20, 30]], loss_db: 5}\n"
+                         "  - {points: [[30, 0], [30, 30]], loss_db: 5}\n"
+                         "  - {points: [[0, 15], [40, 15]], loss_db: 5}\n";
+  const FloorPlan walls = load_floor_plan(plan.string(), 3.0);
+  struct Outcome {
+    double tracking_rmse, ap_rmse, eta_error_max;
+  };
+  auto run = [&](const std::string& model) {
+    World w(5, &walls);  // the same readings for both runs
+    const fs::path dir = temp_dir("planmap");
+    auto s = make("rssi_threshold_dbm: -90\nsave_map: " + dir.string() + "\n" + model);
+    feed(*s, w, 100);
+    Outcome o{s->metrics().at("tracking_rmse_m"), 0, 0};
+    const auto aps = read_aps((dir / "aps.csv").string());
+    for (const auto& ap : w.aps) {
+      const Row& r = aps.at(ap.bssid);
+      o.ap_rmse += (Eigen::Vector2d(r.x, r.y) - ap.p).squaredNorm() / w.aps.size();
+      o.eta_error_max = std::max(o.eta_error_max, std::abs(r.eta - ap.eta));
+    }
+    o.ap_rmse = std::sqrt(o.ap_rmse);
+    fs::remove_all(dir);
+    return o;
+  };
+  const Outcome plain = run("");
+  const Outcome multiwall = run("model: {floor_plan: " + plan.string() + "}");
+  // Measured: APs 0.40 m RMSE with the walls modelled against 1.00 m without, the worst η
+  // off by 0.35 against 1.78 (the plain fit bends η to explain the walls); tracking 3.71 m
+  // against 3.95 m (12 APs at 4 dB shadowing leave little to gain per scan).
+  EXPECT_LT(multiwall.ap_rmse, 0.6 * plain.ap_rmse);
+  EXPECT_LT(multiwall.eta_error_max, 0.5);
+  EXPECT_GT(plain.eta_error_max, 0.8);
+  EXPECT_LT(multiwall.tracking_rmse, plain.tracking_rmse);
+  fs::remove(plan);
+}
+
+TEST_F(WifiRssiTest, AMalformedFloorPlanIsAConfigErrorNamingItsLine) {
+  const fs::path plan = temp_dir("badplan").string() + ".yaml";
+  std::ofstream(plan) << "walls:\n  - {points: [[0, 0], [1, 2, 3]]}\n";
+  try {
+    make("model: {floor_plan: " + plan.string() + "}");
+    ADD_FAILURE() << "a bad floor plan was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(plan.string() + ":2:"), std::string::npos) << e.what();
+  }
+  fs::remove(plan);
 }
 
 TEST_F(WifiRssiTest, ScansWithFewerThanThreeMappedApsGiveNoFixAndNoNaN) {
