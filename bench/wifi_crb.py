@@ -2,7 +2,9 @@
 """WiFi-only tracking on the simulator against its noise floor: the Cramér–Rao bound of a
 position from one scan, for the simulator's radio model and AP layout, vs wifi_rssi's
 single-scan tracking with the simulator's true AP map loaded (no mapping error), with the
-plain log-distance model and with the building's walls modelled (model.floor_plan).
+plain log-distance model and with the building's walls modelled (model.floor_plan), and
+tracking on the map built online (WiFi SLAM with wheel odometry; each scan is tracked before
+it joins the map).
 
   /usr/bin/python3 bench/wifi_crb.py [--wisp build/wisp] [--out out/wifi_crb] [--laps 2]
                                       [--seeds 1,2,3] [--threshold -75]
@@ -89,10 +91,25 @@ def main():
             subprocess.run([a.wisp, "run", CONFIG, "--quiet", "--output", run_dir, "--set", sensor,
                             "--set", "fusion.mode=all"] + common, check=True,
                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            m = json.load(open(os.path.join(run_dir, "metrics.json")))["sensors"]["wifi_rssi"]
-            rmse = m["tracking_rmse_m"]
-            print(f"| {seed} | {name} | {scans} | {crb:.3f} | {rmse:.3f} | {m['tracking_median_m']:.3f} |"
-                  f" {m['tracking_max_m']:.3f} | {rmse / crb:.2f} | {m['timing.track_ms_median']:.2f} |")
+            row(seed, name, scans, crb, run_dir)
+        # WiFi SLAM: the map built online from the poses of odometry + WiFi fixes, each scan
+        # tracked before it is mapped; scored after aligning the estimator's frame to the truth.
+        run_dir = os.path.join(out, "online")
+        sensors = ("sensors=[{type: wifi_rssi, inputs: [wifi, groundtruth], pose_source: estimator, "
+                   f"rssi_threshold_dbm: {a.threshold}, min_observations: 5, "
+                   "mapping: {position_prior_sigma_m: 10}, tracking: {information_scale: 0.1}, "
+                   "model: {ap_height_m: 2.0, sigma_db: 4.47}}, {type: odometry, every_n: 5}]")
+        subprocess.run([a.wisp, "run", CONFIG, "--quiet", "--output", run_dir, "--set", sensors,
+                        "--set", "fusion.mode=all"] + common, check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        row(seed, "online map (odometry + WiFi SLAM)", scans, crb, run_dir)
+
+
+def row(seed, name, scans, crb, run_dir):
+    m = json.load(open(os.path.join(run_dir, "metrics.json")))["sensors"]["wifi_rssi"]
+    rmse = m["tracking_rmse_m"]
+    print(f"| {seed} | {name} | {scans} | {crb:.3f} | {rmse:.3f} | {m['tracking_median_m']:.3f} |"
+          f" {m['tracking_max_m']:.3f} | {rmse / crb:.2f} | {m['timing.track_ms_median']:.2f} |")
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@
 #include "scan_filter.hpp"
 #include "tracker.hpp"
 #include "wisp/error.hpp"
+#include "wisp/evaluation.hpp"
 #include "wisp/sensor.hpp"
 
 namespace wisp {
@@ -270,7 +271,8 @@ class WifiRssiSensor : public Sensor {
     if (mapping_pose) map(s.t, *mapping_pose, usable, strong);
   }
 
-  void finish(const Estimator&, SensorOutput&) override {
+  void finish(const Estimator& estimator, SensorOutput&) override {
+    if (from_estimator_) align_to_truth(estimator.trajectory());
     mapper_.update(/*force=*/true);
     if (!save_dir_.empty()) wifi::save_map(save_dir_, mapper_.aps(), radio_.entries());
     if (!estimates_file_.empty()) write_estimates();
@@ -317,6 +319,7 @@ class WifiRssiSensor : public Sensor {
         m["ap_error_mean_m"] = sum / static_cast<double>(mapper_.aps().size());
     }
     wifi::put_error_stats("tracking", errors(tracked_), m);
+    if (score_aligned_) m["tracking_frame_offset_m"] = score_frame_.translation.head<2>().norm();
     wifi::put_error_stats("baselines.nn", errors(nn_), m);
     wifi::put_error_stats("baselines.wknn", errors(wknn_), m);
     wifi::put_error_stats("baselines.hybrid", errors(hybrid_), m);
@@ -469,10 +472,39 @@ class WifiRssiSensor : public Sensor {
       for (const auto& s : strong) out.measurements.push_back(Rssi{t, s.ap, s.rssi_dbm, sigma_db_});
   }
 
+  // Mapping from the estimator's poses builds the AP map, and so the fixes, in the
+  // estimator's frame, which starts where the robot starts, not where the truth's frame
+  // has its origin. Scoring moves them into the truth's frame first, by the SE(3) fit of the
+  // estimated trajectory to the truth that the run's ATE also makes (nothing that the sensor
+  // estimates depends on it).
+  void align_to_truth(const Trajectory& estimated) {
+    if (truth_.empty() || estimated.size() < 3) return;
+    Trajectory reference;
+    reference.reserve(truth_.size());
+    for (const Stamped& s : truth_)
+      reference.push_back({s.t, Pose3(Eigen::Vector3d(s.p.x(), s.p.y(), 0), Eigen::Quaterniond::Identity())});
+    AteOptions o;
+    o.alignment = Alignment::kSE3;
+    o.max_time_diff_s = score_dt_;
+    try {
+      score_frame_ = compute_ate(reference, estimated, o).alignment;
+      score_aligned_ = true;
+    } catch (const DataError&) {
+      // Too few poses matched in time: fixes stay in the estimator's frame.
+    }
+  }
+
+  Eigen::Vector2d in_truth_frame(const Eigen::Vector2d& p) const {
+    if (!score_aligned_) return p;
+    return score_frame_.apply(Pose3(Eigen::Vector3d(p.x(), p.y(), 0), Eigen::Quaterniond::Identity()))
+        .t.head<2>();
+  }
+
   // Errors of time-stamped estimates against the truth stream, nearest in time.
   std::vector<double> errors(const std::vector<Stamped>& est) const {
     std::vector<double> e;
-    for (const auto& s : est) {
+    for (const auto& raw : est) {
+      const Stamped s{raw.t, in_truth_frame(raw.p)};
       auto it = std::lower_bound(truth_.begin(), truth_.end(), s.t,
                                  [](const Stamped& a, double t) { return a.t < t; });
       const Stamped* best = nullptr;
@@ -496,13 +528,17 @@ class WifiRssiSensor : public Sensor {
       if (p) f << p->x() << ',' << p->y();
       else f << ',';
     };
+    auto scored = [this](const std::optional<Eigen::Vector2d>& p) -> std::optional<Eigen::Vector2d> {
+      if (!p) return p;
+      return in_truth_frame(*p);
+    };
     for (const auto& r : estimate_rows_) {
       f << r.t << ',';
-      xy(r.fix);
+      xy(scored(r.fix));
       f << ',';
-      xy(r.nn);
+      xy(scored(r.nn));
       f << ',';
-      xy(r.wknn);
+      xy(scored(r.wknn));
       f << ',' << r.neighbour_t << ',' << r.neighbour_w << ',';
       xy(truth_at(r.t));
       f << '\n';
@@ -550,6 +586,8 @@ class WifiRssiSensor : public Sensor {
   std::optional<Eigen::Vector2d> truth_ap_;
 
   std::optional<Stamped> survey_, last_truth_;
+  Similarity3 score_frame_;  // estimator frame -> truth frame, for scoring only
+  bool score_aligned_ = false;
   Eigen::Vector2d drift_offset_ = Eigen::Vector2d::Zero();
   double last_scan_t_ = -std::numeric_limits<double>::infinity();
 

@@ -28,8 +28,9 @@ class StubEstimator : public Estimator {
   void add(const Measurement& m) override { seen.push_back(m); }
   std::optional<StampedPose> latest_pose() const override { return std::nullopt; }
   std::optional<Pose3> pose_at(double) const override { return pose; }
-  Trajectory trajectory() const override { return {}; }
+  Trajectory trajectory() const override { return track; }
   std::vector<Measurement> seen;
+  Trajectory track;
   std::optional<Pose3> pose;
 };
 
@@ -403,6 +404,38 @@ TEST_F(WifiRssiTest, BandKeyingAndDenyLists) {
   EXPECT_EQ(s->metrics().at("warnings.duplicate_bssid"), 0);
   EXPECT_EQ(s->metrics().at("filtered.denied"), 4);
   fs::remove_all(d);
+}
+
+TEST_F(WifiRssiTest, FixesInTheEstimatorsFrameAreScoredAfterItsAlignmentToTheTruth) {
+  // An estimator's frame starts where the robot starts, not at the truth's origin; its map
+  // and fixes live in that frame. The same walk, once in the truth's frame and once in a
+  // frame 5 m east and 3 m south of it, turned by 30°.
+  auto run = [&](const Eigen::Isometry3d& truth_from_estimator) {
+    World w(6);
+    est_.track.clear();
+    auto s = make("pose_source: estimator\nrssi_threshold_dbm: -90");
+    double t = 0;
+    for (int lane = 0; lane <= 15; ++lane)
+      for (int i = 0; i <= 40; ++i) {
+        const Eigen::Vector3d p(lane % 2 ? 40 - i : i, 2.0 * lane, 0);
+        est_.pose = Pose3(truth_from_estimator.inverse() * p, Eigen::Quaterniond::Identity());
+        est_.track.push_back({t + 1, *est_.pose});
+        step(*s, gt_sample(t + 1, "groundtruth", p.head<2>()));
+        step(*s, wifi_sample(t += 1, w.scan(p.head<2>())));
+      }
+    SensorOutput out;
+    s->finish(est_, out);
+    return s->metrics();
+  };
+  const Metrics same = run(Eigen::Isometry3d::Identity());
+  const Metrics moved = run(Eigen::Isometry3d(Eigen::Translation3d(5, -3, 0) *
+                                              Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ())));
+  EXPECT_NEAR(same.at("tracking_frame_offset_m"), 0.0, 1e-6);
+  EXPECT_NEAR(moved.at("tracking_frame_offset_m"), std::hypot(5.0, 3.0), 1e-6);
+  // Measured 4.56 m and 4.99 m (every scan is tracked before it is mapped, so the first
+  // lanes see a young map); unaligned, the moved run's fixes would carry its 5.8 m offset.
+  EXPECT_LT(same.at("tracking_rmse_m"), 5.0);
+  EXPECT_LT(moved.at("tracking_rmse_m"), 1.2 * same.at("tracking_rmse_m"));
 }
 
 TEST_F(WifiRssiTest, EstimatorPosesAndRawRssiOutput) {
