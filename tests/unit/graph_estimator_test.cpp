@@ -3,6 +3,7 @@
 // a rank-deficient landmark, RSSI mapping with fixed and estimated path loss.
 #include "graph/graph_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -718,6 +719,51 @@ TEST(GraphNodes, MeasurementsAttachToNodesAtTheLatestOdometryTime) {
   for (const StampedPose& p : est->trajectory()) EXPECT_TRUE(p.pose.t.allFinite());
   const Pose3 mid = *est->pose_at(0.5);
   EXPECT_NEAR(mid.t.x(), 0.5, 1e-6);  // interpolated between the nodes at 0 and 1
+}
+
+}  // namespace
+}  // namespace wisp
+
+namespace wisp {
+namespace {
+
+// Vision at 15 Hz and wheels at 10 Hz, both exact, on an arc at 0.6 m/s: every node the graph
+// makes must agree with the truth, though the wheels' steps end between vision's nodes.
+TEST(GraphTwoOdometries, SourcesAtDifferentRatesAgreeOnTheTrajectory) {
+  auto est = make_estimator("pose: se2\nmode: batch\n");
+  const double v = 0.6, w = 0.1;
+  auto truth = [&](double t) {
+    return w == 0 ? Pose2(v * t, 0, 0)
+                  : Pose2(v / w * std::sin(w * t), v / w * (1 - std::cos(w * t)), w * t);
+  };
+  auto step = [&](double t0, double t1) {
+    RelativePose r;
+    r.t_from = t0;
+    r.t_to = t1;
+    r.delta = Pose3::from_pose2(truth(t0).inverse().compose(truth(t1)));
+    r.covariance = planar_covariance(0.005, 0.002);
+    return r;
+  };
+  // Both streams in time order, as the runtime delivers them.
+  std::vector<std::pair<double, RelativePose>> stream;
+  for (int i = 0; i < 300; ++i) stream.push_back({(i + 1) / 15.0, step(i / 15.0, (i + 1) / 15.0)});
+  for (int i = 0; i < 200; ++i) stream.push_back({(i + 1) / 10.0 + 1e-4, step(i / 10.0, (i + 1) / 10.0)});
+  std::stable_sort(stream.begin(), stream.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [t, r] : stream) {
+    est->add(r);
+    est->update();
+  }
+  est->finish();
+  double worst = 0;
+  const Trajectory traj = est->trajectory();
+  ASSERT_GT(traj.size(), 100u);
+  for (const StampedPose& p : traj) {
+    const Pose2 g = truth(p.t);
+    worst = std::max(worst, (p.pose.t.head<2>() - Eigen::Vector2d(g.x, g.y)).norm());
+  }
+  // Measured: 3.4 mm with the wheels' steps rescaled to their nodes' span, 0.33 m without.
+  EXPECT_LT(worst, 0.01);
 }
 
 }  // namespace

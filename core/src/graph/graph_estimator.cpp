@@ -54,6 +54,13 @@ struct Landmark {
 
 bool finite(const Pose3& p) { return p.t.allFinite() && p.q.coeffs().allFinite(); }
 
+// The motion over k times the time of `delta` at the same velocity: translation and rotation
+// angle scaled (exact for straight motion, first order in the turn for short steps).
+Pose3 scaled_motion(const Pose3& delta, double k) {
+  const Eigen::AngleAxisd aa(delta.q);
+  return Pose3(k * delta.t, Eigen::Quaterniond(Eigen::AngleAxisd(k * aa.angle(), aa.axis())));
+}
+
 std::vector<double*> concat(std::vector<double*> a, const std::vector<double*>& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;
@@ -263,14 +270,19 @@ struct GraphEstimator::Impl {
       if (keyframe_due()) flush_pending();
       return;
     }
-    // Starts inside the chain: a second odometry source. A factor between the nearest nodes.
+    // Starts inside the chain: a second odometry source. A factor between the nearest nodes,
+    // which are up to a period of either source away from its ends: its motion is rescaled to
+    // their time span at constant velocity (and its covariance with it, as a random walk's).
+    // Unscaled, 15 Hz vision and 10 Hz wheels pull the same nodes ~30 % apart.
     PoseNode* b = node_for(r.t_to);
     PoseNode* a = poses.nearest(r.t_from);
-    if (!a || !b || a == b) {
+    if (!a || !b || !(b->t > a->t)) {
       ++dropped;
       return;
     }
-    add_factor(FactorType::kRelativePose, make_relative_pose_cost(se3, r.delta, r.covariance),
+    const double k = (b->t - a->t) / period;
+    add_factor(FactorType::kRelativePose,
+               make_relative_pose_cost(se3, scaled_motion(r.delta, k), r.covariance * k),
                concat(poses.blocks(*a), poses.blocks(*b)), {a, b});
   }
 
