@@ -4,10 +4,15 @@ and max error of vision only (ORB alone; ORB with its depth fallback), paper-mod
 tightly coupled fusion and the EKF backend (mean over the compare file's seeds), vision's lost
 frames, and the loop closures verified, accepted and rejected by WiFi gating, with their
 precision against ground truth. "wifi only" is the error of the paper run's own WiFi fixes
-(single scans against the AP map built online; world frame, no alignment).
+(single scans against the AP map built online, scored after aligning the estimator's frame
+to the truth as the ATE does).
 
   /usr/bin/python3 bench/challenges.py [--wisp build/wisp] [--out out/challenges] [--seeds 1,2,3]
-                                        [--scenarios corridor,dark,...] [--reuse]
+                                        [--scenarios corridor,dark,...] [--odometry] [--reuse]
+
+--odometry prints the second table instead: the same scenarios with wheel odometry added
+(the sensor config/challenges/common.yaml declares, off in the main table) to vision (ORB with
+its depth fallback, no WiFi), to paper-mode fusion and to tightly coupled fusion.
 
 Each scenario is `wisp compare config/compare_challenge_<name>.yaml` (runs in parallel on the
 cores); --reuse only re-reads existing outputs. Two laps of 640x480 frames per run: expect
@@ -19,6 +24,16 @@ import subprocess
 import sys
 
 SCENARIOS = ["corridor", "dark", "occlusion", "featureless", "lookalike"]
+
+# The second table's variants, the same for every scenario (they replace the compare file's).
+ODOMETRY_VARIANTS = (
+    "variants=["
+    "{name: vision_odometry, set: [sensors.1.enabled=false, fusion.mode=all, \"sensors.0.loop.wifi_stream=''\", sensors.2.enabled=true]}, "
+    "{name: paper_odometry, set: [sensors.2.enabled=true]}, "
+    "{name: tight_odometry, set: [fusion.mode=tight, sensors.1.emit_rssi=true, "
+    "estimator.path_loss.estimate=true, sensors.2.enabled=true]}]")
+# Not the EKF: it takes every RelativePose as its motion step, so vision's and the wheels'
+# would both move it (the graph places each between its own two poses).
 
 
 def loop_stats(run_dir):
@@ -50,8 +65,11 @@ def main():
     ap.add_argument("--seeds", default="")
     ap.add_argument("--scenarios", default=",".join(SCENARIOS))
     ap.add_argument("--set", action="append", default=[], help="extra key=value for every run")
+    ap.add_argument("--odometry", action="store_true", help="the second table: with wheel odometry")
     ap.add_argument("--reuse", action="store_true")
     a = ap.parse_args()
+    if a.odometry and a.out == "out/challenges":
+        a.out = "out/challenges_odometry"
     rows = []
     for name in a.scenarios.split(","):
         out = os.path.join(a.out, name)
@@ -61,6 +79,8 @@ def main():
                 cmd += ["--set", f"seeds=[{a.seeds}]"]
             if a.set:
                 cmd += ["--set", "set=[" + ", ".join(a.set) + "]"]
+            if a.odometry:
+                cmd += ["--set", ODOMETRY_VARIANTS]
             print("$", " ".join(cmd), file=sys.stderr, flush=True)
             subprocess.run(cmd, check=True)
         doc = json.load(open(os.path.join(out, "compare.json")))
@@ -69,7 +89,7 @@ def main():
             tot = {k: sum(l.get(k, 0) for l in loops) for k in loops[0]} if loops else {}
             rows.append((name, v["name"], v["mean"]["ate_rmse_m"], v["mean"]["ate_max_m"],
                          len(v["runs"]), tot))
-            if v["name"] == "paper":
+            if v["name"] in ("paper", "paper_odometry"):
                 fixes = [wifi_only(os.path.join(out, v["name"], f"seed_{r['seed']}")) for r in v["runs"]]
                 fixes = [f for f in fixes if f]
                 if fixes:

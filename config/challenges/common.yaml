@@ -32,11 +32,16 @@ sensors:
     rssi_threshold_dbm: -75
     min_observations: 5
     mapping: {position_prior_sigma_m: 10}
-    # Single-scan fixes are ~3x less accurate than their JᵀJ says on this world (bench/
-    # wifi_crb.py: 5.9 m RMSE with the true map against a 1.9 m Cramér–Rao bound, the wall
-    # losses being outside the model), so their information is scaled by ~(1.9/5.9)² ≈ 0.1:
-    # what one fix is worth, e.g. to gate a loop closure.
+    # What one fix is worth, e.g. to gate a loop closure: where the map is built from good
+    # poses the fixes are at their Cramér–Rao bound (bench/wifi_crb.py: 1.7-2.7 m), but where
+    # the map comes from a stretch vision lost they are ~3x worse (featureless: 5.9 m), so
+    # their JᵀJ is scaled by ~(1/3)² ≈ 0.1.
     tracking: {information_scale: 0.1}
+  # Wheel odometry, off in the main table (the paper's setting: camera and WiFi only); the
+  # "+odometry" variants of compare_challenge_* turn it on for the second table.
+  - type: odometry
+    enabled: false
+    every_n: 5                  # 10 Hz of the source's 50 Hz: the motion in between composed
 
 estimator:
   type: graph
@@ -48,10 +53,13 @@ fusion:
   primary: vision_orb
   fallback: [wifi_rssi]
   threshold: 1000
-  # Consecutive fixes share the errors of one online AP map (built from these very poses):
-  # to the estimator they are worth ~10x fewer independent fixes. Measured on seed 1, 2 laps:
-  # featureless ATE 1.22 m without this scale, 0.46 m with it; dark 0.91 m vs 0.46 m.
-  fix_information_scale: 0.1
+  # Consecutive fixes share the errors of one online AP map (built from these very poses),
+  # so a lost stretch of ~30 s gets about one independent fix's worth: 0.03 each. Measured,
+  # featureless / dark ATE over seeds 1 and 2 (2 laps): 1.27 / 0.91 m (seed 1) at 1;
+  # 0.55 / 0.37 at 0.1; 0.39 / 0.17 at 0.03; 0.36 / 0.13 (seed 1) at 0.01. Vision with its
+  # depth fallback and no WiFi: 0.36 / 0.07. Fixes 2-6 m off cannot improve what ICP keeps
+  # within 0.4 m; they are the backstop for longer stretches.
+  fix_information_scale: 0.03
 
 evaluation:
   align: se3
