@@ -1,5 +1,6 @@
-# Challenge: a person walks in front of the camera at 40-70 s and 200-230 s, covering
-# most of the view.
+# Challenge: someone walks just ahead of the robot at 15-30 s and 167-182 s, filling the
+# view from 0.3 m (no depth that near, nothing for ORB), and a person crosses in front of the
+# camera at 40-70 s and 200-230 s.
 # Camera and WiFi only (no wheel odometry); paper-mode fusion: WiFi carries the pose while
 # vision is degenerate. Variants side by side: compare_challenge_occlusion.yaml; all scenarios:
 # bench/challenges.py.

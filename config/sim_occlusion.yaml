@@ -1,6 +1,7 @@
-# The corridor (sim_corridor.yaml) with a person-sized box walking back and forth 1.3 m in
-# front of the camera, covering most of the view, at t = 40-70 s (south leg) and t = 200-230 s
-# (east and north legs of lap 2). World: worlds/corridor_occlusion.yaml.
+# The corridor (sim_corridor.yaml) with people in front of the camera: a person-sized box
+# walking back and forth 1.3 m ahead, covering a third of the view, at t = 40-70 s and
+# 200-230 s, and someone filling the view from 0.3 m (too near for depth) at 15-30 s and
+# 167-182 s, on the south leg of each lap. World: worlds/corridor_occlusion.yaml.
 #
 #   ./build/wisp run config/sim_occlusion.yaml
 #   ./build/wisp simulate config/sim_occlusion.yaml --output out/sim_occlusion_data

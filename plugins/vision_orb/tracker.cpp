@@ -29,10 +29,23 @@ Tracker::Tracker(const TrackerOptions& o) : o_(o), orb_(o.orb) {}
 
 Eigen::Isometry3d Tracker::predict() const { return orthonormalised(last_.T_wc * velocity_); }
 
+// Tracked -> lost: the guess from here on is the mean motion of the last tracked frames, its
+// translation and rotation angle divided by their count (first order, as for a short window).
+void Tracker::become_lost() {
+  if (state_ == TrackState::kLost || recent_.size() < 2) return;
+  const Eigen::Isometry3d span = recent_.front().inverse() * recent_.back();
+  const double n = static_cast<double>(recent_.size() - 1);
+  const Eigen::AngleAxisd aa(span.rotation());
+  velocity_ = Eigen::Isometry3d::Identity();
+  velocity_.linear() = Eigen::AngleAxisd(aa.angle() / n, aa.axis()).toRotationMatrix();
+  velocity_.translation() = span.translation() / n;
+}
+
 TrackResult Tracker::skip(double t) {
   TrackResult r;
   ++frame_id_;
   if (!has_last_) return r;
+  if (state_ != TrackState::kNoMap) become_lost();
   r.state = state_ = state_ == TrackState::kNoMap ? TrackState::kNoMap : TrackState::kLost;
   if (state_ == TrackState::kLost) ++lost_frames_;
   last_.t = t;
@@ -74,6 +87,7 @@ TrackResult Tracker::track(double t, const cv::Mat& gray, const cv::Mat& depth_m
       f.T_wc = has_last_ ? last_.T_wc : Eigen::Isometry3d::Identity();
     }
     velocity_ = Eigen::Isometry3d::Identity();
+    recent_.clear();
     insert_keyframe(f);
     lost_frames_ = 0;
     state_ = TrackState::kOk;
@@ -119,6 +133,7 @@ TrackResult Tracker::track(double t, const cv::Mat& gray, const cv::Mat& depth_m
   int inliers = 0;
   if (have_pose) inliers = track_local_map(f, r.pose);
   if (!have_pose || inliers < o_.weak_inliers) {
+    become_lost();
     state_ = TrackState::kLost;
     f.T_wc = have_pose ? f.T_wc : predict();
     f.clear_matches();
@@ -139,6 +154,8 @@ TrackResult Tracker::track(double t, const cv::Mat& gray, const cv::Mat& depth_m
     }
     r.timing.mapping_ms = ms_since(t0);
     velocity_ = orthonormalised(last_.T_wc.inverse() * f.T_wc);
+    recent_.push_back(f.T_wc);
+    while (static_cast<int>(recent_.size()) > std::max(2, o_.lost_velocity_frames + 1)) recent_.pop_front();
   }
   r.state = state_;
   r.T_wc = f.T_wc;

@@ -5,6 +5,7 @@
 // to PnP-RANSAC against the reference keyframe, relocalises against recent keyframes when
 // lost, inserts keyframes when tracking weakens and runs local bundle adjustment in-line.
 #include <cstdint>
+#include <deque>
 #include <string>
 
 #include "local_ba.hpp"
@@ -39,6 +40,9 @@ struct TrackerOptions {
   double close_depth_m = 3.0;  ///< "close" points (reliable depth) for the keyframe rule
   int relocalise_keyframes = 5;///< recent keyframes tried when lost
   int reinit_after_lost = 5;   ///< lost this many frames in a row: start a new map segment
+  /// A lost frame's constant-velocity guess is the mean motion of this many last tracked
+  /// frames: one frame's motion carries its pose noise into every frame of a lost stretch.
+  int lost_velocity_frames = 30;
                                ///< (0: never, only relocalise)
   double cull_found_ratio = 0.25;  ///< a new point found in fewer of the frames it was
                                    ///< predicted in is culled
@@ -75,6 +79,9 @@ class Tracker {
   int segment() const { return segment_; }
   /// A frame whose input was unusable: lost, pose predicted by constant velocity.
   TrackResult skip(double t);
+  /// The constant-velocity motion per frame (camera frame, last⁻¹ · current): the last
+  /// frame's while tracking, the mean of the last tracked frames' once lost.
+  const Eigen::Isometry3d& velocity() const { return velocity_; }
 
   const Map& map() const { return map_; }
   const OrbExtractor& extractor() const { return orb_; }
@@ -88,6 +95,7 @@ class Tracker {
   void insert_keyframe(Frame& f);
   void cull_points();
   Eigen::Isometry3d predict() const;
+  void become_lost();
 
   TrackerOptions o_;
   OrbExtractor orb_;
@@ -96,6 +104,7 @@ class Tracker {
   bool has_last_ = false;
   TrackState state_ = TrackState::kNoMap;
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  ///< last⁻¹ · current
+  std::deque<Eigen::Isometry3d> recent_;  ///< poses of the last tracked frames, oldest first
   int ref_kf_ = -1;
   int frame_id_ = 0, last_kf_frame_ = 0;
   int lost_frames_ = 0, segment_ = 0;

@@ -144,7 +144,9 @@ TEST(VisionOrb, All600FramesOf7ScenesWithinTheAteBoundAndNoLostFrame) {
 // corner and up the east leg of `world`, for `seconds`; `vision_keys` are extra YAML lines of
 // the vision_orb section. Every frame is a graph node.
 std::string corner_drive(test::TempDir& out, const std::string& world, double seconds,
-                         const std::string& vision_keys = "") {
+                         const std::string& vision_keys = "",
+                         const std::string& waypoints =
+                             "[[30, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8], [5.2, 5.2]]") {
   const std::string src = WISP_SOURCE_DIR;
   return out.write("drive.yaml",
       "include: " + src + "/config/sim_corridor.yaml\n"
@@ -153,7 +155,7 @@ std::string corner_drive(test::TempDir& out, const std::string& world, double se
       "  - type: sim\n"
       "    world:\n"
       "      file: " + src + "/config/worlds/" + world + "\n"
-      "      waypoints: [[30, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8], [5.2, 5.2]]\n"
+      "      waypoints: " + waypoints + "\n"
       "    robot: {speed_mps: 0.6, turn_rate_rps: 0.5, laps: 1, max_duration_s: " +
       std::to_string(seconds) + "}\n"
       "    wifi: {enabled: false}\n"
@@ -191,6 +193,38 @@ TEST(VisionOrb, SimCornerKeepsTheHeadingWithin2Degrees) {
   const auto m = nlohmann::json::parse(test::read_file(out.file("metrics.json")));
   EXPECT_EQ(m["sensors"]["vision_orb"]["state.lost"].get<double>(), 0);
   EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.05);  // measured 0.014 m
+}
+
+// Blind for 15 s on a straight leg (worlds/corridor_occlusion.yaml: someone fills the view
+// from 0.3 m, too near for depth): ORB alone, the constant-velocity guess carries every
+// frame. Heading change over the drive, estimated minus true, in degrees.
+double blind_stretch_heading_error(int velocity_frames) {
+  test::TempDir out;
+  const std::string cfg = corner_drive(out, "corridor_occlusion.yaml", 33,
+      "    lost: {velocity_frames: " + std::to_string(velocity_frames) + "}\n",
+      "[[5.2, 5.2], [36.8, 5.2]]");
+  const auto r = test::run_wisp("run " + cfg + " --quiet --output " + out.str());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto m = nlohmann::json::parse(test::read_file(out.file("metrics.json")));
+  EXPECT_GT(m["sensors"]["vision_orb"]["state.lost"].get<double>(), 200);
+  const auto est = tum_yaw(out.file("trajectory.tum")), ref = tum_yaw(out.file("groundtruth.tum"));
+  if (est.empty()) return 1e9;
+  const auto first = ref.lower_bound(est.begin()->first - 0.01);
+  const auto last = ref.lower_bound(est.rbegin()->first - 0.01);
+  if (first == ref.end() || last == ref.end()) return 1e9;
+  const double start = std::remainder(est.begin()->second - first->second, 2 * M_PI);
+  const double end = std::remainder(est.rbegin()->second - last->second, 2 * M_PI);
+  return std::abs(std::remainder(end - start, 2 * M_PI)) * 180 / M_PI;
+}
+
+TEST(VisionOrb, ABlindStretchKeepsTheHeadingOfTheLastTwoSeconds) {
+  const double one = blind_stretch_heading_error(1), mean = blind_stretch_heading_error(30);
+  // Measured over the 33 s drive: 15.1 degrees from one frame's motion (0.056 a blind
+  // frame), 1.15 from the mean of the last 30 (0.001 a blind frame; the rest is what tracking
+  // itself drifts, 2 degrees at most in SimCornerKeepsTheHeadingWithin2Degrees).
+  EXPECT_GT(one, 5.0);
+  EXPECT_LT(mean, 2.0);
+  EXPECT_LT(mean, one / 5);
 }
 
 // The featureless east leg (plain walls, floor and ceiling; worlds/corridor_featureless.yaml):
