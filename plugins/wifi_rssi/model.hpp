@@ -42,55 +42,58 @@ inline ceres::LossFunction* make_loss(const RssiModelOptions& o) {
   return nullptr;
 }
 
-/// Mapping: the pose a reading was taken from is fixed; solves AP position and path loss.
-struct ApSideResidual {
-  ApSideResidual(const RssiModelOptions& o, double rssi_dbm, double x, double y)
-      : model(rssi_dbm, o.sigma_db, o.d0_m, o.min_distance_m, o.height_m),
-        robot{x, y},
-        walls(o.floor_plan),
-        sigma_db(o.sigma_db) {}
+/// The walls' share of a whitened residual: their summed loss between AP and receiver over
+/// sigma, counted at the values the solver holds now (piecewise constant, no gradient: the
+/// solver sees each wall as a step in the cost and does not step across one that makes the
+/// fit worse). Zero without a floor plan.
+struct WallTerm {
+  explicit WallTerm(const RssiModelOptions& o) : walls(o.floor_plan), sigma_db(o.sigma_db) {}
   template <typename T>
-  bool operator()(const T* ap, const T* path_loss, T* residual) const {
-    const T r[2] = {T(robot[0]), T(robot[1])};
-    if (!model(r, ap, path_loss, residual)) return false;
-    // The walls crossed are counted at the current AP estimate: piecewise constant, no
-    // gradient; the solver sees each wall as a step in the cost and does not step across
-    // one that makes the fit worse.
+  void add(const T* ap, const T* receiver, T* residual) const {
     if (walls)
-      residual[0] += T(walls->loss_db({value_of(ap[0]), value_of(ap[1])}, {robot[0], robot[1]}) /
+      residual[0] += T(walls->loss_db({value_of(ap[0]), value_of(ap[1])},
+                                      {value_of(receiver[0]), value_of(receiver[1])}) /
                        sigma_db);
-    return true;
   }
-  RssiResidual<2> model;
-  double robot[2];
   std::shared_ptr<const FloorPlan> walls;
   double sigma_db;
 };
 
-/// Tracking: the AP and its path loss are fixed; solves the receiver position. Walls are
-/// counted at the current estimate, as in mapping.
+/// Mapping: the pose a reading was taken from is fixed; solves AP position and path loss.
+struct ApSideResidual {
+  ApSideResidual(const RssiModelOptions& o, double rssi_dbm, double x, double y)
+      : model(rssi_dbm, o.sigma_db, o.d0_m, o.min_distance_m, o.height_m), robot{x, y}, walls(o) {}
+  template <typename T>
+  bool operator()(const T* ap, const T* path_loss, T* residual) const {
+    const T r[2] = {T(robot[0]), T(robot[1])};
+    if (!model(r, ap, path_loss, residual)) return false;
+    walls.add(ap, r, residual);
+    return true;
+  }
+  RssiResidual<2> model;
+  double robot[2];
+  WallTerm walls;
+};
+
+/// Tracking: the AP and its path loss are fixed; solves the receiver position.
 struct PoseSideResidual {
   PoseSideResidual(const RssiModelOptions& o, double rssi_dbm, const double* ap_xy,
                    double p0_dbm, double eta)
       : model(rssi_dbm, o.sigma_db, o.d0_m, o.min_distance_m, o.height_m),
         ap{ap_xy[0], ap_xy[1]},
         path_loss{p0_dbm, eta},
-        walls(o.floor_plan),
-        sigma_db(o.sigma_db) {}
+        walls(o) {}
   template <typename T>
   bool operator()(const T* robot, T* residual) const {
     const T a[2] = {T(ap[0]), T(ap[1])};
     const T pl[2] = {T(path_loss[0]), T(path_loss[1])};
     if (!model(robot, a, pl, residual)) return false;
-    if (walls)
-      residual[0] += T(walls->loss_db({ap[0], ap[1]}, {value_of(robot[0]), value_of(robot[1])}) /
-                       sigma_db);
+    walls.add(a, robot, residual);
     return true;
   }
   RssiResidual<2> model;
   double ap[2], path_loss[2];
-  std::shared_ptr<const FloorPlan> walls;
-  double sigma_db;
+  WallTerm walls;
 };
 
 }  // namespace wisp::wifi

@@ -38,22 +38,6 @@ double solve_from(const TrackerOptions& o, const std::vector<Observed>& obs, dou
   return summary.final_cost;
 }
 
-// Ceres' cost, ½ Σ ρ(r²), at xy, without a solve.
-double cost_at(const TrackerOptions& o, const std::vector<Observed>& obs, const double* xy) {
-  std::unique_ptr<ceres::LossFunction> loss(make_loss(o.model));
-  double cost = 0;
-  for (const Observed& ob : obs) {
-    const PoseSideResidual r(o.model, ob.rssi_dbm, ob.ap->position.data(), ob.ap->p0_dbm,
-                             ob.ap->eta);
-    double e = 0;
-    r(xy, &e);
-    double rho[3] = {e * e, 1, 0};
-    if (loss) loss->Evaluate(e * e, rho);
-    cost += 0.5 * rho[0];
-  }
-  return cost;
-}
-
 // With walls the cost has a step at each wall, and a local solve does not leave the room it
 // starts in: the best few points of a grid over the APs heard (within the building) are
 // starts too.
@@ -70,13 +54,30 @@ void add_grid_starts(const TrackerOptions& o, const std::vector<Observed>& obs,
     hi = hi.cwiseMin(o.model.floor_plan->hi());
     if ((hi.array() < lo.array()).any()) return;
   }
+  // Ceres' cost, ½ Σ ρ(r²), at each cell, without a solve.
+  std::vector<PoseSideResidual> residuals;
+  residuals.reserve(obs.size());
+  for (const Observed& ob : obs)
+    residuals.emplace_back(o.model, ob.rssi_dbm, ob.ap->position.data(), ob.ap->p0_dbm, ob.ap->eta);
+  const std::unique_ptr<ceres::LossFunction> loss(make_loss(o.model));
+  const auto cost_at = [&](const double* xy) {
+    double cost = 0;
+    for (const PoseSideResidual& r : residuals) {
+      double e = 0;
+      r(xy, &e);
+      double rho[3] = {e * e, 1, 0};
+      if (loss) loss->Evaluate(e * e, rho);
+      cost += 0.5 * rho[0];
+    }
+    return cost;
+  };
   const Eigen::Vector2d size = hi - lo;
   const double step = std::max(0.5, std::sqrt(std::max(size.prod(), 1.0) / kCells));
   std::vector<std::pair<double, Eigen::Vector2d>> scored;
   for (double x = lo.x() + step / 2; x < hi.x() + step / 2; x += step)
     for (double y = lo.y() + step / 2; y < hi.y() + step / 2; y += step) {
-      double xy[2] = {x, y};
-      scored.emplace_back(cost_at(o, obs, xy), Eigen::Vector2d(x, y));
+      const double xy[2] = {x, y};
+      scored.emplace_back(cost_at(xy), Eigen::Vector2d(x, y));
     }
   const size_t kept = std::min<size_t>(kKept, scored.size());
   std::partial_sort(scored.begin(), scored.begin() + kept, scored.end(),

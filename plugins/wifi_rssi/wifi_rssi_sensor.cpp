@@ -177,10 +177,13 @@ class WifiRssiSensor : public Sensor {
     return s;
   }
 
-  explicit WifiRssiSensor(const Config& c)
+  explicit WifiRssiSensor(const Config& c) : WifiRssiSensor(c, model_options(c)) {}
+
+  // `model` is built once: its floor plan file is read once for mapper and tracker.
+  WifiRssiSensor(const Config& c, const wifi::RssiModelOptions& model)
       : filter_(filter_options(c)),
-        mapper_(mapper_options(c)),
-        tracker_(tracker_options(c)),
+        mapper_(mapper_options(c, model)),
+        tracker_(tracker_options(c, model)),
         radio_(radio_options(c)),
         rng_(c.seed()) {
     from_estimator_ = c.get_string("pose_source") == "estimator";
@@ -350,9 +353,9 @@ class WifiRssiSensor : public Sensor {
           load_floor_plan(c.get_path("model.floor_plan"), c.get_double("model.wall_loss_db")));
     return o;
   }
-  static wifi::ApMapperOptions mapper_options(const Config& c) {
+  static wifi::ApMapperOptions mapper_options(const Config& c, const wifi::RssiModelOptions& model) {
     wifi::ApMapperOptions o;
-    o.model = model_options(c);
+    o.model = model;
     o.min_observations = static_cast<int>(c.get_int("min_observations"));
     o.rssi_weighted_init = c.get_string("init") == "rssi_weighted_mean";
     o.p0_prior_dbm = c.get_double("mapping.p0_prior_dbm");
@@ -364,9 +367,9 @@ class WifiRssiSensor : public Sensor {
     o.resolve_growth = c.get_double("mapping.resolve_growth");
     return o;
   }
-  static wifi::TrackerOptions tracker_options(const Config& c) {
+  static wifi::TrackerOptions tracker_options(const Config& c, const wifi::RssiModelOptions& model) {
     wifi::TrackerOptions o;
-    o.model = model_options(c);
+    o.model = model;
     o.min_aps = static_cast<int>(c.get_int("tracking.min_aps"));
     o.max_iterations = static_cast<int>(c.get_int("tracking.max_iterations"));
     o.init_strongest = static_cast<int>(c.get_int("tracking.init_strongest"));
