@@ -33,7 +33,7 @@ sensors:
     min_observations: 5
     mapping: {position_prior_sigma_m: 10}
     # What one fix is worth, e.g. to gate a loop closure: where the map is built from good
-    # poses the fixes are at their Cramér–Rao bound (bench/wifi_crb.py: 1.7-2.7 m), but where
+    # poses the fixes are at their Cramér–Rao bound (bench/wifi_crb.py: 1.8-2.8 m), but where
     # the map comes from a stretch vision lost they are ~3x worse (featureless: 5.9 m), so
     # their JᵀJ is scaled by ~(1/3)² ≈ 0.1.
     tracking: {information_scale: 0.1}
