@@ -1,6 +1,7 @@
 #pragma once
 // Samples: what sources yield, raw sensor data with a timestamp and a stream name. The runtime
 // merges all sources by time and hands each sample to the sensors that listen to its stream.
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <variant>
@@ -51,6 +52,23 @@ struct RgbdFrame {
   CameraIntrinsics intrinsics;
 };
 
+/// One reading of the inertial sensors of a phone or a robot at the sample's time. Each part
+/// is optional: a source sets what the device measured at that instant (the ilc source merges
+/// the accelerometer, gyroscope and rotation-vector lines that share a time).
+struct ImuSample {
+  /// Specific force in device axes, m/s², gravity included (about +9.81 on the axis pointing
+  /// up when the device is at rest), as Android's TYPE_ACCELEROMETER.
+  std::optional<Eigen::Vector3d> accelerometer;
+  /// Angular rate in device axes, rad/s, right-handed, as Android's TYPE_GYROSCOPE.
+  std::optional<Eigen::Vector3d> gyroscope;
+  /// Device-to-world rotation, world East-North-Up (x east, y north, z up), as Android's
+  /// TYPE_ROTATION_VECTOR: a world vector v_w = orientation * v_device.
+  std::optional<Eigen::Quaterniond> orientation;
+  /// The device's own accuracy status of `orientation` (Android: 0 unreliable … 3 high);
+  /// -1 when the source gives none.
+  int orientation_accuracy = -1;
+};
+
 /// Ground-truth pose of the robot (body to world), for evaluation only: estimators never see it
 /// unless a sensor is configured to use it (e.g. WiFi mapping from ground-truth poses).
 struct GroundTruthSample {
@@ -58,7 +76,7 @@ struct GroundTruthSample {
 };
 
 using SamplePayload =
-    std::variant<OdometrySample, RangeScan, WifiScan, RgbdFrame, GroundTruthSample>;
+    std::variant<OdometrySample, RangeScan, WifiScan, RgbdFrame, GroundTruthSample, ImuSample>;
 
 struct Sample {
   double t = 0;        ///< seconds, on the common clock of the run

@@ -3,7 +3,7 @@
 
 /// Bumped whenever a public type a plugin sees changes layout or meaning. The loader refuses a
 /// plugin built against another value, because such a plugin would read our structs wrongly.
-#define WISP_API_VERSION 3  // 3: Source::live(), Sensor::after_update()
+#define WISP_API_VERSION 4  // 3: Source::live(), Sensor::after_update(); 4: ImuSample
 
 /// Version of the wisp runtime itself (semantic versioning), printed by `wisp --version`.
 #define WISP_VERSION_STRING "0.1.0"
