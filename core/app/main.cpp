@@ -22,7 +22,7 @@ const char* kUsage =
     "commands:\n"
     "  run CONFIG [--set key=value]... [--output DIR] [--quiet]\n"
     "                         run the experiment a YAML file describes\n"
-    "  eval --ref REF --est EST [--format tum|kitti|bag] [--align none|se3|sim3|origin]\n"
+    "  eval --ref REF --est EST [--format tum|kitti|bag] [--align none|se3|sim3|origin|se2|sim2]\n"
     "       [--ref-topic T --est-topic U] [--max-diff S] [--rpe-delta D --rpe-unit f|m|s]\n"
     "       [--json]\n"
     "                         ATE and RPE of a trajectory against a reference\n"

@@ -34,7 +34,7 @@ constexpr const char* kUsage =
     "  --ref-topic T, --est-topic U\n"
     "                         bag topics of the reference and the estimate; BAG (one file\n"
     "                         holding both) or --ref/--est bags\n"
-    "  --align none|se3|sim3|origin\n"
+    "  --align none|se3|sim3|origin|se2|sim2\n"
     "                         alignment of the estimate onto the reference (default se3)\n"
     "  --max-diff S           time association tolerance in seconds (tum only, default 0.02)\n"
     "  --rpe-delta D          also compute the RPE over pose pairs D apart\n"

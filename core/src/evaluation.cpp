@@ -100,6 +100,7 @@ Matched match_poses(const Trajectory& reference, const Trajectory& estimate, dou
 void require_matches(size_t matched, Alignment alignment, double max_time_diff_s,
                      bool match_by_index) {
   const size_t needed = (alignment == Alignment::kSE3 || alignment == Alignment::kSim3) ? 3 : 2;
+  // (se2 and sim2 are determined by two distinct points.)
   if (matched >= needed) return;
   std::string how = match_by_index ? "by index" : "within " + number(max_time_diff_s) + " s";
   throw DataError("expected at least " + std::to_string(needed) + " poses matched " + how +
@@ -142,6 +143,23 @@ Similarity3 umeyama_alignment(const Trajectory& reference, const Trajectory& est
   return s;
 }
 
+// The same fit in the xy plane: a rotation about z, a translation in x and y (z untouched).
+Similarity3 planar_alignment(const Trajectory& reference, const Trajectory& estimate,
+                             bool with_scale) {
+  const Eigen::Matrix2Xd src = positions(estimate).topRows<2>();
+  const Eigen::Matrix2Xd dst = positions(reference).topRows<2>();
+  const Eigen::Vector2d spread = (src.colwise() - src.rowwise().mean()).rowwise().norm();
+  if (!(spread.maxCoeff() > 0))
+    throw DataError("expected matched positions that are not all in one spot for a planar "
+                    "alignment, found them all at one point");
+  const Eigen::Matrix3d T = Eigen::umeyama(src, dst, with_scale);
+  Similarity3 s;
+  s.scale = with_scale ? T.block<2, 1>(0, 0).norm() : 1.0;
+  s.rotation.topLeftCorner<2, 2>() = T.topLeftCorner<2, 2>() / s.scale;
+  s.translation.head<2>() = T.topRightCorner<2, 1>();
+  return s;
+}
+
 // T = Q_0 · P_0⁻¹: the rigid motion that puts the estimate's first pose on the reference's.
 Similarity3 origin_alignment(const Trajectory& reference, const Trajectory& estimate) {
   const Pose3 T = reference.front().pose.compose(estimate.front().pose.inverse());
@@ -161,6 +179,10 @@ Similarity3 estimate_alignment(const Matched& m, Alignment alignment) {
       return umeyama_alignment(m.reference, m.estimate, true);
     case Alignment::kOrigin:
       return origin_alignment(m.reference, m.estimate);
+    case Alignment::kSE2:
+      return planar_alignment(m.reference, m.estimate, false);
+    case Alignment::kSim2:
+      return planar_alignment(m.reference, m.estimate, true);
   }
   return Similarity3{};
 }
@@ -265,7 +287,10 @@ Alignment parse_alignment(const std::string& text) {
   if (text == "se3") return Alignment::kSE3;
   if (text == "sim3") return Alignment::kSim3;
   if (text == "origin") return Alignment::kOrigin;
-  throw ConfigError("expected an alignment of none, se3, sim3 or origin, found '" + text + "'");
+  if (text == "se2") return Alignment::kSE2;
+  if (text == "sim2") return Alignment::kSim2;
+  throw ConfigError("expected an alignment of none, se3, sim3, origin, se2 or sim2, found '" +
+                    text + "'");
 }
 
 const char* to_string(Alignment alignment) {
@@ -278,6 +303,10 @@ const char* to_string(Alignment alignment) {
       return "sim3";
     case Alignment::kOrigin:
       return "origin";
+    case Alignment::kSE2:
+      return "se2";
+    case Alignment::kSim2:
+      return "sim2";
   }
   return "?";
 }

@@ -56,7 +56,7 @@ Schema run_schema() {
             "The estimator: {type: graph|<plugin>, ...plugin keys}.");
   s.add("evaluation.align", ValueType::kEnum, "se3", "",
         "Alignment of the estimate to ground truth before the ATE.")
-      .one_of({"none", "se3", "sim3", "origin"});
+      .one_of({"none", "se3", "sim3", "origin", "se2", "sim2"});
   s.add("evaluation.max_time_diff_s", ValueType::kDouble, "0.02", "s",
         "Largest time difference for associating estimate and ground-truth poses.")
       .range(0, 1e9);

@@ -338,7 +338,10 @@ TEST(EvalStats, ParsesAlignmentsAndUnits) {
   EXPECT_EQ(parse_alignment("se3"), Alignment::kSE3);
   EXPECT_EQ(parse_alignment("sim3"), Alignment::kSim3);
   EXPECT_EQ(parse_alignment("origin"), Alignment::kOrigin);
+  EXPECT_EQ(parse_alignment("se2"), Alignment::kSE2);
+  EXPECT_EQ(parse_alignment("sim2"), Alignment::kSim2);
   EXPECT_STREQ(to_string(Alignment::kSim3), "sim3");
+  EXPECT_STREQ(to_string(Alignment::kSim2), "sim2");
   EXPECT_THROW(parse_alignment("SE3"), ConfigError);
   EXPECT_EQ(parse_delta_unit("f"), DeltaUnit::kFrames);
   EXPECT_EQ(parse_delta_unit("m"), DeltaUnit::kMetres);
@@ -370,6 +373,57 @@ TEST(EvalAte, Se3AlignmentCannotUndoScale) {
   const AteResult scaled = compute_ate(ref, transformed(known_sim3(), ref), {Alignment::kSE3});
   EXPECT_DOUBLE_EQ(scaled.alignment.scale, 1.0);
   EXPECT_GT(scaled.stats.rmse, 0.1);
+}
+
+// A planar walk: a square of side 10 m at z = 0, the estimate turned by 30° about z, moved by
+// (5, -2) and (for sim2) scaled by 0.8.
+Trajectory planar_square() {
+  Trajectory t;
+  const double corners[5][2] = {{0, 0}, {10, 0}, {10, 10}, {0, 10}, {0, 0}};
+  for (int c = 0; c < 4; ++c)
+    for (int k = 0; k < 10; ++k) {
+      const double u = k / 10.0;
+      const double x = corners[c][0] + u * (corners[c + 1][0] - corners[c][0]);
+      const double y = corners[c][1] + u * (corners[c + 1][1] - corners[c][1]);
+      t.push_back({double(10 * c + k), Pose3(Eigen::Vector3d(x, y, 0), Eigen::Quaterniond::Identity())});
+    }
+  return t;
+}
+
+Trajectory moved_in_plane(const Trajectory& ref, double scale) {
+  Similarity3 s;
+  s.rotation = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  s.translation = Eigen::Vector3d(5, -2, 0);
+  s.scale = scale;
+  return transformed(s, ref);
+}
+
+TEST(EvalAte, Se2AlignmentUndoesARotationAboutZAndAShiftInThePlane) {
+  const Trajectory ref = planar_square();
+  const AteResult r = compute_ate(ref, moved_in_plane(ref, 1.0), {Alignment::kSE2});
+  EXPECT_EQ(r.stats.count, 40u);
+  EXPECT_LT(r.stats.max, 1e-9);
+  EXPECT_DOUBLE_EQ(r.alignment.scale, 1.0);
+  // The inverse rotation: -30° about z, and nothing about x or y.
+  const Eigen::AngleAxisd aa(r.alignment.rotation);
+  EXPECT_NEAR(aa.angle(), M_PI / 6, 1e-12);
+  EXPECT_NEAR(aa.axis().z(), -1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(r.alignment.translation.z(), 0.0);
+}
+
+TEST(EvalAte, Sim2AlignmentFindsTheScaleAPlanarEstimateIsOff) {
+  const Trajectory ref = planar_square();
+  const AteResult r = compute_ate(ref, moved_in_plane(ref, 0.8), {Alignment::kSim2});
+  EXPECT_LT(r.stats.max, 1e-9);
+  EXPECT_NEAR(r.alignment.scale, 1.25, 1e-12);
+  // se2 cannot undo the scale: the corners stay metres apart.
+  EXPECT_GT(compute_ate(ref, moved_in_plane(ref, 0.8), {Alignment::kSE2}).stats.max, 1.0);
+}
+
+TEST(EvalAte, PlanarAlignmentOfOnePointIsADataError) {
+  Trajectory one;
+  for (int i = 0; i < 3; ++i) one.push_back({double(i), Pose3()});
+  EXPECT_THROW(compute_ate(one, one, {Alignment::kSE2}), DataError);
 }
 
 TEST(EvalAte, KnownOffsetWithoutAlignment) {
@@ -691,7 +745,7 @@ TEST(EvalCommand, UsageErrorsSayWhatWasExpected) {
   expect_usage_error({"--est", "b"}, "missing --ref");
   expect_usage_error({"--ref", "a"}, "missing --est");
   expect_usage_error({"--ref", "a", "--est", "b", "--align", "scale"},
-                     "expected an alignment of none, se3, sim3 or origin, found 'scale'");
+                     "expected an alignment of none, se3, sim3, origin, se2 or sim2, found 'scale'");
   expect_usage_error({"--ref", "a", "--est", "b", "--format", "csv"}, "tum or kitti");
   expect_usage_error({"--ref", "a", "--est", "b", "--max-diff", "abc"},
                      "--max-diff expects a non-negative number of seconds, found 'abc'");

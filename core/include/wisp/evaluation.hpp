@@ -22,8 +22,10 @@ enum class Alignment {
   kSE3,     ///< rotation + translation (Umeyama without scale)
   kSim3,    ///< with scale
   kOrigin,  ///< moves the estimate so its first pose equals the reference's first pose
+  kSE2,     ///< rotation about z + translation in x, y: planar runs (a walker, a ground robot)
+  kSim2,    ///< kSE2 with scale: how far a planar estimate's scale is off (e.g. PDR stride)
 };
-/// Parses "none|se3|sim3|origin"; throws ConfigError otherwise.
+/// Parses "none|se3|sim3|origin|se2|sim2"; throws ConfigError otherwise.
 Alignment parse_alignment(const std::string& text);
 const char* to_string(Alignment alignment);
 
