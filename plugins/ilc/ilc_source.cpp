@@ -84,11 +84,21 @@ class IlcSource : public PrecomputedSource {
                "floor_info.json of the floor, for floor_width_m/floor_height_m in metrics; "
                "default: <path>/../floor_info.json when it exists.");
     s.add("stream_prefix", ValueType::kString, "", "",
-          "Prefix of the stream names (wifi, survey_pose, groundtruth, odom), to run two "
-          "sources.");
+          "Prefix of the stream names (wifi, survey_pose, groundtruth, odom, imu, waypoint), to "
+          "run two sources.");
+    s.add("imu", ValueType::kEnum, "all", "",
+          "Yield the `imu` stream (ImuSample: accelerometer, gyroscope, rotation vector merged "
+          "by time) from the IMU lines within each walk's waypoints' span: of `all` walks, of "
+          "the `test` walks only (the mapping walks' motion is their survey), or `none`.")
+        .one_of({"all", "test", "none"});
+    s.add("waypoint_stream", ValueType::kBool, "false", "",
+          "Also yield each test walk's waypoints, as written, on `waypoint` "
+          "(GroundTruthSample): the truth at the times it was recorded, for scoring there "
+          "(evaluation.groundtruth_streams: [waypoint]) instead of at the interpolated scans.");
     s.add("odometry.enabled", ValueType::kBool, "false", "",
-          "Yield the `odom` stream: odometry emulated from the ground truth (the walks have "
-          "none), at rate_hz and at every scan.");
+          "Yield the `odom` stream: odometry EMULATED FROM THE GROUND TRUTH, at rate_hz and at "
+          "every scan. For experiments only: the phone's own motion is the `imu` stream "
+          "(plugins/pdr).");
     s.add("odometry.rate_hz", ValueType::kDouble, "2", "Hz",
           "Rate of the emulated odometry within a walk (plus one sample at each scan time).")
         .range(0.01, 1000);
@@ -116,6 +126,10 @@ class IlcSource : public PrecomputedSource {
     survey_ = prefix + "survey_pose";
     gt_ = prefix + "groundtruth";
     odom_ = prefix + "odom";
+    imu_ = prefix + "imu";
+    waypoint_ = prefix + "waypoint";
+    imu_walks_ = config.get_string("imu");
+    waypoints_on_ = config.get_bool("waypoint_stream");
     odom_on_ = config.get_bool("odometry.enabled");
     odom_rate_ = config.get_double("odometry.rate_hz");
     OdometryNoise noise;
@@ -144,6 +158,8 @@ class IlcSource : public PrecomputedSource {
                               {gt_, payload_index_of<GroundTruthSample>(), 0},
                               {wifi_, payload_index_of<WifiScan>(), 0}};
     if (odom_on_) s.push_back({odom_, payload_index_of<OdometrySample>(), odom_rate_});
+    if (imu_samples_ > 0) s.push_back({imu_, payload_index_of<ImuSample>(), 0});
+    if (waypoints_on_) s.push_back({waypoint_, payload_index_of<GroundTruthSample>(), 0});
     return s;
   }
 
@@ -152,6 +168,13 @@ class IlcSource : public PrecomputedSource {
   Metrics metrics() const override { return metrics_; }
 
  private:
+  // A sample and its place among the samples of the same time.
+  struct Ranked {
+    Sample sample;
+    int rank;
+  };
+  static constexpr int kRankImu = 0, kRankPose = 1, kRankOdometry = 2, kRankScan = 3;
+
   PathFile read(const std::string& folder, const std::string& file,
                 const PathFileOptions& options) {
     PathFile p = read_path_file((fs::path(folder) / file).string(), options, counts_);
@@ -161,56 +184,86 @@ class IlcSource : public PrecomputedSource {
     return p;
   }
 
-  // Appends one walk's samples, shifted to start walk_gap_s after the previous walk's end.
+  // Appends one walk's samples, shifted to start walk_gap_s after the previous walk's end (the
+  // walk starts at its first sample: a scan inside the waypoints' span, an IMU sample there).
   void add_walk(const PathFile& walk, size_t file_index, bool test) {
     const std::string key = "walk." + std::to_string(walks_);
-    size_t kept = 0;
-    double offset_s = 0;
-    double last_scan_ms = 0;
+    std::vector<Ranked> out;
+    std::vector<const RawScan*> scans;
     for (const RawScan& s : walk.scans) {
       double x = 0, y = 0;
-      if (!interpolate_waypoints(walk.waypoints, s.t_ms, x, y)) {
+      if (interpolate_waypoints(walk.waypoints, s.t_ms, x, y))
+        scans.push_back(&s);
+      else
         ++outside_;
-        continue;
-      }
-      const double t_orig = s.t_ms / 1000.0;
-      if (kept == 0) {
-        offset_s = walks_ == 0 || !has_end_ ? 0.0 : end_s_ + gap_s_ - t_orig;
-        metrics_[key + ".start_unix_s"] = t_orig;
-      }
-      const double t = t_orig + offset_s;
+    }
+    std::vector<const ImuRecord*> imu;
+    const bool imu_on = imu_walks_ == "all" || (test && imu_walks_ == "test");
+    if (imu_on && !walk.waypoints.empty())
+      for (const ImuRecord& r : walk.imu)
+        if (r.t_ms >= walk.waypoints.front().t_ms && r.t_ms <= walk.waypoints.back().t_ms)
+          imu.push_back(&r);
+    double last_scan_ms = 0;
+    for (size_t k = 0; k < scans.size(); ++k) {
+      const RawScan& s = *scans[k];
+      double x = 0, y = 0;
+      interpolate_waypoints(walk.waypoints, s.t_ms, x, y);
+      const double t = s.t_ms / 1000.0;
       // Odometry on the grid since the previous scan, then the scan's pose, the odometry at
       // the scan's time and the scan (a sensor sees the pose and the motion first).
-      if (odom_on_ && kept > 0)
+      if (odom_on_ && k > 0)
         for (double tm = last_scan_ms + 1000.0 / odom_rate_; tm < double(s.t_ms) - 1e-3;
              tm += 1000.0 / odom_rate_)
-          add_odometry(walk, tm, offset_s);
+          add_odometry(walk, tm, out);
       GroundTruthSample pose{Pose3(Eigen::Vector3d(x, y, 0), Eigen::Quaterniond::Identity())};
-      samples_.push_back({t, test ? gt_ : survey_, pose});
-      if (odom_on_) add_odometry(walk, double(s.t_ms), offset_s);
+      out.push_back({{t, test ? gt_ : survey_, pose}, kRankPose});
+      if (odom_on_) add_odometry(walk, double(s.t_ms), out);
       last_scan_ms = double(s.t_ms);
-      samples_.push_back({t, wifi_, s.scan});
+      out.push_back({{t, wifi_, s.scan}, kRankScan});
       readings_ += s.scan.readings.size();
-      end_s_ = t;
+    }
+    for (const ImuRecord* r : imu) out.push_back({{r->t_ms / 1000.0, imu_, r->imu}, kRankImu});
+    if (test && waypoints_on_)
+      for (const Waypoint& w : walk.waypoints)
+        out.push_back({{w.t_ms / 1000.0, waypoint_,
+                        GroundTruthSample{Pose3(Eigen::Vector3d(w.x, w.y, 0),
+                                                Eigen::Quaterniond::Identity())}},
+                       kRankPose});
+    // In time order; at one time the motion first, then the pose, then the scan.
+    std::stable_sort(out.begin(), out.end(), [](const Ranked& a, const Ranked& b) {
+      return a.sample.t < b.sample.t || (a.sample.t == b.sample.t && a.rank < b.rank);
+    });
+    double offset_s = 0;
+    if (!out.empty()) {
+      metrics_[key + ".start_unix_s"] = out.front().sample.t;
+      offset_s = walks_ == 0 || !has_end_ ? 0.0 : end_s_ + gap_s_ - out.front().sample.t;
+    }
+    for (Ranked& r : out) {
+      r.sample.t += offset_s;
+      end_s_ = std::max(end_s_, r.sample.t);
       has_end_ = true;
-      ++kept;
+      samples_.push_back(std::move(r.sample));
     }
     metrics_[key + ".file_index"] = static_cast<double>(file_index);
     metrics_[key + ".test"] = test ? 1.0 : 0.0;
-    metrics_[key + ".scans"] = static_cast<double>(kept);
+    metrics_[key + ".scans"] = static_cast<double>(scans.size());
+    metrics_[key + ".imu_samples"] = static_cast<double>(imu.size());
     metrics_[key + ".offset_s"] = offset_s;
-    scans_ += kept;
+    scans_ += scans.size();
+    imu_samples_ += imu.size();
+    if (walk.imu.empty()) ++walks_without_imu_;
     ++walks_;
   }
 
   // One emulated odometry sample at t_ms of `walk` (its original clock), shifted like the walk.
   // Between walks the first sample bridges the gap with one increment: the true displacement
   // from where the last walk ended, with the same noise, as if walked in a straight line.
-  void add_odometry(const PathFile& walk, double t_ms, double offset_s) {
+  void add_odometry(const PathFile& walk, double t_ms, std::vector<Ranked>& out) {
     Pose2 truth;
     if (!waypoint_pose(walk.waypoints, t_ms, truth)) return;
     const Pose2& odom = odometry_.step(truth);
-    samples_.push_back({t_ms / 1000.0 + offset_s, odom_, OdometrySample{Pose3::from_pose2(odom)}});
+    out.push_back({{t_ms / 1000.0, odom_, OdometrySample{Pose3::from_pose2(odom)}},
+                   kRankOdometry});
     ++odom_samples_;
   }
 
@@ -269,6 +322,8 @@ class IlcSource : public PrecomputedSource {
     metrics_["dropped.scans_outside_waypoints"] = static_cast<double>(outside_);
     metrics_["dropped.scans_empty"] = static_cast<double>(empty_);
     metrics_["ignored_lines"] = static_cast<double>(ignored_);
+    metrics_["imu_samples"] = static_cast<double>(imu_samples_);
+    metrics_["walks_without_imu"] = static_cast<double>(walks_without_imu_);
     if (odom_on_) {
       metrics_["odometry.samples"] = static_cast<double>(odom_samples_);
       metrics_["odometry.distance_m"] = odometry_.distance_m();
@@ -278,7 +333,10 @@ class IlcSource : public PrecomputedSource {
         static_cast<double>(counts_.rssi_out_of_range + counts_.duplicate_bssid);
   }
 
-  std::string wifi_, survey_, gt_, odom_;
+  std::string wifi_, survey_, gt_, odom_, imu_, waypoint_;
+  std::string imu_walks_ = "all";
+  bool waypoints_on_ = false;
+  size_t imu_samples_ = 0, walks_without_imu_ = 0;
   double gap_s_ = 10;
   bool odom_on_ = false;
   double odom_rate_ = 2;

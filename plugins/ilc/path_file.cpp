@@ -1,6 +1,7 @@
 #include "path_file.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "wisp/error.hpp"
 #include "wisp/text_reader.hpp"
@@ -10,6 +11,16 @@ namespace {
 
 const char* const kWifiLayout = "t_ms, TYPE_WIFI, ssid, bssid, rssi_dbm, freq_mhz, last_seen_ms";
 const char* const kWaypointLayout = "t_ms, TYPE_WAYPOINT, x_m, y_m";
+
+enum class ImuType { kAccelerometer, kGyroscope, kRotationVector };
+struct ImuLineType {
+  const char* name;
+  const char* layout;
+};
+const ImuLineType kImuLines[3] = {
+    {"TYPE_ACCELEROMETER", "t_ms, TYPE_ACCELEROMETER, x_mps2, y_mps2, z_mps2, accuracy"},
+    {"TYPE_GYROSCOPE", "t_ms, TYPE_GYROSCOPE, x_radps, y_radps, z_radps, accuracy"},
+    {"TYPE_ROTATION_VECTOR", "t_ms, TYPE_ROTATION_VECTOR, x, y, z, accuracy"}};
 
 // Each line type must be in time order on its own; the file interleaves them loosely
 // (waypoints are often written a few seconds late), which is fine.
@@ -39,6 +50,12 @@ class Parser {
         wifi(f);
       } else if (type == "TYPE_WAYPOINT") {
         waypoint(f);
+      } else if (type == "TYPE_ACCELEROMETER") {
+        imu(f, ImuType::kAccelerometer);
+      } else if (type == "TYPE_GYROSCOPE") {
+        imu(f, ImuType::kGyroscope);
+      } else if (type == "TYPE_ROTATION_VECTOR") {
+        imu(f, ImuType::kRotationVector);
       } else if (f.size() < 2 || !parse_int(f.text(0, "t_ms"))) {
         reader_.fail("expected '<t_ms>\\t<TYPE_...>\\t...', found '" + line.substr(0, 60) + "'");
       } else {
@@ -47,6 +64,7 @@ class Parser {
     }
     if (!any) throw DataError(reader_.path() + ": empty file, expected an ILC path file");
     flush();
+    merge_imu();
     return std::move(out_);
   }
 
@@ -83,6 +101,61 @@ class Parser {
     out_.waypoints.push_back(w);
   }
 
+  void imu(const LineFields& f, ImuType type) {
+    const ImuLineType& line = kImuLines[static_cast<int>(type)];
+    f.expect_at_least(6, line.layout);
+    ImuRecord r;
+    r.t_ms = f.integer(0, "t_ms");
+    check_order(reader_, line.name, r.t_ms, last_imu_ms_[static_cast<int>(type)]);
+    const Eigen::Vector3d v(f.number(2, "x"), f.number(3, "y"), f.number(4, "z"));
+    const double accuracy = f.number(5, "accuracy");
+    switch (type) {
+      case ImuType::kAccelerometer: r.imu.accelerometer = v; break;
+      case ImuType::kGyroscope: r.imu.gyroscope = v; break;
+      case ImuType::kRotationVector: {
+        // Android writes the vector part of a unit quaternion with w >= 0.
+        const double n2 = v.squaredNorm();
+        if (n2 > 1.0 + 1e-3)
+          f.fail(2, "x", "expected the vector part of a unit quaternion (|(x, y, z)| <= 1), "
+                 "found |(x, y, z)| = " + std::to_string(std::sqrt(n2)));
+        const double w = std::sqrt(std::max(0.0, 1.0 - n2));
+        r.imu.orientation = Eigen::Quaterniond(w, v.x(), v.y(), v.z()).normalized();
+        r.imu.orientation_accuracy = static_cast<int>(accuracy);
+        break;
+      }
+    }
+    out_.imu.push_back(std::move(r));
+  }
+
+  // The three IMU types are each in time order, but may interleave loosely: sorts the records
+  // by time and merges the parts that share one.
+  void merge_imu() {
+    std::vector<ImuRecord>& v = out_.imu;
+    std::stable_sort(v.begin(), v.end(),
+                     [](const ImuRecord& a, const ImuRecord& b) { return a.t_ms < b.t_ms; });
+    size_t kept = 0;
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (kept > 0 && v[kept - 1].t_ms == v[i].t_ms && merges(v[kept - 1].imu, v[i].imu)) continue;
+      if (kept != i) v[kept] = std::move(v[i]);
+      ++kept;
+    }
+    v.resize(kept);
+  }
+
+  // Adds the parts of `from` to `into` when none is already there.
+  static bool merges(ImuSample& into, const ImuSample& from) {
+    if ((from.accelerometer && into.accelerometer) || (from.gyroscope && into.gyroscope) ||
+        (from.orientation && into.orientation))
+      return false;
+    if (from.accelerometer) into.accelerometer = from.accelerometer;
+    if (from.gyroscope) into.gyroscope = from.gyroscope;
+    if (from.orientation) {
+      into.orientation = from.orientation;
+      into.orientation_accuracy = from.orientation_accuracy;
+    }
+    return true;
+  }
+
   // Ends the scan being collected: checks it and keeps it when anything is left.
   void flush() {
     if (pending_has_lines_) {
@@ -103,6 +176,7 @@ class Parser {
   RawScan pending_;
   bool pending_has_lines_ = false;
   int64_t last_wifi_ms_ = INT64_MIN, last_waypoint_ms_ = INT64_MIN;
+  int64_t last_imu_ms_[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
 };
 
 }  // namespace

@@ -16,6 +16,13 @@ struct RawScan {
   WifiScan scan;
 };
 
+/// The IMU lines (TYPE_ACCELEROMETER, TYPE_GYROSCOPE, TYPE_ROTATION_VECTOR) that share one
+/// first-column time, merged into one sample.
+struct ImuRecord {
+  int64_t t_ms = 0;
+  ImuSample imu;
+};
+
 /// A TYPE_WAYPOINT line: where the walker was at t_ms, metres in the floor's frame.
 struct Waypoint {
   int64_t t_ms = 0;
@@ -26,9 +33,10 @@ struct PathFile {
   std::string path;
   std::vector<RawScan> scans;        ///< in time order, already checked (check_wifi_scan)
   std::vector<Waypoint> waypoints;   ///< in time order
+  std::vector<ImuRecord> imu;        ///< in time order; empty when the file has no IMU lines
   size_t stale_readings = 0;         ///< dropped: last seen more than max_age_s before the scan
   size_t empty_scans = 0;            ///< dropped: no reading left after the checks
-  size_t ignored_lines = 0;          ///< lines of other types (IMU, ...) that were skipped
+  size_t ignored_lines = 0;          ///< lines of other types (magnetometer, ...) skipped
 };
 
 struct PathFileOptions {
@@ -37,8 +45,8 @@ struct PathFileOptions {
   double max_age_s = 5.0;
 };
 
-/// Reads one path file. Malformed lines, and TYPE_WIFI or TYPE_WAYPOINT times that go
-/// backwards, are DataErrors naming file:line; `counts` accumulates the scan checks.
+/// Reads one path file. Malformed lines, and times that go backwards among the lines of one
+/// type, are DataErrors naming file:line; `counts` accumulates the scan checks.
 PathFile read_path_file(const std::string& path, const PathFileOptions& options,
                         WifiScanCounts& counts);
 

@@ -292,3 +292,105 @@ TEST(DatasetsIlcOdometry, ReferenceMapBecomesTheGroundTruthLandmarks) {
 
 }  // namespace
 }  // namespace wisp::test
+
+namespace wisp::test {
+namespace {
+
+const char* const kIlcImu = "wifi/ilc-site1-F2/path_data_files";
+
+std::string imu_lines(const std::string& t) {
+  return t + "\tTYPE_ACCELEROMETER\t0.1\t0.2\t9.8\t2\n" + t +
+         "\tTYPE_GYROSCOPE\t0.01\t0.02\t0.03\t3\n" + t +
+         "\tTYPE_ROTATION_VECTOR\t0\t0\t0.38268343\t3\n";
+}
+
+TEST(DatasetsIlcImu, LinesOfOneTimeAreOneSampleOnTheImuStream) {
+  TempDir dir;
+  const std::string folder =
+      one_walk(dir, imu_lines("1500") + imu_lines("1520") + wifi_line("2000", "aa:bb", "-50"));
+  auto src = make_source("ilc", "path: " + folder + "\n");
+  const auto samples = drain(*src.source);
+  ASSERT_EQ(count_stream(samples, "imu"), 2u);
+  expect_time_order(samples);
+  const ImuSample* imu = nullptr;
+  for (const auto& s : samples)
+    if (s.stream == "imu") imu = s.as<ImuSample>();
+  ASSERT_NE(imu, nullptr);
+  ASSERT_TRUE(imu->accelerometer && imu->gyroscope && imu->orientation);
+  EXPECT_DOUBLE_EQ(imu->accelerometer->z(), 9.8);
+  EXPECT_DOUBLE_EQ(imu->gyroscope->y(), 0.02);
+  // x y z of a unit quaternion, w implied: 45° about the world's up.
+  EXPECT_NEAR(imu->orientation->w(), std::cos(M_PI / 8), 1e-7);
+  EXPECT_NEAR(imu->orientation->z(), std::sin(M_PI / 8), 1e-7);
+  EXPECT_EQ(imu->orientation_accuracy, 3);
+  EXPECT_EQ(src->metrics().at("imu_samples"), 2);
+}
+
+TEST(DatasetsIlcImu, AnImuLineWithThreeNumbersWhereFourAreExpectedNamesFileAndLine) {
+  TempDir dir;
+  const std::string folder =
+      one_walk(dir, imu_lines("1500") + "1520\tTYPE_GYROSCOPE\t0.01\t0.02\t0.03\n");
+  const std::string msg = error_for(folder);
+  EXPECT_NE(msg.find("w.txt:6"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("expected 6 fields (t_ms, TYPE_GYROSCOPE"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("found 5"), std::string::npos) << msg;
+}
+
+TEST(DatasetsIlcImu, ARotationVectorLongerThanOneNamesTheLine) {
+  TempDir dir;
+  const std::string folder = one_walk(dir, "1500\tTYPE_ROTATION_VECTOR\t0.9\t0.9\t0\t3\n");
+  const std::string msg = error_for(folder);
+  EXPECT_NE(msg.find("w.txt:3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unit quaternion"), std::string::npos) << msg;
+}
+
+TEST(DatasetsIlcImu, ImuTimeGoingBackwardsNamesTheLine) {
+  TempDir dir;
+  const std::string folder = one_walk(dir, imu_lines("1500") + imu_lines("1400"));
+  const std::string msg = error_for(folder);
+  EXPECT_NE(msg.find("w.txt:6"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("time goes backwards"), std::string::npos) << msg;
+}
+
+TEST(DatasetsIlcImu, OnlyTheImuWithinTheWaypointsAndOfTheChosenWalks) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.file("walks"));
+  const std::string body = imu_lines("500") + "1000\tTYPE_WAYPOINT\t0\t0\n" + imu_lines("1500") +
+                           wifi_line("2000", "aa:bb", "-50") + "3000\tTYPE_WAYPOINT\t10\t20\n" +
+                           imu_lines("3500");
+  dir.write("walks/a.txt", body);
+  dir.write("walks/b.txt", body);
+  const std::string folder = dir.file("walks");
+  auto all = make_source("ilc", "path: " + folder + "\ntest_walks: [1]\n");
+  EXPECT_EQ(count_stream(drain(*all.source), "imu"), 2u);  // 1500 ms of each walk
+  auto test = make_source("ilc", "path: " + folder + "\ntest_walks: [1]\nimu: test\n");
+  EXPECT_EQ(count_stream(drain(*test.source), "imu"), 1u);
+  auto none = make_source("ilc", "path: " + folder + "\nimu: none\n");
+  EXPECT_EQ(count_stream(drain(*none.source), "imu"), 0u);
+  auto wp = make_source("ilc", "path: " + folder + "\ntest_walks: [1]\nwaypoint_stream: true\n");
+  const auto s = drain(*wp.source);
+  expect_time_order(s);
+  EXPECT_EQ(count_stream(s, "waypoint"), 2u);
+}
+
+TEST(DatasetsIlcImu, RealDenseFloorHasImuInEveryWalk) {
+  WISP_REQUIRE_DATA(dir, kIlcImu);
+  auto src = make_source("ilc", "path: " + dir + "\n");
+  const auto m = src->metrics();
+  EXPECT_EQ(m.at("walks"), 102);
+  EXPECT_EQ(m.at("walks_without_imu"), 0);
+  EXPECT_GT(m.at("imu_samples"), 100000);  // ~50 Hz over ~50 min of walking
+  const auto samples = drain(*src.source);
+  expect_time_order(samples);
+  size_t complete = 0, imu = 0;
+  for (const auto& s : samples)
+    if (const auto* i = s.as<ImuSample>()) {
+      ++imu;
+      complete += i->accelerometer && i->gyroscope && i->orientation;
+    }
+  EXPECT_EQ(imu, size_t(m.at("imu_samples")));
+  EXPECT_EQ(complete, imu);  // the three sensors share their times in these files
+}
+
+}  // namespace
+}  // namespace wisp::test
