@@ -78,6 +78,18 @@ Eigen::Vector2d RadioMap::weighted_mean(const std::vector<std::pair<size_t, doub
   return sum / wsum;
 }
 
+Eigen::Matrix2d RadioMap::weighted_covariance(const std::vector<std::pair<size_t, double>>& n,
+                                              const Eigen::Vector2d& mean) const {
+  Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
+  double wsum = 0;
+  for (const auto& [i, w] : n) {
+    const Eigen::Vector2d d = entries_[i].position - mean;
+    sum += w * d * d.transpose();
+    wsum += w;
+  }
+  return sum / wsum;
+}
+
 std::optional<Eigen::Vector2d> RadioMap::wknn(const std::vector<UsableReading>& scan) const {
   const auto n = neighbours(scan);
   if (n.empty()) return std::nullopt;

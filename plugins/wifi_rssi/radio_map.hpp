@@ -41,6 +41,9 @@ class RadioMap {
   std::vector<std::pair<size_t, double>> neighbours(const std::vector<UsableReading>& scan) const;
   /// Weighted mean of the positions of `n` (as returned by neighbours()).
   Eigen::Vector2d weighted_mean(const std::vector<std::pair<size_t, double>>& n) const;
+  /// Weighted covariance of the positions of `n` about `mean`, m².
+  Eigen::Matrix2d weighted_covariance(const std::vector<std::pair<size_t, double>>& n,
+                                      const Eigen::Vector2d& mean) const;
   const std::vector<Fingerprint>& entries() const { return entries_; }
 
  private:

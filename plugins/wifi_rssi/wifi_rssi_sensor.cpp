@@ -137,8 +137,17 @@ class WifiRssiSensor : public Sensor {
           "A fix whose smallest eigenvalue of JᵀJ is below this is degenerate: not emitted.")
         .range(0, 1e12);
     s.add("tracking.information_scale", ValueType::kDouble, "1", "",
-          "Scales the PoseFix information (JᵀJ) handed to the estimator.")
+          "Scales the PoseFix information handed to the estimator.")
         .range(0, 1e12);
+    s.add("tracking.fix", ValueType::kEnum, "model", "",
+          "What each tracked scan hands the estimator as a PoseFix: the `model` fix (LM on the "
+          "AP map, information JᵀJ), the `wknn` fingerprint estimate (covariance: the weighted "
+          "spread of its neighbours' positions plus tracking.wknn_sigma_floor_m), or `both`.")
+        .one_of({"model", "wknn", "both"});
+    s.add("tracking.wknn_sigma_floor_m", ValueType::kDouble, "1", "m",
+          "Added in quadrature to the WKNN fix's spread: its neighbours may all sit in one "
+          "spot, the walker never exactly there.")
+        .range(0, 1e6);
     s.add("emit_rssi", ValueType::kBool, "false", "",
           "Also emit each tracked scan's raw Rssi measurements (tightly coupled estimators).");
     s.add("fingerprint.enabled", ValueType::kBool, "true", "",
@@ -199,6 +208,10 @@ class WifiRssiSensor : public Sensor {
     wknn_start_ = c.get_bool("tracking.wknn_start");
     min_eig_ = c.get_double("tracking.min_eigenvalue");
     info_scale_ = c.get_double("tracking.information_scale");
+    const std::string fix_kind = c.get_string("tracking.fix");
+    model_fix_ = fix_kind != "wknn";
+    wknn_fix_ = fix_kind != "model";
+    wknn_floor_m_ = c.get_double("tracking.wknn_sigma_floor_m");
     emit_rssi_ = c.get_bool("emit_rssi");
     sigma_db_ = c.get_double("model.sigma_db");
     fingerprints_ = c.get_bool("fingerprint.enabled");
@@ -433,6 +446,7 @@ class WifiRssiSensor : public Sensor {
         nn_.push_back({t, radio_.entries()[nb.front().first].position});
         wknn = radio_.weighted_mean(nb);
         wknn_.push_back({t, *wknn});
+        if (wknn_fix_) emit_wknn_fix(t, *wknn, radio_.weighted_covariance(nb, *wknn), out);
         if (!estimates_file_.empty()) {
           std::ostringstream times, weights;
           times.precision(17);
@@ -466,13 +480,26 @@ class WifiRssiSensor : public Sensor {
     row.fix = r.position;
     tracked_.push_back({t, r.position});
     if (wknn) hybrid_.push_back({t, 0.5 * (r.position + *wknn)});
-    PoseFix fix;
-    fix.t = t;
-    fix.pose.t = Eigen::Vector3d(r.position.x(), r.position.y(), 0.0);
-    fix.information.topLeftCorner<2, 2>() = info_scale_ * r.information;
-    out.measurements.push_back(fix);
+    if (model_fix_) {
+      PoseFix fix;
+      fix.t = t;
+      fix.pose.t = Eigen::Vector3d(r.position.x(), r.position.y(), 0.0);
+      fix.information.topLeftCorner<2, 2>() = info_scale_ * r.information;
+      out.measurements.push_back(fix);
+    }
     if (emit_rssi_)
       for (const auto& s : strong) out.measurements.push_back(Rssi{t, s.ap, s.rssi_dbm, sigma_db_});
+  }
+
+  void emit_wknn_fix(double t, const Eigen::Vector2d& p, const Eigen::Matrix2d& spread,
+                     SensorOutput& out) const {
+    const Eigen::Matrix2d cov = spread + wknn_floor_m_ * wknn_floor_m_ * Eigen::Matrix2d::Identity();
+    if (!(cov.determinant() > 0)) return;
+    PoseFix fix;
+    fix.t = t;
+    fix.pose.t = Eigen::Vector3d(p.x(), p.y(), 0.0);
+    fix.information.topLeftCorner<2, 2>() = info_scale_ * cov.inverse();
+    out.measurements.push_back(fix);
   }
 
   // Mapping from the estimator's poses builds the AP map, and so the fixes, in the
@@ -574,6 +601,8 @@ class WifiRssiSensor : public Sensor {
   std::mt19937_64 rng_;
 
   bool from_estimator_ = false, strict_ = false, wknn_start_ = false, emit_rssi_ = false;
+  bool model_fix_ = true, wknn_fix_ = false;
+  double wknn_floor_m_ = 1;
   bool fingerprints_ = true, map_stale_ = false;
   std::string survey_stream_, truth_stream_, save_dir_, estimates_file_;
   struct EstimateRow {
