@@ -69,6 +69,10 @@ file(GLOB _e2e CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp)
 if(_e2e)
   wisp_add_test_suite(wisp_e2e_tests SOURCES ${_e2e})
   add_dependencies(wisp_e2e_tests wisp ${_fixture_targets})
+  # The PDR test reads bench_pdr_ilc's table (bench/ is added after tests/).
+  if(WISP_BUILD_BENCH)
+    add_dependencies(wisp_e2e_tests bench_pdr_ilc)
+  endif()
 endif()
 
 # The ROS bridge's suites, only when it is built (WISP_WITH_ROS=ON).
