@@ -5,7 +5,9 @@
 // plain baseline (fixed stride, raw rotation-vector yaw). Then the plugin's time per IMU
 // sample (Google Benchmark; ratio to the source's own time per sample, measured alike).
 //   ./build/bench/bench_pdr_ilc [--floor DIR] [--set key=value ...] [--json FILE]
-//                               [--table-only] [benchmark flags]
+//                               [--table-only] [--plot FILE.svg] [benchmark flags]
+// --plot draws the walk of median error (pdr defaults): the SE(2)-aligned PDR path over the
+// waypoints.
 // --json writes the table as {"<variant>": {"walks_scored": N, "walks_eligible": N,
 // "median_m": …, "mean_m": …, "p90_m": …, "max_m": …, "scale_median": …}}.
 #include <benchmark/benchmark.h>
@@ -18,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "loader.hpp"
+#include "outputs/svg_plot.hpp"
 #include "wisp/evaluation.hpp"
 #include "wisp/sensor.hpp"
 #include "wisp/source.hpp"
@@ -69,6 +72,7 @@ struct WalkResult {
   size_t waypoints = 0;
   bool scored = false;
   double ate = 0, scale = 1;
+  Trajectory truth, aligned_path;  ///< the waypoints, and the whole PDR path after the SE(2) fit
 };
 
 // Runs the pdr sensor over one walk and scores its integrated path at the waypoints.
@@ -99,7 +103,10 @@ WalkResult score_walk(const std::vector<Sample>& samples, const std::string& pdr
   o.max_time_diff_s = 1e-3;
   o.alignment = Alignment::kSE2;
   try {
-    w.ate = compute_ate(truth, path, o).stats.rmse;
+    const AteResult se2 = compute_ate(truth, path, o);
+    w.ate = se2.stats.rmse;
+    w.truth = truth;
+    for (const StampedPose& p : path) w.aligned_path.push_back({p.t, se2.alignment.apply(p.pose)});
     o.alignment = Alignment::kSim2;
     w.scale = compute_ate(truth, path, o).alignment.scale;
     w.scored = true;
@@ -151,6 +158,34 @@ std::string g_floor = std::string(WISP_DATA_DIR) + "/wifi/ilc-site1-F2/path_data
 Keys g_sets;  // --set key=value, over every variant
 std::vector<std::vector<Sample>> g_walks;
 
+std::string g_plot;  // --plot FILE
+
+// The SE(2)-aligned PDR path of one walk over its waypoints.
+void plot_walk(const WalkResult& w, size_t index, const std::string& path) {
+  svg::PlotOptions o;
+  o.title = "PDR vs truth, walk " + std::to_string(index) + " (SE(2)-aligned ATE " +
+            std::to_string(w.ate).substr(0, 4) + " m at the waypoints)";
+  o.x_label = "x [m] (east)";
+  o.y_label = "y [m] (north)";
+  o.equal_aspect = true;
+  svg::Plot plot(o);
+  std::vector<double> px, py, tx, ty;
+  for (const auto& p : w.aligned_path) {
+    px.push_back(p.pose.t.x());
+    py.push_back(p.pose.t.y());
+  }
+  std::vector<std::string> labels;
+  for (size_t i = 0; i < w.truth.size(); ++i) {
+    tx.push_back(w.truth[i].pose.t.x());
+    ty.push_back(w.truth[i].pose.t.y());
+    labels.push_back(std::to_string(i));
+  }
+  plot.add_line("waypoints joined (not the walked path)", tx, ty, {"#888888", 1.0, true});
+  plot.add_markers("waypoints (truth)", tx, ty, {"#000000", svg::MarkerShape::kSquare, 4}, labels);
+  plot.add_line("PDR (pdr defaults)", px, py, {"#d62728", 1.5, false});
+  std::ofstream(path) << plot.render();
+}
+
 nlohmann::json print_table() {
   nlohmann::json json;
   const std::vector<Variant> variants = {
@@ -165,15 +200,24 @@ nlohmann::json print_table() {
               "Sim(2) scale median | scale p10-p90 |\n|---|---|---|---|---|---|---|---|\n");
   for (const Variant& v : variants) {
     std::vector<double> ate, scale;
+    std::vector<std::pair<double, size_t>> by_error;
     size_t eligible = 0;
-    for (const auto& walk : g_walks) {
+    for (size_t i = 0; i < g_walks.size(); ++i) {
       Keys keys = v.keys;
       for (const auto& [k, value] : g_sets) keys[k] = value;
-      const WalkResult r = score_walk(walk, to_yaml(keys));
+      const WalkResult r = score_walk(g_walks[i], to_yaml(keys));
       if (r.waypoints >= 3) ++eligible;
       if (!r.scored) continue;
       ate.push_back(r.ate);
       scale.push_back(r.scale);
+      by_error.emplace_back(r.ate, i);
+    }
+    if (!g_plot.empty() && &v == &variants.back() && !by_error.empty()) {
+      std::sort(by_error.begin(), by_error.end());
+      const size_t median_walk = by_error[by_error.size() / 2].second;
+      Keys keys = v.keys;
+      for (const auto& [k, value] : g_sets) keys[k] = value;
+      plot_walk(score_walk(g_walks[median_walk], to_yaml(keys)), median_walk, g_plot);
     }
     double mean = 0;
     for (double e : ate) mean += e / double(ate.size());
@@ -243,6 +287,8 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--json" && i + 1 < argc) {
       json_path = argv[++i];
+    } else if (a == "--plot" && i + 1 < argc) {
+      g_plot = argv[++i];
     } else if (a == "--table-only") {
       table_only = true;
     } else if (a == "--floor" && i + 1 < argc) {

@@ -1,5 +1,6 @@
 # WiFi only vs PDR + WiFi, graph vs EKF, on the held-out walks of ILC site1 F2
-# (config/wifi_pdr_ilc.yaml): identical samples for every variant; WiFi only reads no IMU.
+# (config/wifi_pdr_ilc.yaml): identical samples for every variant; in the WiFi-only rows the
+# pdr sensor is given no IMU stream, so it emits nothing.
 # Scored at the held-out scans in the floor's frame, no alignment; WKNN on the same scans is
 # sensors.wifi_rssi.baselines.wknn_* of each run.
 #
@@ -11,9 +12,12 @@ variants:
   - name: graph_pdr_wifi
     set: []
   - name: graph_wifi
-    set: ["sources.0.imu=none"]
+    set: ["sensors.0.inputs=[wifi]"]
   - name: ekf_pdr_wifi
     set: ["estimator={type: ekf, initial: {sigma_xy_m: 1000, sigma_theta_rad: 10}}"]
+  # Without motion the EKF's walker moves by a random walk (1.5 m/sqrt(s), a walking pace),
+  # and it is not gated: with its default gate, once off it rejects every later fix (the next
+  # walk starts far from where the last ended) and never recovers.
   - name: ekf_wifi
-    set: ["sources.0.imu=none",
-          "estimator={type: ekf, initial: {sigma_xy_m: 1000, sigma_theta_rad: 10}}"]
+    set: ["sensors.0.inputs=[wifi]",
+          "estimator={type: ekf, initial: {sigma_xy_m: 1000, sigma_theta_rad: 10}, process_noise: {sigma_xy_m: 1.5}, gate_probability: 1}"]

@@ -18,8 +18,9 @@ run:
 sources:
   - type: ilc
     path: ../../shared/data/wifi/ilc-site1-F2/path_data_files
-    # Every fifth walk (in file-name order) is held out; the others map.
-    test_walks: [0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 55, 60, 65, 70, 75, 80, 85, 90, 95, 100]
+    # Every fifth walk (in file-name order: 0, 5, 10, ...) is held out, on any floor; the
+    # others map.
+    test_every: 5
     # The mapping walks' motion is their survey; only the held-out walks need the IMU.
     imu: test
 
@@ -39,9 +40,10 @@ sensors:
     min_observations: 3
     model: {min_distance_m: 3}
     mapping: {position_prior_sigma_m: 10}
-    # The fingerprint estimate is the fix: on this floor it is better than the AP model's
-    # (bench/wifi_tables.py), and its neighbours' spread gives it a covariance.
-    tracking: {fix: wknn}
+    # Two fixes a scan, each with its own covariance: the AP model's (LM, JᵀJ) and the
+    # fingerprints' (WKNN, its neighbours' spread). Where walks are dense the fingerprints
+    # are better, where they are sparse (site2 F4) the model is; the estimator weighs them.
+    tracking: {fix: both}
 
 estimator:
   type: graph

@@ -67,6 +67,10 @@ class IlcSource : public PrecomputedSource {
           "order; empty: every walk not in test_walks.");
     s.add("test_walks", ValueType::kStringList, "[]", "",
           "Walks to evaluate on (names or indices); their poses go to `groundtruth`.");
+    s.add("test_every", ValueType::kInt, "0", "walks",
+          "Every n-th walk in sorted file-name order (indices 0, n, 2n, ...) is a test walk, "
+          "on any floor; 0: off. Not with test_walks.")
+        .range(0, 1e6);
     s.add("leave_out", ValueType::kInt, "-1", "",
           "Index of the single test walk, the rest map (leave-one-walk-out); -1: off. Not "
           "with map_walks/test_walks.")
@@ -158,7 +162,9 @@ class IlcSource : public PrecomputedSource {
                               {gt_, payload_index_of<GroundTruthSample>(), 0},
                               {wifi_, payload_index_of<WifiScan>(), 0}};
     if (odom_on_) s.push_back({odom_, payload_index_of<OdometrySample>(), odom_rate_});
-    if (imu_samples_ > 0) s.push_back({imu_, payload_index_of<ImuSample>(), 0});
+    // Declared whenever it is asked for, so one config runs on floors with and without IMU
+    // lines (a walk without them yields nothing on it; plugins/pdr says so).
+    if (imu_walks_ != "none") s.push_back({imu_, payload_index_of<ImuSample>(), 0});
     if (waypoints_on_) s.push_back({waypoint_, payload_index_of<GroundTruthSample>(), 0});
     return s;
   }

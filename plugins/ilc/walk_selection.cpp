@@ -42,10 +42,15 @@ WalkSelection select_walks(const Config& config, const std::vector<std::string>&
   const std::vector<size_t> excluded = resolve_all(config, "exclude", files);
   s.map = resolve_all(config, "map_walks", files);
   s.test = resolve_all(config, "test_walks", files);
+  const int64_t every = config.get_int("test_every");
+  if (every > 0) {
+    if (!s.test.empty()) config.fail("test_every", "set either test_every or test_walks, not both");
+    for (size_t i = 0; i < files.size(); i += static_cast<size_t>(every)) s.test.push_back(i);
+  }
   const int64_t leave_out = config.get_int("leave_out");
   if (leave_out >= 0) {
     if (!s.map.empty() || !s.test.empty())
-      config.fail("leave_out", "set either leave_out or map_walks/test_walks, not both");
+      config.fail("leave_out", "set either leave_out or map_walks/test_walks/test_every, not both");
     s.test = {resolve(config, "leave_out", std::to_string(leave_out), files)};
   }
   for (size_t i : s.map)
