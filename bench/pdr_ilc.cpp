@@ -30,14 +30,6 @@ namespace {
 using namespace wisp;
 namespace fs = std::filesystem;
 
-class NoEstimator : public Estimator {
- public:
-  void add(const Measurement&) override {}
-  std::optional<StampedPose> latest_pose() const override { return std::nullopt; }
-  std::optional<Pose3> pose_at(double) const override { return std::nullopt; }
-  Trajectory trajectory() const override { return {}; }
-};
-
 PluginLoader& loader() {
   static PluginLoader l({WISP_BUILD_PLUGIN_DIR});
   return l;

@@ -16,14 +16,6 @@ namespace {
 
 using namespace wisp;
 
-class NoEstimator : public Estimator {
- public:
-  void add(const Measurement&) override {}
-  std::optional<StampedPose> latest_pose() const override { return std::nullopt; }
-  std::optional<Pose3> pose_at(double) const override { return std::nullopt; }
-  Trajectory trajectory() const override { return {}; }
-};
-
 struct Harness {
   PluginLoader loader{{WISP_BUILD_PLUGIN_DIR}};
   PluginHandle<Sensor> sensor;

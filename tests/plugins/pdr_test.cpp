@@ -12,14 +12,6 @@
 namespace wisp::test {
 namespace {
 
-class NoEstimator : public Estimator {
- public:
-  void add(const Measurement&) override {}
-  std::optional<StampedPose> latest_pose() const override { return std::nullopt; }
-  std::optional<Pose3> pose_at(double) const override { return std::nullopt; }
-  Trajectory trajectory() const override { return {}; }
-};
-
 PluginHandle<Sensor> make_pdr(const std::string& yaml) {
   const FoundPlugin& p = shared_loader().find("pdr", PluginKind::kSensor);
   ConfigNode n = parse_config_string(yaml.empty() ? "{}" : yaml, "test.yaml");

@@ -33,4 +33,14 @@ class Estimator : public Plugin {
   virtual double smallest_eigenvalue() const { return std::numeric_limits<double>::quiet_NaN(); }
 };
 
+/// An estimator with no state, for driving a sensor outside a run (tests, benchmarks): the
+/// sensor may read it, it never knows a pose.
+class NoEstimator final : public Estimator {
+ public:
+  void add(const Measurement&) override {}
+  std::optional<StampedPose> latest_pose() const override { return std::nullopt; }
+  std::optional<Pose3> pose_at(double) const override { return std::nullopt; }
+  Trajectory trajectory() const override { return {}; }
+};
+
 }  // namespace wisp
