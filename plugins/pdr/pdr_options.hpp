@@ -16,6 +16,8 @@ namespace wisp::pdr {
 struct PdrOptions {
   StepDetectorOptions step;
   StrideOptions stride;
+  /// The key's text of stride.model ("weinberg" or "fixed"); read into stride.model.
+  std::string stride_model = "weinberg";
   HeadingFilterOptions heading;
   StepNoise noise;
   /// Streams at whose sample times the motion so far is emitted (e.g. the WiFi scans), so the
