@@ -150,6 +150,9 @@ class WifiRssiSensor : public Sensor {
         .range(0, 1e6);
     s.add("emit_rssi", ValueType::kBool, "false", "",
           "Also emit each tracked scan's raw Rssi measurements (tightly coupled estimators).");
+    s.add("rssi_every_scan", ValueType::kBool, "false", "",
+          "With emit_rssi: the raw Rssi of every tracked scan, also of one without a fix (for an "
+          "estimator with its own map, e.g. the particle filter on a known map).");
     s.add("fingerprint.enabled", ValueType::kBool, "true", "",
           "Record the radio map and score NN / WKNN on the tracked scans.");
     s.add("fingerprint.rssi_threshold_dbm", ValueType::kDouble, "-120", "dBm",
@@ -213,6 +216,7 @@ class WifiRssiSensor : public Sensor {
     wknn_fix_ = fix_kind != "model";
     wknn_floor_m_ = c.get_double("tracking.wknn_sigma_floor_m");
     emit_rssi_ = c.get_bool("emit_rssi");
+    rssi_every_scan_ = c.get_bool("rssi_every_scan");
     sigma_db_ = c.get_double("model.sigma_db");
     fingerprints_ = c.get_bool("fingerprint.enabled");
     fp_threshold_ = c.get_double("fingerprint.rssi_threshold_dbm");
@@ -462,6 +466,8 @@ class WifiRssiSensor : public Sensor {
         }
       }
     }
+    const bool rssi_now = emit_rssi_ && rssi_every_scan_;
+    if (rssi_now) emit_readings(t, strong, out);
     const auto t0 = std::chrono::steady_clock::now();
     const wifi::TrackResult r =
         tracker_.locate(strong, mapper_.aps(), t, wknn_start_ ? wknn : std::nullopt);
@@ -487,8 +493,12 @@ class WifiRssiSensor : public Sensor {
       fix.information.topLeftCorner<2, 2>() = info_scale_ * r.information;
       out.measurements.push_back(fix);
     }
-    if (emit_rssi_)
-      for (const auto& s : strong) out.measurements.push_back(Rssi{t, s.ap, s.rssi_dbm, sigma_db_});
+    if (emit_rssi_ && !rssi_now) emit_readings(t, strong, out);
+  }
+
+  void emit_readings(double t, const std::vector<wifi::UsableReading>& strong,
+                     SensorOutput& out) const {
+    for (const auto& s : strong) out.measurements.push_back(Rssi{t, s.ap, s.rssi_dbm, sigma_db_});
   }
 
   void emit_wknn_fix(double t, const Eigen::Vector2d& p, const Eigen::Matrix2d& spread,
@@ -601,7 +611,7 @@ class WifiRssiSensor : public Sensor {
   std::mt19937_64 rng_;
 
   bool from_estimator_ = false, strict_ = false, wknn_start_ = false, emit_rssi_ = false;
-  bool model_fix_ = true, wknn_fix_ = false;
+  bool model_fix_ = true, wknn_fix_ = false, rssi_every_scan_ = false;
   double wknn_floor_m_ = 1;
   bool fingerprints_ = true, map_stale_ = false;
   std::string survey_stream_, truth_stream_, save_dir_, estimates_file_;

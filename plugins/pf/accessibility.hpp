@@ -1,0 +1,45 @@
+#pragma once
+// The floor plan as an accessibility map: where a walker can be (a box, the building's
+// extent) and the walls a step must not cross. Walls are indexed in a uniform grid so a step
+// tests only the walls near it.
+#include <Eigen/Core>
+#include <random>
+#include <vector>
+
+#include "wisp/floor_plan.hpp"
+
+namespace wisp::pf {
+
+class Accessibility {
+ public:
+  /// No plan: everywhere is accessible and nothing is a wall.
+  Accessibility() = default;
+  /// Walls, and the box [lo, hi] a walker stays in; `cell_m` is the grid's cell size.
+  Accessibility(std::vector<WallSegment> walls, const Eigen::Vector2d& lo,
+                const Eigen::Vector2d& hi, double cell_m = 2.0);
+
+  bool bounded() const { return bounded_; }
+  const Eigen::Vector2d& lo() const { return lo_; }
+  const Eigen::Vector2d& hi() const { return hi_; }
+  double area_m2() const { return (hi_ - lo_).prod(); }
+  size_t wall_count() const { return walls_.size(); }
+  bool inside(double x, double y) const {
+    return !bounded_ || (x >= lo_.x() && x <= hi_.x() && y >= lo_.y() && y <= hi_.y());
+  }
+  /// True when the straight step a -> b crosses a wall or leaves the box.
+  bool blocked(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  /// A point drawn uniformly from the box.
+  Eigen::Vector2d sample(std::mt19937_64& rng) const;
+
+ private:
+  size_t cell_of(double x, double y) const;
+
+  bool bounded_ = false;
+  Eigen::Vector2d lo_ = Eigen::Vector2d::Zero(), hi_ = Eigen::Vector2d::Zero();
+  std::vector<WallSegment> walls_;
+  double cell_m_ = 2.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::vector<int>> cells_;  ///< wall indices whose box overlaps each cell
+};
+
+}  // namespace wisp::pf

@@ -1,0 +1,463 @@
+// The particle-filter backend (Lim 2009's estimator): particles over the walker's planar pose,
+// moved by the measured relative motion (odometry, PDR) or by a human walking model, killed
+// when a step crosses a wall of the floor plan, weighed by every observation through the
+// residual functors the graph and the EKF use, resampled (low variance) when the effective
+// sample size falls. Global localisation starts uniform over the walkable area.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <iomanip>
+#include <map>
+#include <thread>
+
+#include "accessibility.hpp"
+#include "likelihood.hpp"
+#include "motion_model.hpp"
+#include "particles.hpp"
+#include "pf_options.hpp"
+#include "wisp/error.hpp"
+#include "wisp/estimator.hpp"
+#include "wisp/floor_plan.hpp"
+#include "wisp/landmark_map.hpp"
+
+namespace wisp::pf {
+namespace {
+
+constexpr size_t kChunk = 256;  // particles drawn from one random stream
+
+uint64_t splitmix(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+Loss parse_loss(const std::string& s) {
+  return s == "none" ? Loss::kNone : s == "huber" ? Loss::kHuber : Loss::kCauchy;
+}
+
+}  // namespace
+
+class PfEstimator : public Estimator {
+ public:
+  static Schema schema() { return pf_schema(); }
+
+  explicit PfEstimator(const Config& c)
+      : o_(read_pf_options(c)), seed_(c.seed()), loss_(parse_loss(o_.loss)) {
+    radio_.d0_m = o_.d0_m;
+    radio_.min_distance_m = o_.min_distance_m;
+    radio_.ap_height_m = o_.ap_height_m;
+    load_floor_plan_of(c);
+    if (o_.init == "uniform" && !access_.bounded())
+      c.fail("init", "a uniform start needs the walkable area: set floor_plan.file or "
+                     "floor_plan.bounds, or init: origin / first_fix");
+    if (c.has("map.file")) load_map(c.get_path("map.file"));
+    if (c.has("trace_file")) trace_path_ = c.get_path("trace_file");
+    if (c.has("cloud_file")) cloud_path_ = c.get_path("cloud_file");
+    cloud_times_ = c.get_doubles("cloud_times_s");
+    std::sort(cloud_times_.begin(), cloud_times_.end());
+  }
+
+  void add(const Measurement& m) override {
+    std::visit([this](const auto& v) { on(v); }, m);
+  }
+
+  void update() override {
+    if (!pending_) return;
+    pending_ = false;
+    particles_.normalise();
+    const std::vector<double> w = particles_.weights();
+    const double ess = effective_sample_size(w);
+    const PoseSummary s = summarise(particles_, w, o_.radius_mass);
+    summary_ = s;
+    trajectory_.push_back({t_, Pose3::from_pose2(Pose2(s.mean.x(), s.mean.y(), s.mean.z()))});
+    if (std::isnan(converged_at_) && s.radius <= o_.convergence_radius_m) converged_at_ = t_;
+    if (!std::isnan(converged_at_)) radii_after_.push_back(s.radius);
+    ess_min_ = std::min(ess_min_, ess);
+    write_cloud_if_due(w);
+    const bool resample = ess < o_.resample_ess_fraction * double(particles_.size());
+    trace_.push_back({t_, s.mean, s.radius, ess, resample});
+    if (resample) resample_particles(w);
+  }
+
+  void finish() override {
+    if (!trace_path_.empty()) write_trace();
+    if (!cloud_path_.empty()) write_text(cloud_path_, cloud_csv_);
+  }
+
+  std::optional<StampedPose> latest_pose() const override {
+    if (trajectory_.empty()) return std::nullopt;
+    return trajectory_.back();
+  }
+  std::optional<Pose3> pose_at(double t) const override {
+    if (trajectory_.empty()) return std::nullopt;
+    auto it = std::lower_bound(trajectory_.begin(), trajectory_.end(), t,
+                               [](const StampedPose& p, double v) { return p.t < v; });
+    if (it == trajectory_.end()) return trajectory_.back().pose;
+    if (it != trajectory_.begin() && t - (it - 1)->t < it->t - t) --it;
+    return it->pose;
+  }
+  Trajectory trajectory() const override { return trajectory_; }
+
+  std::vector<LandmarkEstimate> landmarks() const override { return map_; }
+
+  double smallest_eigenvalue() const override {
+    if (trajectory_.empty()) return std::numeric_limits<double>::quiet_NaN();
+    const Eigen::Matrix2d c = summary_.covariance.topLeftCorner<2, 2>();
+    const double mid = 0.5 * c.trace(), half = std::hypot(0.5 * (c(0, 0) - c(1, 1)), c(0, 1));
+    return mid + half > 0 ? 1.0 / (mid + half) : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  Metrics metrics() const override {
+    std::vector<double> r = radii_after_;
+    double median_after = std::numeric_limits<double>::quiet_NaN();
+    if (!r.empty()) {
+      std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
+      median_after = r[r.size() / 2];
+    }
+    return {{"particles", double(o_.particles)},
+            {"observations", double(observations_)},
+            {"updates", double(trajectory_.size())},
+            {"resamples", double(resamples_)},
+            {"reinitialisations", double(reinitialisations_)},
+            {"killed_by_walls", double(killed_)},
+            {"rssi_unknown_ap", double(unknown_ap_)},
+            {"range_unknown_landmark", double(unknown_beacon_)},
+            {"ignored.loop_closures", double(ignored_loops_)},
+            {"ignored.relative_poses", double(ignored_motion_)},
+            {"ignored.before_first_fix", double(before_first_fix_)},
+            {"converged_at_s", converged_at_},
+            {"radius_final_m", trajectory_.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                                   : summary_.radius},
+            {"radius_median_after_convergence_m", median_after},
+            {"ess_min", trajectory_.empty() ? 0.0 : ess_min_},
+            {"map_landmarks", double(map_.size())},
+            {"floor_plan_walls", double(access_.wall_count())}};
+  }
+
+ private:
+  struct TraceRow {
+    double t;
+    Eigen::Vector3d mean;
+    double radius, ess;
+    bool resampled;
+  };
+
+  // --- configuration ---------------------------------------------------------------------
+
+  void load_floor_plan_of(const Config& c) {
+    std::vector<WallSegment> walls;
+    Eigen::Vector2d lo, hi;
+    bool have = false;
+    std::string source;
+    if (c.has("floor_plan.file")) {
+      source = c.get_path("floor_plan.file");
+      const FloorPlan plan = load_floor_plan(source, o_.wall_loss_db);
+      radio_plan_ = plan;
+      walls = plan.walls();
+      lo = plan.lo();
+      hi = plan.hi();
+      have = true;
+    }
+    if (c.has("floor_plan.bounds")) {
+      const std::vector<double> b = c.get_doubles("floor_plan.bounds");
+      if (b.size() != 4 || !(b[2] > b[0]) || !(b[3] > b[1]))
+        c.fail("floor_plan.bounds", "expected [x_min, y_min, x_max, y_max] with x_max > x_min "
+                                    "and y_max > y_min");
+      lo = {b[0], b[1]};
+      hi = {b[2], b[3]};
+      have = true;
+    }
+    if (!have) return;
+    if (!((hi - lo).prod() > 0))
+      throw ConfigError(source + ": the floor plan has no walkable area (its walls span " +
+                        std::to_string(hi.x() - lo.x()) + " m x " + std::to_string(hi.y() - lo.y()) +
+                        " m); expected walls around an area, or floor_plan.bounds");
+    access_ = Accessibility(std::move(walls), lo, hi);
+  }
+
+  void load_map(const std::string& path) {
+    map_ = read_landmark_map(path);
+    for (const LandmarkEstimate& l : map_) {
+      KnownLandmark k;
+      k.position = l.position.head<2>();
+      const bool ap = std::isfinite(l.p0_dbm) || std::isfinite(l.eta);
+      k.p0_dbm = std::isfinite(l.p0_dbm) ? l.p0_dbm : o_.p0_dbm;
+      k.eta = std::isfinite(l.eta) ? l.eta : o_.eta;
+      (ap ? aps_ : beacons_)[l.id] = k;
+    }
+  }
+
+  // --- measurements ----------------------------------------------------------------------
+
+  void on(const RelativePose& m) {
+    if (o_.motion == "human") {
+      ++ignored_motion_;
+      return;
+    }
+    if (!started_ && o_.init == "origin") start(m.t_from, nullptr);
+    motion_seen_ = true;
+    composed_.add(m);
+  }
+
+  void on(const PoseFix& f) {
+    if (!begin_observation(f.t, &f)) return;
+    const PoseFixLikelihood l(f);
+    weigh([&](size_t i) { return l(particles_.x[i], particles_.y[i], particles_.theta[i], loss_,
+                                   o_.loss_scale); });
+  }
+
+  void on(const Rssi& m) {
+    const auto it = aps_.find(m.ap_id);
+    if (it == aps_.end()) {
+      ++unknown_ap_;
+      return;
+    }
+    if (!begin_observation(m.t, nullptr)) return;
+    const RssiLikelihood l(m, it->second, radio_);
+    if (!o_.radio_walls || radio_plan_.empty()) {
+      weigh([&](size_t i) { return l(particles_.x[i], particles_.y[i], loss_, o_.loss_scale); });
+      return;
+    }
+    const Eigen::Vector2d ap = l.ap();
+    weigh([&](size_t i) {
+      const Eigen::Vector2d p(particles_.x[i], particles_.y[i]);
+      return l(p.x(), p.y(), loss_, o_.loss_scale, radio_plan_.loss_db(ap, p));
+    });
+  }
+
+  void on(const Range& m) {
+    const auto it = beacons_.find(m.landmark_id);
+    if (it == beacons_.end()) {
+      ++unknown_beacon_;
+      return;
+    }
+    if (!begin_observation(m.t, nullptr)) return;
+    const RangeLikelihood l(m, it->second);
+    weigh([&](size_t i) { return l(particles_.x[i], particles_.y[i], loss_, o_.loss_scale); });
+  }
+
+  void on(const LoopClosure&) { ++ignored_loops_; }
+
+  // Starts the filter if needed and moves the particles to t. False when the observation
+  // cannot be used yet (first_fix start before the first fix).
+  bool begin_observation(double t, const PoseFix* fix) {
+    if (!started_) {
+      if (o_.init == "first_fix" && !fix) {
+        ++before_first_fix_;
+        return false;
+      }
+      start(t, fix);
+    }
+    propagate_to(t);
+    ++observations_;
+    pending_ = true;
+    return true;
+  }
+
+  // --- the filter ------------------------------------------------------------------------
+
+  std::mt19937_64 stream(size_t chunk) const {
+    return std::mt19937_64(splitmix(splitmix(seed_ ^ splitmix(step_)) + chunk));
+  }
+
+  // Runs fn(begin, end, rng) over the particles in chunks, on o_.threads threads; the chunks
+  // and their streams do not depend on the thread count.
+  template <typename Fn>
+  void for_chunks(Fn fn) {
+    const size_t n = particles_.size(), chunks = (n + kChunk - 1) / kChunk;
+    auto run = [&](size_t first) {
+      for (size_t c = first; c < chunks; c += size_t(o_.threads)) {
+        std::mt19937_64 rng = stream(c);
+        fn(c * kChunk, std::min(n, (c + 1) * kChunk), rng);
+      }
+    };
+    if (o_.threads <= 1 || chunks <= 1) {
+      run(0);
+    } else {
+      std::vector<std::thread> pool;
+      for (int k = 1; k < o_.threads; ++k) pool.emplace_back(run, size_t(k));
+      run(0);
+      for (auto& th : pool) th.join();
+    }
+    ++step_;
+  }
+
+  template <typename LogLik>
+  void weigh(const LogLik& loglik) {
+    for_chunks([&](size_t b, size_t e, std::mt19937_64&) {
+      for (size_t i = b; i < e; ++i)
+        if (std::isfinite(particles_.log_w[i])) particles_.log_w[i] += loglik(i);
+    });
+  }
+
+  void start(double t, const PoseFix* fix) {
+    started_ = true;
+    t_ = t;
+    particles_.resize(size_t(o_.particles));
+    draw_start(fix);
+  }
+
+  void draw_start(const PoseFix* fix) {
+    const Pose2 f = fix ? fix->pose.to_pose2() : Pose2(o_.init_x_m, o_.init_y_m, o_.init_theta_rad);
+    for_chunks([&](size_t b, size_t e, std::mt19937_64& rng) {
+      std::normal_distribution<double> n(0.0, 1.0);
+      std::uniform_real_distribution<double> heading(-M_PI, M_PI);
+      for (size_t i = b; i < e; ++i) {
+        if (o_.init == "uniform") {
+          const Eigen::Vector2d p = access_.sample(rng);
+          particles_.x[i] = p.x();
+          particles_.y[i] = p.y();
+          particles_.theta[i] = heading(rng);
+        } else {
+          particles_.x[i] = f.x + o_.init_sigma_xy_m * n(rng);
+          particles_.y[i] = f.y + o_.init_sigma_xy_m * n(rng);
+          particles_.theta[i] = fix ? heading(rng) : f.theta + o_.init_sigma_theta_rad * n(rng);
+        }
+        particles_.log_w[i] = 0.0;
+      }
+    });
+  }
+
+  void propagate_to(double t) {
+    if (!(t > t_)) return;
+    const double dt = t - t_;
+    t_ = t;
+    const bool human = o_.motion == "human" || (o_.motion == "auto" && !motion_seen_);
+    if (composed_.empty() && !human) return;
+    const Eigen::Vector3d delta = composed_.delta();
+    const Eigen::Matrix3d L = composed_.cholesky(o_.motion_min_sigma_m, o_.motion_min_sigma_rad);
+    const bool relative = !composed_.empty();
+    composed_.clear();
+    std::vector<size_t> killed_in_chunk((particles_.size() + kChunk - 1) / kChunk, 0);
+    for_chunks([&](size_t b, size_t e, std::mt19937_64& rng) {
+      for (size_t i = b; i < e; ++i) {
+        if (!std::isfinite(particles_.log_w[i])) continue;
+        double &x = particles_.x[i], &y = particles_.y[i], &th = particles_.theta[i];
+        const Eigen::Vector2d from(x, y);
+        bool dead = false;
+        if (relative) {
+          sample_relative(x, y, th, delta, L, rng);
+          dead = access_.blocked(from, Eigen::Vector2d(x, y));
+        } else {
+          const int steps = std::max(1, int(std::ceil(dt / o_.human.step_s)));
+          for (int k = 0; k < steps && !dead; ++k) {
+            const Eigen::Vector2d a(x, y);
+            sample_human_step(x, y, th, dt / steps, o_.human, rng);
+            dead = access_.blocked(a, Eigen::Vector2d(x, y));
+          }
+        }
+        if (dead) {
+          particles_.log_w[i] = -INFINITY;
+          ++killed_in_chunk[b / kChunk];
+        }
+      }
+    });
+    for (size_t k : killed_in_chunk) killed_ += k;
+    if (particles_.all_dead()) {
+      // Every hypothesis walked through a wall: the motion or the map is wrong about where
+      // the walker is. Start again from the walkable area (or the last estimate's spread).
+      ++reinitialisations_;
+      draw_start(nullptr);
+      if (o_.init != "uniform" && !trajectory_.empty()) {
+        const Pose2 last = trajectory_.back().pose.to_pose2();
+        for (size_t i = 0; i < particles_.size(); ++i) {
+          particles_.x[i] += last.x;
+          particles_.y[i] += last.y;
+          particles_.theta[i] += last.theta;
+        }
+      }
+    }
+  }
+
+  void resample_particles(const std::vector<double>& w) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    double offset = 0;
+    for_chunks([&](size_t b, size_t, std::mt19937_64& rng) {
+      if (b == 0) offset = u(rng);
+    });
+    const std::vector<size_t> idx = low_variance_indices(w, offset);
+    ParticleSet next;
+    next.resize(particles_.size());
+    const double log_uniform = -std::log(double(particles_.size()));
+    for (size_t m = 0; m < idx.size(); ++m) {
+      next.x[m] = particles_.x[idx[m]];
+      next.y[m] = particles_.y[idx[m]];
+      next.theta[m] = particles_.theta[idx[m]];
+      next.log_w[m] = log_uniform;
+    }
+    particles_ = std::move(next);
+    ++resamples_;
+  }
+
+  // --- outputs ---------------------------------------------------------------------------
+
+  void write_cloud_if_due(const std::vector<double>& w) {
+    if (cloud_path_.empty()) return;
+    while (next_cloud_ < cloud_times_.size() && cloud_times_[next_cloud_] <= t_) {
+      std::ostringstream os;
+      os << std::setprecision(10);
+      for (size_t i = 0; i < particles_.size(); ++i)
+        os << t_ << ',' << particles_.x[i] << ',' << particles_.y[i] << ','
+           << particles_.theta[i] << ',' << w[i] << '\n';
+      cloud_csv_ += os.str();
+      ++next_cloud_;
+    }
+  }
+
+  void write_trace() const {
+    std::ostringstream os;
+    os << "t_s,x_m,y_m,theta_rad,radius_m,ess,resampled\n" << std::setprecision(12);
+    for (const TraceRow& r : trace_)
+      os << r.t << ',' << r.mean.x() << ',' << r.mean.y() << ',' << r.mean.z() << ','
+         << r.radius << ',' << r.ess << ',' << (r.resampled ? 1 : 0) << '\n';
+    write_text(trace_path_, os.str());
+  }
+
+  void write_text(const std::string& path, const std::string& text) const {
+    const std::string partial = path + ".partial";
+    {
+      std::ofstream out(partial);
+      if (!out) throw Error(path + ": cannot write", kExitFailure);
+      out << (path == cloud_path_ ? "t_s,x_m,y_m,theta_rad,weight\n" : "") << text;
+      if (!out) throw Error(path + ": write failed (disk full?)", kExitFailure);
+    }
+    std::filesystem::rename(partial, path);
+  }
+
+  PfOptions o_;
+  uint64_t seed_;
+  Loss loss_;
+  RadioModel radio_;
+  Accessibility access_;
+  FloorPlan radio_plan_;  ///< the same walls, with their radio losses
+  std::vector<LandmarkEstimate> map_;
+  std::map<std::string, KnownLandmark> aps_, beacons_;
+
+  ParticleSet particles_;
+  ComposedMotion composed_;
+  bool started_ = false, pending_ = false, motion_seen_ = false;
+  double t_ = 0;
+  uint64_t step_ = 0;
+  PoseSummary summary_;
+  Trajectory trajectory_;
+  std::vector<TraceRow> trace_;
+  std::vector<double> radii_after_;
+  double converged_at_ = std::numeric_limits<double>::quiet_NaN();
+  double ess_min_ = std::numeric_limits<double>::infinity();
+
+  std::string trace_path_, cloud_path_, cloud_csv_;
+  std::vector<double> cloud_times_;
+  size_t next_cloud_ = 0;
+
+  size_t observations_ = 0, resamples_ = 0, reinitialisations_ = 0, killed_ = 0,
+         unknown_ap_ = 0, unknown_beacon_ = 0, ignored_loops_ = 0, ignored_motion_ = 0,
+         before_first_fix_ = 0;
+};
+
+}  // namespace wisp::pf
+
+WISP_PLUGIN(wisp::pf::PfEstimator, wisp::PluginKind::kEstimator, "pf", "0.1.0",
+            "Particle filter (Lim 2009): motion or human model, floor-plan walls, global start")

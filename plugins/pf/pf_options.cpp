@@ -1,0 +1,125 @@
+#include "pf_options.hpp"
+
+#include "wisp/option_binding.hpp"
+
+namespace wisp::pf {
+namespace {
+
+using O = PfOptions;
+
+const OptionBinding<O>& binding() {
+  static const auto b = OptionBinding<O>()
+      .integer("particles", "", 1, 1e7, "Particles in the filter.",
+               [](O& o) -> int& { return o.particles; })
+      .integer("threads", "", 1, 256,
+               "Threads over particles; any count gives the same output (each particle's draws "
+               "come from its own stream).",
+               [](O& o) -> int& { return o.threads; })
+      .number("resample_ess_fraction", "", 0, 1,
+              "Resample (low variance) when the effective sample size falls below this "
+              "fraction of the particles.",
+              [](O& o) -> double& { return o.resample_ess_fraction; })
+      .number("radius_mass", "", 0.01, 1,
+              "Mass of the weight whose radius about the mean is reported (Lim: 0.95).",
+              [](O& o) -> double& { return o.radius_mass; })
+      .number("convergence_radius_m", "m", 0, 1e6,
+              "Converged once that radius is at most this (metric converged_at_s).",
+              [](O& o) -> double& { return o.convergence_radius_m; })
+      .choice("init", {"uniform", "origin", "first_fix"},
+              "Start: `uniform` over the floor plan's walkable area (global localisation; needs "
+              "floor_plan.file or floor_plan.bounds), `origin`, or `first_fix` (around the "
+              "first PoseFix, heading uniform).",
+              [](O& o) -> std::string& { return o.init; })
+      .number("init_x_m", "m", -1e9, 1e9, "x of an origin start.",
+              [](O& o) -> double& { return o.init_x_m; })
+      .number("init_y_m", "m", -1e9, 1e9, "y of an origin start.",
+              [](O& o) -> double& { return o.init_y_m; })
+      .number("init_theta_rad", "rad", -10, 10, "Heading of an origin start.",
+              [](O& o) -> double& { return o.init_theta_rad; })
+      .number("init_sigma_xy_m", "m", 0, 1e6, "Spread of an origin / first_fix start.",
+              [](O& o) -> double& { return o.init_sigma_xy_m; })
+      .number("init_sigma_theta_rad", "rad", 0, 10, "Heading spread of an origin start.",
+              [](O& o) -> double& { return o.init_sigma_theta_rad; })
+      .choice("motion", {"auto", "relative_pose", "human"},
+              "`auto`: the measured relative motion (odometry, PDR) once any arrives, the human "
+              "model until then; or only one of them.",
+              [](O& o) -> std::string& { return o.motion; })
+      .number("human.speed_mps", "m/s", 0, 10, "Human model: mean walking speed.",
+              [](O& o) -> double& { return o.human.speed_mps; })
+      .number("human.speed_sigma_mps", "m/s", 0, 10, "Human model: spread of the speed.",
+              [](O& o) -> double& { return o.human.speed_sigma_mps; })
+      .number("human.step_s", "s", 0.01, 100,
+              "Human model: the walk between two observations is drawn in sub-steps of at most "
+              "this long.",
+              [](O& o) -> double& { return o.human.step_s; })
+      .number("human.p_left", "", 0, 1, "Human model: probability of a left turn a sub-step.",
+              [](O& o) -> double& { return o.human.p_left; })
+      .number("human.p_right", "", 0, 1, "Human model: probability of a right turn.",
+              [](O& o) -> double& { return o.human.p_right; })
+      .number("human.p_back", "", 0, 1, "Human model: probability of turning back.",
+              [](O& o) -> double& { return o.human.p_back; })
+      .number("human.ahead_sigma_rad", "rad", 0, 10,
+              "Human model: heading change of a sub-step ahead.",
+              [](O& o) -> double& { return o.human.ahead_sigma_rad; })
+      .number("human.turn_sigma_rad", "rad", 0, 10,
+              "Human model: spread of a turn about ±90° or 180°.",
+              [](O& o) -> double& { return o.human.turn_sigma_rad; })
+      .number("motion_min_sigma_m", "m", 0, 100,
+              "Floor of the sampled position noise of a relative motion.",
+              [](O& o) -> double& { return o.motion_min_sigma_m; })
+      .number("motion_min_sigma_rad", "rad", 0, 10,
+              "Floor of the sampled heading noise of a relative motion.",
+              [](O& o) -> double& { return o.motion_min_sigma_rad; })
+      .choice("loss.kind", {"none", "huber", "cauchy"},
+              "Robust loss on each whitened residual in the log-likelihood.",
+              [](O& o) -> std::string& { return o.loss; })
+      .number("loss.scale", "sigma", 0.01, 1e6, "Scale of the robust loss.",
+              [](O& o) -> double& { return o.loss_scale; })
+      .number("path_loss.p0_dbm", "dBm", -200, 50,
+              "P(d0) of a known AP whose map entry has none.",
+              [](O& o) -> double& { return o.p0_dbm; })
+      .number("path_loss.eta", "", 0.1, 10, "η of a known AP whose map entry has none.",
+              [](O& o) -> double& { return o.eta; })
+      .number("path_loss.d0_m", "m", 1e-6, 1e3, "Reference distance of P(d0).",
+              [](O& o) -> double& { return o.d0_m; })
+      .number("path_loss.min_distance_m", "m", 0, 1e3,
+              "Distance floor of the RSSI model (as in the graph and the EKF).",
+              [](O& o) -> double& { return o.min_distance_m; })
+      .number("ap_height_m", "m", 0, 1e3, "Height of the APs above the receiver.",
+              [](O& o) -> double& { return o.ap_height_m; })
+      .flag("radio.walls",
+            "Multi-wall model: an RSSI's prediction loses the losses of the floor plan's walls "
+            "between AP and particle (Motley-Keenan, as wifi_rssi's model.floor_plan).",
+            [](O& o) -> bool& { return o.radio_walls; })
+      .number("radio.wall_loss_db", "dB", 0, 100,
+              "Loss of one crossing of a wall that the floor plan gives none.",
+              [](O& o) -> double& { return o.wall_loss_db; });
+  return b;
+}
+
+}  // namespace
+
+Schema pf_schema() {
+  Schema s = binding().schema();
+  s.optional("floor_plan.file", ValueType::kPath, "",
+             "YAML with a walls: list (a simulator world file is one): a particle whose step "
+             "crosses a wall, or leaves the walls' box, is killed; the box is where a uniform "
+             "start draws.");
+  s.optional("floor_plan.bounds", ValueType::kDoubleList, "m",
+             "[x_min, y_min, x_max, y_max] of the walkable box (default: the walls' box).");
+  s.optional("map.file", ValueType::kPath, "",
+             "Known landmarks (CSV with id/ap_id/bssid, x, y[, z, p0_dbm, eta]): APs for Rssi, "
+             "beacons for Range (wisp/landmark_map.hpp).");
+  s.optional("trace_file", ValueType::kPath, "",
+             "CSV written at the end, one line per observation time: "
+             "t_s,x_m,y_m,theta_rad,radius_m,ess,resampled.");
+  s.optional("cloud_file", ValueType::kPath, "",
+             "CSV of the particle cloud at each of cloud_times_s: t_s,x_m,y_m,theta_rad,weight.");
+  s.add("cloud_times_s", ValueType::kDoubleList, "[]", "s",
+        "Times (of the run's clock) at whose first observation the cloud is written.");
+  return s;
+}
+
+PfOptions read_pf_options(const Config& c) { return binding().read(c); }
+
+}  // namespace wisp::pf
