@@ -13,6 +13,7 @@
 #include "wisp/error.hpp"
 #include "wisp/estimator.hpp"
 #include "wisp/landmark_init.hpp"
+#include "wisp/landmark_map.hpp"
 #include "wisp/residuals/pose_fix2.hpp"
 #include "wisp/residuals/range.hpp"
 #include "wisp/residuals/rssi.hpp"
@@ -101,6 +102,9 @@ class EkfEstimator : public Estimator {
           "Known landmarks (localisation on a given map): a list of {id, position: [x, y], "
           "p0_dbm (optional, APs)}; their readings update the robot from the start, never "
           "buffered or trilaterated.");
+    s.optional("map.file", ValueType::kPath, "",
+               "Known landmarks from a CSV (id/ap_id/bssid, x, y[, p0_dbm]; wisp/landmark_map.hpp), "
+               "as map.landmarks; an entry's eta is not used (the EKF's η is global).");
     s.add("map.sigma_m", ValueType::kDouble, "0", "m",
           "Standard deviation of the known landmarks' positions: 0 holds them fixed (not in "
           "the state); > 0 puts them in the state with this prior, uncorrelated with the robot.")
@@ -267,6 +271,15 @@ class EkfEstimator : public Estimator {
       lm.p0_dbm = item.has("p0_dbm") ? item.get_double("p0_dbm") : model_.p0_dbm;
       lm.position = Eigen::Vector2d(p[0], p[1]);
       lm.fixed = true;  // until start(): then in the state when map.sigma_m > 0
+    }
+    if (!c.has("map.file")) return;
+    for (const LandmarkEstimate& k : read_landmark_map(c.get_path("map.file"))) {
+      if (landmarks_.count(k.id))
+        c.fail("map.file", "landmark '" + k.id + "' is both in map.landmarks and in the file");
+      Landmark& lm = landmarks_[k.id];
+      lm.p0_dbm = std::isfinite(k.p0_dbm) ? k.p0_dbm : model_.p0_dbm;
+      lm.position = k.position.head<2>();
+      lm.fixed = true;
     }
   }
 

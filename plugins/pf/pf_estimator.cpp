@@ -16,6 +16,7 @@
 #include "likelihood.hpp"
 #include "motion_model.hpp"
 #include "particles.hpp"
+#include "wall_loss_cache.hpp"
 #include "pf_options.hpp"
 #include "wisp/error.hpp"
 #include "wisp/estimator.hpp"
@@ -65,6 +66,7 @@ class PfEstimator : public Estimator {
   }
 
   void update() override {
+    flush_rssi();
     if (!pending_) return;
     pending_ = false;
     particles_.normalise();
@@ -157,6 +159,7 @@ class PfEstimator : public Estimator {
       const FloorPlan plan = load_floor_plan(source, o_.wall_loss_db);
       radio_plan_ = plan;
       walls = plan.walls();
+      have_radio_plan_ = true;
       lo = plan.lo();
       hi = plan.hi();
       have = true;
@@ -176,6 +179,7 @@ class PfEstimator : public Estimator {
                         std::to_string(hi.x() - lo.x()) + " m x " + std::to_string(hi.y() - lo.y()) +
                         " m); expected walls around an area, or floor_plan.bounds");
     access_ = Accessibility(std::move(walls), lo, hi);
+    if (have_radio_plan_) wall_cache_ = WallLossCache(&radio_plan_, lo, hi, o_.wall_grid_m);
   }
 
   void load_map(const std::string& path) {
@@ -186,7 +190,12 @@ class PfEstimator : public Estimator {
       const bool ap = std::isfinite(l.p0_dbm) || std::isfinite(l.eta);
       k.p0_dbm = std::isfinite(l.p0_dbm) ? l.p0_dbm : o_.p0_dbm;
       k.eta = std::isfinite(l.eta) ? l.eta : o_.eta;
-      (ap ? aps_ : beacons_)[l.id] = k;
+      if (ap) {
+        ap_index_[l.id] = ap_list_.size();
+        ap_list_.push_back(k);
+      } else {
+        beacons_[l.id] = k;
+      }
     }
   }
 
@@ -209,23 +218,34 @@ class PfEstimator : public Estimator {
                                    o_.loss_scale); });
   }
 
+  // The readings of one scan are gathered and weighed in one pass (flush_rssi).
   void on(const Rssi& m) {
-    const auto it = aps_.find(m.ap_id);
-    if (it == aps_.end()) {
+    const auto it = ap_index_.find(m.ap_id);
+    if (it == ap_index_.end()) {
       ++unknown_ap_;
       return;
     }
+    if (!pending_rssi_.empty() && m.t != t_) flush_rssi();
     if (!begin_observation(m.t, nullptr)) return;
-    const RssiLikelihood l(m, it->second, radio_);
-    if (!o_.radio_walls || radio_plan_.empty()) {
-      weigh([&](size_t i) { return l(particles_.x[i], particles_.y[i], loss_, o_.loss_scale); });
-      return;
-    }
-    const Eigen::Vector2d ap = l.ap();
+    pending_rssi_.push_back({it->second, RssiLikelihood(m, ap_list_[it->second], radio_)});
+  }
+
+  void flush_rssi() {
+    if (pending_rssi_.empty()) return;
+    const bool walls = o_.radio_walls && wall_cache_.enabled();
+    if (walls)
+      for (const PendingRssi& r : pending_rssi_)
+        for (size_t i = 0; i < particles_.size(); ++i)
+          if (std::isfinite(particles_.log_w[i]))
+            wall_cache_.fill(r.ap, ap_list_[r.ap].position, particles_.x[i], particles_.y[i]);
     weigh([&](size_t i) {
-      const Eigen::Vector2d p(particles_.x[i], particles_.y[i]);
-      return l(p.x(), p.y(), loss_, o_.loss_scale, radio_plan_.loss_db(ap, p));
+      const double x = particles_.x[i], y = particles_.y[i];
+      double sum = 0;
+      for (const PendingRssi& r : pending_rssi_)
+        sum += r.likelihood(x, y, loss_, o_.loss_scale, walls ? wall_cache_.loss(r.ap, x, y) : 0.0);
+      return sum;
     });
+    pending_rssi_.clear();
   }
 
   void on(const Range& m) {
@@ -244,6 +264,7 @@ class PfEstimator : public Estimator {
   // Starts the filter if needed and moves the particles to t. False when the observation
   // cannot be used yet (first_fix start before the first fix).
   bool begin_observation(double t, const PoseFix* fix) {
+    if (!pending_rssi_.empty() && (t != t_ || fix)) flush_rssi();
     if (!started_) {
       if (o_.init == "first_fix" && !fix) {
         ++before_first_fix_;
@@ -337,6 +358,7 @@ class PfEstimator : public Estimator {
         if (!std::isfinite(particles_.log_w[i])) continue;
         double &x = particles_.x[i], &y = particles_.y[i], &th = particles_.theta[i];
         const Eigen::Vector2d from(x, y);
+        const double from_theta = th;
         bool dead = false;
         if (relative) {
           sample_relative(x, y, th, delta, L, rng);
@@ -350,6 +372,10 @@ class PfEstimator : public Estimator {
           }
         }
         if (dead) {
+          // A dead particle stays where it last was (it never stands beyond a wall).
+          x = from.x();
+          y = from.y();
+          th = from_theta;
           particles_.log_w[i] = -INFINITY;
           ++killed_in_chunk[b / kChunk];
         }
@@ -433,8 +459,17 @@ class PfEstimator : public Estimator {
   RadioModel radio_;
   Accessibility access_;
   FloorPlan radio_plan_;  ///< the same walls, with their radio losses
+  bool have_radio_plan_ = false;
   std::vector<LandmarkEstimate> map_;
-  std::map<std::string, KnownLandmark> aps_, beacons_;
+  std::map<std::string, KnownLandmark> beacons_;
+  std::vector<KnownLandmark> ap_list_;
+  std::map<std::string, size_t> ap_index_;
+  WallLossCache wall_cache_;
+  struct PendingRssi {
+    size_t ap;
+    RssiLikelihood likelihood;
+  };
+  std::vector<PendingRssi> pending_rssi_;  ///< the readings of the scan at t_, weighed at once
 
   ParticleSet particles_;
   ComposedMotion composed_;

@@ -93,7 +93,11 @@ const OptionBinding<O>& binding() {
             [](O& o) -> bool& { return o.radio_walls; })
       .number("radio.wall_loss_db", "dB", 0, 100,
               "Loss of one crossing of a wall that the floor plan gives none.",
-              [](O& o) -> double& { return o.wall_loss_db; });
+              [](O& o) -> double& { return o.wall_loss_db; })
+      .number("radio.wall_grid_m", "m", 0.01, 100,
+              "A particle's wall loss is that of the centre of its cell of this size (computed "
+              "once per AP and cell).",
+              [](O& o) -> double& { return o.wall_grid_m; });
   return b;
 }
 

@@ -38,6 +38,7 @@ struct PfOptions {
   /// Multi-wall model: the floor plan's walls between AP and particle lower the prediction.
   bool radio_walls = true;
   double wall_loss_db = 3.0;  ///< loss of a wall whose plan gives none
+  double wall_grid_m = 0.5;   ///< cell of the cached wall losses
 };
 
 /// The bound keys; the plugin adds its optional paths (floor plan, map, trace) itself.

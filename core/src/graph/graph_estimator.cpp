@@ -19,6 +19,7 @@
 #include "graph/motion_accumulator.hpp"
 #include "graph/pose_store.hpp"
 #include "wisp/residuals/whitening.hpp"
+#include "wisp/landmark_map.hpp"
 
 namespace wisp {
 namespace {
@@ -106,6 +107,7 @@ struct GraphEstimator::Impl {
     init.path_loss = o.path_loss;
     init.min_distance_m = o.path_loss_min_distance_m;
     init.height_m = o.ap_height_m;
+    if (!o.map_file.empty()) add_known_landmarks(read_landmark_map(o.map_file));
   }
 
   GraphOptions opt;
@@ -139,6 +141,25 @@ struct GraphEstimator::Impl {
   double final_cost = kNaN;
 
   // --- parameter blocks -----------------------------------------------------------------
+
+  // Landmarks of a given map: initialised from the start and constant.
+  void add_known_landmarks(const std::vector<LandmarkEstimate>& known) {
+    for (const LandmarkEstimate& k : known) {
+      const bool ap = std::isfinite(k.p0_dbm) || std::isfinite(k.eta);
+      Landmark& lm = (ap ? aps : beacons)[k.id];
+      lm.ap = ap;
+      lm.initialised = true;
+      lm.position = {k.position.x(), k.position.y(), se3 ? k.position.z() : 0.0};
+      problem->AddParameterBlock(lm.position.data(), dim);
+      problem->SetParameterBlockConstant(lm.position.data());
+      if (ap) {
+        lm.path_loss = {std::isfinite(k.p0_dbm) ? k.p0_dbm : opt.path_loss.p0_dbm,
+                        std::isfinite(k.eta) ? k.eta : opt.path_loss.eta};
+        problem->AddParameterBlock(lm.path_loss.data(), 2);
+        problem->SetParameterBlockConstant(lm.path_loss.data());
+      }
+    }
+  }
 
   void ensure_in_problem(const PoseNode& n) {
     const std::vector<double*> b = poses.blocks(n);

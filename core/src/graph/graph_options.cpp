@@ -133,6 +133,10 @@ Schema GraphOptions::schema() {
       .range(0, kInf);
   s.add("ap_height_m", ValueType::kDouble, number(d.ap_height_m), "m",
         "se2 only: height of the APs above the receiver's plane.");
+  s.optional("map.file", ValueType::kPath, "",
+             "Known landmarks, held constant (CSV with id/ap_id/bssid, x, y[, z, p0_dbm, eta]; "
+             "wifi_rssi's aps.csv and the simulator's are such files): entries with a path loss "
+             "are APs for Rssi, the others beacons for Range.");
   s.add("threads", ValueType::kInt, "1", "", "Ceres threads. 1 (default) makes runs bit-identical.")
       .range(1, 256);
   s.add("covariance.max_dense_size", ValueType::kInt, std::to_string(d.covariance_max_dense_size),
@@ -173,6 +177,7 @@ GraphOptions GraphOptions::from_config(const Config& c) {
   o.path_loss_min_distance_m = c.get_double("path_loss.min_distance_m");
   o.ap_height_m = c.get_double("ap_height_m");
   o.threads = static_cast<int>(c.get_int("threads"));
+  if (c.has("map.file")) o.map_file = c.get_path("map.file");
   o.covariance_max_dense_size = static_cast<int>(c.get_int("covariance.max_dense_size"));
   return o;
 }

@@ -73,6 +73,10 @@ struct GraphOptions {
   /// 2-D only: the APs' height above the receiver's plane.
   double ap_height_m = 0.0;
 
+  /// Known landmarks (wisp/landmark_map.hpp), held constant: localisation on a given map. An
+  /// entry with a path loss is an AP (its P(d0), η fixed too), one without a beacon.
+  std::string map_file;
+
   /// Ceres threads (solver, covariance, evaluation). 1 keeps runs bit-identical.
   int threads = 1;
   /// DENSE_SVD covariance fallback only when the problem's tangent size is at most this.

@@ -1,0 +1,174 @@
+// The particle filter through the loader: a 1-D corridor toy with a known answer, the seed
+// reproducing the output whatever the thread count, particles never crossing a wall, a floor
+// plan without walkable area, and every particle dying.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "datasets_support.hpp"
+#include "wisp/estimator.hpp"
+
+namespace wisp::test {
+namespace {
+
+PluginHandle<Estimator> make_pf(const std::string& yaml, uint64_t seed = 1) {
+  const FoundPlugin& p = shared_loader().find("pf", PluginKind::kEstimator);
+  ConfigNode n = parse_config_string(yaml, "test.yaml");
+  p.descriptor->schema().validate(n, "estimator");
+  auto root = std::make_shared<ConfigNode>(n);
+  return shared_loader().create<Estimator>(p, Config(root, root.get(), "estimator", seed));
+}
+
+RelativePose step(double t0, double t1, double dx, double sigma = 0.05) {
+  RelativePose m;
+  m.t_from = t0;
+  m.t_to = t1;
+  m.delta = Pose3::from_pose2(Pose2(dx, 0, 0));
+  m.covariance = Matrix6d::Identity() * sigma * sigma;
+  return m;
+}
+
+// A robot driving +x along a 100 m corridor 1 m wide at 1 m/s from x = 30, ranging to
+// beacons at both ends (sigma 0.3 m) once a second.
+void drive_corridor(Estimator& pf, double seconds) {
+  for (int k = 0; k < int(seconds); ++k) {
+    const double t = k, x = 30.0 + t;
+    for (const auto& [id, bx] : {std::pair<const char*, double>{"west", 0.0}, {"east", 100.0}})
+      pf.add(Range{t, id, std::abs(x - bx), 0.3});
+    pf.update();
+    for (int j = 0; j < 10; ++j) pf.add(step(t + 0.1 * j, t + 0.1 * (j + 1), 0.1, 0.01));
+  }
+}
+
+std::string corridor_yaml(const TempDir& dir, const std::string& extra = "") {
+  const std::string map = dir.write("beacons.csv", "id,x,y\nwest,0,0\neast,100,0\n");
+  return "particles: 3000\nfloor_plan: {bounds: [0, -0.5, 100, 0.5]}\nmap: {file: " + map +
+         "}\nloss: {kind: none}\n" + extra;
+}
+
+TEST(PfToy, ACorridorOfOneDimensionLocalisesToTheKnownAnswer) {
+  TempDir dir;
+  auto pf = make_pf(corridor_yaml(dir));
+  drive_corridor(*pf, 20);
+  const auto last = pf->latest_pose();
+  ASSERT_TRUE(last);
+  // The last update is at t = 19: x = 49, facing +x.
+  EXPECT_DOUBLE_EQ(last->t, 19.0);
+  EXPECT_NEAR(last->pose.t.x(), 49.0, 0.3);
+  EXPECT_NEAR(last->pose.t.y(), 0.0, 0.3);
+  EXPECT_NEAR(last->pose.to_pose2().theta, 0.0, 0.1);
+  const auto m = pf->metrics();
+  EXPECT_LE(m.at("radius_final_m"), 1.0);
+  EXPECT_LE(m.at("converged_at_s"), 5.0);
+  EXPECT_EQ(m.at("reinitialisations"), 0);
+  EXPECT_GT(m.at("killed_by_walls"), 0);  // particles heading across the corridor leave it
+}
+
+Trajectory run_corridor(const TempDir& dir, int threads, uint64_t seed) {
+  auto pf = make_pf(corridor_yaml(dir, "threads: " + std::to_string(threads) + "\n"), seed);
+  drive_corridor(*pf, 10);
+  return pf->trajectory();
+}
+
+TEST(PfReproducible, TheSameSeedGivesTheSameOutputWhateverTheThreadCount) {
+  TempDir dir;
+  const Trajectory a = run_corridor(dir, 1, 7), b = run_corridor(dir, 1, 7),
+                   c = run_corridor(dir, 3, 7), d = run_corridor(dir, 1, 8);
+  ASSERT_EQ(a.size(), 10u);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), c.size());
+  bool differs = false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].pose.t, b[i].pose.t) << i;
+    EXPECT_EQ(a[i].pose.t, c[i].pose.t) << i;  // bit for bit, on 3 threads too
+    differs = differs || a[i].pose.t != d[i].pose.t;
+  }
+  EXPECT_TRUE(differs) << "another seed should draw other particles";
+}
+
+TEST(PfWalls, NoParticleEverCrossesAWall) {
+  TempDir dir;
+  // A 10 m x 10 m room split by a wall at x = 5 from y = 0 to y = 10.
+  const std::string plan = dir.write(
+      "plan.yaml", "walls:\n  - {points: [[0, 0], [10, 0], [10, 10], [0, 10]], closed: true}\n"
+                   "  - {points: [[5, 0], [5, 10]]}\n");
+  std::string times = "[";
+  for (int k = 0; k < 60; ++k) times += (k ? ", " : "") + std::to_string(k);
+  times += "]";
+  // All start left of the wall (2.5 m from it, 6 sigma).
+  auto pf = make_pf("particles: 2000\ninit: origin\ninit_x_m: 2.5\ninit_y_m: 5\n"
+                    "init_sigma_xy_m: 0.4\nmotion: human\nfloor_plan: {file: " + plan +
+                    "}\ncloud_file: " + dir.file("cloud.csv") + "\ncloud_times_s: " + times + "\n");
+  // Uninformative fixes, one a second: the walkers wander by the human model for a minute.
+  for (int k = 0; k < 60; ++k) {
+    PoseFix f;
+    f.t = k;
+    pf->add(f);
+    pf->update();
+  }
+  pf->finish();
+  std::ifstream in(dir.file("cloud.csv"));
+  std::string line;
+  std::getline(in, line);
+  size_t rows = 0, right = 0;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    double t, x;
+    char comma;
+    ss >> t >> comma >> x;
+    ++rows;
+    right += x > 5.0;
+  }
+  EXPECT_EQ(rows, 60u * 2000u);
+  EXPECT_EQ(right, 0u);
+  EXPECT_GT(pf->metrics().at("killed_by_walls"), 100);  // many tried
+  EXPECT_EQ(pf->metrics().at("reinitialisations"), 0);
+}
+
+TEST(PfConfig, AFloorPlanWithNoWalkableAreaIsAConfigErrorNamingTheFile) {
+  TempDir dir;
+  const std::string plan = dir.write("flat.yaml", "walls:\n  - {points: [[0, 0], [10, 0]]}\n");
+  try {
+    make_pf("floor_plan: {file: " + plan + "}\n");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(plan), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no walkable area"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PfConfig, AUniformStartWithoutAFloorPlanSaysWhatItNeeds) {
+  try {
+    make_pf("init: uniform\n");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("floor_plan.file or floor_plan.bounds"),
+              std::string::npos) << e.what();
+  }
+}
+
+TEST(PfRecovery, EveryParticleDyingIsCountedAndTheFilterStartsAgainWithoutNaN) {
+  auto pf = make_pf("particles: 500\ninit: origin\ninit_x_m: 5\ninit_y_m: 5\n"
+                    "init_sigma_xy_m: 0.1\nfloor_plan: {bounds: [0, 0, 10, 10]}\n");
+  PoseFix f;
+  f.t = 0;
+  pf->add(f);
+  pf->update();
+  // 20 m east in one step: out of the 10 m box for every particle.
+  pf->add(step(0, 1, 20.0));
+  f.t = 1;
+  pf->add(f);
+  pf->update();
+  const auto m = pf->metrics();
+  EXPECT_EQ(m.at("reinitialisations"), 1);
+  EXPECT_EQ(m.at("killed_by_walls"), 500);
+  const auto last = pf->latest_pose();
+  ASSERT_TRUE(last);
+  EXPECT_TRUE(last->pose.t.allFinite());
+  EXPECT_TRUE(std::isfinite(m.at("radius_final_m")));
+}
+
+}  // namespace
+}  // namespace wisp::test
