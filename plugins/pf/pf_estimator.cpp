@@ -3,6 +3,7 @@
 // when a step crosses a wall of the floor plan, weighed by every observation through the
 // residual functors the graph and the EKF use, resampled (low variance) when the effective
 // sample size falls. Global localisation starts uniform over the walkable area.
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -125,6 +126,7 @@ class PfEstimator : public Estimator {
             {"resamples", double(resamples_)},
             {"reinitialisations", double(reinitialisations_)},
             {"killed_by_walls", double(killed_)},
+            {"breaks", double(breaks_)},
             {"rssi_unknown_ap", double(unknown_ap_)},
             {"range_unknown_landmark", double(unknown_beacon_)},
             {"ignored.loop_closures", double(ignored_loops_)},
@@ -208,6 +210,17 @@ class PfEstimator : public Estimator {
     }
     if (!started_ && o_.init == "origin") start(m.t_from, nullptr);
     motion_seen_ = true;
+    // A motion that says the walker may be anywhere (PDR across the gap between two walks)
+    // is a break: the filter starts again at the next observation, as at its first.
+    const double sigma_xy = std::sqrt(std::max(m.covariance(0, 0), m.covariance(1, 1)));
+    if (sigma_xy > o_.break_sigma_m) {
+      composed_.clear();
+      if (started_) {
+        started_ = false;
+        ++breaks_;
+      }
+      return;
+    }
     composed_.add(m);
   }
 
@@ -266,7 +279,8 @@ class PfEstimator : public Estimator {
   bool begin_observation(double t, const PoseFix* fix) {
     if (!pending_rssi_.empty() && (t != t_ || fix)) flush_rssi();
     if (!started_) {
-      if (o_.init == "first_fix" && !fix) {
+      // A first fix must say where: a heading-only fix (pdr's) does not.
+      if (o_.init == "first_fix" && !(fix && fix->information.topLeftCorner<2, 2>().determinant() > 0)) {
         ++before_first_fix_;
         return false;
       }
@@ -323,6 +337,13 @@ class PfEstimator : public Estimator {
 
   void draw_start(const PoseFix* fix) {
     const Pose2 f = fix ? fix->pose.to_pose2() : Pose2(o_.init_x_m, o_.init_y_m, o_.init_theta_rad);
+    // A first fix spreads the start by its own covariance too (when it has one in x, y).
+    Eigen::Matrix2d spread = o_.init_sigma_xy_m * o_.init_sigma_xy_m * Eigen::Matrix2d::Identity();
+    if (fix) {
+      const Eigen::Matrix2d info = fix->information.topLeftCorner<2, 2>();
+      if (info.determinant() > 0) spread += info.inverse();
+    }
+    const Eigen::Matrix2d L = Eigen::LLT<Eigen::Matrix2d>(spread).matrixL();
     for_chunks([&](size_t b, size_t e, std::mt19937_64& rng) {
       std::normal_distribution<double> n(0.0, 1.0);
       std::uniform_real_distribution<double> heading(-M_PI, M_PI);
@@ -333,8 +354,9 @@ class PfEstimator : public Estimator {
           particles_.y[i] = p.y();
           particles_.theta[i] = heading(rng);
         } else {
-          particles_.x[i] = f.x + o_.init_sigma_xy_m * n(rng);
-          particles_.y[i] = f.y + o_.init_sigma_xy_m * n(rng);
+          const Eigen::Vector2d d = L * Eigen::Vector2d(n(rng), n(rng));
+          particles_.x[i] = f.x + d.x();
+          particles_.y[i] = f.y + d.y();
           particles_.theta[i] = fix ? heading(rng) : f.theta + o_.init_sigma_theta_rad * n(rng);
         }
         particles_.log_w[i] = 0.0;
@@ -489,7 +511,7 @@ class PfEstimator : public Estimator {
 
   size_t observations_ = 0, resamples_ = 0, reinitialisations_ = 0, killed_ = 0,
          unknown_ap_ = 0, unknown_beacon_ = 0, ignored_loops_ = 0, ignored_motion_ = 0,
-         before_first_fix_ = 0;
+         before_first_fix_ = 0, breaks_ = 0;
 };
 
 }  // namespace wisp::pf

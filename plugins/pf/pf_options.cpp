@@ -64,6 +64,11 @@ const OptionBinding<O>& binding() {
       .number("human.turn_sigma_rad", "rad", 0, 10,
               "Human model: spread of a turn about ±90° or 180°.",
               [](O& o) -> double& { return o.human.turn_sigma_rad; })
+      .number("break_sigma_m", "m", 0, 1e9,
+              "A relative motion whose position standard deviation exceeds this is a break "
+              "(the walker may be anywhere, e.g. pdr's gap between walks): the filter starts "
+              "again, as at its first observation.",
+              [](O& o) -> double& { return o.break_sigma_m; })
       .number("motion_min_sigma_m", "m", 0, 100,
               "Floor of the sampled position noise of a relative motion.",
               [](O& o) -> double& { return o.motion_min_sigma_m; })

@@ -30,6 +30,9 @@ struct PfOptions {
   /// `relative_pose` or `human` only.
   std::string motion = "auto";
   HumanMotionOptions human;
+  /// A relative motion whose position standard deviation exceeds this, m, is a break (the
+  /// walker may be anywhere: the next walk): the filter starts again at the next observation.
+  double break_sigma_m = 100.0;
   double motion_min_sigma_m = 0.01;    ///< floor of the sampled noise of a relative motion
   double motion_min_sigma_rad = 0.002;
   std::string loss = "cauchy";  ///< robust loss on every whitened residual
