@@ -170,5 +170,36 @@ TEST(PfRecovery, EveryParticleDyingIsCountedAndTheFilterStartsAgainWithoutNaN) {
   EXPECT_TRUE(std::isfinite(m.at("radius_final_m")));
 }
 
+PoseFix position_fix(double t, double x, double y, double sigma) {
+  PoseFix f;
+  f.t = t;
+  f.pose = Pose3::from_pose2(Pose2(x, y, 0));
+  f.information(0, 0) = f.information(1, 1) = 1.0 / (sigma * sigma);
+  return f;
+}
+
+TEST(PfStart, AFirstFixStartsWhereItSaysAndALooseMotionIsABreak) {
+  auto pf = make_pf("particles: 1000\ninit: first_fix\ninit_sigma_xy_m: 0.1\n");
+  // A heading-only fix says nothing of where: the filter waits for a position.
+  PoseFix heading;
+  heading.t = 0;
+  heading.information(5, 5) = 100;
+  pf->add(heading);
+  pf->update();
+  EXPECT_FALSE(pf->latest_pose());
+  pf->add(position_fix(1, 50, 20, 0.5));
+  pf->update();
+  ASSERT_TRUE(pf->latest_pose());
+  EXPECT_NEAR(pf->latest_pose()->pose.t.x(), 50, 0.2);
+  // The next walk: a motion that may have gone anywhere, then a fix 100 m away.
+  pf->add(step(1, 2, 0.0, 1000.0));
+  pf->add(position_fix(3, 150, 20, 0.5));
+  pf->update();
+  EXPECT_NEAR(pf->latest_pose()->pose.t.x(), 150, 0.2);
+  const auto m = pf->metrics();
+  EXPECT_EQ(m.at("breaks"), 1);
+  EXPECT_EQ(m.at("ignored.before_first_fix"), 1);
+}
+
 }  // namespace
 }  // namespace wisp::test
