@@ -67,7 +67,7 @@ class PdrSensor : public Sensor {
     heading_.add(t, imu);
     if (!started_) {
       if (!heading_.ready()) return;
-      start(t, out);
+      begin_walk(t, out);
     }
     pose_.z() = heading_.heading();
     if (!imu.accelerometer) return;
@@ -113,7 +113,7 @@ class PdrSensor : public Sensor {
   }
 
   // The first sample with a heading (of the run, or after a break).
-  void start(double t, SensorOutput& out) {
+  void begin_walk(double t, SensorOutput& out) {
     started_ = true;
     heading_fix_due_ = true;
     const Eigen::Vector3d before = pose_;

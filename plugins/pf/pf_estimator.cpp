@@ -208,7 +208,7 @@ class PfEstimator : public Estimator {
       ++ignored_motion_;
       return;
     }
-    if (!started_ && o_.init == "origin") start(m.t_from, nullptr);
+    if (!started_ && o_.init == "origin") start_filter(m.t_from, nullptr);
     motion_seen_ = true;
     // A motion that says the walker may be anywhere (PDR across the gap between two walks)
     // is a break: the filter starts again at the next observation, as at its first.
@@ -284,7 +284,7 @@ class PfEstimator : public Estimator {
         ++before_first_fix_;
         return false;
       }
-      start(t, fix);
+      start_filter(t, fix);
     }
     propagate_to(t);
     ++observations_;
@@ -328,7 +328,7 @@ class PfEstimator : public Estimator {
     });
   }
 
-  void start(double t, const PoseFix* fix) {
+  void start_filter(double t, const PoseFix* fix) {
     started_ = true;
     t_ = t;
     particles_.resize(size_t(o_.particles));

@@ -4,6 +4,7 @@
 // (A straight line through the plan's walls costs a test per wall; the same AP and cell recur
 // at every scan.) Filled serially before a scan is weighed, read concurrently while it is.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
