@@ -92,6 +92,30 @@ const OptionBinding<O>& binding() {
               [](O& o) -> double& { return o.min_distance_m; })
       .number("ap_height_m", "m", 0, 1e3, "Height of the APs above the receiver.",
               [](O& o) -> double& { return o.ap_height_m; })
+      .flag("slam.enabled",
+            "Survey-free WiFi SLAM: each particle learns every AP that is not in map.file from "
+            "its own path (position and P(d0), an EKF per AP and particle; η is path_loss.eta) "
+            "and is weighed by how well its map predicts each reading.",
+            [](O& o) -> bool& { return o.slam; })
+      .integer("slam.min_readings", "", 3, 1e6,
+               "Readings before a learned AP is trilaterated from the filter's mean positions "
+               "(core's initialise_landmark) and handed to every particle.",
+               [](O& o) -> int& { return o.slam_min_readings; })
+      .number("slam.min_spread_m", "m", 0, 1e4,
+              "...and their positions' spread across their main direction (from points near a "
+              "line an AP and its mirror image fit alike).",
+              [](O& o) -> double& { return o.slam_min_spread_m; })
+      .number("slam.p0_prior_dbm", "dBm", -200, 50, "Prior mean of a learned AP's P(d0).",
+              [](O& o) -> double& { return o.ap_slam.p0_prior_dbm; })
+      .number("slam.p0_prior_sigma_db", "dB", 0.01, 100, "Prior spread of a learned AP's P(d0).",
+              [](O& o) -> double& { return o.ap_slam.p0_prior_sigma_db; })
+      .number("slam.init_sigma_m", "m", 0, 1e4,
+              "Spread of a learned AP's position when handed to the particles.",
+              [](O& o) -> double& { return o.ap_slam.init_sigma_m; })
+      .number("slam.gate_sigma", "sigma", 0.1, 1e3,
+              "A reading this many predicted sigmas off a particle's AP updates nothing and "
+              "costs the particle a bounded penalty.",
+              [](O& o) -> double& { return o.ap_slam.gate_sigma; })
       .flag("radio.walls",
             "Multi-wall model: an RSSI's prediction loses the losses of the floor plan's walls "
             "between AP and particle (Motley-Keenan, as wifi_rssi's model.floor_plan).",

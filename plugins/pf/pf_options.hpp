@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "ap_beliefs.hpp"
 #include "motion_model.hpp"
 #include "wisp/config.hpp"
 
@@ -38,6 +39,13 @@ struct PfOptions {
   std::string loss = "cauchy";  ///< robust loss on every whitened residual
   double loss_scale = 3.0;      ///< in sigmas
   double p0_dbm = -40, eta = 2.0, d0_m = 1.0, min_distance_m = 1.0, ap_height_m = 0.0;
+  /// Survey-free: an AP not in map.file is learned by each particle from its own path.
+  bool slam = false;
+  int slam_min_readings = 5;  ///< readings before a learned AP is trilaterated
+  /// Their positions' spread across their main direction, m: from points near a line, an AP
+  /// and its mirror image fit alike.
+  double slam_min_spread_m = 3.0;
+  ApSlamOptions ap_slam;
   /// Multi-wall model: the floor plan's walls between AP and particle lower the prediction.
   bool radio_walls = true;
   double wall_loss_db = 3.0;  ///< loss of a wall whose plan gives none

@@ -3,8 +3,10 @@
 // plan without walkable area, and every particle dying.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "datasets_support.hpp"
@@ -199,6 +201,47 @@ TEST(PfStart, AFirstFixStartsWhereItSaysAndALooseMotionIsABreak) {
   const auto m = pf->metrics();
   EXPECT_EQ(m.at("breaks"), 1);
   EXPECT_EQ(m.at("ignored.before_first_fix"), 1);
+}
+
+TEST(PfSlam, ParticlesLearnTheApsOfALoopFromTheirOwnPaths) {
+  // A 20 m square loop driven with good odometry from a known start; four APs, never given,
+  // heard at the log-distance model (P(d0) -40 dBm, η 2.2) with 2 dB noise.
+  auto pf = make_pf("particles: 500\ninit: origin\ninit_sigma_xy_m: 0.01\n"
+                    "init_sigma_theta_rad: 0.001\nslam: {enabled: true, p0_prior_dbm: -40, "
+                    "p0_prior_sigma_db: 2}\npath_loss: {eta: 2.2}\nloss: {kind: none}\n");
+  const std::vector<std::pair<std::string, Eigen::Vector2d>> aps = {
+      {"a", {5, 25}}, {"b", {25, 5}}, {"c", {-5, 10}}, {"d", {12, -6}}};
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0, 2.0);
+  Pose2 truth;
+  double t = 0;
+  for (int lap = 0; lap < 3; ++lap)
+    for (int side = 0; side < 4; ++side)
+      for (int k = 0; k < 20; ++k) {
+        // One metre ahead, turning left at each corner.
+        RelativePose m = step(t, t + 1, 1.0, 0.02);
+        if (k == 19) m.delta = Pose3::from_pose2(Pose2(1.0, 0, M_PI / 2));
+        m.covariance(5, 5) = 1e-4;
+        pf->add(m);
+        truth = truth.compose(m.delta.to_pose2());
+        t += 1;
+        for (const auto& [id, p] : aps) {
+          const double d = std::sqrt((p - Eigen::Vector2d(truth.x, truth.y)).squaredNorm() + 1.0);
+          pf->add(Rssi{t, id, -40.0 - 22.0 * std::log10(d) + noise(rng), 2.0});
+        }
+        pf->update();
+      }
+  const auto learned = pf->landmarks();
+  ASSERT_EQ(learned.size(), 4u);
+  for (const auto& l : learned) {
+    const auto it = std::find_if(aps.begin(), aps.end(), [&](const auto& a) { return a.first == l.id; });
+    ASSERT_NE(it, aps.end());
+    EXPECT_LT((l.position.head<2>() - it->second).norm(), 3.0) << l.id;
+  }
+  EXPECT_EQ(pf->metrics().at("learned_aps"), 4);
+  const auto last = pf->latest_pose();
+  ASSERT_TRUE(last);
+  EXPECT_LT((last->pose.t.head<2>() - Eigen::Vector2d(truth.x, truth.y)).norm(), 1.0);
 }
 
 }  // namespace
