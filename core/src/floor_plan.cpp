@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 
+#include "geojson_floor_plan.hpp"
 #include "wisp/error.hpp"
 
 namespace wisp {
@@ -76,6 +78,10 @@ std::vector<Eigen::Vector2d> points_of(const Config& c, const std::string& key) 
 }
 
 FloorPlan load_floor_plan(const std::string& path, double default_loss_db) {
+  const std::filesystem::path p(path);
+  if (p.extension() == ".json" || p.extension() == ".geojson")
+    return load_geojson_floor_plan(path, (p.parent_path() / "floor_info.json").string(),
+                                   default_loss_db);
   ConfigNode tree = load_config_file(path);
   if (!tree.is_map()) throw ConfigError(tree.location.str() + ": " + path + ": expected a map with walls:");
   auto root = std::make_shared<const ConfigNode>(std::move(tree));

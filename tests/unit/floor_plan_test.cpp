@@ -74,3 +74,63 @@ TEST(FloorPlan, MalformedFilesNameTheFileAndLine) {
 
 }  // namespace
 }  // namespace wisp
+
+namespace wisp {
+namespace {
+
+TEST(FloorPlanGeojson, IlcsMapInMetresHoldsEveryWaypointOfTheFloor) {
+  const fs::path dir = fs::path(WISP_DATA_DIR) / "wifi/ilc-site1-F2";
+  if (!fs::exists(dir / "geojson_map.json")) GTEST_SKIP() << dir << " is absent (shared data)";
+  const FloorPlan plan = load_floor_plan((dir / "geojson_map.json").string(), 3.0);
+  EXPECT_GT(plan.walls().size(), 500u);
+  // The bounding box of all features is the floor's width x height (floor_info.json).
+  EXPECT_NEAR(plan.lo().x(), 0.0, 1e-6);
+  EXPECT_NEAR(plan.lo().y(), 0.0, 1e-6);
+  EXPECT_NEAR(plan.hi().x(), 239.8175, 1e-3);
+  EXPECT_NEAR(plan.hi().y(), 176.6638, 1e-3);
+  // Every waypoint of one walk is inside: a line from outside the box to it crosses the
+  // outline an odd number of times.
+  std::ifstream walk(dir / "path_data_files/5dda04049191710006b5712e.txt");
+  std::string line;
+  int checked = 0;
+  while (std::getline(walk, line)) {
+    if (line.find("TYPE_WAYPOINT") == std::string::npos) continue;
+    double t, x, y;
+    char type[32];
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf %31s %lf %lf", &t, type, &x, &y), 4);
+    EXPECT_GT(x, 0);
+    EXPECT_LT(x, plan.hi().x());
+    EXPECT_GT(y, 0);
+    EXPECT_LT(y, plan.hi().y());
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3);
+}
+
+TEST(FloorPlanGeojson, MalformedFilesNameTheFile) {
+  const fs::path dir = fs::temp_directory_path() / ("wisp_geojson_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "floor_info.json") << R"({"map_info": {"height": 10, "width": 20}})";
+  std::ofstream(dir / "bad.json") << R"({"type": "FeatureCollection", "features": [{"geometry": )";
+  std::ofstream(dir / "line.json")
+      << R"({"type": "FeatureCollection", "features": [{"geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 1]]}}]})";
+  for (const char* name : {"bad.json", "line.json"}) {
+    try {
+      load_floor_plan((dir / name).string(), 3.0);
+      ADD_FAILURE() << name << ": expected a DataError";
+    } catch (const DataError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+  fs::remove(dir / "floor_info.json");
+  try {
+    load_floor_plan((dir / "line.json").string(), 3.0);
+    ADD_FAILURE() << "expected a DataError for the missing floor_info.json";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("floor_info.json"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace wisp

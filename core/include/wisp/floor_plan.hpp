@@ -47,7 +47,10 @@ std::vector<Eigen::Vector2d> points_of(const Config& c, const std::string& key);
 /// Reads the `walls:` list of a YAML file (the simulator's world files are such files; other
 /// keys are ignored): each item {points: [[x, y], ...], closed: bool, loss_db: dB}. Walls
 /// without a loss_db (or with a negative one) get `default_loss_db`. Throws ConfigError with
-/// file:line on a missing or malformed file or item.
+/// file:line on a missing or malformed file or item. A `.json`/`.geojson` file is read as
+/// ILC's geojson_map.json instead: every polygon ring (outline, shops, voids) becomes walls,
+/// longitude/latitude mapped from their bounding box onto the width x height of the
+/// floor_info.json beside it (DataError naming the file on a malformed one).
 FloorPlan load_floor_plan(const std::string& path, double default_loss_db);
 
 }  // namespace wisp
