@@ -450,7 +450,9 @@ class WifiRssiSensor : public Sensor {
         nn_.push_back({t, radio_.entries()[nb.front().first].position});
         wknn = radio_.weighted_mean(nb);
         wknn_.push_back({t, *wknn});
-        if (wknn_fix_) emit_wknn_fix(t, *wknn, radio_.weighted_covariance(nb, *wknn), out);
+        const Eigen::Matrix2d wknn_cov = wknn_covariance(radio_.weighted_covariance(nb, *wknn));
+        row.wknn_cov = wknn_cov;
+        if (wknn_fix_) emit_wknn_fix(t, *wknn, wknn_cov, out);
         if (!estimates_file_.empty()) {
           std::ostringstream times, weights;
           times.precision(17);
@@ -484,6 +486,7 @@ class WifiRssiSensor : public Sensor {
     }
     ++fixes_;
     row.fix = r.position;
+    if (r.information.determinant() > 0) row.fix_cov = (info_scale_ * r.information).inverse();
     tracked_.push_back({t, r.position});
     if (wknn) hybrid_.push_back({t, 0.5 * (r.position + *wknn)});
     if (model_fix_) {
@@ -501,9 +504,13 @@ class WifiRssiSensor : public Sensor {
     for (const auto& s : strong) out.measurements.push_back(Rssi{t, s.ap, s.rssi_dbm, sigma_db_});
   }
 
-  void emit_wknn_fix(double t, const Eigen::Vector2d& p, const Eigen::Matrix2d& spread,
+  // The WKNN fix's covariance: its neighbours' spread plus the floor in quadrature.
+  Eigen::Matrix2d wknn_covariance(const Eigen::Matrix2d& spread) const {
+    return spread + wknn_floor_m_ * wknn_floor_m_ * Eigen::Matrix2d::Identity();
+  }
+
+  void emit_wknn_fix(double t, const Eigen::Vector2d& p, const Eigen::Matrix2d& cov,
                      SensorOutput& out) const {
-    const Eigen::Matrix2d cov = spread + wknn_floor_m_ * wknn_floor_m_ * Eigen::Matrix2d::Identity();
     if (!(cov.determinant() > 0)) return;
     PoseFix fix;
     fix.t = t;
@@ -532,6 +539,11 @@ class WifiRssiSensor : public Sensor {
     } catch (const DataError&) {
       // Too few poses matched in time: fixes stay in the estimator's frame.
     }
+  }
+
+  Eigen::Matrix2d score_rotation() const {
+    return score_aligned_ ? Eigen::Matrix2d(score_frame_.rotation.topLeftCorner<2, 2>())
+                          : Eigen::Matrix2d::Identity();
   }
 
   Eigen::Vector2d in_truth_frame(const Eigen::Vector2d& p) const {
@@ -563,7 +575,8 @@ class WifiRssiSensor : public Sensor {
     if (!f) throw DataError("wifi_rssi: cannot write " + estimates_file_);
     f.precision(17);
     f << "t_s,fix_x_m,fix_y_m,nn_x_m,nn_y_m,wknn_x_m,wknn_y_m,neighbour_t_s,neighbour_weight,"
-         "truth_x_m,truth_y_m\n";
+         "truth_x_m,truth_y_m,fix_cov_xx_m2,fix_cov_xy_m2,fix_cov_yy_m2,wknn_cov_xx_m2,"
+         "wknn_cov_xy_m2,wknn_cov_yy_m2\n";
     auto xy = [&f](const std::optional<Eigen::Vector2d>& p) {
       if (p) f << p->x() << ',' << p->y();
       else f << ',';
@@ -581,6 +594,14 @@ class WifiRssiSensor : public Sensor {
       xy(scored(r.wknn));
       f << ',' << r.neighbour_t << ',' << r.neighbour_w << ',';
       xy(truth_at(r.t));
+      for (const auto& c : {r.fix_cov, r.wknn_cov}) {
+        // In the truth's frame, as the positions (rotated by the score alignment).
+        const std::optional<Eigen::Matrix2d> m =
+            c ? std::optional<Eigen::Matrix2d>(score_rotation() * *c * score_rotation().transpose())
+              : std::nullopt;
+        if (m) f << ',' << (*m)(0, 0) << ',' << (*m)(0, 1) << ',' << (*m)(1, 1);
+        else f << ",,,";
+      }
       f << '\n';
     }
     if (!f) throw DataError("wifi_rssi: cannot write " + estimates_file_);
@@ -619,6 +640,7 @@ class WifiRssiSensor : public Sensor {
     double t = 0;
     std::optional<Eigen::Vector2d> fix, nn, wknn;
     std::string neighbour_t, neighbour_w;
+    std::optional<Eigen::Matrix2d> fix_cov, wknn_cov;  ///< as handed to the estimator
   };
   std::vector<EstimateRow> estimate_rows_;
   double survey_max_dt_ = 0, drift_ = 0, white_ = 0, reset_gap_ = 0, beta_ = -60;
