@@ -22,8 +22,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libssl-dev libpng-dev libzstd-dev libjpeg-dev zlib1g-dev
   clang libclang-rt-14-dev
-  # python3 runs the bench/ scripts; numpy and scipy are for wifi_crb.py and wifi_herolab_models.py
-  python3 python3-numpy python3-scipy
+  # python3 runs the bench/ scripts; numpy and scipy are for wifi_crb.py and
+  # wifi_herolab_models.py, matplotlib and yaml for pf_plots.py
+  python3 python3-numpy python3-scipy python3-matplotlib python3-yaml
 )
 if [ "$WITH_ROS" = ON ]; then
   # rosbag's headers include Debian's pluginlib, which reaches class_loader, rcpputils,
