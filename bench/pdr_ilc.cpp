@@ -5,7 +5,9 @@
 // plain baseline (fixed stride, raw rotation-vector yaw). Then the plugin's time per IMU
 // sample (Google Benchmark; ratio to the source's own time per sample, measured alike).
 //   ./build/bench/bench_pdr_ilc [--floor DIR] [--set key=value ...] [--json FILE]
-//                               [--table-only] [--plot FILE.svg] [benchmark flags]
+//                               [--table-only] [--plot FILE.svg] [--per-walk]
+//                               [benchmark flags]
+// --per-walk lists every walk (pdr defaults): waypoints, SE(2)-aligned ATE, Sim(2) scale.
 // --plot draws the walk of median error (pdr defaults): the SE(2)-aligned PDR path over the
 // waypoints.
 // --json writes the table as {"<variant>": {"walks_scored": N, "walks_eligible": N,
@@ -151,6 +153,7 @@ Keys g_sets;  // --set key=value, over every variant
 std::vector<std::vector<Sample>> g_walks;
 
 std::string g_plot;  // --plot FILE
+bool g_per_walk = false;
 
 // The SE(2)-aligned PDR path of one walk over its waypoints.
 void plot_walk(const WalkResult& w, size_t index, const std::string& path) {
@@ -180,6 +183,7 @@ void plot_walk(const WalkResult& w, size_t index, const std::string& path) {
 
 nlohmann::json print_table() {
   nlohmann::json json;
+  std::string per_walk;
   const std::vector<Variant> variants = {
       {"baseline: fixed 0.7 m stride, raw rotation-vector yaw",
        {{"stride.model", "fixed"}, {"heading.gyro_time_constant_s", "0"}}},
@@ -203,6 +207,10 @@ nlohmann::json print_table() {
       ate.push_back(r.ate);
       scale.push_back(r.scale);
       by_error.emplace_back(r.ate, i);
+      if (g_per_walk && &v == &variants.back())
+        per_walk += "| " + std::to_string(i) + " | " + std::to_string(r.waypoints) + " | " +
+                    std::to_string(r.ate).substr(0, 5) + " | " + std::to_string(r.scale).substr(0, 5) +
+                    " |\n";
     }
     if (!g_plot.empty() && &v == &variants.back() && !by_error.empty()) {
       std::sort(by_error.begin(), by_error.end());
@@ -224,6 +232,9 @@ nlohmann::json print_table() {
   }
   std::printf("\n(walks with >= 3 waypoints are scored; the scale is what a free-scale fit "
               "would multiply the PDR path by)\n\n");
+  if (g_per_walk)
+    std::printf("| walk | waypoints | SE(2)-aligned ATE [m] | Sim(2) scale |\n|---|---|---|---|\n%s\n",
+                per_walk.c_str());
   return json;
 }
 
@@ -281,6 +292,8 @@ int main(int argc, char** argv) {
       json_path = argv[++i];
     } else if (a == "--plot" && i + 1 < argc) {
       g_plot = argv[++i];
+    } else if (a == "--per-walk") {
+      g_per_walk = true;
     } else if (a == "--table-only") {
       table_only = true;
     } else if (a == "--floor" && i + 1 < argc) {
