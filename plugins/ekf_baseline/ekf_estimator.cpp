@@ -163,11 +163,7 @@ class EkfEstimator : public Estimator {
   std::optional<Pose3> pose_at(double t) const override {
     if (trajectory_.empty()) return latest_pose() ? std::optional<Pose3>(latest_pose()->pose)
                                                   : std::nullopt;
-    auto it = std::lower_bound(trajectory_.begin(), trajectory_.end(), t,
-                               [](const StampedPose& p, double v) { return p.t < v; });
-    if (it == trajectory_.end()) return trajectory_.back().pose;
-    if (it != trajectory_.begin() && t - (it - 1)->t < it->t - t) --it;
-    return it->pose;
+    return nearest_in_time(trajectory_, t)->pose;
   }
 
   Trajectory trajectory() const override { return trajectory_; }

@@ -101,12 +101,8 @@ class PfEstimator : public Estimator {
     return trajectory_.back();
   }
   std::optional<Pose3> pose_at(double t) const override {
-    if (trajectory_.empty()) return std::nullopt;
-    auto it = std::lower_bound(trajectory_.begin(), trajectory_.end(), t,
-                               [](const StampedPose& p, double v) { return p.t < v; });
-    if (it == trajectory_.end()) return trajectory_.back().pose;
-    if (it != trajectory_.begin() && t - (it - 1)->t < it->t - t) --it;
-    return it->pose;
+    const StampedPose* p = nearest_in_time(trajectory_, t);
+    return p ? std::optional<Pose3>(p->pose) : std::nullopt;
   }
   Trajectory trajectory() const override { return trajectory_; }
 

@@ -1,5 +1,6 @@
 #pragma once
 // What estimators answer: poses over time and landmark (access point) estimates.
+#include <algorithm>
 #include <limits>
 #include <string>
 #include <vector>
@@ -13,6 +14,17 @@ struct StampedPose {
   Pose3 pose;
 };
 using Trajectory = std::vector<StampedPose>;
+
+/// The pose of a time-ordered trajectory nearest in time to t (the later one on a tie),
+/// nullptr when it is empty.
+inline const StampedPose* nearest_in_time(const Trajectory& trajectory, double t) {
+  if (trajectory.empty()) return nullptr;
+  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t,
+                             [](const StampedPose& p, double v) { return p.t < v; });
+  if (it == trajectory.end()) return &trajectory.back();
+  if (it != trajectory.begin() && t - (it - 1)->t < it->t - t) --it;
+  return &*it;
+}
 
 /// A landmark: an access point (with its path-loss parameters) or a range beacon.
 struct LandmarkEstimate {
