@@ -4,7 +4,8 @@ config/wifi_ilc.yaml's model, `--set sources.0.path=...`): the error of NN, WKNN
 model's fix (RMSE, mean, median, p90, max) and, for the two fixes that carry a covariance
 (the model's (J^T J)^-1, WKNN's neighbour spread plus its floor), the fraction of errors inside
 their 95 % ellipse (squared Mahalanobis distance <= 5.991) and the median of that distance
-(2 for a right covariance).
+(1.39 for a right covariance), also with `tracking.calibrate` (the inflation estimated by
+cross-validation over the mapping walks).
 
     /usr/bin/python3 bench/wifi_fix_covariance.py [--wisp build/wisp] [--floor DIR]...
 """
@@ -21,12 +22,13 @@ FLOORS = ["../shared/data/wifi/ilc-site2-F4/path_data_files",
 CHI2_95 = 5.991
 
 
-def rows_of(wisp, floor, tmp):
+def rows_of(wisp, floor, tmp, calibrate):
     est = os.path.join(tmp, "estimates.csv")
     cmd = [wisp, "run", "config/wifi_ilc.yaml", "--quiet", "--output", os.path.join(tmp, "out"),
            "--set", "outputs.plots=false", "--set", f"sources.0.path={floor}",
            "--set", "sources.0.test_walks=[]", "--set", "sources.0.test_every=5",
-           "--set", f"sensors.0.estimates_file={est}"]
+           "--set", f"sensors.0.estimates_file={est}",
+           "--set", f"sensors.0.tracking.calibrate={'true' if calibrate else 'false'}"]
     r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"failed ({r.returncode}): {' '.join(cmd)}\n{r.stdout}{r.stderr}")
@@ -71,18 +73,21 @@ def main():
     ap.add_argument("--floor", action="append", help="ILC path_data_files folder (repeatable)")
     a = ap.parse_args()
     print("| floor | estimator | scans | RMSE [m] | mean [m] | median [m] | p90 [m] | max [m] "
-          "| inside 95 % ellipse | median d² (2 if right) |")
+          "| inside 95 % ellipse | median d² (1.39 if right) |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for floor in a.floor or FLOORS:
         if not os.path.isdir(os.path.join(ROOT, floor)):
             print(f"| {floor} | absent: skipped | | | | | | | | |")
             continue
-        with tempfile.TemporaryDirectory() as tmp:
-            rows = rows_of(a.wisp, floor, tmp)
         name = os.path.basename(os.path.dirname(os.path.normpath(floor)))
-        for label, key, cov in (("NN", "nn", None), ("WKNN", "wknn", "wknn"),
-                                ("model fix", "fix", "fix")):
-            n, rmse, mean, med, p90, mx, inside, d2 = summary(rows, key, cov)
+        with tempfile.TemporaryDirectory() as tmp:
+            rows = rows_of(a.wisp, floor, tmp, False)
+            calibrated = rows_of(a.wisp, floor, tmp, True)
+        for label, key, cov, rr in (("NN", "nn", None, rows), ("WKNN", "wknn", "wknn", rows),
+                                    ("model fix", "fix", "fix", rows),
+                                    ("WKNN, calibrated", "wknn", "wknn", calibrated),
+                                    ("model fix, calibrated", "fix", "fix", calibrated)):
+            n, rmse, mean, med, p90, mx, inside, d2 = summary(rr, key, cov)
             ins = "-" if math.isnan(inside) else f"{100 * inside:.0f} %"
             d2s = "-" if math.isnan(d2) else f"{d2:.1f}"
             print(f"| {name} | {label} | {n} | {rmse:.2f} | {mean:.2f} | {med:.2f} | {p90:.2f} "

@@ -43,7 +43,9 @@ sensors:
     # Two fixes a scan, each with its own covariance: the AP model's (LM, JᵀJ) and the
     # fingerprints' (WKNN, its neighbours' spread). Where walks are dense the fingerprints
     # are better, where they are sparse (site2 F4) the model is; the estimator weighs them.
-    tracking: {fix: both}
+    # How far to trust them is measured on the survey (two-fold cross-validation over the
+    # mapping walks) and their covariances inflated by it (sensors.wifi_rssi.tracking.*).
+    tracking: {fix: both, calibrate: true}
 
 estimator:
   type: graph

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "ap_mapper.hpp"
+#include "fix_calibration.hpp"
 #include "error_stats.hpp"
 #include "map_io.hpp"
 #include "radio_map.hpp"
@@ -144,6 +145,12 @@ class WifiRssiSensor : public Sensor {
           "AP map, information JᵀJ), the `wknn` fingerprint estimate (covariance: the weighted "
           "spread of its neighbours' positions plus tracking.wknn_sigma_floor_m), or `both`.")
         .one_of({"model", "wknn", "both"});
+    s.add("tracking.calibrate", ValueType::kBool, "false", "",
+          "Estimate from the survey how far the fixes' covariances can be trusted (two-fold "
+          "cross-validation over the mapping walks: each fold located against the other's AP "
+          "map and fingerprints) and inflate the model's and the WKNN fix's covariance by the "
+          "median squared Mahalanobis distance over its value for a right covariance "
+          "(metrics tracking.covariance_inflation.*); pose_source groundtruth only.");
     s.add("tracking.wknn_sigma_floor_m", ValueType::kDouble, "1", "m",
           "Added in quadrature to the WKNN fix's spread: its neighbours may all sit in one "
           "spot, the walker never exactly there.")
@@ -198,6 +205,10 @@ class WifiRssiSensor : public Sensor {
         tracker_(tracker_options(c, model)),
         radio_(radio_options(c)),
         rng_(c.seed()) {
+    calibrate_ = c.get_bool("tracking.calibrate");
+    mapper_opts_ = mapper_options(c, model);
+    tracker_opts_ = tracker_options(c, model);
+    radio_opts_ = radio_options(c);
     from_estimator_ = c.get_string("pose_source") == "estimator";
     survey_stream_ = c.get_string("survey_stream");
     truth_stream_ = c.get_string("truth_stream");
@@ -284,7 +295,10 @@ class WifiRssiSensor : public Sensor {
       mapping_pose = survey_->p;
     } else {
       // Leaving a mapping walk: the tracked walk gets the fully solved map.
-      if (map_stale_) mapper_.update(/*force=*/true);
+      if (map_stale_) {
+        mapper_.update(/*force=*/true);
+        if (calibrate_) calibrate();
+      }
       map_stale_ = false;
       track(s.t, usable, strong, out);
     }
@@ -310,6 +324,12 @@ class WifiRssiSensor : public Sensor {
     m["loaded_aps"] = static_cast<double>(loaded_aps_);
     m["loaded_fingerprints"] = static_cast<double>(loaded_fingerprints_);
     m["fixes"] = static_cast<double>(fixes_);
+    if (calibrate_) {
+      m["tracking.covariance_inflation.model"] = inflation_.model;
+      m["tracking.covariance_inflation.wknn"] = inflation_.wknn;
+      m["tracking.calibration_fixes.model"] = static_cast<double>(inflation_.model_fixes);
+      m["tracking.calibration_fixes.wknn"] = static_cast<double>(inflation_.wknn_fixes);
+    }
     m["no_fix.too_few_aps"] = static_cast<double>(too_few_);
     m["no_fix.degenerate"] = static_cast<double>(degenerate_);
     m["filtered.below_threshold"] = static_cast<double>(below_threshold_);
@@ -426,7 +446,18 @@ class WifiRssiSensor : public Sensor {
       wifi::Fingerprint fp{t, pose, wifi::above(usable, fp_threshold_)};
       if (!fp.readings.empty()) radio_.add(std::move(fp));
     }
+    if (calibrate_)
+      calibration_scans_.push_back({t, pose, strong, wifi::above(usable, fp_threshold_)});
     if (mapping_scans_ % update_every_ == 0) mapper_.update();
+  }
+
+  void calibrate() {
+    wifi::FixCalibrationOptions o;
+    o.walk_gap_s = reset_gap_;
+    o.wknn_floor_m = wknn_floor_m_;
+    o.min_eigenvalue = min_eig_;
+    inflation_ = wifi::calibrate_fix_covariances(calibration_scans_, o, mapper_opts_,
+                                                 tracker_opts_, radio_opts_);
   }
 
   void track(double t, const std::vector<wifi::UsableReading>& usable,
@@ -486,14 +517,15 @@ class WifiRssiSensor : public Sensor {
     }
     ++fixes_;
     row.fix = r.position;
-    if (r.information.determinant() > 0) row.fix_cov = (info_scale_ * r.information).inverse();
+    const Eigen::Matrix2d information = info_scale_ / inflation_.model * r.information;
+    if (information.determinant() > 0) row.fix_cov = information.inverse();
     tracked_.push_back({t, r.position});
     if (wknn) hybrid_.push_back({t, 0.5 * (r.position + *wknn)});
     if (model_fix_) {
       PoseFix fix;
       fix.t = t;
       fix.pose.t = Eigen::Vector3d(r.position.x(), r.position.y(), 0.0);
-      fix.information.topLeftCorner<2, 2>() = info_scale_ * r.information;
+      fix.information.topLeftCorner<2, 2>() = information;
       out.measurements.push_back(fix);
     }
     if (emit_rssi_ && !rssi_now) emit_readings(t, strong, out);
@@ -506,7 +538,7 @@ class WifiRssiSensor : public Sensor {
 
   // The WKNN fix's covariance: its neighbours' spread plus the floor in quadrature.
   Eigen::Matrix2d wknn_covariance(const Eigen::Matrix2d& spread) const {
-    return spread + wknn_floor_m_ * wknn_floor_m_ * Eigen::Matrix2d::Identity();
+    return inflation_.wknn * (spread + wknn_floor_m_ * wknn_floor_m_ * Eigen::Matrix2d::Identity());
   }
 
   void emit_wknn_fix(double t, const Eigen::Vector2d& p, const Eigen::Matrix2d& cov,
@@ -632,7 +664,12 @@ class WifiRssiSensor : public Sensor {
   std::mt19937_64 rng_;
 
   bool from_estimator_ = false, strict_ = false, wknn_start_ = false, emit_rssi_ = false;
-  bool model_fix_ = true, wknn_fix_ = false, rssi_every_scan_ = false;
+  bool model_fix_ = true, wknn_fix_ = false, rssi_every_scan_ = false, calibrate_ = false;
+  wifi::ApMapperOptions mapper_opts_;
+  wifi::TrackerOptions tracker_opts_;
+  wifi::RadioMapOptions radio_opts_;
+  std::vector<wifi::CalibrationScan> calibration_scans_;
+  wifi::FixInflation inflation_;
   double wknn_floor_m_ = 1;
   bool fingerprints_ = true, map_stale_ = false;
   std::string survey_stream_, truth_stream_, save_dir_, estimates_file_;

@@ -54,14 +54,14 @@ TEST(WifiPdrIlcE2E, PdrAndWifiInTheGraphBeatWknnByAThirdOnHeldOutWalks) {
   EXPECT_EQ(m.at("matched_poses").get<double>(), w.at("baselines.wknn_count").get<double>());
   EXPECT_EQ(pdr.at("breaks").get<double>(), 20);  // 21 held-out walks end to end
   EXPECT_GT(pdr.at("steps").get<double>(), 900);
-  // The bar: mean and median <= 0.7x WKNN's on the same scans. Measured: 4.29 / 3.24 m
-  // against WKNN's 7.09 / 5.05 m (0.61x / 0.64x).
+  // The bar: mean and median <= 0.7x WKNN's on the same scans. Measured: 4.06 / 3.06 m
+  // against WKNN's 7.09 / 5.05 m (0.57x / 0.61x).
   const double mean = m.at("ate_mean_m").get<double>(), median = m.at("ate_median_m").get<double>();
   EXPECT_LE(mean, 0.7 * w.at("baselines.wknn_mean_m").get<double>());
   EXPECT_LE(median, 0.7 * w.at("baselines.wknn_median_m").get<double>());
 }
 
-TEST(WifiPdrIlcE2E, TheEkfRunsTheSameConfigAndBeatsWknn) {
+TEST(WifiPdrIlcE2E, TheEkfRunsTheSameConfigAndBeatsWknnByAQuarter) {
   if (!have_floor()) GTEST_SKIP() << "no " << WISP_DATA_DIR << "/" << kFloor << " (shared data)";
   TempDir out;
   const CliResult r = run_wisp(
@@ -70,9 +70,11 @@ TEST(WifiPdrIlcE2E, TheEkfRunsTheSameConfigAndBeatsWknn) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto m = nlohmann::json::parse(read_file(out.file("metrics.json")));
   const auto& w = m.at("sensors").at("wifi_rssi");
-  // Measured: 5.17 / 3.77 m (0.73x / 0.75x WKNN): a filter, where the graph smooths.
-  EXPECT_LE(m.at("ate_mean_m").get<double>(), 0.8 * w.at("baselines.wknn_mean_m").get<double>());
-  EXPECT_LE(m.at("ate_median_m").get<double>(), 0.8 * w.at("baselines.wknn_median_m").get<double>());
+  // Measured: 4.86 / 3.43 m (0.69x / 0.68x WKNN): a filter, where the graph smooths.
+  EXPECT_LE(m.at("ate_mean_m").get<double>(), 0.75 * w.at("baselines.wknn_mean_m").get<double>());
+  EXPECT_LE(m.at("ate_median_m").get<double>(), 0.75 * w.at("baselines.wknn_median_m").get<double>());
+  // The fixes' covariances were inflated by what the survey measured of them.
+  EXPECT_GT(w.at("tracking.covariance_inflation.model").get<double>(), 2.0);
 }
 
 }  // namespace

@@ -459,3 +459,51 @@ TEST_F(WifiRssiTest, EstimatorPosesAndRawRssiOutput) {
 
 }  // namespace
 }  // namespace wisp
+
+namespace wisp {
+namespace {
+
+// The lawnmower survey as separate walks (one lane each, a gap between lanes), then held-out
+// points; returns the sensor's metrics.
+class WifiRssiCalibrationTest : public WifiRssiTest {
+ protected:
+  Metrics survey_in_walks(const std::string& yaml) {
+    auto s = make(yaml);
+    World w(11);
+    double t = 0;
+    for (int lane = 0; lane <= 15; ++lane) {
+      t += 30.0;  // a new walk
+      for (int i = 0; i <= 40; ++i) {
+        const Eigen::Vector2d p(lane % 2 ? 40 - i : i, 2.0 * lane);
+        t += 1.0;
+        step(*s, gt_sample(t, "survey_pose", p));
+        step(*s, wifi_sample(t, w.scan(p)));
+      }
+    }
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> ux(2, 38), uy(2, 28);
+    for (int i = 0; i < 20; ++i) {
+      const Eigen::Vector2d p(ux(rng), uy(rng));
+      t += 1.0;
+      step(*s, gt_sample(t, "groundtruth", p));
+      step(*s, wifi_sample(t, w.scan(p)));
+    }
+    return s->metrics();
+  }
+};
+
+TEST_F(WifiRssiCalibrationTest, AnOverconfidentModelIsInflatedAndAnHonestOneIsLeftAlone) {
+  // The world's shadowing is 4 dB (plus rounding to whole dB). A model that assumes 1.5 dB is
+  // overconfident by about (4 / 1.5)² = 7 in variance; one that assumes 6 dB is not.
+  const std::string base = "rssi_threshold_dbm: -95\ntracking: {calibrate: true}\n";
+  const Metrics tight = survey_in_walks(base + "model: {sigma_db: 1.5}\n");
+  const Metrics loose = survey_in_walks(base + "model: {sigma_db: 6}\n");
+  EXPECT_GT(tight.at("tracking.calibration_fixes.model"), 300);
+  EXPECT_GT(tight.at("tracking.covariance_inflation.model"), 3.0);
+  EXPECT_LT(tight.at("tracking.covariance_inflation.model"), 20.0);
+  EXPECT_LT(loose.at("tracking.covariance_inflation.model"), 2.0);
+  EXPECT_GE(loose.at("tracking.covariance_inflation.model"), 1.0);  // never shrunk
+}
+
+}  // namespace
+}  // namespace wisp
