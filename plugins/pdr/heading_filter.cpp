@@ -17,7 +17,12 @@ std::optional<double> HeadingFilter::forward_yaw(const Eigen::Quaterniond& q) {
   return std::atan2(forward.y(), forward.x());
 }
 
-void HeadingFilter::add(double t, const ImuSample& imu) {
+void HeadingFilter::add(double t, const ImuSample& in) {
+  // A non-finite part (a broken device or source) is left out rather than poisoning the yaw.
+  ImuSample imu = in;
+  if (imu.gyroscope && !imu.gyroscope->allFinite()) imu.gyroscope.reset();
+  if (imu.orientation && !imu.orientation->coeffs().allFinite()) imu.orientation.reset();
+  if (!std::isfinite(t)) return;
   const double dt = has_ ? t - last_t_ : 0.0;
   // Gyroscope: the rate about the world's vertical, through the last known orientation.
   if (has_ && dt > 0 && imu.gyroscope && orientation_)

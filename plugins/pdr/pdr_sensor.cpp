@@ -56,6 +56,7 @@ class PdrSensor : public Sensor {
  private:
   void on_imu(double t, const ImuSample& imu, SensorOutput& out) {
     ++imu_samples_;
+    if (!std::isfinite(t) || (started_ && t < last_imu_t_)) return;  // out of order or broken
     if (started_ && t - last_imu_t_ > o_.max_gap_s) {
       emit(last_imu_t_, out);
       detector_.reset();
@@ -70,7 +71,7 @@ class PdrSensor : public Sensor {
       begin_walk(t, out);
     }
     pose_.z() = heading_.heading();
-    if (!imu.accelerometer) return;
+    if (!imu.accelerometer || !imu.accelerometer->allFinite()) return;
     const Eigen::Vector3d& a = *imu.accelerometer;
     const double vertical = heading_.orientation() ? (*heading_.orientation() * a).z() : a.norm();
     const std::optional<Step> step = detector_.add(t, vertical);

@@ -150,6 +150,7 @@ class PfEstimator : public Estimator {
             {"reinitialisations", double(reinitialisations_)},
             {"killed_by_walls", double(killed_)},
             {"breaks", double(breaks_)},
+            {"measurements_dropped", double(dropped_)},
             {"rssi_unknown_ap", double(unknown_ap_)},
             {"range_unknown_landmark", double(unknown_beacon_)},
             {"ignored.loop_closures", double(ignored_loops_)},
@@ -227,7 +228,16 @@ class PfEstimator : public Estimator {
 
   // --- measurements ----------------------------------------------------------------------
 
+  // Non-finite values are dropped and counted, as the graph does: a NaN in one likelihood would
+  // be a NaN in every weight after normalising.
+  static bool finite(const Pose3& p) { return p.t.allFinite() && p.q.coeffs().allFinite(); }
+
   void on(const RelativePose& m) {
+    if (!finite(m.delta) || !m.covariance.allFinite() || !std::isfinite(m.t_from) ||
+        !std::isfinite(m.t_to)) {
+      ++dropped_;
+      return;
+    }
     if (o_.motion == "human") {
       ++ignored_motion_;
       return;
@@ -249,6 +259,10 @@ class PfEstimator : public Estimator {
   }
 
   void on(const PoseFix& f) {
+    if (!finite(f.pose) || !f.information.allFinite() || !std::isfinite(f.t)) {
+      ++dropped_;
+      return;
+    }
     if (!begin_observation(f.t, &f)) return;
     const PoseFixLikelihood l(f);
     weigh([&](size_t i) { return l(particles_.x[i], particles_.y[i], particles_.theta[i], loss_,
@@ -257,6 +271,10 @@ class PfEstimator : public Estimator {
 
   // The readings of one scan are gathered and weighed in one pass (flush_rssi).
   void on(const Rssi& m) {
+    if (!std::isfinite(m.rssi_dbm) || !(m.sigma_db > 0) || !std::isfinite(m.t)) {
+      ++dropped_;
+      return;
+    }
     const auto it = ap_index_.find(m.ap_id);
     if (it == ap_index_.end() && !o_.slam) {
       ++unknown_ap_;
@@ -359,6 +377,10 @@ class PfEstimator : public Estimator {
   }
 
   void on(const Range& m) {
+    if (!std::isfinite(m.range_m) || !(m.sigma_m > 0) || !std::isfinite(m.t)) {
+      ++dropped_;
+      return;
+    }
     const auto it = beacons_.find(m.landmark_id);
     if (it == beacons_.end()) {
       ++unknown_beacon_;
@@ -624,7 +646,7 @@ class PfEstimator : public Estimator {
 
   size_t observations_ = 0, resamples_ = 0, reinitialisations_ = 0, killed_ = 0,
          unknown_ap_ = 0, unknown_beacon_ = 0, ignored_loops_ = 0, ignored_motion_ = 0,
-         before_first_fix_ = 0, breaks_ = 0;
+         before_first_fix_ = 0, breaks_ = 0, dropped_ = 0;
 };
 
 }  // namespace wisp::pf

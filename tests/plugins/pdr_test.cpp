@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "datasets_support.hpp"
@@ -224,6 +225,26 @@ TEST(PdrAbsoluteHeading, OneHeadingFixAtTheFirstCutOfEachWalk) {
     EXPECT_NEAR(f.pose.to_pose2().theta, 1.0, 1e-3);
     EXPECT_NEAR(f.information(5, 5), 1.0 / (0.15 * 0.15), 1e-9);
     EXPECT_EQ((f.information.topLeftCorner<5, 5>().norm()), 0.0);
+  }
+}
+
+TEST(PdrRobustness, NonFiniteImuPartsAreLeftOutAndTheStepsStayFinite) {
+  auto pdr = make_pdr("");
+  Walker w;
+  auto samples = trace(w, 0, 20);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (size_t i = 100; i < samples.size(); i += 97) {
+    auto imu = std::get<ImuSample>(samples[i].payload);
+    imu.accelerometer = Eigen::Vector3d(nan, 0, 9.8);
+    imu.gyroscope = Eigen::Vector3d(0, 0, nan);
+    imu.orientation = Eigen::Quaterniond(nan, 0, 0, 0);
+    samples[i].payload = imu;
+  }
+  const PdrOutput run = feed(*pdr, samples);
+  ASSERT_GT(run.steps.size(), 30u);
+  for (const auto& s : run.steps) {
+    ASSERT_TRUE(s.delta.t.allFinite());
+    ASSERT_TRUE(s.covariance.allFinite());
   }
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -172,12 +173,31 @@ TEST(PfRecovery, EveryParticleDyingIsCountedAndTheFilterStartsAgainWithoutNaN) {
   EXPECT_TRUE(std::isfinite(m.at("radius_final_m")));
 }
 
+
 PoseFix position_fix(double t, double x, double y, double sigma) {
   PoseFix f;
   f.t = t;
   f.pose = Pose3::from_pose2(Pose2(x, y, 0));
   f.information(0, 0) = f.information(1, 1) = 1.0 / (sigma * sigma);
   return f;
+}
+
+TEST(PfRecovery, NonFiniteMeasurementsAreDroppedAndCountedNeverNaN) {
+  TempDir dir;
+  auto pf = make_pf(corridor_yaml(dir));
+  drive_corridor(*pf, 5);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  pf->add(Range{5, "west", nan, 0.3});
+  pf->add(Range{5, "east", 65, 0.0});
+  pf->add(Rssi{5, "west", nan, 4});
+  PoseFix f = position_fix(5, nan, 0, 1);
+  pf->add(f);
+  pf->add(step(5, 6, nan));
+  pf->update();
+  drive_corridor(*pf, 3);
+  EXPECT_EQ(pf->metrics().at("measurements_dropped"), 5);
+  for (const auto& p : pf->trajectory()) ASSERT_TRUE(p.pose.t.allFinite()) << p.t;
+  EXPECT_TRUE(std::isfinite(pf->metrics().at("radius_final_m")));
 }
 
 TEST(PfStart, AFirstFixStartsWhereItSaysAndALooseMotionIsABreak) {
