@@ -83,7 +83,13 @@ int main(int argc, char** argv) {
     if (command == "config") return wisp::config_command(rest, std::cout, std::cerr);
     for (const auto& c : ext.commands)
       if (c.name == command) return c.run(rest, std::cout, std::cerr);
-    std::cerr << "wisp: unknown command '" << command << "'\n\n" << help;
+    std::vector<std::string> commands = {"run",     "eval",   "compare", "simulate",
+                                         "codec",   "plugins", "config", "version", "help"};
+    for (const auto& c : ext.commands) commands.push_back(c.name);
+    const std::string best = wisp::closest(command, commands);
+    std::cerr << "wisp: unknown command '" << command << "'"
+              << (best.empty() ? "" : "; did you mean '" + best + "'?") << "\n\n"
+              << help;
     return wisp::kExitUsage;
   } catch (const wisp::Error& e) {
     std::cerr << "wisp: error: " << e.what() << "\n";

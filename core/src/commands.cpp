@@ -47,7 +47,23 @@ int run_command(const std::vector<std::string>& args, const std::string& command
     } else if (args[i] == "--quiet" || args[i] == "-q") {
       options.quiet = true;
     } else if (args[i] == "-h" || args[i] == "--help") {
-      out << "usage: wisp run CONFIG [--set key=value]... [--output DIR] [--quiet]\n";
+      out << "usage: wisp run CONFIG [--set key=value]... [--output DIR] [--quiet]\n"
+             "\n"
+             "Runs the experiment CONFIG describes: its sources, merged by time, through its\n"
+             "sensors into its estimator; writes the trajectory, maps, metrics, report and plots.\n"
+             "\n"
+             "  CONFIG            the run's YAML file (`wisp config explain run`: its keys;\n"
+             "                    `wisp config explain PLUGIN`: a plugin's)\n"
+             "  --set key=value   override one key before validation: a dotted path and a YAML\n"
+             "                    value, e.g. sources.0.path=DIR or 'estimator={type: ekf}';\n"
+             "                    repeatable, applied in order; its paths resolve against the\n"
+             "                    working folder (the config's own against the config's)\n"
+             "  --output DIR, -o  the output folder (default out/<run.name>), written whole\n"
+             "  --quiet, -q       no progress line\n"
+             "  -h, --help        this text\n"
+             "\n"
+             "exit codes: 0 ok, 1 other failure, 2 usage or config error, 3 input-data error,\n"
+             "            4 plugin-load error\n";
       return kExitOk;
     } else if (!args[i].empty() && args[i][0] == '-') {
       throw ConfigError("wisp run: unknown option '" + args[i] +
@@ -88,7 +104,14 @@ int plugins_command(const std::vector<std::string>& args, std::ostream& out, std
   std::vector<std::string> paths;
   for (size_t i = 0; i < args.size(); ++i) {
     std::string v;
-    if (args[i] == "--json") {
+    if (args[i] == "-h" || args[i] == "--help") {
+      out << "usage: wisp plugins [--json] [--plugin-path DIR]...\n"
+             "\n"
+             "Lists every plugin found (kind, name, version, summary, library) in the\n"
+             "--plugin-path folders, $WISP_PLUGIN_PATH, the build tree and the install prefix, in\n"
+             "that order; --json as a list of objects.\n";
+      return kExitOk;
+    } else if (args[i] == "--json") {
       json = true;
     } else if (take_flag_value(args, i, "--plugin-path", v, "plugins")) {
       paths.push_back(v);
@@ -156,6 +179,14 @@ int config_command(const std::vector<std::string>& args, std::ostream& out, std:
   const char* usage =
       "usage: wisp config explain PLUGIN [--markdown] | wisp config show CONFIG [--set k=v]...";
   if (args.empty()) throw ConfigError(std::string("wisp config: ") + usage);
+  if (args[0] == "-h" || args[0] == "--help") {
+    out << usage << "\n\n"
+        << "  explain PLUGIN    every key of a plugin (`run` for the run file, `compare` for a\n"
+           "                    compare file): type, unit, default, range and doc; --markdown\n"
+           "                    as the table of the plugin's README\n"
+           "  show CONFIG       the effective configuration after includes and --set overrides\n";
+    return kExitOk;
+  }
   if (args[0] == "explain") {
     const bool markdown = args.size() == 3 && args[2] == "--markdown";
     if (args.size() != 2 && !markdown)

@@ -89,21 +89,6 @@ std::string expected_text(const KeySpec& spec) {
   return "?";
 }
 
-// The closest of `candidates` to `word`, or "" when none is close enough to be a typo.
-std::string closest(const std::string& word, const std::vector<std::string>& candidates) {
-  const size_t limit = std::max<size_t>(2, word.size() / 3);
-  std::string best;
-  size_t best_distance = limit + 1;
-  for (const std::string& candidate : candidates) {
-    const size_t distance = edit_distance(word, candidate);
-    if (distance < best_distance) {
-      best = candidate;
-      best_distance = distance;
-    }
-  }
-  return best;
-}
-
 // The nested node under dotted `key`, walking maps only; nullptr when absent.
 const ConfigNode* find_nested(const ConfigNode& section, const std::string& key,
                               const ConfigNode** deepest_map) {

@@ -46,8 +46,14 @@ std::vector<double> parse_numbers(const std::string& line, size_t count, const c
                                   const char* const* names, const std::string& where) {
   const std::vector<std::string> fields = split_whitespace(line);
   if (fields.size() != count) {
+    // The one mix-up that is easy to name: a file of the other format.
+    const std::string hint = count == 8 && fields.size() == 12
+                                 ? " (a KITTI file? read it with --format kitti)"
+                             : count == 12 && fields.size() == 8
+                                 ? " (a TUM file? read it with --format tum)"
+                                 : "";
     throw DataError(where + "expected " + std::to_string(count) + " numbers (" + layout +
-                    "), found " + std::to_string(fields.size()) + " in " + quoted(line));
+                    "), found " + std::to_string(fields.size()) + " in " + quoted(line) + hint);
   }
   std::vector<double> values(count);
   for (size_t i = 0; i < count; ++i) {

@@ -1,6 +1,10 @@
 // The `wisp` command's other subcommands and its usage errors.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -27,6 +31,34 @@ TEST(CliE2E, UnknownCommandIsAUsageError) {
   const CliResult r = run_wisp("frobnicate");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("unknown command 'frobnicate'"), std::string::npos) << r.output;
+}
+
+TEST(CliE2E, AMistypedCommandIsAnsweredWithTheClosestOne) {
+  for (const auto& [typo, meant] : {std::pair<const char*, const char*>{"runn", "run"},
+                                    {"compar", "compare"},
+                                    {"plugin", "plugins"}}) {
+    const CliResult r = run_wisp(std::string(typo) + " x");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.output.find("did you mean '" + std::string(meant) + "'?"), std::string::npos)
+        << r.output;
+  }
+  // Nothing close: no suggestion.
+  EXPECT_EQ(run_wisp("frobnicate").output.find("did you mean"), std::string::npos);
+}
+
+TEST(CliE2E, EveryCommandExplainsItselfWithHelp) {
+  // Each names its options and what they do, and exits 0.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
+      {"run --help", {"--set key=value", "--output DIR", "--quiet", "exit codes"}},
+      {"compare --help", {"--jobs N", "--output DIR", "variant"}},
+      {"plugins --help", {"--plugin-path", "--json", "WISP_PLUGIN_PATH"}},
+      {"config --help", {"explain PLUGIN", "show CONFIG", "--markdown"}}};
+  for (const auto& [args, parts] : expected) {
+    const CliResult r = run_wisp(args);
+    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.output;
+    for (const auto& part : parts)
+      EXPECT_NE(r.output.find(part), std::string::npos) << args << " lacks '" << part << "'";
+  }
 }
 
 TEST(CliE2E, RunWithoutConfigIsAUsageError) {

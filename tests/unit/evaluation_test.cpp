@@ -239,6 +239,14 @@ TEST(TrajectoryIo, ReadsKittiRowMajorWithIndexTimes) {
   EXPECT_TRUE((t[1].pose.q * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
 }
 
+TEST(TrajectoryIo, AFileOfTheOtherFormatIsNamedWithTheFlagThatReadsIt) {
+  TempDir dir;
+  const std::string kitti = dir.write("k.txt", "1 0 0 10 0 1 0 20 0 0 1 30\n");
+  expect_data_error(kitti, {kitti + ":1: ", "found 12", "--format kitti"});
+  const std::string tum = dir.write("t.txt", "0 1 2 3 0 0 0 1\n");
+  expect_data_error(tum, {tum + ":1: ", "found 8", "--format tum"}, read_kitti);
+}
+
 TEST(TrajectoryIo, KittiErrorsNameFileAndLine) {
   TempDir dir;
   const std::string short_line = dir.write("k.txt", "1 0 0 10 0 1 0 20 0 0 1 30\n1 0 0 0\n");

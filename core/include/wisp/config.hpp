@@ -187,5 +187,8 @@ uint64_t derive_seed(uint64_t run_seed, const std::string& instance);
 
 /// Levenshtein distance, for "did you mean" suggestions.
 size_t edit_distance(const std::string& a, const std::string& b);
+/// The closest of `candidates` to `word`, or "" when none is close enough to be a typo (an
+/// edit distance of at most max(2, |word| / 3)): the "did you mean" of every message.
+std::string closest(const std::string& word, const std::vector<std::string>& candidates);
 
 }  // namespace wisp

@@ -163,7 +163,19 @@ int compare_command(const std::vector<std::string>& args, std::ostream& out, std
     } else if (a == "--quiet" || a == "-q") {
       quiet = true;
     } else if (a == "-h" || a == "--help") {
-      out << "usage: wisp compare CONFIG [--set key=value]... [--output DIR] [--jobs N] [--quiet]\n";
+      out << "usage: wisp compare CONFIG [--set key=value]... [--output DIR] [--jobs N] [--quiet]\n"
+             "\n"
+             "Runs every variant x seed of a compare file (`wisp config explain compare`), each\n"
+             "the same `wisp run` of its base config with the variant's overrides, on identical\n"
+             "input, and writes compare.md, compare.json and the overlaid plots.\n"
+             "\n"
+             "  CONFIG            the compare YAML (base, seeds, variants: {name, set: [...]})\n"
+             "  --set key=value   override a key of the compare file itself (e.g. 'seeds=[1]')\n"
+             "  --output DIR, -o  the output folder (default out/<file name>), one sub-folder a\n"
+             "                    variant and seed\n"
+             "  --jobs N, -j      runs in parallel, threads of this process (default one a core)\n"
+             "  --quiet, -q       no progress lines\n"
+             "  -h, --help        this text\n";
       return kExitOk;
     } else if (!a.empty() && a[0] == '-') {
       throw ConfigError("wisp compare: unknown option '" + a + "'");
