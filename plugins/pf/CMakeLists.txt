@@ -1,2 +1,2 @@
 wisp_add_plugin(pf SOURCES pf_estimator.cpp pf_options.cpp particles.cpp accessibility.cpp
-                motion_model.cpp ap_beliefs.cpp)
+                motion_model.cpp ap_beliefs.cpp learned_aps.cpp)

@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "accessibility.hpp"
-#include "ap_beliefs.hpp"
+#include "learned_aps.hpp"
 #include "likelihood.hpp"
 #include "motion_model.hpp"
 #include "particles.hpp"
@@ -23,7 +23,6 @@
 #include "wisp/error.hpp"
 #include "wisp/estimator.hpp"
 #include "wisp/floor_plan.hpp"
-#include "wisp/landmark_init.hpp"
 #include "wisp/landmark_map.hpp"
 
 namespace wisp::pf {
@@ -49,14 +48,10 @@ class PfEstimator : public Estimator {
   static Schema schema() { return pf_schema(); }
 
   explicit PfEstimator(const Config& c)
-      : o_(read_pf_options(c)), seed_(c.seed()), loss_(parse_loss(o_.loss)) {
+      : o_(read_pf_options(c)), seed_(c.seed()), loss_(parse_loss(o_.loss)), learned_(o_) {
     radio_.d0_m = o_.d0_m;
     radio_.min_distance_m = o_.min_distance_m;
     radio_.ap_height_m = o_.ap_height_m;
-    o_.ap_slam.eta = o_.eta;
-    o_.ap_slam.d0_m = o_.d0_m;
-    o_.ap_slam.min_distance_m = o_.min_distance_m;
-    o_.ap_slam.ap_height_m = o_.ap_height_m;
     load_floor_plan_of(c);
     if (o_.init == "uniform" && !access_.bounded())
       c.fail("init", "a uniform start needs the walkable area: set floor_plan.file or "
@@ -108,24 +103,11 @@ class PfEstimator : public Estimator {
 
   std::vector<LandmarkEstimate> landmarks() const override {
     std::vector<LandmarkEstimate> out = map_;
-    if (maps_.empty() || particles_.size() == 0) return out;
+    if (learned_.empty() || particles_.size() == 0) return out;
     // The learned APs of the heaviest particle (its map is consistent with its path).
     const size_t best = size_t(std::max_element(particles_.log_w.begin(), particles_.log_w.end()) -
                                particles_.log_w.begin());
-    if (best >= maps_.size()) return out;
-    for (size_t a = 0; a < maps_[best].size(); ++a) {
-      const auto& b = maps_[best][a];
-      if (!b) continue;
-      LandmarkEstimate l;
-      l.id = learned_ids_[a];
-      l.position = Eigen::Vector3d(b->mean.x(), b->mean.y(), 0.0);
-      l.covariance = Eigen::Matrix3d::Zero();
-      l.covariance.topLeftCorner<2, 2>() = b->covariance.topLeftCorner<2, 2>();
-      l.p0_dbm = b->mean.z();
-      l.eta = o_.eta;
-      l.observations = b->readings;
-      out.push_back(l);
-    }
+    for (auto& l : learned_.of_particle(best)) out.push_back(std::move(l));
     return out;
   }
 
@@ -162,7 +144,7 @@ class PfEstimator : public Estimator {
             {"radius_median_after_convergence_m", median_after},
             {"ess_min", trajectory_.empty() ? 0.0 : ess_min_},
             {"map_landmarks", double(map_.size())},
-            {"learned_aps", double(learned_ids_.size())},
+            {"learned_aps", double(learned_.count())},
             {"floor_plan_walls", double(access_.wall_count())}};
   }
 
@@ -280,81 +262,27 @@ class PfEstimator : public Estimator {
       ++unknown_ap_;
       return;
     }
-    if ((!pending_rssi_.empty() || !pending_learned_.empty()) && m.t != t_) flush_rssi();
+    if ((!pending_rssi_.empty() || learned_.queued()) && m.t != t_) flush_rssi();
     if (!begin_observation(m.t, nullptr)) return;
     if (it != ap_index_.end()) {
       pending_rssi_.push_back({it->second, RssiLikelihood(m, ap_list_[it->second], radio_)});
       return;
     }
-    const auto learned = learned_index_.emplace(m.ap_id, learned_ids_.size());
-    if (learned.second) {
-      learned_ids_.push_back(m.ap_id);
-      learned_start_.emplace_back();
-      waiting_.emplace_back();
-    }
-    pending_learned_.push_back({learned.first->second, m.rssi_dbm, m.sigma_db});
-  }
-
-  // A new AP waits until its readings, placed at the filter's mean positions, trilaterate
-  // (core's initialise_landmark, as the graph and the EKF do); then every particle starts
-  // from that position, spread by slam.init_sigma_m, and updates it along its own path. A
-  // range-only EKF started at the receiver would have no direction to learn from.
-  bool ready_to_learn(size_t ap, double rssi_dbm, double sigma_db) {
-    if (learned_start_[ap]) return true;
-    const Eigen::Vector3d mean = summarise(particles_, particles_.weights(), o_.radius_mass).mean;
-    waiting_[ap].push_back({Eigen::Vector3d(mean.x(), mean.y(), 0.0), rssi_dbm, sigma_db});
-    LandmarkInitOptions init;
-    init.dim = 2;
-    init.min_observations = o_.slam_min_readings;
-    init.path_loss = {o_.ap_slam.p0_prior_dbm, o_.eta, o_.d0_m};
-    init.min_distance_m = o_.min_distance_m;
-    init.height_m = o_.ap_height_m;
-    init.max_buffered = 0;
-    init.min_spread_m = o_.slam_min_spread_m;
-    const std::optional<LandmarkInit> start = initialise_landmark(waiting_[ap], true, init);
-    if (!start) return false;
-    ApBelief b;
-    b.mean = Eigen::Vector3d(start->position.x(), start->position.y(), o_.ap_slam.p0_prior_dbm);
-    const double s2 = o_.ap_slam.init_sigma_m * o_.ap_slam.init_sigma_m;
-    b.covariance = Eigen::Vector3d(s2, s2, o_.ap_slam.p0_prior_sigma_db * o_.ap_slam.p0_prior_sigma_db)
-                       .asDiagonal();
-    b.readings = int(waiting_[ap].size());
-    learned_start_[ap] = std::make_shared<const ApBelief>(b);
-    waiting_[ap].clear();
-    waiting_[ap].shrink_to_fit();
-    return false;  // this reading was used to start it
+    learned_.queue(m.ap_id, m.rssi_dbm, m.sigma_db);
   }
 
   // Each particle weighs the scan's unknown APs by its own map and updates it.
   void weigh_learned() {
-    if (pending_learned_.empty()) return;
-    // Readings of APs not started yet go to their buffers.
-    pending_learned_.erase(
-        std::remove_if(pending_learned_.begin(), pending_learned_.end(),
-                       [&](const LearnedReading& r) {
-                         return !ready_to_learn(r.ap, r.rssi_dbm, r.sigma_db);
-                       }),
-        pending_learned_.end());
-    if (pending_learned_.empty()) return;
-    maps_.resize(particles_.size());
-    for_chunks([&](size_t b, size_t e, std::mt19937_64&) {
-      for (size_t i = b; i < e; ++i) {
-        if (!std::isfinite(particles_.log_w[i])) continue;
-        ParticleMap& map = maps_[i];
-        if (map.size() < learned_ids_.size()) map.resize(learned_ids_.size());
-        const double x = particles_.x[i], y = particles_.y[i];
-        double sum = 0;
-        for (const LearnedReading& r : pending_learned_) {
-          std::shared_ptr<const ApBelief>& belief = map[r.ap];
-          if (!belief) belief = learned_start_[r.ap];
-          auto next = std::make_shared<ApBelief>();
-          sum += update_belief(*belief, x, y, r.rssi_dbm, r.sigma_db, o_.ap_slam, *next);
-          belief = std::move(next);
-        }
-        particles_.log_w[i] += sum;
-      }
+    if (!learned_.queued()) return;
+    const bool ready = learned_.prepare([&] {
+      const Eigen::Vector3d m = summarise(particles_, particles_.weights(), o_.radius_mass).mean;
+      return Eigen::Vector2d(m.x(), m.y());
     });
-    pending_learned_.clear();
+    if (ready) {
+      learned_.resize(particles_.size());
+      weigh([&](size_t i) { return learned_.weigh(i, particles_.x[i], particles_.y[i]); });
+    }
+    learned_.clear_queue();
   }
 
   void flush_rssi() {
@@ -396,7 +324,7 @@ class PfEstimator : public Estimator {
   // Starts the filter if needed and moves the particles to t. False when the observation
   // cannot be used yet (first_fix start before the first fix).
   bool begin_observation(double t, const PoseFix* fix) {
-    if ((!pending_rssi_.empty() || !pending_learned_.empty()) && (t != t_ || fix)) flush_rssi();
+    if ((!pending_rssi_.empty() || learned_.queued()) && (t != t_ || fix)) flush_rssi();
     if (!started_) {
       // A first fix must say where: a heading-only fix (pdr's) does not.
       if (o_.init == "first_fix" && !(fix && fix->information.topLeftCorner<2, 2>().determinant() > 0)) {
@@ -527,7 +455,7 @@ class PfEstimator : public Estimator {
       // Every hypothesis walked through a wall: the motion or the map is wrong about where
       // the walker is. Start again from the walkable area (or the last estimate's spread).
       ++reinitialisations_;
-      maps_.clear();
+      learned_.clear_maps();
       draw_start(nullptr);
       if (o_.init != "uniform" && !trajectory_.empty()) {
         const Pose2 last = trajectory_.back().pose.to_pose2();
@@ -550,11 +478,7 @@ class PfEstimator : public Estimator {
     ParticleSet next;
     next.resize(particles_.size());
     const double log_uniform = -std::log(double(particles_.size()));
-    if (!maps_.empty()) {
-      std::vector<ParticleMap> next_maps(idx.size());
-      for (size_t m = 0; m < idx.size(); ++m) next_maps[m] = maps_[idx[m]];
-      maps_ = std::move(next_maps);
-    }
+    learned_.resampled(idx);
     for (size_t m = 0; m < idx.size(); ++m) {
       next.x[m] = particles_.x[idx[m]];
       next.y[m] = particles_.y[idx[m]];
@@ -617,16 +541,7 @@ class PfEstimator : public Estimator {
     RssiLikelihood likelihood;
   };
   std::vector<PendingRssi> pending_rssi_;  ///< the readings of the scan at t_, weighed at once
-  struct LearnedReading {
-    size_t ap;
-    double rssi_dbm, sigma_db;
-  };
-  std::vector<LearnedReading> pending_learned_;  ///< readings of APs the particles learn
-  std::map<std::string, size_t> learned_index_;
-  std::vector<std::string> learned_ids_;
-  std::vector<ParticleMap> maps_;  ///< each particle's learned APs (slam.enabled)
-  std::vector<std::shared_ptr<const ApBelief>> learned_start_;  ///< by learned index
-  std::vector<std::vector<BufferedReading>> waiting_;           ///< until it trilaterates
+  LearnedAps learned_;  ///< APs not on the map, learned per particle (slam.enabled)
 
   ParticleSet particles_;
   ComposedMotion composed_;

@@ -153,6 +153,14 @@ Schema pf_schema() {
   return s;
 }
 
-PfOptions read_pf_options(const Config& c) { return binding().read(c); }
+PfOptions read_pf_options(const Config& c) {
+  PfOptions o = binding().read(c);
+  // The learned APs share the known ones' model.
+  o.ap_slam.eta = o.eta;
+  o.ap_slam.d0_m = o.d0_m;
+  o.ap_slam.min_distance_m = o.min_distance_m;
+  o.ap_slam.ap_height_m = o.ap_height_m;
+  return o;
+}
 
 }  // namespace wisp::pf
