@@ -195,11 +195,15 @@ class IlcSource : public PrecomputedSource {
   void add_walk(const PathFile& walk, size_t file_index, bool test) {
     const std::string key = "walk." + std::to_string(walks_);
     std::vector<Ranked> out;
-    std::vector<const RawScan*> scans;
+    struct Posed {
+      const RawScan* scan;
+      double x, y;
+    };
+    std::vector<Posed> scans;
     for (const RawScan& s : walk.scans) {
       double x = 0, y = 0;
       if (interpolate_waypoints(walk.waypoints, s.t_ms, x, y))
-        scans.push_back(&s);
+        scans.push_back({&s, x, y});
       else
         ++outside_;
     }
@@ -211,10 +215,8 @@ class IlcSource : public PrecomputedSource {
           imu.push_back(&r);
     double last_scan_ms = 0;
     for (size_t k = 0; k < scans.size(); ++k) {
-      const RawScan& s = *scans[k];
-      double x = 0, y = 0;
-      interpolate_waypoints(walk.waypoints, s.t_ms, x, y);
-      const double t = s.t_ms / 1000.0;
+      const RawScan& s = *scans[k].scan;
+      const double x = scans[k].x, y = scans[k].y, t = s.t_ms / 1000.0;
       // Odometry on the grid since the previous scan, then the scan's pose, the odometry at
       // the scan's time and the scan (a sensor sees the pose and the motion first).
       if (odom_on_ && k > 0)

@@ -3,6 +3,7 @@
 // the rotation vector with the gyroscope in between, a covariance per step from stride and
 // heading noise. Each step is one RelativePose; so is the motion up to each cut-stream sample
 // (the WiFi scans), so that the estimator has a pose at those times.
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -159,9 +160,8 @@ class PdrSensor : public Sensor {
     // Health: the smallest eigenvalue of the position information of the motion; it falls
     // when the motion is unrecognised or broken.
     const Eigen::Matrix2d info = m.covariance.topLeftCorner<2, 2>().inverse();
-    const double mid = 0.5 * (info(0, 0) + info(1, 1));
-    const double half = std::hypot(0.5 * (info(0, 0) - info(1, 1)), info(0, 1));
-    out.health.push_back({m.t_to, mid - half});
+    out.health.push_back(
+        {m.t_to, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(info).eigenvalues().minCoeff()});
   }
 
   PdrOptions o_;

@@ -21,7 +21,6 @@ class Accessibility {
   bool bounded() const { return bounded_; }
   const Eigen::Vector2d& lo() const { return lo_; }
   const Eigen::Vector2d& hi() const { return hi_; }
-  double area_m2() const { return (hi_ - lo_).prod(); }
   size_t wall_count() const { return walls_.size(); }
   bool inside(double x, double y) const {
     return !bounded_ || (x >= lo_.x() && x <= hi_.x() && y >= lo_.y() && y <= hi_.y());

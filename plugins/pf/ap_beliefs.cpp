@@ -6,20 +6,6 @@
 
 namespace wisp::pf {
 
-ApBelief first_belief(double x, double y, double rssi_dbm, const ApSlamOptions& o) {
-  PathLoss model;
-  model.p0_dbm = o.p0_prior_dbm;
-  model.eta = o.eta;
-  model.d0_m = o.d0_m;
-  const double ring = std::min(range_from_rssi(rssi_dbm, model), 100.0);
-  ApBelief b;
-  b.mean = Eigen::Vector3d(x, y, o.p0_prior_dbm);
-  const double s2 = 0.5 * ring * ring + o.init_sigma_m * o.init_sigma_m;
-  b.covariance = Eigen::Vector3d(s2, s2, o.p0_prior_sigma_db * o.p0_prior_sigma_db).asDiagonal();
-  b.readings = 1;
-  return b;
-}
-
 double update_belief(const ApBelief& b, double x, double y, double rssi_dbm, double sigma_db,
                      const ApSlamOptions& o, ApBelief& updated) {
   // h = P(d0) - 10 η log10(d / d0), d = sqrt(|ap - x|² + h_ap² + d_min²): RssiResidual's model.
@@ -47,7 +33,7 @@ double update_belief(const ApBelief& b, double x, double y, double rssi_dbm, dou
   Eigen::Vector3d K = Eigen::Vector3d::Zero();
   Eigen::RowVector3d Hi = H;
   for (int it = 0; it < 3; ++it) {
-    const double h = predict(m, Hi);
+    const double h = it == 0 ? predicted : predict(m, Hi);  // the first at the prior's mean
     const double Si = (Hi * b.covariance * Hi.transpose())(0, 0) + r2;
     K = b.covariance * Hi.transpose() / Si;
     m = b.mean + K * (rssi_dbm - h - (Hi * (b.mean - m))(0, 0));

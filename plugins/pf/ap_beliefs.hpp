@@ -24,13 +24,9 @@ struct ApSlamOptions {
   double p0_prior_sigma_db = 8;  ///< its spread
   double eta = 2.0;              ///< path-loss exponent of every AP (global)
   double d0_m = 1.0, min_distance_m = 1.0, ap_height_m = 0.0;
-  double init_sigma_m = 3.0;     ///< added to the ring's spread when an AP is first heard
+  double init_sigma_m = 3.0;     ///< spread of a learned AP's position when it starts
   double gate_sigma = 5.0;       ///< a reading this many predicted sigmas off updates nothing
 };
-
-/// A new belief for an AP first heard at (x, y) with `rssi_dbm`: centred on the receiver,
-/// spread over the ring at the distance the prior's model predicts.
-ApBelief first_belief(double x, double y, double rssi_dbm, const ApSlamOptions& o);
 
 /// The predictive log-likelihood of a reading under `belief` (normalised to the reading's own
 /// sigma, so particles compare), and the updated belief in `updated` (unchanged when gated).

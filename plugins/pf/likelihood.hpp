@@ -71,7 +71,6 @@ class RssiLikelihood {
     r += wall_loss_db / sigma_db_;
     return -0.5 * robust(r * r, loss, k);
   }
-  Eigen::Vector2d ap() const { return {ap_[0], ap_[1]}; }
 
  private:
   RssiResidual<2> residual_;

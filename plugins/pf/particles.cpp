@@ -45,8 +45,7 @@ std::vector<size_t> low_variance_indices(const std::vector<double>& w, double u)
   return out;
 }
 
-PoseSummary summarise(const ParticleSet& p, const std::vector<double>& w, double mass) {
-  PoseSummary s;
+Eigen::Vector3d weighted_mean(const ParticleSet& p, const std::vector<double>& w) {
   double sx = 0, sy = 0, sc = 0, ss = 0;
   for (size_t i = 0; i < p.size(); ++i) {
     sx += w[i] * p.x[i];
@@ -54,7 +53,12 @@ PoseSummary summarise(const ParticleSet& p, const std::vector<double>& w, double
     sc += w[i] * std::cos(p.theta[i]);
     ss += w[i] * std::sin(p.theta[i]);
   }
-  s.mean = Eigen::Vector3d(sx, sy, std::atan2(ss, sc));
+  return Eigen::Vector3d(sx, sy, std::atan2(ss, sc));
+}
+
+PoseSummary summarise(const ParticleSet& p, const std::vector<double>& w, double mass) {
+  PoseSummary s;
+  s.mean = weighted_mean(p, w);
   std::vector<std::pair<double, double>> by_distance;  // (distance, weight)
   by_distance.reserve(p.size());
   for (size_t i = 0; i < p.size(); ++i) {

@@ -40,5 +40,7 @@ struct PoseSummary {
 
 PoseSummary summarise(const ParticleSet& particles, const std::vector<double>& weights,
                       double mass);
+/// Only the mean of summarise(): x, y and the circular mean of theta.
+Eigen::Vector3d weighted_mean(const ParticleSet& particles, const std::vector<double>& weights);
 
 }  // namespace wisp::pf

@@ -4,6 +4,7 @@
 // residual functors the graph and the EKF use, resampled (low variance) when the effective
 // sample size falls. Global localisation starts uniform over the walkable area.
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -114,8 +115,8 @@ class PfEstimator : public Estimator {
   double smallest_eigenvalue() const override {
     if (trajectory_.empty()) return std::numeric_limits<double>::quiet_NaN();
     const Eigen::Matrix2d c = summary_.covariance.topLeftCorner<2, 2>();
-    const double mid = 0.5 * c.trace(), half = std::hypot(0.5 * (c(0, 0) - c(1, 1)), c(0, 1));
-    return mid + half > 0 ? 1.0 / (mid + half) : std::numeric_limits<double>::quiet_NaN();
+    const double largest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(c).eigenvalues().maxCoeff();
+    return largest > 0 ? 1.0 / largest : std::numeric_limits<double>::quiet_NaN();
   }
 
   Metrics metrics() const override {
@@ -196,7 +197,7 @@ class PfEstimator : public Estimator {
     for (const LandmarkEstimate& l : map_) {
       KnownLandmark k;
       k.position = l.position.head<2>();
-      const bool ap = std::isfinite(l.p0_dbm) || std::isfinite(l.eta);
+      const bool ap = is_access_point(l);
       k.p0_dbm = std::isfinite(l.p0_dbm) ? l.p0_dbm : o_.p0_dbm;
       k.eta = std::isfinite(l.eta) ? l.eta : o_.eta;
       if (ap) {
@@ -274,10 +275,8 @@ class PfEstimator : public Estimator {
   // Each particle weighs the scan's unknown APs by its own map and updates it.
   void weigh_learned() {
     if (!learned_.queued()) return;
-    const bool ready = learned_.prepare([&] {
-      const Eigen::Vector3d m = summarise(particles_, particles_.weights(), o_.radius_mass).mean;
-      return Eigen::Vector2d(m.x(), m.y());
-    });
+    const bool ready = learned_.prepare(
+        [&] { return weighted_mean(particles_, particles_.weights()).head<2>().eval(); });
     if (ready) {
       learned_.resize(particles_.size());
       weigh([&](size_t i) { return learned_.weigh(i, particles_.x[i], particles_.y[i]); });
@@ -391,11 +390,12 @@ class PfEstimator : public Estimator {
       if (info.determinant() > 0) spread += info.inverse();
     }
     const Eigen::Matrix2d L = Eigen::LLT<Eigen::Matrix2d>(spread).matrixL();
+    const bool uniform = o_.init == "uniform";
     for_chunks([&](size_t b, size_t e, std::mt19937_64& rng) {
       std::normal_distribution<double> n(0.0, 1.0);
       std::uniform_real_distribution<double> heading(-M_PI, M_PI);
       for (size_t i = b; i < e; ++i) {
-        if (o_.init == "uniform") {
+        if (uniform) {
           const Eigen::Vector2d p = access_.sample(rng);
           particles_.x[i] = p.x();
           particles_.y[i] = p.y();
@@ -469,11 +469,9 @@ class PfEstimator : public Estimator {
   }
 
   void resample_particles(const std::vector<double>& w) {
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    double offset = 0;
-    for_chunks([&](size_t b, size_t, std::mt19937_64& rng) {
-      if (b == 0) offset = u(rng);
-    });
+    std::mt19937_64 rng = stream(0);
+    ++step_;
+    const double offset = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
     const std::vector<size_t> idx = low_variance_indices(w, offset);
     ParticleSet next;
     next.resize(particles_.size());

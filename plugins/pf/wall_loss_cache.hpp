@@ -33,12 +33,6 @@ class WallLossCache {
   }
   /// The loss of a filled cell, dB.
   double loss(size_t ap, double x, double y) const { return grids_[ap][cell(x, y)]; }
-  size_t cells_filled() const {
-    size_t n = 0;
-    for (const auto& g : grids_)
-      for (float v : g) n += !std::isnan(v);
-    return n;
-  }
 
  private:
   size_t cell(double x, double y) const {

@@ -29,15 +29,21 @@ struct LoadedSource {
   Source* operator->() const { return source.get(); }
 };
 
-/// Creates plugin `name` from YAML text (validated against its schema, defaults filled in).
-inline LoadedSource make_source(const std::string& name, const std::string& yaml) {
-  LoadedSource s;
-  const FoundPlugin& p = shared_loader().find(name, PluginKind::kSource);
-  ConfigNode n = parse_config_string(yaml, "test.yaml");
-  p.descriptor->schema().validate(n, "sources[0]");
+/// Creates plugin `name` of `kind` from YAML text (validated against its schema as section
+/// `section`, defaults filled in), with instance seed `seed`.
+template <typename T>
+PluginHandle<T> make_plugin(const std::string& name, PluginKind kind, const std::string& yaml,
+                            const std::string& section, uint64_t seed = 1) {
+  const FoundPlugin& p = shared_loader().find(name, kind);
+  ConfigNode n = parse_config_string(yaml.empty() ? "{}" : yaml, "test.yaml");
+  p.descriptor->schema().validate(n, section);
   auto root = std::make_shared<ConfigNode>(n);
-  s.source = shared_loader().create<Source>(p, Config(root, root.get(), "sources[0]", 1));
-  return s;
+  return shared_loader().create<T>(p, Config(root, root.get(), section, seed));
+}
+
+/// Creates source plugin `name` from YAML text.
+inline LoadedSource make_source(const std::string& name, const std::string& yaml) {
+  return {make_plugin<Source>(name, PluginKind::kSource, yaml, "sources[0]")};
 }
 
 inline std::vector<Sample> drain(Source& source) {

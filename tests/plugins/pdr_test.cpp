@@ -14,11 +14,7 @@ namespace wisp::test {
 namespace {
 
 PluginHandle<Sensor> make_pdr(const std::string& yaml) {
-  const FoundPlugin& p = shared_loader().find("pdr", PluginKind::kSensor);
-  ConfigNode n = parse_config_string(yaml.empty() ? "{}" : yaml, "test.yaml");
-  p.descriptor->schema().validate(n, "sensors[0]");
-  auto root = std::make_shared<ConfigNode>(n);
-  return shared_loader().create<Sensor>(p, Config(root, root.get(), "sensors[0]", 1));
+  return make_plugin<Sensor>("pdr", PluginKind::kSensor, yaml, "sensors[0]");
 }
 
 // The phone lies flat, its top edge (+y) pointing at `yaw` (counter-clockwise from east).

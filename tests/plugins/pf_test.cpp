@@ -17,11 +17,7 @@ namespace wisp::test {
 namespace {
 
 PluginHandle<Estimator> make_pf(const std::string& yaml, uint64_t seed = 1) {
-  const FoundPlugin& p = shared_loader().find("pf", PluginKind::kEstimator);
-  ConfigNode n = parse_config_string(yaml, "test.yaml");
-  p.descriptor->schema().validate(n, "estimator");
-  auto root = std::make_shared<ConfigNode>(n);
-  return shared_loader().create<Estimator>(p, Config(root, root.get(), "estimator", seed));
+  return make_plugin<Estimator>("pf", PluginKind::kEstimator, yaml, "estimator", seed);
 }
 
 RelativePose step(double t0, double t1, double dx, double sigma = 0.05) {

@@ -1,6 +1,7 @@
 #pragma once
 // A map of known landmarks (access points, beacons) for localisation on a given map: the same
 // file for every backend, so graph, EKF and particle filter see the same map.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -15,5 +16,10 @@ namespace wisp {
 /// aps.csv are both such files. A missing column, a malformed number or a repeated id is a
 /// DataError naming file:line.
 std::vector<LandmarkEstimate> read_landmark_map(const std::string& path);
+
+/// Whether an entry of such a map is an AP (it gives a path loss) rather than a beacon.
+inline bool is_access_point(const LandmarkEstimate& l) {
+  return std::isfinite(l.p0_dbm) || std::isfinite(l.eta);
+}
 
 }  // namespace wisp

@@ -145,7 +145,7 @@ struct GraphEstimator::Impl {
   // Landmarks of a given map: initialised from the start and constant.
   void add_known_landmarks(const std::vector<LandmarkEstimate>& known) {
     for (const LandmarkEstimate& k : known) {
-      const bool ap = std::isfinite(k.p0_dbm) || std::isfinite(k.eta);
+      const bool ap = is_access_point(k);
       Landmark& lm = (ap ? aps : beacons)[k.id];
       lm.ap = ap;
       lm.initialised = true;
