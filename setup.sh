@@ -25,6 +25,8 @@ PACKAGES=(
   # python3 runs the bench/ scripts; numpy and scipy are for wifi_crb.py and
   # wifi_herolab_models.py, matplotlib and yaml for pf_plots.py
   python3 python3-numpy python3-scipy python3-matplotlib python3-yaml
+  # a one-node Slurm cluster for the `wisp compare --executor slurm` test (tests/slurm/)
+  slurmctld slurmd slurm-client munge
 )
 if [ "$WITH_ROS" = ON ]; then
   # rosbag's headers include Debian's pluginlib, which reaches class_loader, rcpputils,

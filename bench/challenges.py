@@ -9,13 +9,17 @@ to the truth as the ATE does).
 
   /usr/bin/python3 bench/challenges.py [--wisp build/wisp] [--out out/challenges] [--seeds 1,2,3]
                                         [--scenarios corridor,dark,...] [--odometry] [--reuse]
+                                        [--executor local|slurm|print] [--compare-arg ARG]...
 
 --odometry prints the second table instead: the same scenarios with wheel odometry added
 (the sensor config/challenges/common.yaml declares, off in the main table) to vision (ORB with
 its depth fallback, no WiFi), to paper-mode fusion and to tightly coupled fusion.
 
 Each scenario is `wisp compare config/compare_challenge_<name>.yaml` (runs in parallel on the
-cores); --reuse only re-reads existing outputs. Two laps of 640x480 frames per run: expect
+cores); --reuse only re-reads existing outputs. With --executor slurm each scenario is submitted
+as a Slurm job array (--compare-arg passes e.g. --partition=P or --time=2:00:00 to `wisp
+compare`) and the script stops; once the jobs are done, the same command with --reuse prints the
+table (--out must be on a filesystem the nodes share). Two laps of 640x480 frames per run: expect
 several minutes per scenario and seed on a 2-core machine. Standard library only."""
 import argparse
 import json
@@ -67,6 +71,9 @@ def main():
     ap.add_argument("--set", action="append", default=[], help="extra key=value for every run")
     ap.add_argument("--odometry", action="store_true", help="the second table: with wheel odometry")
     ap.add_argument("--reuse", action="store_true")
+    ap.add_argument("--executor", default="local", choices=["local", "slurm", "print"])
+    ap.add_argument("--compare-arg", action="append", default=[],
+                    help="one more argument for `wisp compare` (e.g. --partition=P)")
     a = ap.parse_args()
     if a.odometry and a.out == "out/challenges":
         a.out = "out/challenges_odometry"
@@ -81,8 +88,11 @@ def main():
                 cmd += ["--set", "set=[" + ", ".join(a.set) + "]"]
             if a.odometry:
                 cmd += ["--set", ODOMETRY_VARIANTS]
+            cmd += ["--executor", a.executor] + a.compare_arg
             print("$", " ".join(cmd), file=sys.stderr, flush=True)
             subprocess.run(cmd, check=True)
+            if a.executor != "local":
+                continue
         doc = json.load(open(os.path.join(out, "compare.json")))
         for v in doc["variants"]:
             loops = [loop_stats(os.path.join(out, v["name"], f"seed_{r['seed']}")) for r in v["runs"]]
@@ -96,6 +106,11 @@ def main():
                     rows.append((name, "wifi only (paper run's fixes)",
                                  sum(f[0] for f in fixes) / len(fixes),
                                  sum(f[1] for f in fixes) / len(fixes), len(fixes), {}))
+    if not a.reuse and a.executor != "local":
+        done = "submitted" if a.executor == "slurm" else "scripts written (not submitted)"
+        print(f"{done}; when the jobs are done, rerun with --reuse --out {a.out} for the table",
+              file=sys.stderr)
+        return
     print("| scenario | variant | ATE RMSE [m] | max [m] | seeds | lost frames | loops verified |"
           " accepted (true/false) | rejected by WiFi fixes or fingerprints (true/false) |")
     print("|---|---|---|---|---|---|---|---|---|")

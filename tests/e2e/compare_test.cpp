@@ -88,5 +88,19 @@ TEST(CompareE2E, ABadVariantFailsBeforeAnyRunWithItsName) {
   EXPECT_NE(r.output.find("sideways"), std::string::npos) << r.output;
 }
 
+TEST(CompareE2E, AVariantNameThatIsNotAFolderNameIsRefusedWithItsLine) {
+  TempDir dir;
+  for (const char* name : {"../escape", "a/b", "logs", "''"}) {
+    const std::string cfg = dir.write(
+        "bad.yaml", std::string("base: ") + WISP_SOURCE_DIR +
+                        "/config/sim_range.yaml\nvariants:\n  - {name: ok}\n  - {name: " + name +
+                        "}\n");
+    const CliResult r = run_wisp("compare " + cfg + " --quiet --output " + dir.file("out"));
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.output;
+    EXPECT_NE(r.output.find("bad.yaml:4"), std::string::npos) << name << ": " << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("escape"))) << name;
+  }
+}
+
 }  // namespace
 }  // namespace wisp::test

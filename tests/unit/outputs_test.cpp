@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "outputs/ate_errors_csv.hpp"
 #include "outputs/svg_plot.hpp"
 #include "outputs/write_outputs.hpp"
 #include "progress.hpp"
@@ -143,9 +144,10 @@ TEST(OutputFiles, WritesEveryFileAndNoTemporaries) {
   const OutputSummary summary = write_outputs(make_record(Alignment::kNone), dir.str());
   for (const char* name : {"trajectory.tum", "trajectory_online.tum", "groundtruth.tum", "aps.csv",
                            "metrics.json", "report.md", "trajectory.svg", "error.svg",
-                           "eigen.svg", "provenance.json"})
+                           "eigen.svg", "provenance.json", "trajectory_aligned.tum",
+                           "ate_errors.csv"})
     EXPECT_TRUE(fs::is_regular_file(dir.file(name))) << name;
-  EXPECT_EQ(summary.files.size(), 10u);
+  EXPECT_EQ(summary.files.size(), 12u);
   for (const auto& entry : fs::directory_iterator(dir.str()))
     EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
   EXPECT_EQ(lines(read(dir.file("trajectory.tum"))).size(), 100u);
@@ -166,6 +168,39 @@ TEST(OutputFiles, OptionalTrajectoriesOnlyWhenPresent) {
   EXPECT_TRUE(fs::exists(dir.file("trajectory.tum")));
   EXPECT_FALSE(fs::exists(dir.file("trajectory_online.tum")));
   EXPECT_FALSE(fs::exists(dir.file("groundtruth.tum")));
+  EXPECT_FALSE(fs::exists(dir.file("ate_errors.csv")));  // no truth, no ATE
+  EXPECT_FALSE(fs::exists(dir.file("trajectory_aligned.tum")));
+}
+
+TEST(OutputFiles, AteErrorsReadBackBitExactAndMatchTheMetrics) {
+  ScratchDir dir;
+  const OutputSummary summary = write_outputs(make_record(Alignment::kSE3), dir.str());
+  ASSERT_TRUE(summary.has_ate);
+  const AteErrorSeries series = read_ate_errors_csv(dir.file("ate_errors.csv"));
+  ASSERT_EQ(series.errors.size(), summary.ate.errors.size());
+  for (size_t i = 0; i < series.errors.size(); ++i) {
+    EXPECT_EQ(series.times[i], summary.ate.times[i]);
+    EXPECT_EQ(series.errors[i], summary.ate.errors[i]);
+    EXPECT_EQ(series.aligned_estimate[i], summary.ate.aligned_estimate[i].pose.t);
+    EXPECT_EQ(series.reference[i], summary.ate.reference[i].pose.t);
+    EXPECT_NEAR((series.aligned_estimate[i] - series.reference[i]).norm(), series.errors[i], 1e-12);
+  }
+  EXPECT_EQ(read_tum(dir.file("trajectory_aligned.tum")).size(), series.errors.size());
+}
+
+TEST(OutputFiles, AteErrorsReaderNamesFileLineAndColumnOfABadValue) {
+  ScratchDir dir;
+  fs::create_directories(dir.str());
+  const std::string path = dir.file("ate_errors.csv");
+  std::ofstream(path) << "time_s,error_m,ref_x_m,ref_y_m,ref_z_m,est_x_m,est_y_m,est_z_m\n"
+                         "0,0.1,0,0,0,0.1,0,0\n1,abc,0,0,0,0,0,0\n";
+  try {
+    read_ate_errors_csv(path);
+    FAIL() << "expected a DataError";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("error_m"), std::string::npos) << e.what();
+  }
 }
 
 TEST(OutputFiles, UnwritableDirectoryThrowsNamingIt) {

@@ -13,6 +13,7 @@ enum ExitCode : int {
   kExitUsage = 2,      ///< bad command line or invalid configuration
   kExitInputData = 3,  ///< malformed or missing input data (dataset files, encoded streams)
   kExitPluginLoad = 4, ///< a plugin that cannot be found, loaded or is of the wrong version/kind
+  kExitIncomplete = 5, ///< a compare whose report was written without some of its runs
 };
 
 /// Base of every error wisp throws on purpose. what() is the full, user-facing message.

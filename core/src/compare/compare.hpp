@@ -1,17 +1,20 @@
 #pragma once
 // `wisp compare`: the same experiment under several variants (sets of overrides: another
-// backend, another threshold) and seeds, every run on identical input, in parallel, with
-// tables and overlaid plots of the outcome.
+// backend, another threshold) and seeds, every run on identical input, with tables and
+// overlaid plots of the outcome. The grid runs in threads of this process (the default) or as
+// a Slurm job array (compare/slurm_executor.hpp); the report is always collected from the runs'
+// folders, so both give the same compare.json.
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <vector>
 
-#include "outputs/write_outputs.hpp"
-#include "run_record.hpp"
+#include "runtime.hpp"
+#include "wisp/config.hpp"
 
 namespace wisp {
 
-/// One variant: a name and the --set style overrides that define it.
+/// One variant: a name (also its folder's name) and the --set style overrides that define it.
 struct CompareVariant {
   std::string name;
   std::vector<std::string> overrides;
@@ -24,6 +27,8 @@ struct CompareSpec {
   std::vector<CompareVariant> variants;
   std::vector<int64_t> seeds;
   std::string output_dir;
+  /// Where the compare was started: --set paths of the runs resolve against it.
+  std::string working_directory;
   int jobs = 0;                  ///< parallel runs; 0: the machine's cores
 };
 
@@ -31,22 +36,36 @@ struct CompareSpec {
 CompareSpec load_compare_spec(const std::string& path, const std::vector<std::string>& overrides);
 Schema compare_schema();
 
-/// One finished run of the grid.
-struct CompareRun {
+/// One (variant, seed) cell of the grid and the `wisp run` that fills it.
+struct CompareTask {
+  size_t index = 0;    ///< position in the grid, variant-major (also the Slurm array index)
   size_t variant = 0;
   int64_t seed = 0;
-  RunRecord record;
-  OutputSummary summary;
+  RunOptions run;      ///< config, overrides (the variant's, then run.seed), output folder
 };
 
-/// Runs every variant × seed (configs validated first, all of them, before any work) and
-/// returns the runs ordered by (variant, seed), whatever order the threads finished in.
-std::vector<CompareRun> run_compare(const CompareSpec& spec, std::ostream& log, bool quiet);
+/// The grid's tasks ordered by (variant, seed).
+std::vector<CompareTask> compare_tasks(const CompareSpec& spec);
 
-/// Writes compare.md, compare.json, trajectories.svg, error.svg and error_cdf.svg.
-void write_compare_report(const CompareSpec& spec, const std::vector<CompareRun>& runs);
+/// Loads every task's config and plugins (all of them, before any work) as the executors do
+/// first; a ConfigError names the variant and seed of the first that fails.
+void validate_compare_tasks(const std::vector<CompareTask>& tasks, const CompareSpec& spec);
 
-/// wisp compare CONFIG [--set k=v]... [--output DIR] [--jobs N] [--quiet]
+/// Removes each task's metrics.json, a finished run's mark, before the tasks run again: a run
+/// that then fails or is killed is never mistaken for the one before it.
+void forget_previous_results(const std::vector<CompareTask>& tasks);
+
+/// Runs every task in threads of this process and writes each run's folder. Throws the first
+/// failed run's error (naming its variant and seed) after all runs have finished.
+void run_compare_locally(const CompareSpec& spec, std::ostream& log, bool quiet);
+
+/// Writes compare.md, compare.json, trajectories.svg, error.svg and error_cdf.svg from the
+/// runs' folders; returns false when some run is missing (the tables then say which).
+bool write_compare_report(const CompareSpec& spec);
+
+/// wisp compare CONFIG [--set k=v]... [--output DIR] [--jobs N] [--executor local|slurm|print]
+///              [--partition P] [--time T] [--cpus-per-task N] [--sbatch-arg ARG]... [--quiet]
+/// wisp compare --collect DIR
 int compare_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace wisp

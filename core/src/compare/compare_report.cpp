@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "compare/compare.hpp"
+#include "compare/compare_results.hpp"
 #include "outputs/atomic_file.hpp"
 #include "outputs/svg_plot.hpp"
 
@@ -38,25 +39,7 @@ MeanStd mean_std(const std::vector<double>& v) {
   return r;
 }
 
-// The metrics a comparison tabulates, per run.
-struct RunFigures {
-  double rmse, median, std, min, max, landmark_rmse, step_ms, runtime_s;
-};
-
-RunFigures figures(const CompareRun& r) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const auto& s = r.summary;
-  RunFigures f{nan, nan, nan, nan, nan, nan, s.timing.step_ms.median, r.record.runtime_s};
-  if (s.has_ate) {
-    f.rmse = s.ate.stats.rmse;
-    f.median = s.ate.stats.median;
-    f.std = s.ate.stats.std;
-    f.min = s.ate.stats.min;
-    f.max = s.ate.stats.max;
-  }
-  if (s.landmark_aligned_errors.count > 0) f.landmark_rmse = s.landmark_aligned_errors.rmse;
-  return f;
-}
+using RunFigures = CompareFigures;
 
 std::string fmt(double v, int precision = 4) {
   if (!std::isfinite(v)) return "-";
@@ -69,11 +52,14 @@ nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlo
 
 }  // namespace
 
-void write_compare_report(const CompareSpec& spec, const std::vector<CompareRun>& runs) {
+bool write_compare_report(const CompareSpec& spec) {
   fs::create_directories(spec.output_dir);
+  const std::vector<CompareRunResult> all = collect_compare_runs(spec);
+  std::vector<const CompareRunResult*> runs, missing;
+  for (const auto& r : all) (r.complete ? runs : missing).push_back(&r);
   const size_t nv = spec.variants.size();
   std::vector<std::vector<RunFigures>> per_variant(nv);
-  for (const auto& r : runs) per_variant[r.variant].push_back(figures(r));
+  for (const auto* r : runs) per_variant[r->task.variant].push_back(r->figures);
 
   using Field = double RunFigures::*;
   const std::vector<std::pair<std::string, Field>> fields{
@@ -92,6 +78,15 @@ void write_compare_report(const CompareSpec& spec, const std::vector<CompareRun>
   j["compare_file"] = spec.file;
   j["base"] = spec.base_config;
   j["seeds"] = spec.seeds;
+  j["complete"] = missing.empty();
+  j["missing_runs"] = nlohmann::json::array();
+  for (const auto* r : missing)
+    j["missing_runs"].push_back({{"variant", spec.variants[r->task.variant].name},
+                                 {"seed", r->task.seed},
+                                 {"task", r->task.index},
+                                 {"folder", r->task.run.output_dir},
+                                 {"reason", r->missing},
+                                 {"log", r->log.empty() ? nlohmann::json() : nlohmann::json(r->log)}});
   j["variants"] = nlohmann::json::array();
   const MeanStd ref_rmse = stats_of(0, &RunFigures::rmse);
   for (size_t v = 0; v < nv; ++v) {
@@ -107,10 +102,10 @@ void write_compare_report(const CompareSpec& spec, const std::vector<CompareRun>
     jv["rmse_ratio_to_first"] = num(rmse.mean / ref_rmse.mean);
     jv["runs"] = nlohmann::json::array();
     size_t k = 0;
-    for (const auto& r : runs) {
-      if (r.variant != v) continue;
+    for (const auto* r : runs) {
+      if (r->task.variant != v) continue;
       const RunFigures& fig = per_variant[v][k++];
-      nlohmann::json jr{{"seed", r.seed}};
+      nlohmann::json jr{{"seed", r->task.seed}};
       for (const auto& [name, f] : fields) jr[name] = num(fig.*f);
       jv["runs"].push_back(jr);
     }
@@ -123,7 +118,19 @@ void write_compare_report(const CompareSpec& spec, const std::vector<CompareRun>
   md << "# wisp compare: " << fs::path(spec.file).filename().string() << "\n\n"
      << "Base config `" << spec.base_config << "`, " << spec.seeds.size() << " seed(s) [";
   for (size_t i = 0; i < spec.seeds.size(); ++i) md << (i ? ", " : "") << spec.seeds[i];
-  md << "], every variant on identical input.\n\n## Trajectory error (ATE, metres, mean ± std "
+  md << "], every variant on identical input.\n\n";
+  if (!missing.empty()) {
+    md << "**INCOMPLETE: " << missing.size() << " of " << all.size()
+       << " runs missing**; the figures below are over the runs that finished. Rerun a "
+          "missing task, then `wisp compare --collect "
+       << spec.output_dir << "`.\n\n| variant | seed | task | why | log |\n|---|---|---|---|---|\n";
+    for (const auto* r : missing)
+      md << "| " << spec.variants[r->task.variant].name << " | " << r->task.seed << " | "
+         << r->task.index << " | " << r->missing << " | " << (r->log.empty() ? "-" : r->log)
+         << " |\n";
+    md << "\n";
+  }
+  md << "## Trajectory error (ATE, metres, mean ± std "
         "over seeds)\n\n| variant | RMSE | median | std | min | max | RMSE / "
      << spec.variants[0].name << " |\n|---|---|---|---|---|---|---|\n";
   for (size_t v = 0; v < nv; ++v) {
@@ -167,35 +174,33 @@ void write_compare_report(const CompareSpec& spec, const std::vector<CompareRun>
   svg::Plot cdf(cdf_opts);
   bool truth_drawn = false;
   for (size_t v = 0; v < nv; ++v) {
-    const CompareRun* first = nullptr;
+    const CompareRunResult* first = nullptr;
     std::vector<double> all_errors;
-    for (const auto& r : runs)
-      if (r.variant == v && r.summary.has_ate) {
-        if (!first) first = &r;
-        all_errors.insert(all_errors.end(), r.summary.ate.errors.begin(),
-                          r.summary.ate.errors.end());
+    for (const auto* r : runs)
+      if (r->task.variant == v && !r->errors.empty()) {
+        if (!first) first = r;
+        all_errors.insert(all_errors.end(), r->errors.begin(), r->errors.end());
       }
     if (!first) continue;
-    const AteResult& ate = first->summary.ate;
     if (!truth_drawn) {
       std::vector<double> x, y;
-      for (const auto& p : ate.reference) {
-        x.push_back(p.pose.t.x());
-        y.push_back(p.pose.t.y());
+      for (const auto& p : first->reference) {
+        x.push_back(p.x());
+        y.push_back(p.y());
       }
       traj.add_line("ground truth", x, y, {"#444444", 1.5, false});
       truth_drawn = true;
     }
     std::vector<double> x, y, t;
-    for (const auto& p : ate.aligned_estimate) {
-      x.push_back(p.pose.t.x());
-      y.push_back(p.pose.t.y());
+    for (const auto& p : first->aligned_estimate) {
+      x.push_back(p.x());
+      y.push_back(p.y());
     }
     const std::string colour = svg::palette_colour(v);
     traj.add_line(spec.variants[v].name, x, y, {colour, 1.5, false});
-    const double t0 = ate.times.empty() ? 0 : ate.times.front();
-    for (double ti : ate.times) t.push_back(ti - t0);
-    err.add_line(spec.variants[v].name, t, ate.errors, {colour, 1.2, false});
+    const double t0 = first->times.front();
+    for (double ti : first->times) t.push_back(ti - t0);
+    err.add_line(spec.variants[v].name, t, first->errors, {colour, 1.2, false});
     std::sort(all_errors.begin(), all_errors.end());
     std::vector<double> frac(all_errors.size());
     for (size_t i = 0; i < all_errors.size(); ++i)
@@ -205,6 +210,7 @@ void write_compare_report(const CompareSpec& spec, const std::vector<CompareRun>
   write_file_atomically((fs::path(spec.output_dir) / "trajectories.svg").string(), traj.render());
   write_file_atomically((fs::path(spec.output_dir) / "error.svg").string(), err.render());
   write_file_atomically((fs::path(spec.output_dir) / "error_cdf.svg").string(), cdf.render());
+  return missing.empty();
 }
 
 }  // namespace wisp

@@ -4,6 +4,7 @@
 #include <system_error>
 
 #include "outputs/aps_csv.hpp"
+#include "outputs/ate_errors_csv.hpp"
 #include "outputs/atomic_file.hpp"
 #include "outputs/metrics_json.hpp"
 #include "outputs/report_md.hpp"
@@ -61,6 +62,10 @@ OutputSummary write_outputs(const RunRecord& record, const std::string& dir) {
   out.trajectory("trajectory.tum", record.estimate);
   if (!record.online.empty()) out.trajectory("trajectory_online.tum", record.online);
   if (!record.groundtruth.empty()) out.trajectory("groundtruth.tum", record.groundtruth);
+  if (summary.has_ate) {
+    out.trajectory("trajectory_aligned.tum", summary.ate.aligned_estimate);
+    out.text("ate_errors.csv", ate_errors_csv(summary.ate));
+  }
   out.text("aps.csv", aps_csv(record, summary));
   if (record.plots) {
     out.text("trajectory.svg", trajectory_svg(record, summary));
