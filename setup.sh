@@ -27,6 +27,8 @@ PACKAGES=(
   python3 python3-numpy python3-scipy python3-matplotlib python3-yaml
   # a one-node Slurm cluster for the `wisp compare --executor slurm` test (tests/slurm/)
   slurmctld slurmd slurm-client munge
+  # headless Chromium opens report.html in the browser test (tests/browser/)
+  chromium
 )
 if [ "$WITH_ROS" = ON ]; then
   # rosbag's headers include Debian's pluginlib, which reaches class_loader, rcpputils,

@@ -29,6 +29,10 @@ class FusionPolicy {
   bool pass(const std::string& instance, Measurement& m);
   Metrics metrics() const;
   bool active() const { return degeneracy_ || tight_; }
+  /// In `degeneracy` mode: the primary sensor and the eigenvalue threshold it is gated by.
+  bool gates_on_degeneracy() const { return degeneracy_; }
+  const std::string& primary() const { return primary_; }
+  double threshold() const { return threshold_; }
 
  private:
   bool degeneracy_ = false, tight_ = false;

@@ -1,6 +1,7 @@
 #pragma once
 // Everything a finished run produced, handed to the output writers (trajectory files, metrics,
 // report, plots, provenance). Plain data: the runtime fills it, the writers only read it.
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -37,12 +38,20 @@ struct RunRecord {
   Trajectory groundtruth;  ///< ground-truth samples of the sources, if any
   std::vector<LandmarkEstimate> landmarks;
   std::vector<LandmarkEstimate> groundtruth_landmarks;
+  /// Landmarks a sensor maps itself (Sensor::mapped_landmarks(), e.g. wifi_rssi's APs), by
+  /// instance; only instances that mapped some.
+  std::map<std::string, std::vector<LandmarkEstimate>> sensor_landmarks;
   std::vector<MarkedSpan> marked_spans;  ///< the sources' marked stretches, for the plots
 
   /// Per sensor instance: its health reports (smallest eigenvalue over time).
   std::map<std::string, std::vector<HealthReport>> health;
   /// The estimator's smallest eigenvalue after each update (t, value); NaN values skipped.
   std::vector<std::pair<double, double>> estimator_eigenvalues;
+
+  /// fusion.mode degeneracy: the primary sensor and the threshold on its smallest eigenvalue
+  /// below which the fallbacks' fixes pass (empty / NaN in other modes).
+  std::string fusion_primary;
+  double fusion_threshold = std::numeric_limits<double>::quiet_NaN();
 
   /// Per plugin instance: its metrics() at the end of the run.
   std::map<std::string, Metrics> plugin_metrics;

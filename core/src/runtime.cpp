@@ -469,6 +469,10 @@ struct Run::Impl {
 
     record.estimate = estimator->trajectory();
     record.landmarks = estimator->landmarks();
+    for (auto& slot : sensors) {
+      std::vector<LandmarkEstimate> mapped = slot.sensor->mapped_landmarks();
+      if (!mapped.empty()) record.sensor_landmarks[slot.instance] = std::move(mapped);
+    }
     for (auto& s : sources) {
       auto gt = s.source->groundtruth_landmarks();
       record.groundtruth_landmarks.insert(record.groundtruth_landmarks.end(), gt.begin(),
@@ -484,6 +488,10 @@ struct Run::Impl {
     for (auto& c : codecs) record.plugin_metrics[c.instance] = c.codec->metrics();
     record.plugin_metrics[estimator_instance] = estimator->metrics();
     if (fusion->active()) record.plugin_metrics["fusion"] = fusion->metrics();
+    if (fusion->gates_on_degeneracy()) {
+      record.fusion_primary = fusion->primary();
+      record.fusion_threshold = fusion->threshold();
+    }
     record.runtime_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   }
 

@@ -312,6 +312,26 @@ class WifiRssiSensor : public Sensor {
     if (!estimates_file_.empty()) write_estimates();
   }
 
+  // The AP map built online (from the estimator's or the survey's poses), for the run's
+  // landmarks_<instance>.csv and report.
+  std::vector<LandmarkEstimate> mapped_landmarks() const override {
+    std::vector<LandmarkEstimate> out;
+    for (const auto& [id, ap] : mapper_.aps()) {
+      LandmarkEstimate l;
+      l.id = id;
+      l.position = Eigen::Vector3d(ap.position.x(), ap.position.y(), 0.0);
+      l.covariance.setZero();
+      l.covariance.topLeftCorner<2, 2>() = ap.covariance;
+      l.covariance(2, 2) = std::numeric_limits<double>::quiet_NaN();
+      l.p0_dbm = ap.p0_dbm;
+      l.eta = ap.eta;
+      l.sigma_db = ap.sigma_db;
+      l.observations = ap.observations;
+      out.push_back(std::move(l));
+    }
+    return out;
+  }
+
   Metrics metrics() const override {
     Metrics m;
     m["scans"] = static_cast<double>(scans_);

@@ -145,9 +145,9 @@ TEST(OutputFiles, WritesEveryFileAndNoTemporaries) {
   for (const char* name : {"trajectory.tum", "trajectory_online.tum", "groundtruth.tum", "aps.csv",
                            "metrics.json", "report.md", "trajectory.svg", "error.svg",
                            "eigen.svg", "provenance.json", "trajectory_aligned.tum",
-                           "ate_errors.csv"})
+                           "ate_errors.csv", "rotation_error.svg", "rpe.svg", "report.html"})
     EXPECT_TRUE(fs::is_regular_file(dir.file(name))) << name;
-  EXPECT_EQ(summary.files.size(), 12u);
+  EXPECT_EQ(summary.files.size(), 15u);
   for (const auto& entry : fs::directory_iterator(dir.str()))
     EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
   EXPECT_EQ(lines(read(dir.file("trajectory.tum"))).size(), 100u);

@@ -34,6 +34,10 @@ class Sensor : public Plugin {
   virtual void after_update(const Sample& /*sample*/, const Estimator& /*estimator*/) {}
   /// Called once after the last sample, before the estimator's finish().
   virtual void finish(const Estimator& /*estimator*/, SensorOutput& /*out*/) {}
+  /// The landmarks this front end maps on its own (wifi_rssi's AP map, say), in the frame of
+  /// the poses it mapped from (the estimator's, or a survey's); read once after finish(). The run writes them to
+  /// landmarks_<instance>.csv and scores them as it scores the estimator's.
+  virtual std::vector<LandmarkEstimate> mapped_landmarks() const { return {}; }
 };
 
 }  // namespace wisp

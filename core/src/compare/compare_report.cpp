@@ -1,4 +1,4 @@
-// compare.md / compare.json / overlaid SVG plots of a `wisp compare` grid. Everything but the
+// compare.md / compare.html / compare.json / overlaid SVG plots of a `wisp compare` grid. Everything but the
 // timing columns is a function of the runs' outputs, so a comparison is reproducible.
 #include <algorithm>
 #include <cmath>
@@ -11,6 +11,7 @@
 #include "compare/compare.hpp"
 #include "compare/compare_results.hpp"
 #include "outputs/atomic_file.hpp"
+#include "outputs/report_document.hpp"
 #include "outputs/svg_plot.hpp"
 
 namespace wisp {
@@ -113,54 +114,72 @@ bool write_compare_report(const CompareSpec& spec) {
   }
   write_file_atomically((fs::path(spec.output_dir) / "compare.json").string(), j.dump(2) + "\n");
 
-  // compare.md: the paper's layout, mean ± std over seeds, and the ratio to the first variant.
-  std::ostringstream md;
-  md << "# wisp compare: " << fs::path(spec.file).filename().string() << "\n\n"
-     << "Base config `" << spec.base_config << "`, " << spec.seeds.size() << " seed(s) [";
-  for (size_t i = 0; i < spec.seeds.size(); ++i) md << (i ? ", " : "") << spec.seeds[i];
-  md << "], every variant on identical input.\n\n";
+  // compare.md / compare.html: the paper's layout, mean ± std over seeds, and the ratio to the
+  // first variant.
+  ReportDocument doc("wisp compare: " + fs::path(spec.file).filename().string());
+  {
+    std::ostringstream intro;
+    intro << "Base config `" << spec.base_config << "`, " << spec.seeds.size() << " seed(s) [";
+    for (size_t i = 0; i < spec.seeds.size(); ++i) intro << (i ? ", " : "") << spec.seeds[i];
+    intro << "], every variant on identical input.";
+    doc.paragraph(intro.str());
+  }
   if (!missing.empty()) {
-    md << "**INCOMPLETE: " << missing.size() << " of " << all.size()
-       << " runs missing**; the figures below are over the runs that finished. Rerun a "
-          "missing task, then `wisp compare --collect "
-       << spec.output_dir << "`.\n\n| variant | seed | task | why | log |\n|---|---|---|---|---|\n";
+    doc.paragraph("**INCOMPLETE: " + std::to_string(missing.size()) + " of " +
+                  std::to_string(all.size()) +
+                  " runs missing**; the figures below are over the runs that finished. Rerun a "
+                  "missing task, then `wisp compare --collect " + spec.output_dir + "`.");
+    std::vector<std::vector<std::string>> rows;
     for (const auto* r : missing)
-      md << "| " << spec.variants[r->task.variant].name << " | " << r->task.seed << " | "
-         << r->task.index << " | " << r->missing << " | " << (r->log.empty() ? "-" : r->log)
-         << " |\n";
-    md << "\n";
+      rows.push_back({spec.variants[r->task.variant].name, std::to_string(r->task.seed),
+                      std::to_string(r->task.index), r->missing, r->log.empty() ? "-" : r->log});
+    doc.table({"variant", "seed", "task", "why", "log"}, rows);
   }
-  md << "## Trajectory error (ATE, metres, mean ± std "
-        "over seeds)\n\n| variant | RMSE | median | std | min | max | RMSE / "
-     << spec.variants[0].name << " |\n|---|---|---|---|---|---|---|\n";
-  for (size_t v = 0; v < nv; ++v) {
-    md << "| " << spec.variants[v].name;
-    for (Field f : {&RunFigures::rmse, &RunFigures::median, &RunFigures::std, &RunFigures::min,
-                    &RunFigures::max}) {
-      const MeanStd m = stats_of(v, f);
-      md << " | " << fmt(m.mean) << " ± " << fmt(m.std);
+  doc.heading(2, "Trajectory error (ATE, metres, mean ± std over seeds)");
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (size_t v = 0; v < nv; ++v) {
+      std::vector<std::string> row{spec.variants[v].name};
+      for (Field f : {&RunFigures::rmse, &RunFigures::median, &RunFigures::std, &RunFigures::min,
+                      &RunFigures::max}) {
+        const MeanStd m = stats_of(v, f);
+        row.push_back(fmt(m.mean) + " ± " + fmt(m.std));
+      }
+      row.push_back(fmt(stats_of(v, &RunFigures::rmse).mean / ref_rmse.mean, 3));
+      rows.push_back(row);
     }
-    md << " | " << fmt(stats_of(v, &RunFigures::rmse).mean / ref_rmse.mean, 3) << " |\n";
+    doc.table({"variant", "RMSE", "median", "std", "min", "max", "RMSE / " + spec.variants[0].name},
+              rows);
   }
-  md << "\n## Map and time\n\n| variant | landmark RMSE after alignment [m] | step median [ms] "
-        "| runtime [s] |\n|---|---|---|---|\n";
-  for (size_t v = 0; v < nv; ++v) {
-    const MeanStd lm = stats_of(v, &RunFigures::landmark_rmse);
-    md << "| " << spec.variants[v].name << " | " << fmt(lm.mean) << " ± " << fmt(lm.std) << " | "
-       << fmt(stats_of(v, &RunFigures::step_ms).mean, 4) << " | "
-       << fmt(stats_of(v, &RunFigures::runtime_s).mean, 2) << " |\n";
+  doc.heading(2, "Map and time");
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (size_t v = 0; v < nv; ++v) {
+      const MeanStd lm = stats_of(v, &RunFigures::landmark_rmse);
+      rows.push_back({spec.variants[v].name, fmt(lm.mean) + " ± " + fmt(lm.std),
+                      fmt(stats_of(v, &RunFigures::step_ms).mean, 4),
+                      fmt(stats_of(v, &RunFigures::runtime_s).mean, 2)});
+    }
+    doc.table({"variant", "landmark RMSE after alignment [m]", "step median [ms]", "runtime [s]"},
+              rows);
   }
-  md << "\nVariants:\n\n";
-  for (const auto& v : spec.variants) {
-    md << "- **" << v.name << "**:";
-    if (v.overrides.empty()) md << " the base config";
-    for (const auto& o : v.overrides) md << " `--set " << o << "`";
-    md << "\n";
+  doc.paragraph("Variants:");
+  {
+    std::vector<std::string> items;
+    for (const auto& v : spec.variants) {
+      std::string item = "**" + v.name + "**:";
+      if (v.overrides.empty()) item += " the base config";
+      for (const auto& o : v.overrides) item += " `--set " + o + "`";
+      items.push_back(item);
+    }
+    doc.list(items);
   }
-  md << "\nPlots (first seed): [trajectories](trajectories.svg), [error over time](error.svg), "
-        "[error CDF, all seeds](error_cdf.svg). Timing columns are wall-clock and vary run to "
-        "run; everything else is reproducible.\n";
-  write_file_atomically((fs::path(spec.output_dir) / "compare.md").string(), md.str());
+  doc.paragraph("Plots (first seed): [trajectories](trajectories.svg), [error over time](error.svg), "
+                "[error CDF, all seeds](error_cdf.svg). Timing columns are wall-clock and vary run "
+                "to run; everything else is reproducible.");
+  doc.plot("trajectories.svg", "trajectories, first seed, aligned");
+  doc.plot("error.svg", "ATE over time, first seed");
+  doc.plot("error_cdf.svg", "error CDF, all seeds");
 
   // Overlaid plots.
   svg::PlotOptions traj_opts{"Trajectories (first seed, aligned)", "x [m]", "y [m]"};
@@ -207,9 +226,13 @@ bool write_compare_report(const CompareSpec& spec) {
       frac[i] = static_cast<double>(i + 1) / all_errors.size();
     cdf.add_line(spec.variants[v].name, all_errors, frac, {colour, 1.5, false});
   }
-  write_file_atomically((fs::path(spec.output_dir) / "trajectories.svg").string(), traj.render());
-  write_file_atomically((fs::path(spec.output_dir) / "error.svg").string(), err.render());
-  write_file_atomically((fs::path(spec.output_dir) / "error_cdf.svg").string(), cdf.render());
+  const std::map<std::string, std::string> svgs{
+      {"trajectories.svg", traj.render()}, {"error.svg", err.render()}, {"error_cdf.svg", cdf.render()}};
+  for (const auto& [name, svg] : svgs)
+    write_file_atomically((fs::path(spec.output_dir) / name).string(), svg);
+  // Last: the reports appear once what they show exists.
+  write_file_atomically((fs::path(spec.output_dir) / "compare.html").string(), render_html(doc, svgs));
+  write_file_atomically((fs::path(spec.output_dir) / "compare.md").string(), render_markdown(doc));
   return missing.empty();
 }
 

@@ -1,5 +1,6 @@
 #include "outputs/aps_csv.hpp"
 
+#include <cctype>
 #include <limits>
 #include <sstream>
 
@@ -35,15 +36,26 @@ void write_row(const LandmarkComparison& row, bool truth_columns, std::ostream& 
 
 }  // namespace
 
-std::string aps_csv(const RunRecord& record, const RunEvaluation& evaluation) {
+std::string aps_csv(const RunRecord& record, const std::vector<LandmarkComparison>& landmarks) {
   // The columns depend on whether truth exists at all, not per row, so a file has one schema.
   const bool truth_columns = !record.groundtruth_landmarks.empty();
   std::ostringstream out;
   out << "id,x,y,z,p0_dbm,eta,sigma_db,cov_xx,cov_xy,cov_yy,observations";
   if (truth_columns) out << ",gt_x,gt_y,gt_z,error_m";
   out << '\n';
-  for (const LandmarkComparison& row : evaluation.landmarks) write_row(row, truth_columns, out);
+  for (const LandmarkComparison& row : landmarks) write_row(row, truth_columns, out);
   return out.str();
+}
+
+std::string aps_csv(const RunRecord& record, const RunEvaluation& evaluation) {
+  return aps_csv(record, evaluation.landmarks);
+}
+
+std::string sensor_landmarks_file(const std::string& instance) {
+  std::string name = "landmarks_";
+  for (char c : instance)
+    name += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ? c : '_';
+  return name + ".csv";
 }
 
 }  // namespace wisp

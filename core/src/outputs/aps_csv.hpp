@@ -11,5 +11,10 @@ namespace wisp {
 
 /// The whole file: a header line, then one line per landmark (header only when there are none).
 std::string aps_csv(const RunRecord& record, const RunEvaluation& evaluation);
+/// The same layout for one set of landmarks (a sensor's own map).
+std::string aps_csv(const RunRecord& record, const std::vector<LandmarkComparison>& landmarks);
+/// The file a sensor's own map is written to: landmarks_<instance>.csv (characters other
+/// than letters, digits, '.', '_' and '-' become '_').
+std::string sensor_landmarks_file(const std::string& instance);
 
 }  // namespace wisp

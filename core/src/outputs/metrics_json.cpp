@@ -135,6 +135,18 @@ std::string metrics_json(const RunRecord& record, const RunEvaluation& evaluatio
   doc["samples"] = record.samples;
   doc["frames_undecodable"] = record.frames_undecodable;
   doc["landmarks"] = landmarks_json(record, evaluation);
+  // The maps sensors keep themselves, by instance (e.g. wifi_rssi's APs).
+  doc["sensor_landmarks"] = json::object();
+  for (const auto& [instance, map] : evaluation.sensor_landmarks) {
+    const bool truth = map.with_truth > 0;
+    doc["sensor_landmarks"][instance] = {
+        {"count", map.landmarks.size()},
+        {"with_groundtruth", map.with_truth},
+        {"position_rmse_m", nullable(map.errors.rmse, truth)},
+        {"aligned_position_rmse_m", nullable(map.aligned_errors.rmse, map.aligned_errors.count > 0)},
+        {"aligned_position_median_m",
+         nullable(map.aligned_errors.median, map.aligned_errors.count > 0)}};
+  }
   doc["sensors"] = sensors_json(record, evaluation);
   put_plugins(doc, record, evaluation);
   put_timing(doc, record, evaluation);

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "outputs/aps_csv.hpp"
 #include "outputs/number_format.hpp"
 #include "provenance.hpp"
 
@@ -11,72 +12,85 @@ namespace {
 // Landmark tables longer than this are summarised, not listed.
 constexpr size_t kMaxLandmarkRows = 50;
 
-// A table cell: a '|' would end the cell, a line break the row.
-std::string cell(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '|') out += "\\|";
-    else if (c == '\n' || c == '\r') out += ' ';
-    else out += c;
-  }
-  return out;
-}
+using Rows = std::vector<std::vector<std::string>>;
 
 std::string metres(double value) { return format_fixed(value, 4); }
 std::string value(double v) { return format_general(v, 4); }
+std::string count(size_t n) { return std::to_string(n); }
 
-void header(std::ostream& out, const RunRecord& record) {
-  out << "# wisp run: " << (record.name.empty() ? "(unnamed)" : record.name) << "\n\n"
-      << "| | |\n|---|---|\n"
-      << "| config | `" << cell(record.config_path) << "` |\n"
-      << "| config sha256 | `" << sha256_hex(record.config_yaml) << "` |\n"
-      << "| overrides | ";
-  if (record.overrides.empty()) out << "none";
+void header(ReportDocument& doc, const RunRecord& record) {
+  std::string overrides = record.overrides.empty() ? "none" : "";
   for (size_t i = 0; i < record.overrides.size(); ++i)
-    out << (i ? ", " : "") << "`" << cell(record.overrides[i]) << "`";
-  out << " |\n"
-      << "| seed | " << record.seed << " |\n"
-      << "| wisp | " << WISP_VERSION_STRING << " (commit " << wisp_git_commit() << ") |\n\n";
+    overrides += (i ? ", `" : "`") + record.overrides[i] + "`";
+  doc.table({"", ""}, {{"config", "`" + record.config_path + "`"},
+                       {"config sha256", "`" + sha256_hex(record.config_yaml) + "`"},
+                       {"overrides", overrides},
+                       {"seed", std::to_string(record.seed)},
+                       {"wisp", std::string(WISP_VERSION_STRING) + " (commit " +
+                                    wisp_git_commit() + ")"}});
 }
 
-void plugins(std::ostream& out, const RunRecord& record) {
-  out << "## Plugins\n\n";
+// The outcome in one paragraph, before the details.
+void summary(ReportDocument& doc, const RunRecord& record, const RunEvaluation& e) {
+  std::ostringstream s;
+  s << "**Summary.** " << record.estimate.size() << " poses estimated from " << record.samples
+    << " samples";
+  if (e.has_ate)
+    s << "; ATE rmse **" << metres(e.ate.stats.rmse) << " m** (max " << metres(e.ate.stats.max)
+      << " m) over " << e.ate.stats.count << " matched poses, alignment "
+      << to_string(record.ate_options.alignment);
+  else
+    s << "; no ATE (" << e.ate_note << ")";
+  if (e.has_rpe) s << "; RPE rmse " << metres(e.rpe.stats.rmse) << " m";
+  s << "; " << record.landmarks.size() << " landmarks in the estimator";
+  if (e.landmark_aligned_errors.count > 0)
+    s << " (" << metres(e.landmark_aligned_errors.rmse) << " m rmse after the alignment)";
+  for (const auto& [instance, rows] : e.sensor_landmarks) {
+    s << ", " << rows.landmarks.size() << " mapped by " << instance;
+    if (rows.aligned_errors.count > 0)
+      s << " (" << metres(rows.aligned_errors.rmse) << " m rmse after the alignment)";
+  }
+  s << ".";
+  doc.paragraph(s.str());
+}
+
+void plugins(ReportDocument& doc, const RunRecord& record) {
+  doc.heading(2, "Plugins");
   if (record.plugins.empty()) {
-    out << "No plugins recorded.\n\n";
+    doc.paragraph("No plugins recorded.");
     return;
   }
-  out << "| instance | type | version | kind |\n|---|---|---|---|\n";
+  Rows rows;
   for (const PluginInstanceInfo& p : record.plugins)
-    out << "| " << cell(p.instance) << " | " << cell(p.type) << " | " << cell(p.version) << " | "
-        << to_string(p.kind) << " |\n";
-  out << "\n";
+    rows.push_back({p.instance, p.type, p.version, to_string(p.kind)});
+  doc.table({"instance", "type", "version", "kind"}, rows);
 }
 
-void stats_table(std::ostream& out, const ErrorStats& s) {
-  out << "| rmse [m] | mean [m] | median [m] | std [m] | min [m] | max [m] |\n"
-      << "|---|---|---|---|---|---|\n"
-      << "| " << metres(s.rmse) << " | " << metres(s.mean) << " | " << metres(s.median) << " | "
-      << metres(s.std) << " | " << metres(s.min) << " | " << metres(s.max) << " |\n\n";
+void stats_table(ReportDocument& doc, const ErrorStats& s) {
+  doc.table({"rmse [m]", "mean [m]", "median [m]", "std [m]", "min [m]", "max [m]"},
+            {{metres(s.rmse), metres(s.mean), metres(s.median), metres(s.std), metres(s.min),
+              metres(s.max)}});
 }
 
-void trajectory(std::ostream& out, const RunRecord& record, const RunEvaluation& e) {
-  out << "## Trajectory\n\n"
-      << record.estimate.size() << " estimated poses (" << record.online.size()
-      << " online), " << record.samples << " samples, " << record.groundtruth.size()
-      << " ground-truth poses.\n\n";
+void trajectory(ReportDocument& doc, const RunRecord& record, const RunEvaluation& e) {
+  doc.heading(2, "Trajectory");
+  doc.paragraph(count(record.estimate.size()) + " estimated poses (" + count(record.online.size()) +
+                " online), " + count(record.samples) + " samples, " +
+                count(record.groundtruth.size()) + " ground-truth poses.");
   if (record.frames_undecodable > 0)
-    out << record.frames_undecodable
-        << " frames of live sources could not be decoded and were dropped.\n\n";
-  out << "### Absolute trajectory error\n\n";
+    doc.paragraph(count(record.frames_undecodable) +
+                  " frames of live sources could not be decoded and were dropped.");
+  doc.heading(3, "Absolute trajectory error");
   if (!e.has_ate) {
-    out << "Not computed: " << e.ate_note << ".\n\n";
+    doc.paragraph("Not computed: " + e.ate_note + ".");
     return;
   }
-  out << "Alignment " << to_string(record.ate_options.alignment);
+  std::string how = std::string("Alignment ") + to_string(record.ate_options.alignment);
   if (record.ate_options.alignment == Alignment::kSim3)
-    out << " (scale " << value(e.ate.alignment.scale) << ")";
-  out << ", " << e.ate.stats.count << " of " << record.estimate.size() << " poses matched.\n\n";
-  stats_table(out, e.ate.stats);
+    how += " (scale " + value(e.ate.alignment.scale) + ")";
+  doc.paragraph(how + ", " + count(e.ate.stats.count) + " of " + count(record.estimate.size()) +
+                " poses matched.");
+  stats_table(doc, e.ate.stats);
 }
 
 const char* unit_name(DeltaUnit unit) {
@@ -88,97 +102,138 @@ const char* unit_name(DeltaUnit unit) {
   return "?";
 }
 
-void rpe(std::ostream& out, const RunRecord& record, const RunEvaluation& e) {
+void rpe(ReportDocument& doc, const RunRecord& record, const RunEvaluation& e) {
   if (!record.rpe_enabled) return;
-  out << "### Relative pose error\n\n";
+  doc.heading(3, "Relative pose error");
   if (!e.has_rpe) {
-    out << "Not computed: " << e.rpe_note << ".\n\n";
+    doc.paragraph("Not computed: " + e.rpe_note + ".");
     return;
   }
-  out << "Delta " << value(record.rpe_options.delta) << " " << unit_name(record.rpe_options.unit)
-      << ", alignment " << to_string(record.rpe_options.alignment) << ", " << e.rpe.stats.count
-      << " pairs.\n\n";
-  stats_table(out, e.rpe.stats);
+  doc.paragraph("Delta " + value(record.rpe_options.delta) + " " +
+                unit_name(record.rpe_options.unit) + ", alignment " + std::string(
+                to_string(record.rpe_options.alignment)) + ", " + count(e.rpe.stats.count) +
+                " pairs.");
+  stats_table(doc, e.rpe.stats);
 }
 
-void sensors(std::ostream& out, const RunEvaluation& e) {
-  out << "## Sensors\n\n";
+void sensors(ReportDocument& doc, const RunRecord& record, const RunEvaluation& e) {
+  doc.heading(2, "Sensors");
   if (e.sensors.empty()) {
-    out << "No sensors recorded.\n\n";
-    return;
+    doc.paragraph("No sensors recorded.");
+  } else {
+    Rows rows;
+    for (const auto& [instance, s] : e.sensors) {
+      const bool any = s.health.count > 0;
+      rows.push_back({instance, count(s.samples), count(s.measurements), count(s.health.count),
+                      any ? value(s.health.min) : "-", any ? value(s.health.median) : "-"});
+    }
+    doc.table({"sensor", "samples", "measurements", "health reports", "min eigenvalue: min",
+               "median"},
+              rows);
   }
-  out << "| sensor | samples | measurements | health reports | min eigenvalue: min | median |\n"
-      << "|---|---|---|---|---|---|\n";
-  for (const auto& [instance, s] : e.sensors) {
-    const bool any = s.health.count > 0;
-    out << "| " << cell(instance) << " | " << s.samples << " | " << s.measurements << " | "
-        << s.health.count << " | " << (any ? value(s.health.min) : "-") << " | "
-        << (any ? value(s.health.median) : "-") << " |\n";
+  if (std::isfinite(record.fusion_threshold))
+    doc.paragraph("Fusion: `degeneracy`, the fallback sensors' fixes pass while " +
+                  record.fusion_primary + "'s smallest eigenvalue is below " +
+                  value(record.fusion_threshold) + ".");
+  // What each plugin counted (loops verified and rejected, lost frames, fixes let through...):
+  // everything the run knows, not only what the tables above summarise.
+  doc.heading(3, "What each plugin reports");
+  bool any = false;
+  for (const auto& [instance, metrics] : record.plugin_metrics) {
+    if (metrics.empty()) continue;
+    any = true;
+    Rows rows;
+    for (const auto& [key, v] : metrics) rows.push_back({key, value(v)});
+    doc.paragraph("**" + instance + "**");
+    doc.table({"metric", "value"}, rows);
   }
-  out << "\n";
+  if (!any) doc.paragraph("No plugin reported metrics.");
 }
 
-void landmark_rows(std::ostream& out, const RunEvaluation& e) {
-  out << "| id | x [m] | y [m] | z [m] | observations | error [m] |\n"
-      << "|---|---|---|---|---|---|\n";
-  for (const LandmarkComparison& row : e.landmarks) {
+void landmark_table(ReportDocument& doc, const std::vector<LandmarkComparison>& landmarks) {
+  Rows rows;
+  for (const LandmarkComparison& row : landmarks) {
     const Eigen::Vector3d& p = row.estimate.position;
-    out << "| " << cell(row.estimate.id) << " | " << metres(p.x()) << " | " << metres(p.y())
-        << " | " << metres(p.z()) << " | " << row.estimate.observations << " | "
-        << (row.has_truth ? metres(row.error_m) : "-") << " |\n";
+    rows.push_back({row.estimate.id, metres(p.x()), metres(p.y()), metres(p.z()),
+                    std::to_string(row.estimate.observations),
+                    row.has_truth ? metres(row.error_m) : "-",
+                    std::isfinite(row.aligned_error_m) ? metres(row.aligned_error_m) : "-"});
   }
-  out << "\n";
+  doc.table({"id", "x [m]", "y [m]", "z [m]", "observations", "error [m]",
+             "error after alignment [m]"},
+            rows);
 }
 
-void landmarks(std::ostream& out, const RunRecord& record, const RunEvaluation& e) {
-  out << "## Landmarks\n\n"
-      << record.landmarks.size() << " estimated, " << record.groundtruth_landmarks.size()
-      << " in the ground truth, " << e.landmarks_with_truth << " matched by id.\n\n";
-  if (e.landmarks_with_truth > 0) {
-    out << "Position error (estimator frame):\n\n";
-    stats_table(out, e.landmark_errors);
-    if (e.landmark_aligned_errors.count > 0)
-      out << "After the ATE alignment: rmse " << metres(e.landmark_aligned_errors.rmse)
-          << " m.\n\n";
+void landmark_errors(ReportDocument& doc, const ErrorStats& raw, const ErrorStats& aligned) {
+  if (aligned.count > 0) {
+    doc.paragraph("Position error after the ATE alignment (the frame the trajectory is scored "
+                  "in):");
+    stats_table(doc, aligned);
   }
-  if (!e.landmarks.empty() && e.landmarks.size() <= kMaxLandmarkRows) landmark_rows(out, e);
+  if (raw.count > 0) {
+    doc.paragraph("In the estimator's own frame:");
+    stats_table(doc, raw);
+  }
 }
 
-void plots(std::ostream& out, const RunRecord& record) {
-  if (!record.plots) return;
-  out << "## Plots\n\n"
-      << "- [trajectory](trajectory.svg): estimate vs ground truth, x-y plane\n"
-      << "- [error](error.svg): absolute trajectory error over time\n"
-      << "- [eigen](eigen.svg): smallest eigenvalue per sensor and of the estimator\n\n"
-      << "![trajectory](trajectory.svg)\n\n";
+void landmarks(ReportDocument& doc, const RunRecord& record, const RunEvaluation& e) {
+  doc.heading(2, "Landmarks");
+  doc.paragraph(count(record.landmarks.size()) + " estimated by the estimator (`aps.csv`), " +
+                count(record.groundtruth_landmarks.size()) + " in the ground truth, " +
+                count(e.landmarks_with_truth) + " matched by id.");
+  if (e.landmarks_with_truth > 0) landmark_errors(doc, e.landmark_errors, e.landmark_aligned_errors);
+  if (!e.landmarks.empty() && e.landmarks.size() <= kMaxLandmarkRows) landmark_table(doc, e.landmarks);
+  for (const auto& [instance, map] : e.sensor_landmarks) {
+    doc.heading(3, "Mapped by " + instance);
+    doc.paragraph(count(map.landmarks.size()) + " landmarks in " + instance + "'s own map (`" +
+                  sensor_landmarks_file(instance) + "`), " + count(map.with_truth) +
+                  " matched to the ground truth by id.");
+    if (map.with_truth > 0) landmark_errors(doc, map.errors, map.aligned_errors);
+    if (!map.landmarks.empty() && map.landmarks.size() <= kMaxLandmarkRows)
+      landmark_table(doc, map.landmarks);
+  }
+}
+
+void plot_section(ReportDocument& doc, const std::vector<RunPlot>& plots) {
+  if (plots.empty()) return;
+  doc.heading(2, "Plots");
+  std::vector<std::string> items;
+  for (const RunPlot& p : plots) items.push_back("[" + p.file + "](" + p.file + "): " + p.caption);
+  doc.list(items);
+  for (const RunPlot& p : plots) doc.plot(p.file, p.caption);
 }
 
 // The one non-deterministic section: wall times. Kept last so a diff of two reports of the
 // same run shows only this tail.
-void timing(std::ostream& out, const RunRecord& record, const RunEvaluation& e) {
-  out << "## Timing\n\n"
-      << "Wall time, varies from run to run.\n\n"
-      << "| runtime [s] | steps | median [ms] | p90 [ms] | max [ms] | mean [ms] |\n"
-      << "|---|---|---|---|---|---|\n";
+void timing(ReportDocument& doc, const RunRecord& record, const RunEvaluation& e) {
+  doc.heading(2, "Timing");
+  doc.paragraph("Wall time, varies from run to run.");
   const ErrorStats& s = e.timing.step_ms;
-  out << "| " << format_fixed(record.runtime_s, 3) << " | " << s.count << " | "
-      << format_fixed(s.median, 3) << " | " << format_fixed(e.timing.p90_ms, 3) << " | "
-      << format_fixed(s.max, 3) << " | " << format_fixed(s.mean, 3) << " |\n";
+  doc.table({"runtime [s]", "steps", "median [ms]", "p90 [ms]", "max [ms]", "mean [ms]"},
+            {{format_fixed(record.runtime_s, 3), count(s.count), format_fixed(s.median, 3),
+              format_fixed(e.timing.p90_ms, 3), format_fixed(s.max, 3), format_fixed(s.mean, 3)}});
 }
 
 }  // namespace
 
-std::string report_markdown(const RunRecord& record, const RunEvaluation& evaluation) {
-  std::ostringstream out;
-  header(out, record);
-  plugins(out, record);
-  trajectory(out, record, evaluation);
-  rpe(out, record, evaluation);
-  sensors(out, evaluation);
-  landmarks(out, record, evaluation);
-  plots(out, record);
-  timing(out, record, evaluation);
-  return out.str();
+ReportDocument run_report(const RunRecord& record, const RunEvaluation& evaluation,
+                          const std::vector<RunPlot>& plots) {
+  ReportDocument doc("wisp run: " + (record.name.empty() ? std::string("(unnamed)") : record.name));
+  header(doc, record);
+  summary(doc, record, evaluation);
+  plugins(doc, record);
+  trajectory(doc, record, evaluation);
+  rpe(doc, record, evaluation);
+  sensors(doc, record, evaluation);
+  landmarks(doc, record, evaluation);
+  plot_section(doc, plots);
+  timing(doc, record, evaluation);
+  return doc;
+}
+
+std::string report_markdown(const RunRecord& record, const RunEvaluation& evaluation,
+                            const std::vector<RunPlot>& plots) {
+  return render_markdown(run_report(record, evaluation, plots));
 }
 
 }  // namespace wisp

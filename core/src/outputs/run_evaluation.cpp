@@ -39,11 +39,13 @@ void evaluate_rpe(const RunRecord& record, RunEvaluation& result) {
   }
 }
 
-std::vector<LandmarkComparison> compare_landmarks(const RunRecord& record, const RunEvaluation& r) {
+std::vector<LandmarkComparison> compare_landmarks(const RunRecord& record,
+                                                  const std::vector<LandmarkEstimate>& estimates,
+                                                  const RunEvaluation& r) {
   std::map<std::string, Eigen::Vector3d> truth;
   for (const LandmarkEstimate& t : record.groundtruth_landmarks) truth.emplace(t.id, t.position);
   std::vector<LandmarkComparison> rows;
-  for (const LandmarkEstimate& e : record.landmarks) {
+  for (const LandmarkEstimate& e : estimates) {
     LandmarkComparison row;
     row.estimate = e;
     row.aligned_position =
@@ -65,17 +67,31 @@ std::vector<LandmarkComparison> compare_landmarks(const RunRecord& record, const
   return rows;
 }
 
-void summarise_landmarks(const RunRecord& record, RunEvaluation& result) {
-  result.landmarks = compare_landmarks(record, result);
+LandmarkSetEvaluation evaluate_landmarks(const RunRecord& record,
+                                         const std::vector<LandmarkEstimate>& estimates,
+                                         const RunEvaluation& result) {
+  LandmarkSetEvaluation set;
+  set.landmarks = compare_landmarks(record, estimates, result);
   std::vector<double> errors, aligned;
-  for (const LandmarkComparison& row : result.landmarks) {
+  for (const LandmarkComparison& row : set.landmarks) {
     if (!row.has_truth) continue;
     errors.push_back(row.error_m);
     if (std::isfinite(row.aligned_error_m)) aligned.push_back(row.aligned_error_m);
   }
-  result.landmarks_with_truth = errors.size();
-  if (!errors.empty()) result.landmark_errors = error_stats(errors);
-  if (!aligned.empty()) result.landmark_aligned_errors = error_stats(aligned);
+  set.with_truth = errors.size();
+  if (!errors.empty()) set.errors = error_stats(errors);
+  if (!aligned.empty()) set.aligned_errors = error_stats(aligned);
+  return set;
+}
+
+void summarise_landmarks(const RunRecord& record, RunEvaluation& result) {
+  LandmarkSetEvaluation own = evaluate_landmarks(record, record.landmarks, result);
+  result.landmarks = std::move(own.landmarks);
+  result.landmarks_with_truth = own.with_truth;
+  result.landmark_errors = own.errors;
+  result.landmark_aligned_errors = own.aligned_errors;
+  for (const auto& [instance, estimates] : record.sensor_landmarks)
+    result.sensor_landmarks[instance] = evaluate_landmarks(record, estimates, result);
 }
 
 // Every sensor the record mentions: by kind, by counts or by health reports.

@@ -25,6 +25,14 @@ struct LandmarkComparison {
   Eigen::Vector3d aligned_position = Eigen::Vector3d::Zero();
 };
 
+/// One set of estimated landmarks against the ground truth.
+struct LandmarkSetEvaluation {
+  std::vector<LandmarkComparison> landmarks;  ///< sorted by id
+  size_t with_truth = 0;
+  ErrorStats errors;          ///< over LandmarkComparison::error_m
+  ErrorStats aligned_errors;  ///< over LandmarkComparison::aligned_error_m
+};
+
 struct SensorSummary {
   size_t samples = 0;       ///< samples the sensor processed
   size_t measurements = 0;  ///< measurements it produced
@@ -49,6 +57,9 @@ struct RunEvaluation {
   size_t landmarks_with_truth = 0;
   ErrorStats landmark_errors;          ///< over LandmarkComparison::error_m
   ErrorStats landmark_aligned_errors;  ///< over LandmarkComparison::aligned_error_m
+
+  /// The maps sensors keep themselves (RunRecord::sensor_landmarks), by instance.
+  std::map<std::string, LandmarkSetEvaluation> sensor_landmarks;
 
   std::map<std::string, SensorSummary> sensors;  ///< every sensor instance the record names
   StepTiming timing;

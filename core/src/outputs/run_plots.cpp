@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "outputs/number_format.hpp"
 #include "outputs/svg_plot.hpp"
 
 namespace wisp {
@@ -14,15 +15,16 @@ constexpr size_t kMaxLabelledLandmarks = 25;
 constexpr const char* kTruthColour = "#555555";
 
 struct XY {
+  PlotPlane plane = PlotPlane::kXY;
   std::vector<double> x, y;
   void add(const Eigen::Vector3d& p) {
     x.push_back(p.x());
-    y.push_back(p.y());
+    y.push_back(plane == PlotPlane::kXY ? p.y() : p.z());
   }
 };
 
-XY plane(const Trajectory& trajectory, const Similarity3* alignment) {
-  XY xy;
+XY project(const Trajectory& trajectory, const Similarity3* alignment, PlotPlane plane) {
+  XY xy{plane, {}, {}};
   for (const StampedPose& p : trajectory) xy.add(alignment ? alignment->apply(p.pose).t : p.pose.t);
   return xy;
 }
@@ -38,14 +40,15 @@ double start_time(const RunRecord& record) {
   return std::isfinite(t0) ? t0 : 0.0;
 }
 
-void add_landmarks(svg::Plot& plot, const RunRecord& record, const RunEvaluation& e) {
-  XY truth;
+void add_landmarks(svg::Plot& plot, const RunRecord& record, const RunEvaluation& e,
+                   PlotPlane plane) {
+  XY truth{plane, {}, {}};
   std::vector<std::string> truth_ids;
   for (const LandmarkEstimate& l : record.groundtruth_landmarks) {
     truth.add(l.position);
     truth_ids.push_back(l.id);
   }
-  XY estimated;
+  XY estimated{plane, {}, {}};
   std::vector<std::string> ids;
   for (const LandmarkComparison& row : e.landmarks) {
     estimated.add(row.aligned_position);
@@ -57,10 +60,10 @@ void add_landmarks(svg::Plot& plot, const RunRecord& record, const RunEvaluation
   if (truth_ids.size() > kMaxLabelledLandmarks) truth_ids.clear();
   if (!truth.x.empty())
     plot.add_markers("landmarks (truth)", truth.x, truth.y,
-                     {kTruthColour, svg::MarkerShape::kCross, 5}, truth_ids);
+                     {kTruthColour, svg::MarkerShape::kCross, 5, false}, truth_ids);
   if (!estimated.x.empty())
     plot.add_markers("landmarks (estimate)", estimated.x, estimated.y,
-                     {svg::palette_colour(4), svg::MarkerShape::kCircle, 4}, ids);
+                     {svg::palette_colour(4), svg::MarkerShape::kCircle, 4, false}, ids);
 }
 
 struct Series {
@@ -95,6 +98,57 @@ std::vector<Series> eigen_series(const RunRecord& record, double t0) {
   return all;
 }
 
+// Bins of about two pixels of a 640-pixel-wide plot: each becomes its median (the line) and
+// its minimum (the envelope), so per-step oscillation does not paint a solid band.
+constexpr int kEigenBins = 320;
+
+struct Decimated {
+  std::vector<double> t, median, min;
+};
+
+Decimated decimate(const Series& s, double t_lo, double t_hi) {
+  Decimated d;
+  if (s.t.size() <= 2 * static_cast<size_t>(kEigenBins) || !(t_hi > t_lo)) {
+    d.t = s.t;
+    d.median = s.value;
+    d.min = s.value;
+    return d;
+  }
+  const double width = (t_hi - t_lo) / kEigenBins;
+  size_t i = 0;
+  for (int b = 0; b < kEigenBins && i < s.t.size(); ++b) {
+    const double end = b + 1 == kEigenBins ? std::numeric_limits<double>::infinity()
+                                           : t_lo + (b + 1) * width;
+    std::vector<double> bin;
+    for (; i < s.t.size() && s.t[i] < end; ++i) bin.push_back(s.value[i]);
+    if (bin.empty()) {  // a gap in the reports breaks the line
+      d.t.push_back(t_lo + (b + 0.5) * width);
+      d.median.push_back(std::numeric_limits<double>::quiet_NaN());
+      d.min.push_back(std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
+    std::sort(bin.begin(), bin.end());
+    const size_t n = bin.size();
+    d.t.push_back(t_lo + (b + 0.5) * width);
+    d.median.push_back(n % 2 ? bin[n / 2] : 0.5 * (bin[n / 2 - 1] + bin[n / 2]));
+    d.min.push_back(bin.front());
+  }
+  return d;
+}
+
+// The stretches (from, to) the primary sensor's eigenvalue spent below the threshold.
+std::vector<std::pair<double, double>> below_threshold(const Series& s, double threshold) {
+  std::vector<std::pair<double, double>> spans;
+  for (size_t i = 0; i < s.t.size(); ++i) {
+    if (!(s.value[i] < threshold)) continue;
+    const double from = s.t[i];
+    while (i + 1 < s.t.size() && s.value[i + 1] < threshold) ++i;
+    const double to = i + 1 < s.t.size() ? s.t[i + 1] : s.t[i];
+    spans.emplace_back(from, to);
+  }
+  return spans;
+}
+
 // The sources' marked stretches (e.g. the simulator's dark corridor) as shaded bands.
 void mark_spans(const RunRecord& record, double t0, svg::Plot& plot) {
   for (const MarkedSpan& s : record.marked_spans) plot.add_band(s.label, s.from_s - t0, s.to_s - t0);
@@ -121,30 +175,49 @@ void choose_y_scale(const std::vector<Series>& all, svg::PlotOptions& options) {
 
 }  // namespace
 
-std::string trajectory_svg(const RunRecord& record, const RunEvaluation& e) {
+bool has_vertical_motion(const RunRecord& record) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Trajectory* t : {&record.estimate, &record.groundtruth})
+    for (const StampedPose& p : *t) {
+      lo = std::min(lo, p.pose.t.z());
+      hi = std::max(hi, p.pose.t.z());
+    }
+  return hi > lo;
+}
+
+std::string trajectory_svg(const RunRecord& record, const RunEvaluation& e, PlotPlane plane) {
   svg::PlotOptions options;
-  options.title = "Trajectory (x-y)";
+  const bool xy = plane == PlotPlane::kXY;
+  options.title = xy ? "Trajectory (x-y)" : "Trajectory, side view (x-z)";
   options.x_label = "x [m]";
-  options.y_label = "y [m]";
+  options.y_label = xy ? "y [m]" : "z [m]";
   options.height = 640;
   options.equal_aspect = true;
   svg::Plot plot(options);
   const Similarity3* alignment = e.has_ate ? &e.ate.alignment : nullptr;
   if (!record.groundtruth.empty()) {
-    const XY truth = plane(record.groundtruth, nullptr);
+    const XY truth = project(record.groundtruth, nullptr, plane);
     plot.add_line("ground truth", truth.x, truth.y, {kTruthColour, 2.0, false});
   }
   const std::string suffix =
       alignment ? std::string(" (aligned: ") + to_string(record.ate_options.alignment) + ")" : "";
   if (!record.online.empty()) {
-    const XY online = plane(record.online, alignment);
+    const XY online = project(record.online, alignment, plane);
     plot.add_line("online estimate" + suffix, online.x, online.y,
                   {svg::palette_colour(2), 1.0, true});
   }
-  const XY estimate = plane(record.estimate, alignment);
-  if (!estimate.x.empty())
+  const XY estimate = project(record.estimate, alignment, plane);
+  if (e.has_ate && !e.ate.aligned_estimate.empty()) {
+    // The matched poses carry an error each: the estimate is drawn coloured by it, over a thin
+    // line of every pose (unmatched stretches stay visible).
+    plot.add_line("", estimate.x, estimate.y, {svg::palette_colour(0), 0.8, false});
+    const XY matched = project(e.ate.aligned_estimate, nullptr, plane);
+    plot.add_coloured_line("estimate" + suffix + ", coloured by error", matched.x, matched.y,
+                           e.ate.errors, "ATE error [m]");
+  } else if (!estimate.x.empty()) {
     plot.add_line("estimate" + suffix, estimate.x, estimate.y, {svg::palette_colour(0), 1.5, false});
-  add_landmarks(plot, record, e);
+  }
+  add_landmarks(plot, record, e, plane);
   if (!estimate.x.empty())
     plot.add_markers("start", {estimate.x.front()}, {estimate.y.front()},
                      {svg::palette_colour(2), svg::MarkerShape::kTriangle, 6});
@@ -153,7 +226,7 @@ std::string trajectory_svg(const RunRecord& record, const RunEvaluation& e) {
 
 std::string error_svg(const RunRecord& record, const RunEvaluation& e) {
   svg::PlotOptions options;
-  options.title = "Absolute trajectory error";
+  options.title = "Absolute trajectory error, translation";
   options.x_label = "time since start [s]";
   options.y_label = "error [m]";
   options.height = 360;
@@ -165,22 +238,107 @@ std::string error_svg(const RunRecord& record, const RunEvaluation& e) {
   for (double time : e.ate.times) t.push_back(time - t0);
   mark_spans(record, t0, plot);
   plot.add_line("translation error", t, e.ate.errors, {svg::palette_colour(0), 1.5, false});
-  plot.add_hline("rmse", e.ate.stats.rmse, {svg::palette_colour(1), 1.0, true});
+  plot.add_hline("rmse " + format_general(e.ate.stats.rmse, 3) + " m", e.ate.stats.rmse,
+                 {svg::palette_colour(1), 1.0, true});
+  return plot.render();
+}
+
+std::string rotation_error_svg(const RunRecord& record, const RunEvaluation& e) {
+  svg::PlotOptions options;
+  options.title = "Absolute trajectory error, rotation";
+  options.x_label = "time since start [s]";
+  options.y_label = "rotation error [deg]";
+  options.height = 360;
+  options.y_from_zero = true;
+  svg::Plot plot(options);
+  if (!e.has_ate) return plot.render();
+  const double t0 = start_time(record);
+  std::vector<double> t, angle;
+  double sum_sq = 0;
+  for (size_t i = 0; i < e.ate.times.size(); ++i) {
+    const Eigen::Quaterniond& qr = e.ate.reference[i].pose.q;
+    const Eigen::Quaterniond& qe = e.ate.aligned_estimate[i].pose.q;
+    const double a = Eigen::AngleAxisd(qr.conjugate() * qe).angle() * 180.0 / M_PI;
+    t.push_back(e.ate.times[i] - t0);
+    angle.push_back(a);
+    sum_sq += a * a;
+  }
+  mark_spans(record, t0, plot);
+  plot.add_line("rotation error", t, angle, {svg::palette_colour(0), 1.5, false});
+  const double rmse = std::sqrt(sum_sq / std::max<size_t>(1, angle.size()));
+  plot.add_hline("rmse " + format_general(rmse, 3) + " deg", rmse,
+                 {svg::palette_colour(1), 1.0, true});
+  return plot.render();
+}
+
+std::string rpe_svg(const RunRecord& record, const RunEvaluation& e) {
+  svg::PlotOptions options;
+  const char* unit = record.rpe_options.unit == DeltaUnit::kFrames   ? " frame(s)"
+                     : record.rpe_options.unit == DeltaUnit::kMetres ? " m"
+                                                                     : " s";
+  options.title = "Relative pose error, translation (delta " +
+                  format_general(record.rpe_options.delta, 6) + unit + ")";
+  options.x_label = "time since start [s]";
+  options.y_label = "error [m]";
+  options.height = 360;
+  options.y_from_zero = true;
+  // The pairs index the RPE's matched poses; those are the ATE's when both associate alike.
+  const bool same_matches =
+      e.has_ate && record.rpe_options.max_time_diff_s == record.ate_options.max_time_diff_s &&
+      record.rpe_options.match_by_index == record.ate_options.match_by_index;
+  if (!same_matches) options.x_label = "pose pair";
+  svg::Plot plot(options);
+  if (!e.has_rpe || e.rpe.errors.empty()) return plot.render();
+  std::vector<double> t;
+  if (same_matches) {
+    const double t0 = start_time(record);
+    for (const auto& pair : e.rpe.pairs) t.push_back(e.ate.times.at(pair.second) - t0);
+    mark_spans(record, t0, plot);
+  } else {
+    for (size_t k = 0; k < e.rpe.pairs.size(); ++k) t.push_back(static_cast<double>(k));
+  }
+  plot.add_line("translation error", t, e.rpe.errors, {svg::palette_colour(0), 1.5, false});
+  plot.add_hline("rmse " + format_general(e.rpe.stats.rmse, 3) + " m", e.rpe.stats.rmse,
+                 {svg::palette_colour(1), 1.0, true});
   return plot.render();
 }
 
 std::string eigen_svg(const RunRecord& record) {
-  const std::vector<Series> all = eigen_series(record, start_time(record));
+  const double t0 = start_time(record);
+  const std::vector<Series> all = eigen_series(record, t0);
   svg::PlotOptions options;
-  options.title = "Smallest eigenvalue (degeneracy)";
+  options.title = "Smallest eigenvalue of JᵀJ (degeneracy)";
   options.x_label = "time since start [s]";
-  options.y_label = "min eigenvalue";
+  options.y_label = "smallest eigenvalue [information units]";
   options.height = 360;
   choose_y_scale(all, options);
-  if (options.log_y) options.y_label += " (log scale)";
+  if (options.log_y) options.y_label += ", log scale";
   svg::Plot plot(options);
-  mark_spans(record, start_time(record), plot);
-  for (const Series& s : all) plot.add_line(s.label, s.t, s.value);
+  mark_spans(record, t0, plot);
+  double t_lo = std::numeric_limits<double>::infinity(), t_hi = -t_lo;
+  for (const Series& s : all)
+    if (!s.t.empty()) {
+      t_lo = std::min(t_lo, s.t.front());
+      t_hi = std::max(t_hi, s.t.back());
+    }
+  const bool gated = std::isfinite(record.fusion_threshold);
+  if (gated)
+    for (const Series& s : all)
+      if (s.label == record.fusion_primary)
+        for (const auto& [from, to] : below_threshold(s, record.fusion_threshold))
+          plot.add_band("", from, to, "#E69F00");
+  size_t k = 0;
+  for (const Series& s : all) {
+    const Decimated d = decimate(s, t_lo, t_hi);
+    const std::string colour = svg::palette_colour(k++);
+    const bool binned = d.t.size() != s.t.size();
+    plot.add_line(s.label + (binned ? " (median per bin)" : ""), d.t, d.median, {colour, 1.5, false});
+    if (binned) plot.add_line(s.label + " (minimum per bin)", d.t, d.min, {colour, 0.8, true});
+  }
+  if (gated)
+    plot.add_hline("fusion.threshold " + format_general(record.fusion_threshold, 4) + " (" +
+                       record.fusion_primary + " below it: shaded, WiFi fixes pass)",
+                   record.fusion_threshold, {"#D55E00", 1.2, true});
   return plot.render();
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -130,6 +131,7 @@ void choose_axes(const std::vector<PlotSeries>& series, const PlotOptions& o, Fr
       yr.include(f.axis_y(s.y[0]));
       continue;
     }
+    if (s.kind == Kind::kMarkers && !s.marker.sets_extent) continue;
     for (size_t i = 0; i < s.x.size(); ++i) {
       if (!f.drawable(s.x[i], s.y[i])) continue;
       xr.include(s.x[i]);
@@ -252,11 +254,23 @@ void draw_line(const Frame& f, const PlotSeries& s, std::ostream& out) {
   draw_polyline(s, piece, out);
 }
 
+bool inside(const Frame& f, double x, double y) {
+  return x >= f.left && x <= f.left + f.width && y >= f.top && y <= f.top + f.height;
+}
+
+size_t markers_outside(const Frame& f, const PlotSeries& s) {
+  size_t n = 0;
+  for (size_t i = 0; i < s.x.size(); ++i)
+    if (f.drawable(s.x[i], s.y[i]) && !inside(f, f.sx(s.x[i]), f.sy(s.y[i]))) ++n;
+  return n;
+}
+
 void draw_markers(const Frame& f, const PlotSeries& s, std::ostream& out) {
   out << "<g class=\"markers\">\n";
   for (size_t i = 0; i < s.x.size(); ++i) {
     if (!f.drawable(s.x[i], s.y[i])) continue;
     const double x = f.sx(s.x[i]), y = f.sy(s.y[i]), r = s.marker.size;
+    if (!inside(f, x, y)) continue;
     out << marker_element(s.marker.shape, x, y, r, s.marker.colour) << "\n";
     if (!s.point_labels.empty() && !s.point_labels[i].empty())
       out << "<text x=\"" << px(x + r + 2) << "\" y=\"" << px(y - r - 2)
@@ -266,20 +280,95 @@ void draw_markers(const Frame& f, const PlotSeries& s, std::ostream& out) {
   out << "</g>\n";
 }
 
-void draw_legend(const std::vector<PlotSeries>& series, double x, double y, std::ostream& out) {
+constexpr int kColourSteps = 16;  // distinct colours of a coloured line (keeps files small)
+
+Interval value_range(const PlotSeries& s) {
+  Interval r;
+  for (double v : s.values) r.include(v);
+  return r;
+}
+
+int colour_step(double v, const Interval& r) {
+  if (!(r.span() > 0)) return 0;
+  return std::clamp(static_cast<int>((v - r.lo) / r.span() * kColourSteps), 0, kColourSteps - 1);
+}
+
+// Runs of points in one colour step become one polyline; neighbouring runs share their end
+// point so the line stays continuous.
+void draw_coloured_line(const Frame& f, const PlotSeries& s, std::ostream& out) {
+  const Interval r = value_range(s);
+  PlotSeries run = s;
+  std::vector<std::pair<double, double>> piece;
+  int step = -1;
+  auto flush = [&] {
+    if (piece.size() >= 2) {
+      run.line.colour = scale_colour((step + 0.5) / kColourSteps);
+      draw_polyline(run, piece, out);
+    }
+  };
+  for (size_t i = 0; i < s.x.size(); ++i) {
+    if (!f.drawable(s.x[i], s.y[i]) || !std::isfinite(s.values[i])) {
+      flush();
+      piece.clear();
+      step = -1;
+      continue;
+    }
+    const std::pair<double, double> p{f.sx(s.x[i]), f.sy(s.y[i])};
+    const int this_step = colour_step(s.values[i], r);
+    if (step >= 0 && this_step != step) {
+      piece.push_back(p);
+      flush();
+      piece = {piece.back()};
+    } else if (!piece.empty() && std::abs(p.first - piece.back().first) < 0.5 &&
+               std::abs(p.second - piece.back().second) < 0.5 && i + 1 < s.x.size()) {
+      continue;
+    } else {
+      piece.push_back(p);
+    }
+    step = this_step;
+  }
+  flush();
+}
+
+void draw_colour_bar(const PlotSeries& s, const std::string& title, double x, double y,
+                     double height, std::ostream& out) {
+  const Interval r = value_range(s);
+  if (!std::isfinite(r.lo)) return;
+  out << "<g class=\"colour-bar\">\n<text x=\"" << px(x) << "\" y=\"" << px(y) << "\">"
+      << xml_escape(title) << "</text>\n";
+  const double top = y + 8, step_h = height / kColourSteps;
+  for (int k = 0; k < kColourSteps; ++k)  // highest value on top
+    out << "<rect x=\"" << px(x) << "\" y=\"" << px(top + (kColourSteps - 1 - k) * step_h)
+        << "\" width=\"14\" height=\"" << px(step_h + 0.5) << "\" fill=\""
+        << scale_colour((k + 0.5) / kColourSteps) << "\"/>\n";
+  const int decimals = decimals_for_step(nice_step(std::max(r.span(), 1e-12), 4)) + 1;
+  out << "<text x=\"" << px(x + 20) << "\" y=\"" << px(top + 10) << "\">"
+      << format_fixed(r.hi, decimals) << "</text>\n<text x=\"" << px(x + 20) << "\" y=\""
+      << px(top + height) << "\">" << format_fixed(r.lo, decimals) << "</text>\n</g>\n";
+}
+
+void draw_legend(const Frame& f, const std::vector<PlotSeries>& series, double x, double y,
+                 std::ostream& out) {
   out << "<g class=\"legend\">\n";
   for (const PlotSeries& s : series) {
     if (s.label.empty()) continue;
+    std::string label = s.label;
+    if (s.kind == Kind::kMarkers && !s.marker.sets_extent) {
+      const size_t outside = markers_outside(f, s);
+      if (outside) label += " (" + std::to_string(outside) + " outside the view)";
+    }
     if (s.kind == Kind::kMarkers)
       out << marker_element(s.marker.shape, x + kLegendSample / 2, y, s.marker.size,
                             s.marker.colour)
           << "\n";
     else
       out << "<line x1=\"" << px(x) << "\" y1=\"" << px(y) << "\" x2=\"" << px(x + kLegendSample)
-          << "\" y2=\"" << px(y) << "\" stroke=\"" << s.line.colour << "\" stroke-width=\""
-          << px(std::max(2.0, s.line.width)) << "\"" << dash_attribute(s.line) << "/>\n";
+          << "\" y2=\"" << px(y) << "\" stroke=\""
+          << (s.kind == Kind::kColouredLine ? scale_colour(0.5) : s.line.colour)
+          << "\" stroke-width=\"" << px(std::max(2.0, s.line.width)) << "\""
+          << dash_attribute(s.line) << "/>\n";
     out << "<text x=\"" << px(x + kLegendSample + 6) << "\" y=\"" << px(y + 4) << "\">"
-        << xml_escape(s.label) << "</text>\n";
+        << xml_escape(label) << "</text>\n";
     y += kLegendRow;
   }
   out << "</g>\n";
@@ -301,6 +390,24 @@ std::string xml_escape(const std::string& text) {
     }
   }
   return out;
+}
+
+std::string scale_colour(double fraction) {
+  // Five stops of matplotlib's viridis, linearly interpolated.
+  static const std::array<std::array<double, 3>, 5> kStops = {{{68, 1, 84},
+                                                              {59, 82, 139},
+                                                              {33, 145, 140},
+                                                              {94, 201, 98},
+                                                              {253, 231, 37}}};
+  const double f = std::clamp(std::isfinite(fraction) ? fraction : 0.0, 0.0, 1.0) * 4;
+  const size_t i = std::min<size_t>(3, static_cast<size_t>(f));
+  const double w = f - i;
+  char text[8];
+  int rgb[3];
+  for (int c = 0; c < 3; ++c)
+    rgb[c] = static_cast<int>(std::lround(kStops[i][c] * (1 - w) + kStops[i + 1][c] * w));
+  std::snprintf(text, sizeof text, "#%02x%02x%02x", rgb[0], rgb[1], rgb[2]);
+  return text;
 }
 
 std::string palette_colour(size_t index) {
@@ -372,6 +479,21 @@ void Plot::add_markers(const std::string& label, const std::vector<double>& x,
   series_.push_back(std::move(s));
 }
 
+void Plot::add_coloured_line(const std::string& label, const std::vector<double>& x,
+                             const std::vector<double>& y, const std::vector<double>& values,
+                             const std::string& value_label, double width) {
+  PlotSeries s;
+  s.kind = Kind::kColouredLine;
+  s.label = label;
+  const size_t n = std::min({x.size(), y.size(), values.size()});
+  s.x.assign(x.begin(), x.begin() + n);
+  s.y.assign(y.begin(), y.begin() + n);
+  s.values.assign(values.begin(), values.begin() + n);
+  s.line.width = width;
+  colour_bar_label_ = value_label;
+  series_.push_back(std::move(s));
+}
+
 void Plot::add_hline(const std::string& label, double y, LineStyle style) {
   PlotSeries s;
   s.kind = Kind::kHline;
@@ -412,10 +534,21 @@ std::string Plot::render() const {
     longest_label = std::max(longest_label, s.label.size());
     legend_rows += s.label.empty() ? 0 : 1;
   }
-  const double legend_width = legend_rows ? kLegendSample + 14 + kCharWidth * longest_label : 0;
+  const PlotSeries* coloured = nullptr;
+  bool unbounded_markers = false;
+  for (const PlotSeries& s : series_) {
+    if (s.kind == Kind::kColouredLine) coloured = &s;
+    if (s.kind == Kind::kMarkers && !s.marker.sets_extent) unbounded_markers = true;
+  }
+  // Room for "(N outside the view)" after a label, and for the colour bar's title.
+  const size_t longest = std::max(longest_label + (unbounded_markers ? 22 : 0),
+                                  coloured ? colour_bar_label_.size() : 0);
+  const double legend_width = legend_rows ? kLegendSample + 14 + kCharWidth * longest : 0;
+  const double legend_bottom = f.top + 10 + kLegendRow * static_cast<double>(legend_rows);
+  const double bar_height = 160;
   const double total_w = f.left + f.width + kMarginRight + legend_width;
   const double total_h = std::max(f.top + f.height + kMarginBottom,
-                                  f.top + 10 + kLegendRow * static_cast<double>(legend_rows));
+                                  legend_bottom + (coloured ? bar_height + 40 : 0));
 
   std::ostringstream out;
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << px(total_w) << "\" height=\""
@@ -439,9 +572,13 @@ std::string Plot::render() const {
   for (const PlotSeries& s : series_) {  // in the order added: later series on top
     if (s.kind == Kind::kHline) draw_hline(f, s, out);
     if (s.kind == Kind::kLine) draw_line(f, s, out);
+    if (s.kind == Kind::kColouredLine) draw_coloured_line(f, s, out);
     if (s.kind == Kind::kMarkers) draw_markers(f, s, out);
   }
-  if (legend_rows) draw_legend(series_, f.left + f.width + kMarginRight, f.top + 10, out);
+  if (legend_rows) draw_legend(f, series_, f.left + f.width + kMarginRight, f.top + 10, out);
+  if (coloured)
+    draw_colour_bar(*coloured, colour_bar_label_, f.left + f.width + kMarginRight,
+                    legend_bottom + 12, bar_height, out);
   out << "</svg>\n";
   return out.str();
 }

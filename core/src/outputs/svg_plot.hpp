@@ -20,13 +20,17 @@ struct MarkerStyle {
   std::string colour;   ///< CSS colour; empty takes the next palette colour
   MarkerShape shape = MarkerShape::kCircle;
   double size = 4;      ///< half-width of the marker, pixels
+  /// False: the markers do not widen the axes (landmarks far from a trajectory must not shrink
+  /// it to a corner); those outside the view are left out and the legend says how many.
+  bool sets_extent = true;
 };
 
 /// One thing drawn on a Plot (what add_line, add_markers and add_hline record).
 struct PlotSeries {
-  enum class Kind { kLine, kMarkers, kHline } kind = Kind::kLine;
+  enum class Kind { kLine, kMarkers, kHline, kColouredLine } kind = Kind::kLine;
   std::string label;  ///< legend text; empty keeps the series out of the legend
   std::vector<double> x, y;  ///< kHline: y holds the one value, x is empty
+  std::vector<double> values;  ///< kColouredLine: the value that colours each point
   std::vector<std::string> point_labels;  ///< kMarkers: empty, or one per point
   LineStyle line;
   MarkerStyle marker;
@@ -56,6 +60,12 @@ class Plot {
   void add_markers(const std::string& label, const std::vector<double>& x,
                    const std::vector<double>& y, MarkerStyle style = {},
                    const std::vector<std::string>& point_labels = {});
+  /// A polyline coloured point by point by `values` (e.g. the error along a trajectory) on a
+  /// perceptually uniform scale from min to max, with a colour bar titled `value_label`. One
+  /// coloured line a plot.
+  void add_coloured_line(const std::string& label, const std::vector<double>& x,
+                         const std::vector<double>& y, const std::vector<double>& values,
+                         const std::string& value_label, double width = 2.0);
   /// A horizontal line across the plot at y (e.g. an rmse). It counts for the y range.
   void add_hline(const std::string& label, double y, LineStyle style = {});
   /// A shaded vertical band from x_from to x_to under the series (e.g. a hard stretch of a
@@ -78,7 +88,12 @@ class Plot {
   };
   std::vector<Band> bands_;
   size_t colours_used_ = 0;
+  std::string colour_bar_label_;
 };
+
+/// The colour of `fraction` (clamped to [0, 1]) on the coloured lines' scale (viridis-like:
+/// dark blue, teal, green, yellow), as "#rrggbb".
+std::string scale_colour(double fraction);
 
 /// A small SVG that says "no data" under `title`, for a plot whose data the run lacked.
 std::string no_data_svg(const std::string& title);

@@ -1,6 +1,7 @@
 #include "outputs/write_outputs.hpp"
 
 #include <filesystem>
+#include <map>
 #include <system_error>
 
 #include "outputs/aps_csv.hpp"
@@ -67,14 +68,33 @@ OutputSummary write_outputs(const RunRecord& record, const std::string& dir) {
     out.text("ate_errors.csv", ate_errors_csv(summary.ate));
   }
   out.text("aps.csv", aps_csv(record, summary));
+  for (const auto& [instance, map] : summary.sensor_landmarks)
+    out.text(sensor_landmarks_file(instance), aps_csv(record, map.landmarks));
+
+  std::vector<RunPlot> plots;
+  std::map<std::string, std::string> svgs;
+  auto plot = [&](const std::string& file, const std::string& caption, const std::string& svg) {
+    out.text(file, svg);
+    plots.push_back({file, caption});
+    svgs[file] = svg;
+  };
   if (record.plots) {
-    out.text("trajectory.svg", trajectory_svg(record, summary));
-    out.text("error.svg", error_svg(record, summary));
-    out.text("eigen.svg", eigen_svg(record));
+    plot("trajectory.svg", "estimate over the ground truth, x-y, coloured by its error",
+         trajectory_svg(record, summary));
+    if (has_vertical_motion(record))
+      plot("trajectory_side.svg", "the same from the side, x-z",
+           trajectory_svg(record, summary, PlotPlane::kXZ));
+    plot("error.svg", "absolute trajectory error over time", error_svg(record, summary));
+    plot("rotation_error.svg", "rotation error over time", rotation_error_svg(record, summary));
+    if (record.rpe_enabled)
+      plot("rpe.svg", "relative pose error over time", rpe_svg(record, summary));
+    plot("eigen.svg", "smallest eigenvalue per sensor and of the estimator", eigen_svg(record));
   }
   out.text("provenance.json", provenance_json(record));
   // Last: the summaries appear only once everything they refer to exists.
-  out.text("report.md", report_markdown(record, summary));
+  const ReportDocument report = run_report(record, summary, plots);
+  out.text("report.md", render_markdown(report));
+  out.text("report.html", render_html(report, svgs));
   out.text("metrics.json", metrics_json(record, summary));
   return summary;
 }
