@@ -46,8 +46,10 @@ int run_command(const std::vector<std::string>& args, const std::string& command
       options.output_dir = v;
     } else if (args[i] == "--quiet" || args[i] == "-q") {
       options.quiet = true;
+    } else if (args[i] == "--force" || args[i] == "-f") {
+      options.replace_output = true;
     } else if (args[i] == "-h" || args[i] == "--help") {
-      out << "usage: wisp run CONFIG [--set key=value]... [--output DIR] [--quiet]\n"
+      out << "usage: wisp run CONFIG [--set key=value]... [--output DIR] [--force] [--quiet]\n"
              "\n"
              "Runs the experiment CONFIG describes: its sources, merged by time, through its\n"
              "sensors into its estimator; writes the trajectory, maps, metrics, report and plots.\n"
@@ -58,7 +60,10 @@ int run_command(const std::vector<std::string>& args, const std::string& command
              "                    value, e.g. sources.0.path=DIR or 'estimator={type: ekf}';\n"
              "                    repeatable, applied in order; its paths resolve against the\n"
              "                    working folder (the config's own against the config's)\n"
-             "  --output DIR, -o  the output folder (default out/<run.name>), written whole\n"
+             "  --output DIR, -o  the output folder (default out/<run.name>), written whole:\n"
+             "                    it appears once the run is done. A DIR holding a previous run\n"
+             "                    is refused; a default one that does becomes out/<name>-2, -3..\n"
+             "  --force, -f       replace a previous run in the output folder (in one swap)\n"
              "  --quiet, -q       no progress line\n"
              "  -h, --help        this text\n"
              "\n"
@@ -67,7 +72,7 @@ int run_command(const std::vector<std::string>& args, const std::string& command
       return kExitOk;
     } else if (!args[i].empty() && args[i][0] == '-') {
       throw ConfigError("wisp run: unknown option '" + args[i] +
-                        "' (expected --set, --output or --quiet)");
+                        "' (expected --set, --output, --force or --quiet; wisp run --help)");
     } else if (options.config_path.empty()) {
       options.config_path = args[i];
     } else {

@@ -21,6 +21,24 @@ std::string duration_text(double seconds) {
   return std::to_string(s / 3600) + " h " + std::to_string(s % 3600 / 60) + " min";
 }
 
+// Characters, not bytes: a status may hold a λ or a ±.
+size_t utf8_length(const std::string& s) {
+  size_t n = 0;
+  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+  return n;
+}
+
+std::string utf8_prefix(const std::string& s, size_t characters) {
+  size_t n = 0, i = 0;
+  for (; i < s.size(); ++i) {
+    if ((static_cast<unsigned char>(s[i]) & 0xC0) != 0x80) {
+      if (n == characters) break;
+      ++n;
+    }
+  }
+  return s.substr(0, i);
+}
+
 }  // namespace
 
 Progress::Progress(std::ostream& out, bool quiet, bool is_tty, std::optional<size_t> total,
@@ -33,13 +51,14 @@ double Progress::elapsed_s() const {
   return std::chrono::duration<double>(now_() - start_).count();
 }
 
-std::string Progress::status() const {
+std::string Progress::status(bool with_rate) const {
   std::ostringstream s;
   const double elapsed = elapsed_s();
   const double rate = elapsed > 0 ? static_cast<double>(done_) / elapsed : 0;
   s << done_;
   if (total_) s << "/" << *total_;
-  s << " steps, " << format_fixed(rate, 1) << " steps/s";
+  s << " steps";
+  if (with_rate) s << ", " << format_fixed(rate, 1) << " steps/s";
   if (total_ && !finished_) {
     const double remaining = static_cast<double>(*total_ - std::min(done_, *total_));
     s << ", ETA " << (rate > 0 ? duration_text(remaining / rate) : std::string("?"));
@@ -50,15 +69,23 @@ std::string Progress::status() const {
 }
 
 void Progress::draw_tty(bool final) {
-  std::string line;
+  std::string bar, percent;
   if (total_ && *total_ > 0) {
     const double fraction = std::min(1.0, static_cast<double>(done_) / static_cast<double>(*total_));
     const size_t filled = static_cast<size_t>(fraction * kBarWidth);
-    line = "[" + std::string(filled, '#') + std::string(kBarWidth - filled, '.') + "] " +
-           format_fixed(100 * fraction, 0) + "% ";
+    bar = "[" + std::string(filled, '#') + std::string(kBarWidth - filled, '.') + "] ";
+    percent = format_fixed(100 * fraction, 0) + "% ";
   }
-  line += status();
-  const size_t length = line.size();
+  const std::string sensors = sensor_status_ ? sensor_status_() : std::string();
+  const std::string tail = sensors.empty() ? "" : " | " + sensors;
+  // One column short of the width: a line that fills it wraps on some terminals. What gives
+  // way first is the bar, then the rate, then the end of the sensors' state.
+  const size_t limit = columns_ > 1 ? columns_ - 1 : 1;
+  std::string line = bar + percent + status(true) + tail;
+  if (utf8_length(line) > limit) line = percent + status(true) + tail;
+  if (utf8_length(line) > limit) line = percent + status(false) + tail;
+  if (utf8_length(line) > limit) line = utf8_prefix(line, limit);
+  const size_t length = utf8_length(line);
   if (length < line_length_) line += std::string(line_length_ - length, ' ');
   line_length_ = length;
   out_ << '\r' << line;
@@ -74,7 +101,7 @@ void Progress::log_line(const char* prefix) {
     out_ << format_fixed(100.0 * static_cast<double>(std::min(done_, *total_)) /
                              static_cast<double>(*total_), 0)
          << "% ";
-  out_ << status() << '\n';
+  out_ << status(true) << '\n';
   out_.flush();
   last_draw_ = now_();
 }

@@ -22,6 +22,13 @@ class Progress {
   Progress(std::ostream& out, bool quiet, bool is_tty, std::optional<size_t> total,
            Now now = &Clock::now);
 
+  /// TTY: the terminal's width in columns; the redrawn line never reaches it (a line that
+  /// wrapped would scroll the screen at every redraw). Default 80.
+  void set_width(size_t columns) { columns_ = columns; }
+  /// TTY: what the sensors are doing ("vision: tracking, 3 loops | wifi: 41 fixes"), asked at
+  /// each redraw and shown after the counts as far as the width allows.
+  void set_sensor_status(std::function<std::string()> status) { sensor_status_ = std::move(status); }
+
   /// `done` steps finished so far (non-decreasing); `sim_time` the data time reached, seconds.
   void update(size_t done, double sim_time);
   /// Draws the final state and ends the line. Later calls do nothing.
@@ -30,7 +37,8 @@ class Progress {
  private:
   void draw_tty(bool final);
   void log_line(const char* prefix);
-  std::string status() const;  // "420/1000 steps, 350.0 steps/s, ETA 2 s, t=12.3 s"
+  // "420/1000 steps, 350.0 steps/s, ETA 2 s, t=12.3 s" (the rate only with_rate)
+  std::string status(bool with_rate) const;
   double elapsed_s() const;
 
   std::ostream& out_;
@@ -45,6 +53,8 @@ class Progress {
   double sim_time_ = 0;
   size_t next_decile_ = 1;  // non-TTY with a total: log when done reaches next_decile_·10 %
   size_t line_length_ = 0;  // TTY: what to blank when the redrawn line is shorter
+  size_t columns_ = 80;
+  std::function<std::string()> sensor_status_;
 };
 
 }  // namespace wisp

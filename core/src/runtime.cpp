@@ -1,5 +1,6 @@
 #include "runtime.hpp"
 
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include <sstream>
 
 #include "fusion_policy.hpp"
+#include "outputs/output_folder.hpp"
 #include "loader.hpp"
 #include "progress.hpp"
 #include "wisp/codec.hpp"
@@ -88,6 +90,17 @@ std::shared_ptr<ConfigNode> load_run_config(const std::string& path,
 }
 
 namespace {
+
+// The width of the terminal on stderr; $COLUMNS, else 80, when the system cannot say.
+size_t terminal_columns() {
+  winsize w{};
+  if (::ioctl(STDERR_FILENO, TIOCGWINSZ, &w) == 0 && w.ws_col > 0) return w.ws_col;
+  if (const char* c = std::getenv("COLUMNS")) {
+    const long n = std::strtol(c, nullptr, 10);
+    if (n > 0 && n < 10000) return static_cast<size_t>(n);
+  }
+  return 80;
+}
 
 const std::vector<std::string> kReservedPluginKeys{"type", "name", "inputs", "enabled"};
 
@@ -207,10 +220,11 @@ struct Run::Impl {
     record.name = run.has("run.name") ? run.get_string("run.name") : stem_of(options.config_path);
     record.seed = static_cast<uint64_t>(run.get_int("run.seed"));
     max_samples = static_cast<size_t>(run.get_int("run.max_samples"));
-    output_dir = !options.output_dir.empty()
-                     ? options.output_dir
-                     : (run.has("run.output") ? run.get_string("run.output")
-                                              : "out/" + record.name);
+    output_dir = choose_output_folder(
+        !options.output_dir.empty()
+            ? options.output_dir
+            : (run.has("run.output") ? run.get_string("run.output") : "out/" + record.name),
+        /*chosen_by_user=*/!options.output_dir.empty(), options.replace_output);
 
     record.ate_options.alignment = parse_alignment(run.get_string("evaluation.align"));
     record.ate_options.max_time_diff_s = run.get_double("evaluation.max_time_diff_s");
@@ -409,6 +423,18 @@ struct Run::Impl {
     if (max_samples > 0) total = total ? std::min(*total, max_samples) : max_samples;
     const bool tty = ::isatty(STDERR_FILENO) == 1 && &log == &std::cerr;
     Progress progress(log, options.quiet, tty, total);
+    if (tty) {
+      progress.set_width(terminal_columns());
+      progress.set_sensor_status([&] {
+        std::string all;
+        for (const auto& slot : sensors) {
+          const std::string st = slot.sensor->status();
+          if (st.empty()) continue;
+          all += (all.empty() ? "" : " | ") + slot.instance + ": " + st;
+        }
+        return all;
+      });
+    }
 
     std::priority_queue<Pending, std::vector<Pending>, std::greater<>> queue;
     std::vector<std::optional<Sample>> head(sources.size());

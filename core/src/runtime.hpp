@@ -14,7 +14,11 @@ namespace wisp {
 struct RunOptions {
   std::string config_path;
   std::vector<std::string> overrides;  ///< "a.b.c=value", applied in order after loading
-  std::string output_dir;              ///< empty: the config's run.output
+  std::string output_dir;              ///< empty: the config's run.output, else out/<run.name>
+  /// Replace an output folder that holds a previous run (`--force`). Without it a folder given
+  /// as output_dir must be new or empty, and a default one that holds a run becomes
+  /// "<dir>-2", "<dir>-3", ... (choose_output_folder).
+  bool replace_output = false;
   bool quiet = false;                  ///< no progress output
   std::string command_line;            ///< for provenance
 };

@@ -300,6 +300,7 @@ class VisionOrbSensor : public Sensor {
       if (r.keyframe) mapping_ms_.push_back(r.timing.mapping_ms);
     }
     ++states_[static_cast<int>(r.state)];
+    last_state_ = r.state;
     if (std::getenv("WISP_VISION_DEBUG"))
       std::fprintf(stderr, "t=%.3f state=%s last=%d inl=%d kf=%d eig=%.3g orb=%.1f trk=%.1f map=%.1f rot=%.3f deg\n",
                    s.t,
@@ -349,6 +350,14 @@ class VisionOrbSensor : public Sensor {
     const Eigen::Matrix2d info = fix->information.topLeftCorner<2, 2>();
     if (!(info.determinant() > 0)) return;
     wifi_.push_back({fix->t, fix->pose.t.head<2>(), info.inverse()});
+  }
+
+  std::string status() const override {
+    if (!last_state_) return "";
+    std::string s = *last_state_ == TrackState::kLost ? "LOST" : to_string(*last_state_);
+    if (lost_run_ > 1) s += " " + std::to_string(lost_run_) + " frames";
+    if (loops_) s += ", " + std::to_string(static_cast<long>(loops_accepted_)) + " loops";
+    return s;
   }
 
   Metrics metrics() const override {
@@ -726,6 +735,7 @@ class VisionOrbSensor : public Sensor {
   size_t frames_ = 0, bad_frames_ = 0;
   std::string last_problem_;
   double states_[4] = {0, 0, 0, 0};
+  std::optional<TrackState> last_state_;
   std::vector<double> orb_ms_, track_ms_, total_ms_, mapping_ms_;
 };
 

@@ -332,6 +332,10 @@ class WifiRssiSensor : public Sensor {
     return out;
   }
 
+  std::string status() const override {
+    return std::to_string(mapper_.aps().size()) + " APs, " + std::to_string(fixes_) + " fixes";
+  }
+
   Metrics metrics() const override {
     Metrics m;
     m["scans"] = static_cast<double>(scans_);

@@ -79,10 +79,10 @@ TEST(FusionE2E, SevenScenesWithoutWifiBehavesExactlyAsVisionOnly) {
       "  - {type: vision_orb, inputs: [rgbd], loop: {enabled: true, wifi_gate: true}}\n"
       "  - {type: wifi_rssi, pose_source: estimator}\n"
       "fusion: {mode: degeneracy, primary: vision_orb, fallback: [wifi_rssi]}\n");
-  const CliResult r = run_wisp("run " + cfg + " --quiet --output " + fused.str());
+  const CliResult r = run_wisp("run " + cfg + " --quiet --output " + fused.file("run"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(read_file(plain.file("trajectory.tum")), read_file(fused.file("trajectory.tum")));
-  const auto m = nlohmann::json::parse(read_file(fused.file("metrics.json")));
+  EXPECT_EQ(read_file(plain.file("trajectory.tum")), read_file(fused.file("run/trajectory.tum")));
+  const auto m = nlohmann::json::parse(read_file(fused.file("run/metrics.json")));
   EXPECT_EQ(m.at("sensors").at("vision_orb").at("loop.rejected_wifi").get<double>(), 0);
 }
 

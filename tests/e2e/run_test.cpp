@@ -57,6 +57,37 @@ TEST(RunE2E, SeedOverrideChangesTheDraws) {
   EXPECT_NE(prov.dump().find("run.seed=2"), std::string::npos);
 }
 
+TEST(RunE2E, AnExistingRunIsNeverSilentlyOverwritten) {
+  TempDir dir;
+  const std::string quick = "run config/sim_range.yaml --quiet --set sources.0.robot.laps=1 ";
+  // A default folder (run.output) that holds a run: the next free name, printed.
+  const std::string base = dir.file("out/range");
+  ASSERT_EQ(run_wisp(quick + "--set run.output=" + base).exit_code, 0);
+  const CliResult second = run_wisp(quick + "--set run.output=" + base + " --set run.seed=2");
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_NE(second.output.find("outputs: " + base + "-2/"), std::string::npos) << second.output;
+  EXPECT_EQ(nlohmann::json::parse(read_file(base + "/metrics.json")).at("seed"), 1);
+  EXPECT_EQ(nlohmann::json::parse(read_file(base + "-2/metrics.json")).at("seed"), 2);
+  // A folder named on the command line: refused before any work, unless --force.
+  const CliResult refused = run_wisp(quick + "--output " + base + " --set run.seed=3");
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find(base + " holds a previous run; --force"), std::string::npos)
+      << refused.output;
+  EXPECT_EQ(nlohmann::json::parse(read_file(base + "/metrics.json")).at("seed"), 1);
+  ASSERT_EQ(run_wisp(quick + "--output " + base + " --set run.seed=3 --force").exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(read_file(base + "/metrics.json")).at("seed"), 3);
+  // A folder holding what no run writes is never replaced, not even with --force.
+  fs::create_directories(dir.file("mine"));
+  dir.write("mine/notes.txt", "keep me");
+  const CliResult foreign = run_wisp(quick + "--output " + dir.file("mine") + " --force");
+  EXPECT_EQ(foreign.exit_code, 2) << foreign.output;
+  EXPECT_NE(foreign.output.find("'notes.txt'"), std::string::npos) << foreign.output;
+  EXPECT_EQ(read_file(dir.file("mine/notes.txt")), "keep me");
+  // No staging folder is left beside them.
+  for (const auto& entry : fs::directory_iterator(dir.file("out")))
+    EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
+}
+
 TEST(RunE2E, MalformedYamlIsAConfigErrorWithFileAndLine) {
   TempDir dir;
   const std::string path = dir.write("bad.yaml", "run:\n  seed: 1\nsources: [\n  - type: sim\n");

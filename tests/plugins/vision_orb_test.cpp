@@ -172,9 +172,9 @@ std::string corner_drive(test::TempDir& out, const std::string& world, double se
 TEST(VisionOrb, SimCornerKeepsTheHeadingWithin2Degrees) {
   test::TempDir out;
   const std::string cfg = corner_drive(out, "corridor.yaml", 25);
-  const auto r = test::run_wisp("run " + cfg + " --quiet --output " + out.str());
+  const auto r = test::run_wisp("run " + cfg + " --quiet --output " + out.file("run"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto est = tum_yaw(out.file("trajectory.tum")), ref = tum_yaw(out.file("groundtruth.tum"));
+  const auto est = tum_yaw(out.file("run/trajectory.tum")), ref = tum_yaw(out.file("run/groundtruth.tum"));
   ASSERT_GT(est.size(), 350u);
   // Heading error against the truth at the same time, relative to the first pose's.
   double offset = 0, worst = 0, end_error = 0, turned = 0;
@@ -190,7 +190,7 @@ TEST(VisionOrb, SimCornerKeepsTheHeadingWithin2Degrees) {
   }
   EXPECT_NEAR(turned, M_PI / 2, 0.01) << "the path should end up the east leg";
   EXPECT_LT(worst, 2.0) << "largest heading error (deg); at the end " << end_error;
-  const auto m = nlohmann::json::parse(test::read_file(out.file("metrics.json")));
+  const auto m = nlohmann::json::parse(test::read_file(out.file("run/metrics.json")));
   EXPECT_EQ(m["sensors"]["vision_orb"]["state.lost"].get<double>(), 0);
   EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.05);  // measured 0.014 m
 }
@@ -203,11 +203,11 @@ double blind_stretch_heading_error(int velocity_frames) {
   const std::string cfg = corner_drive(out, "corridor_occlusion.yaml", 33,
       "    lost: {velocity_frames: " + std::to_string(velocity_frames) + "}\n",
       "[[5.2, 5.2], [36.8, 5.2]]");
-  const auto r = test::run_wisp("run " + cfg + " --quiet --output " + out.str());
+  const auto r = test::run_wisp("run " + cfg + " --quiet --output " + out.file("run"));
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  const auto m = nlohmann::json::parse(test::read_file(out.file("metrics.json")));
+  const auto m = nlohmann::json::parse(test::read_file(out.file("run/metrics.json")));
   EXPECT_GT(m["sensors"]["vision_orb"]["state.lost"].get<double>(), 200);
-  const auto est = tum_yaw(out.file("trajectory.tum")), ref = tum_yaw(out.file("groundtruth.tum"));
+  const auto est = tum_yaw(out.file("run/trajectory.tum")), ref = tum_yaw(out.file("run/groundtruth.tum"));
   if (est.empty()) return 1e9;
   const auto first = ref.lower_bound(est.begin()->first - 0.01);
   const auto last = ref.lower_bound(est.rbegin()->first - 0.01);
@@ -241,14 +241,14 @@ FeaturelessLeg run_featureless_leg(bool icp) {
       "    covariance: {lost_sigma_m: 0.03, lost_sigma_rad: 0.02}\n"
       "    depth: {bf: 150}\n"
       "    icp: {enabled: " + std::string(icp ? "true" : "false") + "}\n");
-  const auto r = test::run_wisp("run " + cfg + " --quiet --output " + out.str());
+  const auto r = test::run_wisp("run " + cfg + " --quiet --output " + out.file("run"));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   FeaturelessLeg leg;
-  const auto m = nlohmann::json::parse(test::read_file(out.file("metrics.json")));
+  const auto m = nlohmann::json::parse(test::read_file(out.file("run/metrics.json")));
   leg.ate_m = m["ate_rmse_m"].get<double>();
   leg.lost = m["sensors"]["vision_orb"]["state.lost"].get<double>();
   leg.icp_frames = m["sensors"]["vision_orb"].value("icp.frames", 0.0);
-  const auto est = tum_yaw(out.file("trajectory.tum")), ref = tum_yaw(out.file("groundtruth.tum"));
+  const auto est = tum_yaw(out.file("run/trajectory.tum")), ref = tum_yaw(out.file("run/groundtruth.tum"));
   if (est.empty()) return leg;
   const auto first = ref.lower_bound(est.begin()->first - 0.01);
   const auto last = ref.lower_bound(est.rbegin()->first - 0.01);

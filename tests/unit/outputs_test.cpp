@@ -216,7 +216,7 @@ TEST(OutputFiles, UnwritableDirectoryThrowsNamingIt) {
   }
 }
 
-TEST(OutputFiles, UnwritableFileThrowsNamingItAndKeepsNoPartial) {
+TEST(OutputFiles, AFolderInTheWayIsNeverReplacedAndNothingIsLeftBehind) {
   ScratchDir dir;
   fs::create_directories(dir.file("aps.csv"));  // a directory where the file should go
   try {
@@ -226,7 +226,26 @@ TEST(OutputFiles, UnwritableFileThrowsNamingItAndKeepsNoPartial) {
     EXPECT_EQ(e.exit_code(), kExitFailure);
     EXPECT_NE(std::string(e.what()).find(dir.file("aps.csv")), std::string::npos) << e.what();
   }
-  EXPECT_FALSE(fs::exists(dir.file("aps.csv.partial")));
+  EXPECT_TRUE(fs::is_directory(dir.file("aps.csv")));  // what was there stays
+  EXPECT_FALSE(fs::exists(dir.file("metrics.json")));
+  for (const auto& entry : fs::directory_iterator(fs::path(dir.str()).parent_path()))
+    EXPECT_EQ(entry.path().filename().string().find(fs::path(dir.str()).filename().string() +
+                                                    ".partial"),
+              std::string::npos)
+        << entry.path();
+}
+
+TEST(OutputFiles, ASecondRunReplacesTheFirstAsAWhole) {
+  ScratchDir dir;
+  RunRecord first = make_record(Alignment::kNone);
+  write_outputs(first, dir.str());
+  std::ofstream(dir.file("stale.svg")) << "<svg/>";  // a file only the first run had
+  RunRecord second = make_record(Alignment::kSE3);
+  second.seed = 99;
+  write_outputs(second, dir.str());
+  EXPECT_FALSE(fs::exists(dir.file("stale.svg")));
+  EXPECT_EQ(metrics_of(dir).at("seed").get<int>(), 99);
+  EXPECT_EQ(metrics_of(dir).at("ate_alignment").get<std::string>(), "se3");
 }
 
 TEST(OutputMetrics, AteOfKnownOffsetWithoutAlignment) {
@@ -597,6 +616,48 @@ TEST(Progress, TtyRedrawsOneLineAtMostTenTimesASecond) {
   EXPECT_GE(count(text, '\r'), 9u);
   EXPECT_EQ(count(text, '\n'), 1u);  // one line, ended by finish()
   EXPECT_NE(text.find("[########################] 100% 1000/1000 steps"), std::string::npos);
+}
+
+// Characters of each redrawn line (between carriage returns), UTF-8 aware.
+std::vector<size_t> redrawn_widths(const std::string& text) {
+  std::vector<size_t> widths;
+  size_t n = 0;
+  for (unsigned char c : text) {
+    if (c == '\r' || c == '\n') {
+      if (n) widths.push_back(n);
+      n = 0;
+    } else if ((c & 0xC0) != 0x80) {
+      ++n;
+    }
+  }
+  if (n) widths.push_back(n);
+  return widths;
+}
+
+TEST(Progress, TtyLineStaysShortOfTheTerminalWidthWithTheSensorsState) {
+  for (size_t columns : {80u, 40u}) {
+    std::ostringstream out;
+    FakeClock clock;
+    Progress progress(out, false, true, size_t{1000}, clock.function());
+    progress.set_width(columns);
+    size_t asked = 0;
+    progress.set_sensor_status([&] {
+      ++asked;
+      return "vision_orb: LOST 12 frames, 145 loops | wifi_rssi: 81 APs, 291 fixes, λ≈1e3";
+    });
+    for (size_t done = 1; done <= 1000; ++done) {
+      clock.advance(std::chrono::milliseconds(5));
+      progress.update(done, 0.1 * static_cast<double>(done));
+    }
+    progress.finish();
+    EXPECT_GT(asked, 10u);
+    for (size_t w : redrawn_widths(out.str())) EXPECT_LT(w, columns) << out.str();
+    // The sensors' state before the bar: the bar gives way first.
+    if (columns == 80) {
+      EXPECT_NE(out.str().find("| vision_orb: LOST 12 frames"), std::string::npos) << out.str();
+      EXPECT_EQ(out.str().find("[#"), std::string::npos) << out.str();
+    }
+  }
 }
 
 TEST(Progress, QuietPrintsNothing) {

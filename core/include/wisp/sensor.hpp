@@ -1,5 +1,6 @@
 #pragma once
 // Sensor plugins (front ends) turn samples into measurements for the estimator.
+#include <string>
 #include <vector>
 
 #include "wisp/estimator.hpp"
@@ -38,6 +39,10 @@ class Sensor : public Plugin {
   /// the poses it mapped from (the estimator's, or a survey's); read once after finish(). The run writes them to
   /// landmarks_<instance>.csv and scores them as it scores the estimator's.
   virtual std::vector<LandmarkEstimate> mapped_landmarks() const { return {}; }
+  /// A few words on the sensor's state for the progress line ("tracking, 3 loops", "41
+  /// fixes"); empty says nothing. Called from the run's thread between samples, at most about
+  /// ten times a second.
+  virtual std::string status() const { return {}; }
 };
 
 }  // namespace wisp

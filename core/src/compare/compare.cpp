@@ -98,6 +98,7 @@ std::vector<CompareTask> compare_tasks(const CompareSpec& spec) {
                           ("seed_" + std::to_string(seed)))
                              .string();
       t.run.quiet = true;
+      t.run.replace_output = true;  // the compare owns its runs' folders
       t.run.command_line =
           "wisp compare " + spec.file + " (variant " + spec.variants[v].name + ")";
       tasks.push_back(std::move(t));

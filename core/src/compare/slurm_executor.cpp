@@ -95,7 +95,7 @@ BatchScripts write_batch_scripts(const CompareSpec& given, const SlurmOptions& o
         << "esac\n"
         << "# metrics.json marks a finished run: a killed task must not leave the last one's.\n"
         << "rm -f \"$out/metrics.json\"\n"
-        << "exec " << shell_quoted(wisp_executable) << " run \"${args[@]}\" --output \"$out\" --quiet\n";
+        << "exec " << shell_quoted(wisp_executable) << " run \"${args[@]}\" --output \"$out\" --force --quiet\n";
 
   std::ostringstream collect;
   header(collect, job + "-collect", options);

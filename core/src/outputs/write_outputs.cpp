@@ -8,6 +8,7 @@
 #include "outputs/ate_errors_csv.hpp"
 #include "outputs/atomic_file.hpp"
 #include "outputs/metrics_json.hpp"
+#include "outputs/output_folder.hpp"
 #include "outputs/report_md.hpp"
 #include "outputs/run_plots.hpp"
 #include "provenance.hpp"
@@ -17,15 +18,6 @@ namespace wisp {
 namespace {
 
 namespace fs = std::filesystem;
-
-void create_directory(const std::string& dir) {
-  std::error_code error;
-  fs::create_directories(dir, error);
-  if (error || !fs::is_directory(dir))
-    throw Error("cannot create output directory " + dir + ": " +
-                    (error ? error.message() : "a file of that name exists"),
-                kExitFailure);
-}
 
 // Writes one file into the output directory and records it in the summary.
 class OutputDirectory {
@@ -55,10 +47,10 @@ class OutputDirectory {
 }  // namespace
 
 OutputSummary write_outputs(const RunRecord& record, const std::string& dir) {
-  create_directory(dir);
+  OutputFolder folder(dir);
   OutputSummary summary;
   static_cast<RunEvaluation&>(summary) = evaluate_run(record);
-  OutputDirectory out(dir, summary);
+  OutputDirectory out(folder.staging(), summary);
 
   out.trajectory("trajectory.tum", record.estimate);
   if (!record.online.empty()) out.trajectory("trajectory_online.tum", record.online);
@@ -96,6 +88,10 @@ OutputSummary write_outputs(const RunRecord& record, const std::string& dir) {
   out.text("report.md", render_markdown(report));
   out.text("report.html", render_html(report, svgs));
   out.text("metrics.json", metrics_json(record, summary));
+  folder.commit();
+  // The files' final paths, where the caller finds them.
+  for (std::string& f : summary.files)
+    f = (fs::path(dir) / fs::path(f).filename()).string();
   return summary;
 }
 

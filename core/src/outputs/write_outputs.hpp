@@ -3,7 +3,8 @@
 //   trajectory.tum, trajectory_online.tum (if any), groundtruth.tum (if any), aps.csv,
 //   metrics.json, report.md, provenance.json, and trajectory.svg, error.svg, eigen.svg
 //   (unless record.plots is false).
-// Each file is written under a temporary name and renamed into place. All of them are
+// The folder is written whole (outputs/output_folder.hpp): it appears, or replaces the
+// previous run, only once every file is there. All of them are
 // byte-identical for the same record, except the wall-time fields `runtime_s` and
 // `per_step_ms` of metrics.json and the "Timing" section of report.md.
 #include <string>
