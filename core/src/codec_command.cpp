@@ -270,6 +270,25 @@ int bench(CodecMaker& maker, const Options& o, std::ostream& out) {
 }  // namespace
 
 int codec_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  for (const auto& a : args)
+    if (a == "-h" || a == "--help") {
+      out << kUsage
+          << "\n\n"
+             "Encodes or decodes one image with a codec plugin, or measures every codec (ratio,\n"
+             "encode and decode speed, bit-exactness) on a folder of 16-bit depth PNGs.\n"
+             "\n"
+             "  --codec NAME      the codec plugin (rvl, png, zstd, ...); bench: repeatable,\n"
+             "                    NAME:k=v,... sets its keys (default: every codec found)\n"
+             "  --set k=v         encode/decode: one key of the codec (repeatable)\n"
+             "  --width W, --height H, --format F, --depth-unit M\n"
+             "                    encode of a raw file: its size, pixel format and metres per\n"
+             "                    depth unit (default 0.001)\n"
+             "  --frames N        bench: the first N frames only\n"
+             "  --json            bench: a JSON object instead of the table\n"
+             "  --plugin-path DIR look for codec plugins in DIR first (repeatable)\n"
+             "  -h, --help        this text\n";
+      return kExitOk;
+    }
   try {
     if (args.empty()) usage("expected encode, decode or bench");
     const Options o = parse(args);

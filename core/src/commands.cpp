@@ -1,6 +1,8 @@
 #include "commands.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 #include <iostream>
@@ -32,6 +34,18 @@ bool take_flag_value(const std::vector<std::string>& args, size_t& i, const std:
   return false;
 }
 
+bool take_plugin_path(const std::vector<std::string>& args, size_t& i, const std::string& command) {
+  std::string dir;
+  if (!take_flag_value(args, i, "--plugin-path", dir, command)) return false;
+  std::error_code error;
+  if (!std::filesystem::is_directory(dir, error))
+    throw ConfigError("wisp " + command + ": --plugin-path " + dir + ": not a folder");
+  const char* old = std::getenv("WISP_PLUGIN_PATH");
+  const std::string value =
+      std::filesystem::absolute(dir).string() + (old && *old ? std::string(":") + old : "");
+  ::setenv("WISP_PLUGIN_PATH", value.c_str(), 1);
+  return true;
+}
 
 int run_command(const std::vector<std::string>& args, const std::string& command_line,
                 std::ostream& out, std::ostream& err) {
@@ -41,6 +55,7 @@ int run_command(const std::vector<std::string>& args, const std::string& command
     std::string v;
     if (take_flag_value(args, i, "--set", v, "run")) {
       options.overrides.push_back(v);
+    } else if (take_plugin_path(args, i, "run")) {
     } else if (take_flag_value(args, i, "--output", v, "run") ||
                take_flag_value(args, i, "-o", v, "run")) {
       options.output_dir = v;
@@ -49,7 +64,8 @@ int run_command(const std::vector<std::string>& args, const std::string& command
     } else if (args[i] == "--force" || args[i] == "-f") {
       options.replace_output = true;
     } else if (args[i] == "-h" || args[i] == "--help") {
-      out << "usage: wisp run CONFIG [--set key=value]... [--output DIR] [--force] [--quiet]\n"
+      out << "usage: wisp run CONFIG [--set key=value]... [--output DIR] [--force]\n"
+             "                [--plugin-path DIR]... [--quiet]\n"
              "\n"
              "Runs the experiment CONFIG describes: its sources, merged by time, through its\n"
              "sensors into its estimator; writes the trajectory, maps, metrics, report and plots.\n"
@@ -64,6 +80,8 @@ int run_command(const std::vector<std::string>& args, const std::string& command
              "                    it appears once the run is done. A DIR holding a previous run\n"
              "                    is refused; a default one that does becomes out/<name>-2, -3..\n"
              "  --force, -f       replace a previous run in the output folder (in one swap)\n"
+             "  --plugin-path DIR look for plugins in DIR first (repeatable; also\n"
+             "                    $WISP_PLUGIN_PATH and the config's plugin_path:)\n"
              "  --quiet, -q       no progress line\n"
              "  -h, --help        this text\n"
              "\n"
@@ -72,7 +90,8 @@ int run_command(const std::vector<std::string>& args, const std::string& command
       return kExitOk;
     } else if (!args[i].empty() && args[i][0] == '-') {
       throw ConfigError("wisp run: unknown option '" + args[i] +
-                        "' (expected --set, --output, --force or --quiet; wisp run --help)");
+                        "' (expected --set, --output, --force, --plugin-path or --quiet; wisp run "
+                        "--help)");
     } else if (options.config_path.empty()) {
       options.config_path = args[i];
     } else {
@@ -86,8 +105,10 @@ int run_command(const std::vector<std::string>& args, const std::string& command
   const RunRecord record = run.execute(err);
   const OutputSummary summary = write_outputs(record, run.output_dir());
   out << "run '" << record.name << "': " << record.samples << " samples, "
-      << record.estimate.size() << " poses, " << record.landmarks.size() << " landmarks, "
-      << std::fixed << std::setprecision(2) << record.runtime_s << " s\n";
+      << record.estimate.size() << " poses, " << record.landmarks.size() << " landmarks";
+  for (const auto& [instance, map] : record.sensor_landmarks)
+    out << " (+" << map.size() << " mapped by " << instance << ")";
+  out << ", " << std::fixed << std::setprecision(2) << record.runtime_s << " s\n";
   if (summary.has_ate) {
     out << std::setprecision(4) << "ATE (" << to_string(record.ate_options.alignment)
         << "): rmse " << summary.ate.stats.rmse << " m, median " << summary.ate.stats.median
@@ -182,33 +203,43 @@ std::string markdown_table(const Schema& schema) {
 int config_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   (void)err;
   const char* usage =
-      "usage: wisp config explain PLUGIN [--markdown] | wisp config show CONFIG [--set k=v]...";
+      "usage: wisp config explain PLUGIN [--markdown] [--plugin-path DIR]...\n"
+      "       wisp config show CONFIG [--set k=v]... [--plugin-path DIR]...";
   if (args.empty()) throw ConfigError(std::string("wisp config: ") + usage);
-  if (args[0] == "-h" || args[0] == "--help") {
-    out << usage << "\n\n"
-        << "  explain PLUGIN    every key of a plugin (`run` for the run file, `compare` for a\n"
-           "                    compare file): type, unit, default, range and doc; --markdown\n"
-           "                    as the table of the plugin's README\n"
-           "  show CONFIG       the effective configuration after includes and --set overrides\n";
-    return kExitOk;
-  }
+  for (const auto& a : args)
+    if (a == "-h" || a == "--help") {
+      out << usage << "\n\n"
+          << "  explain PLUGIN    every key of a plugin (`run` for the run file, `compare` for a\n"
+             "                    compare file): type, unit, default, range and doc\n"
+             "  --markdown        explain: as the table of the plugin's README\n"
+             "  show CONFIG       the effective configuration after includes and --set overrides\n"
+             "  --set key=value   show: override one key (repeatable)\n"
+             "  --plugin-path DIR look for plugins in DIR first (repeatable)\n"
+             "  -h, --help        this text\n";
+      return kExitOk;
+    }
   if (args[0] == "explain") {
-    const bool markdown = args.size() == 3 && args[2] == "--markdown";
-    if (args.size() != 2 && !markdown)
-      throw ConfigError(std::string("wisp config explain: ") + usage);
-    if (args[1] == "compare") {
+    std::vector<std::string> rest;
+    bool markdown = false;
+    for (size_t i = 1; i < args.size(); ++i) {
+      if (take_plugin_path(args, i, "config explain")) continue;
+      if (args[i] == "--markdown") markdown = true;
+      else rest.push_back(args[i]);
+    }
+    if (rest.size() != 1) throw ConfigError(std::string("wisp config explain: ") + usage);
+    if (rest[0] == "compare") {
       out << (markdown ? markdown_table(compare_schema())
                        : compare_schema().explain("compare file (wisp compare)"));
       return kExitOk;
     }
-    if (args[1] == "run") {
+    if (rest[0] == "run") {
       out << (markdown ? markdown_table(run_schema())
                        : run_schema().explain("run file (top level)"));
       return kExitOk;
     }
     PluginLoader loader;
     for (const auto& p : loader.discover())
-      if (args[1] == p.descriptor->name) {
+      if (rest[0] == p.descriptor->name) {
         const Schema schema = p.descriptor->schema();
         out << (markdown ? markdown_table(schema)
                          : schema.explain(std::string(p.descriptor->name) + " (" +
@@ -216,7 +247,7 @@ int config_command(const std::vector<std::string>& args, std::ostream& out, std:
                                           p.descriptor->version + ")"));
         return kExitOk;
       }
-    throw PluginError("wisp config explain: no plugin named '" + args[1] +
+    throw PluginError("wisp config explain: no plugin named '" + rest[0] +
                       "' found (`wisp plugins` lists them; `run` explains the run file)");
   }
   if (args[0] == "show") {
@@ -224,6 +255,7 @@ int config_command(const std::vector<std::string>& args, std::ostream& out, std:
     std::vector<std::string> overrides;
     for (size_t i = 1; i < args.size(); ++i) {
       std::string v;
+      if (take_plugin_path(args, i, "config show")) continue;
       if (take_flag_value(args, i, "--set", v, "config show")) overrides.push_back(v);
       else if (path.empty()) path = args[i];
       else throw ConfigError(std::string("wisp config show: ") + usage);

@@ -13,7 +13,12 @@ namespace wisp {
 bool take_flag_value(const std::vector<std::string>& args, size_t& i, const std::string& flag,
                      std::string& value, const std::string& command);
 
-/// wisp run CONFIG [--set k=v]... [--output DIR] [--quiet]
+/// Takes `--plugin-path DIR` at args[i] (advancing i): DIR goes first on $WISP_PLUGIN_PATH, so
+/// every plugin lookup of this process and of the runs it starts (threads, Slurm tasks) sees
+/// it. A DIR that is not a folder is a ConfigError naming `command`.
+bool take_plugin_path(const std::vector<std::string>& args, size_t& i, const std::string& command);
+
+/// wisp run CONFIG [--set k=v]... [--output DIR] [--force] [--plugin-path DIR]... [--quiet]
 int run_command(const std::vector<std::string>& args, const std::string& command_line,
                 std::ostream& out, std::ostream& err);
 /// wisp eval ... (see eval_command.hpp)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <tuple>
 
@@ -513,12 +514,35 @@ std::string limits_column(const KeySpec& spec) {
 
 }  // namespace
 
+namespace {
+
+// `text` in lines of at most `width` characters (words longer than that on their own line),
+// each starting with `indent`.
+std::string wrapped(const std::string& text, size_t width, const std::string& indent) {
+  std::istringstream words(text);
+  std::string word, line, out;
+  while (words >> word) {
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      out += indent + line + "\n";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+  }
+  if (!line.empty()) out += indent + line + "\n";
+  return out;
+}
+
+}  // namespace
+
 std::string Schema::explain(const std::string& title) const {
+  // The key's facts in aligned columns; its doc below it, wrapped to an 80-column terminal.
+  constexpr size_t kDocWidth = 72;
+  const std::string kDocIndent = "      ";
   std::vector<std::vector<std::string>> rows;
-  rows.push_back({"key", "type", "unit", "default", "range/choices", "doc"});
+  rows.push_back({"key", "type", "unit", "default", "range/choices"});
   for (const KeySpec& spec : keys_) {
     rows.push_back({spec.key, to_string(spec.type), spec.unit.empty() ? "-" : spec.unit,
-                    default_column(spec), limits_column(spec), spec.doc});
+                    default_column(spec), limits_column(spec)});
   }
   std::vector<size_t> widths(rows.front().size(), 0);
   for (const auto& row : rows) {
@@ -527,7 +551,8 @@ std::string Schema::explain(const std::string& title) const {
 
   std::string text = title + "\n";
   if (keys_.empty()) return text + "  (no keys)\n";
-  for (const auto& row : rows) {
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const auto& row = rows[r];
     std::string line = " ";
     for (size_t c = 0; c < row.size(); ++c) {
       line += " " + row[c];
@@ -535,6 +560,7 @@ std::string Schema::explain(const std::string& title) const {
     }
     while (!line.empty() && line.back() == ' ') line.pop_back();
     text += line + "\n";
+    if (r > 0) text += wrapped(keys_[r - 1].doc, kDocWidth, kDocIndent);
   }
   return text;
 }

@@ -21,9 +21,17 @@ namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
     "usage: wisp simulate CONFIG --output DIR [--set key=value]... [--source N]\n"
+    "                     [--plugin-path DIR]...\n"
     "  runs the simulator source of CONFIG (the first `type: sim`, or sources[N]) and writes\n"
     "  what it yields to DIR: rgb/, depth/, rgb.txt, depth.txt, groundtruth.txt, wifi.csv,\n"
-    "  odometry.csv, range.csv, aps.csv, world.yaml, world.svg, contact_sheet.png\n";
+    "  odometry.csv, range.csv, aps.csv, world.yaml, world.svg, contact_sheet.png\n"
+    "\n"
+    "  CONFIG            a run config with a `type: sim` source\n"
+    "  --output DIR, -o  where to write the sequence\n"
+    "  --set key=value   override one key of CONFIG (repeatable)\n"
+    "  --source N        the source to simulate, by index (default: the first sim)\n"
+    "  --plugin-path DIR look for plugins in DIR first (repeatable)\n"
+    "  -h, --help        this text\n";
 
 bool take_value(const std::vector<std::string>& args, size_t& i, const std::string& flag,
                 std::string& value) {
@@ -60,6 +68,7 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out, st
     std::string v;
     if (take_value(args, i, "--set", v)) {
       overrides.push_back(v);
+    } else if (take_plugin_path(args, i, "simulate")) {
     } else if (take_value(args, i, "--output", v) || take_value(args, i, "-o", v)) {
       output = v;
     } else if (take_value(args, i, "--source", v)) {

@@ -1,6 +1,8 @@
 // The `wisp` command's other subcommands and its usage errors.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -47,18 +49,59 @@ TEST(CliE2E, AMistypedCommandIsAnsweredWithTheClosestOne) {
 }
 
 TEST(CliE2E, EveryCommandExplainsItselfWithHelp) {
-  // Each names its options and what they do, and exits 0.
+  // Every command and subcommand exits 0 on --help and names each option its parser takes
+  // (the lists below are the parsers' flags; a flag added without its help line fails here).
   const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
-      {"run --help", {"--set key=value", "--output DIR", "--quiet", "exit codes"}},
-      {"compare --help", {"--jobs N", "--output DIR", "variant"}},
+      {"run --help",
+       {"--set key=value", "--output DIR", "--force", "--plugin-path DIR", "--quiet", "exit codes"}},
+      {"compare --help",
+       {"--set key=value", "--output DIR", "--jobs N", "--executor", "--partition P", "--time T",
+        "--cpus-per-task N", "--sbatch-arg ARG", "--collect DIR", "--plugin-path DIR", "--quiet"}},
+      {"eval --help", {"--ref", "--est", "--format", "--json"}},
+      {"simulate --help", {"--output DIR", "--set key=value", "--source N", "--plugin-path DIR"}},
       {"plugins --help", {"--plugin-path", "--json", "WISP_PLUGIN_PATH"}},
-      {"config --help", {"explain PLUGIN", "show CONFIG", "--markdown"}}};
+      {"config --help", {"explain PLUGIN", "show CONFIG", "--markdown", "--set", "--plugin-path"}},
+      {"config explain --help", {"explain PLUGIN", "--markdown", "--plugin-path"}},
+      {"config show --help", {"show CONFIG", "--set", "--plugin-path"}},
+      {"codec --help", {"--codec NAME", "--set", "--width W", "--height H", "--format",
+                        "--depth-unit", "--frames N", "--json", "--plugin-path DIR"}},
+      {"codec encode --help", {"--codec NAME"}},
+      {"codec decode --help", {"--codec NAME"}},
+      {"codec bench --help", {"--frames N"}},
+      {"stream --help", {"usage: wisp stream"}}};
   for (const auto& [args, parts] : expected) {
     const CliResult r = run_wisp(args);
     EXPECT_EQ(r.exit_code, 0) << args << ": " << r.output;
     for (const auto& part : parts)
       EXPECT_NE(r.output.find(part), std::string::npos) << args << " lacks '" << part << "'";
   }
+}
+
+TEST(CliE2E, PluginPathReachesEveryCommandThatLoadsPlugins) {
+  // The fixture plugins live outside the default search path; --plugin-path finds them.
+  const std::string dir = WISP_TEST_PLUGIN_DIR;
+  const CliResult without = run_wisp("config explain xor_codec");
+  EXPECT_EQ(without.exit_code, 4) << without.output;
+  const CliResult with = run_wisp("config explain xor_codec --plugin-path " + dir);
+  EXPECT_EQ(with.exit_code, 0) << with.output;
+  const CliResult missing = run_wisp("run config/sim_range.yaml --plugin-path /nonexistent/dir");
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("--plugin-path /nonexistent/dir: not a folder"), std::string::npos)
+      << missing.output;
+}
+
+TEST(CliE2E, ConfigExplainWrapsDocsForAnEightyColumnTerminal) {
+  const CliResult r = run_wisp("config explain vision_orb");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::istringstream lines(r.output);
+  std::string line;
+  size_t doc_lines = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("      ", 0) != 0) continue;  // a doc line (the key rows carry no prose)
+    ++doc_lines;
+    EXPECT_LE(line.size(), 80u) << line;
+  }
+  EXPECT_GT(doc_lines, 20u);
 }
 
 TEST(CliE2E, RunWithoutConfigIsAUsageError) {

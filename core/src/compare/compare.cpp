@@ -180,7 +180,7 @@ namespace {
 constexpr const char* kCompareUsage =
     "usage: wisp compare CONFIG [--set key=value]... [--output DIR] [--jobs N] [--quiet]\n"
     "                    [--executor local|slurm|print] [--partition P] [--time T]\n"
-    "                    [--cpus-per-task N] [--sbatch-arg ARG]...\n"
+    "                    [--cpus-per-task N] [--sbatch-arg ARG]... [--plugin-path DIR]...\n"
     "       wisp compare --collect DIR\n";
 
 int parse_count(const std::string& flag, const std::string& v) {
@@ -230,6 +230,7 @@ int compare_command(const std::vector<std::string>& args, std::ostream& out, std
     std::string v;
     if (take_flag_value(args, i, "--set", v, "compare")) {
       overrides.push_back(v);
+    } else if (take_plugin_path(args, i, "compare")) {
     } else if (take_flag_value(args, i, "--output", v, "compare") ||
                take_flag_value(args, i, "-o", v, "compare")) {
       if (v.empty()) throw ConfigError("wisp compare: --output: expected a folder, found ''");
@@ -288,6 +289,8 @@ int compare_command(const std::vector<std::string>& args, std::ostream& out, std
              "  --collect DIR     only write the report from the runs in DIR (a compare's output\n"
              "                    folder); runs that did not finish are named with their logs\n"
              "                    and the report is marked incomplete (exit 5)\n"
+             "  --plugin-path DIR look for plugins in DIR first (repeatable; the runs and the\n"
+             "                    batch scripts get it too)\n"
              "  --quiet, -q       no progress lines\n"
              "  -h, --help        this text\n";
       return kExitOk;

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -82,7 +83,10 @@ BatchScripts write_batch_scripts(const CompareSpec& given, const SlurmOptions& o
         << "`, or here with SLURM_ARRAY_TASK_ID=I bash " << (slurm_dir / "array.sh").string()
         << ",\n# then `wisp compare --collect " << spec.output_dir << "`.\n"
         << "set -euo pipefail\n"
-        << "cd " << shell_quoted(spec.working_directory) << "\n"
+        << "cd " << shell_quoted(spec.working_directory) << "\n";
+  if (const char* plugins = std::getenv("WISP_PLUGIN_PATH"); plugins && *plugins)
+    array << "export WISP_PLUGIN_PATH=" << shell_quoted(plugins) << "\n";
+  array
         << "case \"${SLURM_ARRAY_TASK_ID:?set by Slurm, or by hand to rerun one task}\" in\n";
   for (const CompareTask& t : tasks) {
     array << "  " << t.index << ")  # " << spec.variants[t.variant].name << ", seed " << t.seed
