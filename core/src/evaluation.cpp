@@ -17,6 +17,13 @@
 //    (the first pair starts where the first delta is reached).
 //  - seconds: the same rule with the time elapsed between successive matched poses (evo has
 //    no time unit for RPE; this is its path rule with time in place of distance).
+//  - degrees, radians (evo's filter_pairs_by_angle): the rotation angle between successive
+//    poses is summed; when the sum reaches delta the pair (start, here) is taken and the next
+//    pair starts here. The first pair starts at index 0.
+// All pairs (evo's --all_pairs): frames, (i, i + delta) for every i; metres, for every i the
+// later pose whose travelled distance from i is nearest delta (first on a tie), kept when
+// within delta_tol·delta; seconds the same with time; angles, every j > i whose rotation
+// angle from i is within delta_tol·delta of delta.
 #include "wisp/evaluation.hpp"
 
 #include <Eigen/Geometry>
@@ -34,10 +41,41 @@
 namespace wisp {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 std::string number(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
+}
+
+// The angle of a unit quaternion, in [0, pi]: atan2 keeps small angles exact.
+double rotation_angle(const Eigen::Quaterniond& q) {
+  return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w()));
+}
+
+// The pose relations of an error pose E (see evaluation.hpp).
+double error_of(const Pose3& E, PoseRelation relation) {
+  switch (relation) {
+    case PoseRelation::kTransPart:
+    case PoseRelation::kPointDistance:
+      return E.t.norm();
+    case PoseRelation::kRotPart:
+      return (E.q.toRotationMatrix() - Eigen::Matrix3d::Identity()).norm();
+    case PoseRelation::kFull:
+      return std::sqrt((E.q.toRotationMatrix() - Eigen::Matrix3d::Identity()).squaredNorm() +
+                       E.t.squaredNorm());
+    case PoseRelation::kAngleDeg:
+      return rotation_angle(E.q) * (180.0 / kPi);
+    case PoseRelation::kAngleRad:
+      return rotation_angle(E.q);
+  }
+  return 0.0;
+}
+
+// Rotation angle from pose a to pose b, in degrees or radians.
+double angle_between(const Pose3& a, const Pose3& b, bool degrees) {
+  return error_of(a.between(b), degrees ? PoseRelation::kAngleDeg : PoseRelation::kAngleRad);
 }
 
 // --- association ----------------------------------------------------------------------------
@@ -97,9 +135,13 @@ Matched match_poses(const Trajectory& reference, const Trajectory& estimate, dou
   return m;
 }
 
+bool is_umeyama(Alignment a) {
+  return a == Alignment::kSE3 || a == Alignment::kSim3 || a == Alignment::kScale;
+}
+
 void require_matches(size_t matched, Alignment alignment, double max_time_diff_s,
                      bool match_by_index) {
-  const size_t needed = (alignment == Alignment::kSE3 || alignment == Alignment::kSim3) ? 3 : 2;
+  const size_t needed = is_umeyama(alignment) ? 3 : 2;
   // (se2 and sim2 are determined by two distinct points.)
   if (matched >= needed) return;
   std::string how = match_by_index ? "by index" : "within " + number(max_time_diff_s) + " s";
@@ -169,7 +211,27 @@ Similarity3 origin_alignment(const Trajectory& reference, const Trajectory& esti
   return s;
 }
 
-Similarity3 estimate_alignment(const Matched& m, Alignment alignment) {
+// evo's -s without -a: the Sim(3) fit's scale alone, applied to the positions.
+Similarity3 scale_alignment(const Trajectory& reference, const Trajectory& estimate) {
+  Similarity3 s;
+  s.scale = umeyama_alignment(reference, estimate, true).scale;
+  return s;
+}
+
+// The first n poses (all when n is -1 or more than there are), as evo's n_to_align.
+Trajectory first(const Trajectory& t, long n) {
+  if (n < 0 || static_cast<size_t>(n) >= t.size()) return t;
+  return Trajectory(t.begin(), t.begin() + n);
+}
+
+Similarity3 estimate_alignment(const Matched& all, Alignment alignment, long n_to_align) {
+  if (n_to_align == 0 || n_to_align < -1)
+    throw ConfigError("expected a positive number of poses to align (or -1 for all), found " +
+                      std::to_string(n_to_align));
+  Matched m{first(all.reference, n_to_align), first(all.estimate, n_to_align)};
+  if (is_umeyama(alignment) && m.estimate.size() < 3)
+    throw DataError("expected at least 3 poses to align, found " +
+                    std::to_string(m.estimate.size()) + " (n_to_align)");
   switch (alignment) {
     case Alignment::kNone:
       return Similarity3{};
@@ -177,6 +239,8 @@ Similarity3 estimate_alignment(const Matched& m, Alignment alignment) {
       return umeyama_alignment(m.reference, m.estimate, false);
     case Alignment::kSim3:
       return umeyama_alignment(m.reference, m.estimate, true);
+    case Alignment::kScale:
+      return scale_alignment(m.reference, m.estimate);
     case Alignment::kOrigin:
       return origin_alignment(m.reference, m.estimate);
     case Alignment::kSE2:
@@ -221,6 +285,65 @@ std::vector<size_t> ids_by_accumulation(const std::vector<double>& steps, double
   return ids;
 }
 
+// Rotation angle between successive poses, in the unit of delta.
+std::vector<double> angle_steps(const Trajectory& t, bool degrees) {
+  std::vector<double> steps(t.size(), 0.0);
+  for (size_t i = 1; i < t.size(); ++i)
+    steps[i] = angle_between(t[i - 1].pose, t[i].pose, degrees);
+  return steps;
+}
+
+// evo's angle rule: pairs (start, end) join where the summed angle reaches delta.
+std::vector<std::pair<size_t, size_t>> pairs_by_accumulated_angle(const std::vector<double>& steps,
+                                                                  double delta) {
+  std::vector<std::pair<size_t, size_t>> pairs;
+  double sum = 0.0;
+  size_t start = 0;
+  for (size_t i = 1; i < steps.size(); ++i) {
+    sum += steps[i];
+    if (sum >= delta) {
+      pairs.emplace_back(start, i);
+      sum = 0.0;
+      start = i;
+    }
+  }
+  return pairs;
+}
+
+// For every i, the later index whose cumulative value from i is nearest delta (first on a
+// tie), kept within tol: evo's all-pairs path rule, brute force as its argmin is.
+std::vector<std::pair<size_t, size_t>> all_pairs_nearest(const std::vector<double>& steps,
+                                                         double delta, double tol) {
+  std::vector<double> cumulative(steps.size(), 0.0);
+  for (size_t i = 1; i < steps.size(); ++i) cumulative[i] = cumulative[i - 1] + steps[i];
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t i = 0; i + 1 < cumulative.size(); ++i) {
+    size_t best = i + 1;
+    double best_gap = std::abs(cumulative[best] - cumulative[i] - delta);
+    for (size_t j = i + 2; j < cumulative.size(); ++j) {
+      const double gap = std::abs(cumulative[j] - cumulative[i] - delta);
+      if (gap < best_gap) {
+        best = j;
+        best_gap = gap;
+      }
+    }
+    if (best_gap <= tol) pairs.emplace_back(i, best);
+  }
+  return pairs;
+}
+
+std::vector<std::pair<size_t, size_t>> all_pairs_by_angle(const Trajectory& t, double delta,
+                                                          double tol, bool degrees) {
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t i = 0; i + 1 < t.size(); ++i) {
+    for (size_t j = i + 1; j < t.size(); ++j) {
+      const double a = angle_between(t[i].pose, t[j].pose, degrees);
+      if (delta - tol <= a && a <= delta + tol) pairs.emplace_back(i, j);
+    }
+  }
+  return pairs;
+}
+
 std::vector<double> path_steps(const Trajectory& t) {
   std::vector<double> steps(t.size(), 0.0);
   for (size_t i = 1; i < t.size(); ++i) steps[i] = (t[i].pose.t - t[i - 1].pose.t).norm();
@@ -241,6 +364,10 @@ const char* unit_name(DeltaUnit unit) {
       return "m";
     case DeltaUnit::kSeconds:
       return "s";
+    case DeltaUnit::kDegrees:
+      return "deg";
+    case DeltaUnit::kRadians:
+      return "rad";
   }
   return "?";
 }
@@ -248,6 +375,16 @@ const char* unit_name(DeltaUnit unit) {
 void validate(const RpeOptions& o) {
   if (!std::isfinite(o.delta) || o.delta <= 0) {
     throw ConfigError("expected a positive RPE delta, found " + number(o.delta));
+  }
+  // A rotation angle is at most pi (180 degrees), as evo checks.
+  const double max_angle = o.unit == DeltaUnit::kDegrees ? 180.0 : kPi;
+  if ((o.unit == DeltaUnit::kDegrees || o.unit == DeltaUnit::kRadians) && o.delta > max_angle) {
+    throw ConfigError("expected an RPE delta angle of at most " + number(max_angle) + " " +
+                      unit_name(o.unit) + ", found " + number(o.delta));
+  }
+  if (!std::isfinite(o.delta_tol) || o.delta_tol < 0) {
+    throw ConfigError("expected a non-negative relative RPE delta tolerance, found " +
+                      number(o.delta_tol));
   }
   if (o.unit == DeltaUnit::kFrames && o.delta != std::floor(o.delta)) {
     throw ConfigError("expected a whole number of frames for the RPE delta, found " +
@@ -262,8 +399,30 @@ void validate_max_diff(double max_time_diff_s) {
   }
 }
 
+std::vector<std::pair<size_t, size_t>> select_all_pairs(const Trajectory& estimate,
+                                                        const RpeOptions& o) {
+  const double tol = o.delta * o.delta_tol;
+  switch (o.unit) {
+    case DeltaUnit::kFrames: {
+      std::vector<std::pair<size_t, size_t>> pairs;
+      const size_t d = static_cast<size_t>(o.delta);
+      for (size_t i = 0; i + d < estimate.size(); ++i) pairs.emplace_back(i, i + d);
+      return pairs;
+    }
+    case DeltaUnit::kMetres:
+      return all_pairs_nearest(path_steps(estimate), o.delta, tol);
+    case DeltaUnit::kSeconds:
+      return all_pairs_nearest(time_steps(estimate), o.delta, tol);
+    case DeltaUnit::kDegrees:
+    case DeltaUnit::kRadians:
+      return all_pairs_by_angle(estimate, o.delta, tol, o.unit == DeltaUnit::kDegrees);
+  }
+  return {};
+}
+
 std::vector<std::pair<size_t, size_t>> select_pairs(const Trajectory& estimate,
                                                     const RpeOptions& o) {
+  if (o.all_pairs) return select_all_pairs(estimate, o);
   switch (o.unit) {
     case DeltaUnit::kFrames:
       return consecutive(ids_by_frames(estimate.size(), static_cast<size_t>(o.delta)));
@@ -271,25 +430,86 @@ std::vector<std::pair<size_t, size_t>> select_pairs(const Trajectory& estimate,
       return consecutive(ids_by_accumulation(path_steps(estimate), o.delta));
     case DeltaUnit::kSeconds:
       return consecutive(ids_by_accumulation(time_steps(estimate), o.delta));
+    case DeltaUnit::kDegrees:
+    case DeltaUnit::kRadians:
+      return pairs_by_accumulated_angle(angle_steps(estimate, o.unit == DeltaUnit::kDegrees),
+                                        o.delta);
   }
   return {};
 }
 
-// Translation norm of (Q_i⁻¹ Q_j)⁻¹ (P_i⁻¹ P_j).
-double relative_error(const Pose3& qi, const Pose3& qj, const Pose3& pi, const Pose3& pj) {
-  return qi.between(qj).between(pi.between(pj)).t.norm();
+}  // namespace
+
+PoseRelation parse_pose_relation(const std::string& text) {
+  if (text == "trans_part") return PoseRelation::kTransPart;
+  if (text == "rot_part") return PoseRelation::kRotPart;
+  if (text == "full") return PoseRelation::kFull;
+  if (text == "angle_deg") return PoseRelation::kAngleDeg;
+  if (text == "angle_rad") return PoseRelation::kAngleRad;
+  if (text == "point_distance") return PoseRelation::kPointDistance;
+  throw ConfigError(
+      "expected a pose relation of trans_part, rot_part, full, angle_deg, angle_rad or "
+      "point_distance, found '" +
+      text + "'");
 }
 
-}  // namespace
+const char* to_string(PoseRelation relation) {
+  switch (relation) {
+    case PoseRelation::kTransPart:
+      return "trans_part";
+    case PoseRelation::kRotPart:
+      return "rot_part";
+    case PoseRelation::kFull:
+      return "full";
+    case PoseRelation::kAngleDeg:
+      return "angle_deg";
+    case PoseRelation::kAngleRad:
+      return "angle_rad";
+    case PoseRelation::kPointDistance:
+      return "point_distance";
+  }
+  return "?";
+}
+
+const char* unit_of(PoseRelation relation) {
+  switch (relation) {
+    case PoseRelation::kTransPart:
+    case PoseRelation::kPointDistance:
+      return "m";
+    case PoseRelation::kAngleDeg:
+      return "deg";
+    case PoseRelation::kAngleRad:
+      return "rad";
+    case PoseRelation::kRotPart:
+    case PoseRelation::kFull:
+      return "";
+  }
+  return "";
+}
+
+double absolute_error(const Pose3& p, const Pose3& q, PoseRelation relation) {
+  // Positions are compared directly, as evo does (the norm equals that of t(P⁻¹Q)).
+  if (relation == PoseRelation::kTransPart || relation == PoseRelation::kPointDistance)
+    return (p.t - q.t).norm();
+  return error_of(p.between(q), relation);
+}
+
+double relative_error(const Pose3& qi, const Pose3& qj, const Pose3& pi, const Pose3& pj,
+                      PoseRelation relation) {
+  if (relation == PoseRelation::kPointDistance)
+    return std::abs((qj.t - qi.t).norm() - (pj.t - pi.t).norm());
+  return error_of(qi.between(qj).between(pi.between(pj)), relation);
+}
 
 Alignment parse_alignment(const std::string& text) {
   if (text == "none") return Alignment::kNone;
   if (text == "se3") return Alignment::kSE3;
   if (text == "sim3") return Alignment::kSim3;
+  if (text == "scale") return Alignment::kScale;
   if (text == "origin") return Alignment::kOrigin;
   if (text == "se2") return Alignment::kSE2;
   if (text == "sim2") return Alignment::kSim2;
-  throw ConfigError("expected an alignment of none, se3, sim3, origin, se2 or sim2, found '" +
+  throw ConfigError("expected an alignment of none, se3, sim3, scale, origin, se2 or sim2, found '" +
                     text + "'");
 }
 
@@ -307,6 +527,8 @@ const char* to_string(Alignment alignment) {
       return "se2";
     case Alignment::kSim2:
       return "sim2";
+    case Alignment::kScale:
+      return "scale";
   }
   return "?";
 }
@@ -315,9 +537,11 @@ DeltaUnit parse_delta_unit(const std::string& text) {
   if (text == "f") return DeltaUnit::kFrames;
   if (text == "m") return DeltaUnit::kMetres;
   if (text == "s") return DeltaUnit::kSeconds;
+  if (text == "d") return DeltaUnit::kDegrees;
+  if (text == "r") return DeltaUnit::kRadians;
   throw ConfigError(
-      "expected an RPE delta unit of f (frames), m (metres) or s (seconds), "
-      "found '" +
+      "expected an RPE delta unit of f (frames), m (metres), d (degrees), r (radians) or "
+      "s (seconds), found '" +
       text + "'");
 }
 
@@ -356,6 +580,7 @@ ErrorStats error_stats(const std::vector<double>& errors) {
   }
   s.mean = sum / n;
   s.rmse = std::sqrt(sum_sq / n);
+  s.sse = sum_sq;
   double var = 0;
   for (double e : errors) var += (e - s.mean) * (e - s.mean);
   s.std = std::sqrt(var / n);  // population, as numpy.std
@@ -382,12 +607,13 @@ AteResult compute_ate(const Trajectory& reference, const Trajectory& estimate,
   require_matches(m.estimate.size(), options.alignment, options.max_time_diff_s,
                   options.match_by_index);
   AteResult r;
-  r.alignment = estimate_alignment(m, options.alignment);
+  r.alignment = estimate_alignment(m, options.alignment, options.n_to_align);
   r.reference = m.reference;
   r.aligned_estimate = aligned(r.alignment, m.estimate);
   for (size_t i = 0; i < r.reference.size(); ++i) {
     r.times.push_back(m.estimate[i].t);
-    r.errors.push_back((r.aligned_estimate[i].pose.t - r.reference[i].pose.t).norm());
+    r.errors.push_back(
+        absolute_error(r.aligned_estimate[i].pose, r.reference[i].pose, options.relation));
   }
   r.stats = error_stats(r.errors);
   return r;
@@ -402,7 +628,8 @@ RpeResult compute_rpe(const Trajectory& reference, const Trajectory& estimate,
   require_matches(m.estimate.size(), options.alignment, options.max_time_diff_s,
                   options.match_by_index);
   const Trajectory& Q = m.reference;
-  const Trajectory P = aligned(estimate_alignment(m, options.alignment), m.estimate);
+  const Trajectory P =
+      aligned(estimate_alignment(m, options.alignment, options.n_to_align), m.estimate);
   RpeResult r;
   r.pairs = select_pairs(P, options);
   if (r.pairs.empty()) {
@@ -411,7 +638,8 @@ RpeResult compute_rpe(const Trajectory& reference, const Trajectory& estimate,
                     " matched poses; expected a smaller delta");
   }
   for (const auto& [i, j] : r.pairs) {
-    r.errors.push_back(relative_error(Q[i].pose, Q[j].pose, P[i].pose, P[j].pose));
+    r.errors.push_back(relative_error(Q[i].pose, Q[j].pose, P[i].pose, P[j].pose, options.relation));
+    r.times.push_back(P[j].t);
   }
   r.stats = error_stats(r.errors);
   return r;

@@ -752,8 +752,9 @@ TEST(EvalCommand, UsageErrorsSayWhatWasExpected) {
   expect_usage_error({"--ref", "a", "--est", "b", "--bogus"}, "unknown option '--bogus'");
   expect_usage_error({"--est", "b"}, "missing --ref");
   expect_usage_error({"--ref", "a"}, "missing --est");
-  expect_usage_error({"--ref", "a", "--est", "b", "--align", "scale"},
-                     "expected an alignment of none, se3, sim3, origin, se2 or sim2, found 'scale'");
+  expect_usage_error(
+      {"--ref", "a", "--est", "b", "--align", "affine"},
+      "expected an alignment of none, se3, sim3, scale, origin, se2 or sim2, found 'affine'");
   expect_usage_error({"--ref", "a", "--est", "b", "--format", "csv"}, "tum or kitti");
   expect_usage_error({"--ref", "a", "--est", "b", "--max-diff", "abc"},
                      "--max-diff expects a non-negative number of seconds, found 'abc'");
@@ -833,7 +834,7 @@ TEST(EvalCommand, JsonHasTheFields) {
       run({"--ref", f.ref, "--est", f.est, "--json", "--rpe-delta", "5", "--rpe-unit", "f"});
   ASSERT_EQ(with_rpe.code, 0) << with_rpe.err;
   const nlohmann::json k = nlohmann::json::parse(with_rpe.out);
-  EXPECT_EQ(k["alignment"]["method"], "se3");
+  EXPECT_EQ(k["alignment"]["method"], "none");  // evo's default: no alignment unless asked
   EXPECT_EQ(k["rpe"]["count"].get<int>(), 11);  // indices 0, 5, ..., 55
   EXPECT_EQ(k["rpe"]["unit"], "f");
   EXPECT_LT(k["rpe"]["max"].get<double>(), 1e-8);
@@ -856,7 +857,8 @@ TEST(EvalCommand, RealDataAgreesWithTheReference) {
   SKIP_WITHOUT(data_file("fr2_desk_ORB.txt"));
   const CommandResult r =
       run({"--ref", data_file("fr2_desk_groundtruth.txt"), "--est", data_file("fr2_desk_ORB.txt"),
-           "--align", "sim3", "--rpe-delta", "0.5", "--rpe-unit", "m", "--json"});
+           "--align", "sim3", "--max-diff", "0.02", "--rpe-delta", "0.5", "--rpe-unit", "m",
+           "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["matched"].get<int>(), 2225);
@@ -866,11 +868,191 @@ TEST(EvalCommand, RealDataAgreesWithTheReference) {
   EXPECT_GT(j["rpe"]["count"].get<int>(), 0);
 
   const CommandResult kitti = run({"--ref", data_file("KITTI_00_gt.txt"), "--est",
-                                   data_file("KITTI_00_ORB.txt"), "--format", "kitti", "--json"});
+                                   data_file("KITTI_00_ORB.txt"), "--format", "kitti", "--align",
+                                   "se3", "--json"});
   ASSERT_EQ(kitti.code, 0) << kitti.err;
   EXPECT_LE(relative_deviation(nlohmann::json::parse(kitti.out)["ate"]["rmse"].get<double>(),
                                1.3034497145650565),
             kRelativeTolerance);
+}
+
+// --- evo's defaults, flags and pose relations --------------------------------------------------
+
+// The one figure evo printed for us (issue 20): evo_ape on fr2_desk with default association
+// matches 2174 poses; its RMSE 0.008119 m is the SE(3)-aligned one (-a): no alignment gives
+// metres, Sim(3) about 0.0061 m.
+TEST(EvalEvo, Fr2DeskMatchesEvosFigure) {
+  SKIP_WITHOUT(data_file("fr2_desk_ORB.txt"));
+  const std::string ref = data_file("fr2_desk_groundtruth.txt"), est = data_file("fr2_desk_ORB.txt");
+  const CommandResult r = run({"--ref", ref, "--est", est, "-a", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["matched"].get<int>(), 2174);
+  EXPECT_NEAR(j["ate"]["rmse"].get<double>(), 0.008119, 0.5e-6);
+  EXPECT_EQ(j["alignment"]["method"], "se3");
+  // The old spellings still work and mean the same.
+  const CommandResult old = run({"--ref", ref, "--est", est, "--align", "se3", "--max-diff",
+                                 "0.01", "--json"});
+  ASSERT_EQ(old.code, 0) << old.err;
+  EXPECT_EQ(nlohmann::json::parse(old.out)["ate"]["rmse"], j["ate"]["rmse"]);
+}
+
+TEST(EvalEvo, DefaultsAreEvosNoAlignmentAndTenMilliseconds) {
+  SKIP_WITHOUT(data_file("fr2_desk_ORB.txt"));
+  const std::string ref = data_file("fr2_desk_groundtruth.txt"), est = data_file("fr2_desk_ORB.txt");
+  const CommandResult r = run({"--ref", ref, "--est", est, "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["alignment"]["method"], "none");
+  EXPECT_EQ(j["options"]["t_max_diff"].get<double>(), 0.01);
+  EXPECT_EQ(j["matched"].get<int>(), 2174);
+  EXPECT_GT(j["ate"]["rmse"].get<double>(), 1.0);  // the two frames differ by metres
+  const CommandResult wide = run({"--ref", ref, "--est", est, "--t_max_diff", "0.02", "--json"});
+  ASSERT_EQ(wide.code, 0) << wide.err;
+  EXPECT_EQ(nlohmann::json::parse(wide.out)["matched"].get<int>(), 2225);
+}
+
+TEST(EvalEvo, ShortFlagsCombineAsEvos) {
+  SyntheticFiles f;
+  const auto method = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"--ref", f.ref, "--est", f.est, "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CommandResult r = run(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.code == 0 ? nlohmann::json::parse(r.out)["alignment"]["method"].get<std::string>()
+                       : std::string();
+  };
+  EXPECT_EQ(method({"-a"}), "se3");
+  EXPECT_EQ(method({"--align"}), "se3");
+  EXPECT_EQ(method({"-s"}), "scale");
+  EXPECT_EQ(method({"--correct_scale"}), "scale");
+  EXPECT_EQ(method({"-as"}), "sim3");
+  EXPECT_EQ(method({"-a", "--correct_scale"}), "sim3");
+  EXPECT_EQ(method({"--align_origin"}), "origin");
+  EXPECT_EQ(method({"--align", "sim2"}), "sim2");
+  EXPECT_EQ(method({"--align=none"}), "none");
+  expect_usage_error({"--ref", "a", "--est", "b", "-a", "--align", "se3"}, "one way of naming");
+  expect_usage_error({"--ref", "a", "--est", "b", "-a", "--align_origin"}, "one alignment");
+  expect_usage_error({"--ref", "a", "--est", "b", "--n_to_align", "10"},
+                     "--n_to_align expects a fitted alignment");
+  expect_usage_error({"--ref", "a", "--est", "b", "-a", "--n_to_align", "x"},
+                     "--n_to_align expects a positive whole number of poses, found 'x'");
+  expect_usage_error({"--ref", "a", "--est", "b", "-r", "yaw"},
+                     "-r: expected a pose relation of trans_part");
+  expect_usage_error({"--ref", "a", "--est", "b", "--t_max_diff", "0.01", "--max-diff", "0.02"},
+                     "--max-diff given more than once");
+  expect_usage_error({"--ref", "a", "--est", "b", "--delta_unit", "m"},
+                     "--delta_unit needs --rpe-delta D or --rpe");
+  expect_usage_error({"--ref", "a", "--est", "b", "--all_pairs"}, "--all_pairs needs");
+  expect_usage_error({"--ref", "a", "--est", "b", "--delta", "200", "--delta_unit", "d"},
+                     "--delta expects a rotation angle of at most 180 with --delta_unit d, "
+                     "found 200");
+  expect_usage_error({"--ref", "a", "--est", "b", "--delta", "1", "--delta_tol", "-1"},
+                     "--delta_tol expects a non-negative number, found '-1'");
+}
+
+TEST(EvalEvo, NToAlignFitsOnTheFirstPosesOnly) {
+  // The estimate is the reference shifted, except its last poses, pushed far off: fitted on
+  // the first poses only, the alignment undoes the shift exactly.
+  const Trajectory ref = helix(60);
+  Trajectory est = ref;
+  for (StampedPose& p : est) p.pose.t += Eigen::Vector3d(1, 2, 3);
+  for (size_t i = 50; i < est.size(); ++i) est[i].pose.t.x() += 5.0;
+  AteOptions o;
+  o.max_time_diff_s = 0.01;
+  o.n_to_align = 50;
+  const AteResult r = compute_ate(ref, est, o);
+  EXPECT_NEAR(r.errors[10], 0.0, 1e-9);
+  EXPECT_NEAR(r.errors[55], 5.0, 1e-9);
+  o.n_to_align = -1;
+  EXPECT_GT(compute_ate(ref, est, o).errors[10], 0.1);
+}
+
+TEST(EvalEvo, ScaleOnlyCorrectsTheScaleAndNothingElse) {
+  const Trajectory ref = helix(60);
+  Similarity3 s;
+  s.scale = 0.5;
+  const Trajectory est = transformed(s, ref);
+  AteOptions o;
+  o.alignment = Alignment::kScale;
+  const AteResult r = compute_ate(ref, est, o);
+  EXPECT_NEAR(r.alignment.scale, 2.0, 1e-9);
+  EXPECT_TRUE(r.alignment.rotation.isIdentity(0));
+  EXPECT_TRUE(r.alignment.translation.isZero(0));
+  EXPECT_LT(r.stats.max, 1e-9);
+}
+
+TEST(EvalPoseRelation, AbsoluteErrorsOfAKnownErrorPose) {
+  const Pose3 q(Eigen::Vector3d(1, 2, 3), Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())));
+  const double angle = 0.2;
+  const Eigen::Vector3d offset(0.3, 0.0, 0.4);
+  // P = Q · D⁻¹ so that the error pose P⁻¹Q is D: a turn of `angle` about z and `offset`.
+  const Pose3 D(offset, Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ())));
+  const Pose3 p = q.compose(D.inverse());
+  EXPECT_NEAR(absolute_error(p, q, PoseRelation::kTransPart), 0.5, 1e-12);
+  EXPECT_NEAR(absolute_error(p, q, PoseRelation::kPointDistance), 0.5, 1e-12);
+  EXPECT_NEAR(absolute_error(p, q, PoseRelation::kAngleRad), angle, 1e-12);
+  EXPECT_NEAR(absolute_error(p, q, PoseRelation::kAngleDeg), angle * 180 / M_PI, 1e-10);
+  // ‖R − I‖_F of a turn by θ is 2·sqrt(2)·sin(θ/2).
+  const double rot = 2 * std::sqrt(2.0) * std::sin(angle / 2);
+  EXPECT_NEAR(absolute_error(p, q, PoseRelation::kRotPart), rot, 1e-12);
+  EXPECT_NEAR(absolute_error(p, q, PoseRelation::kFull), std::hypot(rot, 0.5), 1e-12);
+}
+
+TEST(EvalPoseRelation, RelativePointDistanceComparesLengthsOnly) {
+  const Pose3 o;
+  const Pose3 a(Eigen::Vector3d(3, 4, 0), Eigen::Quaterniond::Identity());
+  const Pose3 b(Eigen::Vector3d(0, 0, 6), Eigen::Quaterniond::Identity());  // other way, longer
+  EXPECT_NEAR(relative_error(o, a, o, b, PoseRelation::kPointDistance), 1.0, 1e-12);
+  EXPECT_GT(relative_error(o, a, o, b, PoseRelation::kTransPart), 5.0);
+  EXPECT_EQ(parse_pose_relation("full"), PoseRelation::kFull);
+  EXPECT_STREQ(to_string(PoseRelation::kAngleDeg), "angle_deg");
+  EXPECT_THROW(parse_pose_relation("yaw"), ConfigError);
+}
+
+TEST(EvalRpe, AllPairsInFramesTakesEveryStart) {
+  const Trajectory t = helix(30);
+  RpeOptions o = rpe_options(4, DeltaUnit::kFrames);
+  o.all_pairs = true;
+  const RpeResult r = compute_rpe(t, t, o);
+  ASSERT_EQ(r.pairs.size(), 26u);
+  EXPECT_EQ(r.pairs.front(), (std::pair<size_t, size_t>{0, 4}));
+  EXPECT_EQ(r.pairs.back(), (std::pair<size_t, size_t>{25, 29}));
+  EXPECT_EQ(r.times.size(), r.pairs.size());
+  EXPECT_DOUBLE_EQ(r.times.front(), t[4].t);
+}
+
+TEST(EvalRpe, AllPairsInMetresKeepsPairsWithinTheTolerance) {
+  // Steps of 1 m: from every start, the pose 3 m on; the last three starts have none.
+  const Trajectory t = line(10, 1.0);
+  RpeOptions o = rpe_options(3, DeltaUnit::kMetres);
+  o.all_pairs = true;
+  const RpeResult r = compute_rpe(t, t, o);
+  ASSERT_EQ(r.pairs.size(), 7u);
+  for (const auto& [i, j] : r.pairs) EXPECT_EQ(j, i + 3);
+  // Asking for 2.5 m with a 10 % tolerance finds nothing on a 1 m grid.
+  o.delta = 2.5;
+  EXPECT_THROW(compute_rpe(t, t, o), DataError);
+  o.delta_tol = 0.25;
+  EXPECT_EQ(compute_rpe(t, t, o).pairs.size(), 8u);  // the nearer of 2 m and 3 m: 2 m first
+}
+
+TEST(EvalRpe, DegreesJoinPosesWhereTheTurnReachesDelta) {
+  // A pose every 0.1 s turning 2 degrees a step: 10 degrees are reached every 5 steps.
+  Trajectory t;
+  for (int i = 0; i < 21; ++i) {
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(i * 2.0 * M_PI / 180, Eigen::Vector3d::UnitZ()));
+    t.push_back({0.1 * i, Pose3(Eigen::Vector3d(i, 0, 0), q)});
+  }
+  const RpeResult r = compute_rpe(t, t, rpe_options(9.999, DeltaUnit::kDegrees));
+  ASSERT_EQ(r.pairs.size(), 4u);
+  EXPECT_EQ(r.pairs.front(), (std::pair<size_t, size_t>{0, 5}));
+  EXPECT_EQ(r.pairs.back(), (std::pair<size_t, size_t>{15, 20}));
+  RpeOptions radians = rpe_options(9.999 * M_PI / 180, DeltaUnit::kRadians);
+  EXPECT_EQ(compute_rpe(t, t, radians).pairs, r.pairs);
+  radians.all_pairs = true;
+  radians.delta_tol = 0.01;
+  EXPECT_EQ(compute_rpe(t, t, radians).pairs.size(), 16u);  // (i, i + 5)
 }
 
 }  // namespace

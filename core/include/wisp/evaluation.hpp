@@ -24,8 +24,9 @@ enum class Alignment {
   kOrigin,  ///< moves the estimate so its first pose equals the reference's first pose
   kSE2,     ///< rotation about z + translation in x, y: planar runs (a walker, a ground robot)
   kSim2,    ///< kSE2 with scale: how far a planar estimate's scale is off (e.g. PDR stride)
+  kScale,   ///< scale only, from the Sim(3) fit (evo's -s without -a)
 };
-/// Parses "none|se3|sim3|origin|se2|sim2"; throws ConfigError otherwise.
+/// Parses "none|se3|sim3|scale|origin|se2|sim2"; throws ConfigError otherwise.
 Alignment parse_alignment(const std::string& text);
 const char* to_string(Alignment alignment);
 
@@ -35,10 +36,32 @@ std::vector<std::pair<size_t, size_t>> associate(const Trajectory& reference,
                                                  const Trajectory& estimate, double max_diff_s,
                                                  double offset_s = 0.0);
 
-/// rmse, mean, median, std (population), min, max of a set of errors.
+/// What an error measures, as evo's pose relations (-r). E is the error pose: P⁻¹Q for the
+/// ATE (P estimate, Q reference), (Qᵢ⁻¹Qⱼ)⁻¹(Pᵢ⁻¹Pⱼ) for the RPE.
+enum class PoseRelation {
+  kTransPart,      ///< ‖t(E)‖, metres (ATE: ‖p − q‖)
+  kRotPart,        ///< ‖R(E) − I‖_F, unit-less
+  kFull,           ///< ‖E − I‖_F of the 4×4 matrix, unit-less
+  kAngleDeg,       ///< rotation angle of R(E), degrees
+  kAngleRad,       ///< rotation angle of R(E), radians
+  kPointDistance,  ///< ATE: ‖p − q‖; RPE: |‖qⱼ − qᵢ‖ − ‖pⱼ − pᵢ‖|, metres
+};
+/// Parses evo's names "trans_part|rot_part|full|angle_deg|angle_rad|point_distance".
+PoseRelation parse_pose_relation(const std::string& text);
+const char* to_string(PoseRelation relation);
+/// "m", "deg", "rad" or "" (unit-less).
+const char* unit_of(PoseRelation relation);
+/// The error of one pose pair: the ATE error of estimate `p` against reference `q`.
+double absolute_error(const Pose3& p, const Pose3& q, PoseRelation relation);
+/// The RPE error of the pair (i, j): reference qi, qj and estimate pi, pj.
+double relative_error(const Pose3& qi, const Pose3& qj, const Pose3& pi, const Pose3& pj,
+                      PoseRelation relation);
+
+/// rmse, mean, median, std (population), min, max and sum of squares of a set of errors.
 struct ErrorStats {
   size_t count = 0;
   double rmse = 0, mean = 0, median = 0, std = 0, min = 0, max = 0;
+  double sse = 0;
 };
 ErrorStats error_stats(const std::vector<double>& errors);
 
@@ -54,13 +77,15 @@ struct AteOptions {
   Alignment alignment = Alignment::kSE3;
   double max_time_diff_s = 0.02;  ///< association tolerance (TUM format only)
   bool match_by_index = false;    ///< KITTI: pose i pairs with pose i
+  PoseRelation relation = PoseRelation::kTransPart;
+  long n_to_align = -1;  ///< fit the alignment on the first n matched poses only; -1: all
 };
 
 struct AteResult {
   ErrorStats stats;
   Similarity3 alignment;             ///< applied to the estimate
   std::vector<double> times;         ///< estimate time of each matched pair
-  std::vector<double> errors;        ///< translation error of each pair, metres
+  std::vector<double> errors;        ///< error of each pair (options.relation, its unit)
   Trajectory reference;              ///< matched reference poses
   Trajectory aligned_estimate;       ///< matched estimate poses after alignment
 };
@@ -69,8 +94,8 @@ struct AteResult {
 AteResult compute_ate(const Trajectory& reference, const Trajectory& estimate,
                       const AteOptions& options);
 
-enum class DeltaUnit { kFrames, kMetres, kSeconds };
-/// Parses "f|m|s"; throws ConfigError otherwise.
+enum class DeltaUnit { kFrames, kMetres, kSeconds, kDegrees, kRadians };
+/// Parses "f|m|s|d|r" (frames, metres, seconds, degrees, radians); throws ConfigError otherwise.
 DeltaUnit parse_delta_unit(const std::string& text);
 
 struct RpeOptions {
@@ -79,16 +104,21 @@ struct RpeOptions {
   Alignment alignment = Alignment::kNone;  ///< applied to the matched estimate first
   double max_time_diff_s = 0.02;
   bool match_by_index = false;
+  PoseRelation relation = PoseRelation::kTransPart;
+  bool all_pairs = false;   ///< every pair delta apart instead of consecutive ones
+  double delta_tol = 0.1;   ///< all pairs in m, s, d, r: |distance − delta| ≤ delta_tol·delta
+  long n_to_align = -1;
 };
 struct RpeResult {
-  ErrorStats stats;                               ///< translation part, metres
+  ErrorStats stats;                               ///< options.relation, its unit
   std::vector<std::pair<size_t, size_t>> pairs;   ///< indices into the matched poses
   std::vector<double> errors;
+  std::vector<double> times;                      ///< estimate time of each pair's second pose
 };
-/// Translation RPE with evo's consecutive pair selection: frames, every delta-th matched pose;
-/// metres (seconds), each time the distance travelled (time elapsed) along the estimate since
-/// the last selected pose reaches delta. Error of pair (i, j): the translation norm of
-/// (Q_i⁻¹ Q_j)⁻¹ (P_i⁻¹ P_j), Q reference, P estimate.
+/// RPE with evo's pair selection (see evaluation.cpp): consecutive pairs by default, or all
+/// pairs delta apart. Frames: every delta-th matched pose; metres (seconds, angle), each time
+/// the distance travelled (time elapsed, rotation accumulated) along the aligned estimate
+/// reaches delta. Error of pair (i, j): relative_error(Q_i, Q_j, P_i, P_j, relation).
 RpeResult compute_rpe(const Trajectory& reference, const Trajectory& estimate,
                       const RpeOptions& options);
 

@@ -14,6 +14,8 @@ const char* delta_unit_text(DeltaUnit unit) {  // the spelling parse_delta_unit 
     case DeltaUnit::kFrames: return "f";
     case DeltaUnit::kMetres: return "m";
     case DeltaUnit::kSeconds: return "s";
+    case DeltaUnit::kDegrees: return "d";
+    case DeltaUnit::kRadians: return "r";
   }
   return "?";
 }

@@ -84,6 +84,8 @@ const char* unit_name(DeltaUnit unit) {
     case DeltaUnit::kFrames: return "frames";
     case DeltaUnit::kMetres: return "m";
     case DeltaUnit::kSeconds: return "s";
+    case DeltaUnit::kDegrees: return "deg";
+    case DeltaUnit::kRadians: return "rad";
   }
   return "?";
 }
