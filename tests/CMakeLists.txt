@@ -85,3 +85,27 @@ add_test(NAME OutOfTreePlugin
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/run_test.sh ${CMAKE_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(OutOfTreePlugin PROPERTIES TIMEOUT 600)
+
+# `wisp eval` against bench/evo_reference.py, evo's algorithms written again in numpy, on the
+# real trajectories (skipped, code 77, without numpy or the data).
+# The first python3 that has numpy: the one on PATH, else the system's.
+set(_numpy_python3 "")
+find_program(WISP_PATH_PYTHON3 NAMES python3)
+foreach(_py ${WISP_PATH_PYTHON3} /usr/bin/python3)
+  if(NOT _numpy_python3 AND EXISTS ${_py})
+    execute_process(COMMAND ${_py} -c "import numpy" RESULT_VARIABLE _no_numpy
+                    OUTPUT_QUIET ERROR_QUIET)
+    if(_no_numpy EQUAL 0)
+      set(_numpy_python3 ${_py})
+    endif()
+  endif()
+endforeach()
+if(NOT _numpy_python3)
+  set(_numpy_python3 ${WISP_PATH_PYTHON3})  # the test then reports the skip
+endif()
+if(_numpy_python3)
+  add_test(NAME EvalEvoReference
+           COMMAND ${_numpy_python3} ${PROJECT_SOURCE_DIR}/bench/evo_reference.py
+                   --data ${WISP_DATA_DIR}/traj --wisp $<TARGET_FILE:wisp>)
+  set_tests_properties(EvalEvoReference PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
