@@ -10,6 +10,7 @@
 #include "compare/compare.hpp"
 #include "codec_command.hpp"
 #include "eval_command.hpp"
+#include "results_command.hpp"
 #include "simulate_command.hpp"
 #include "wisp/error.hpp"
 #include "wisp/version.hpp"
@@ -22,10 +23,12 @@ const char* kUsage =
     "commands:\n"
     "  run CONFIG [--set key=value]... [--output DIR] [--quiet]\n"
     "                         run the experiment a YAML file describes\n"
-    "  eval --ref REF --est EST [--format tum|kitti|bag] [--align none|se3|sim3|origin|se2|sim2]\n"
-    "       [--ref-topic T --est-topic U] [--max-diff S] [--rpe-delta D --rpe-unit f|m|s]\n"
-    "       [--json]\n"
-    "                         ATE and RPE of a trajectory against a reference\n"
+    "  eval --ref REF --est EST [--format tum|kitti|bag] [-a] [-s] [--t_max_diff S]\n"
+    "       [-r RELATION] [--rpe] [--delta D --delta_unit f|m|d|r|s] [--json] ...\n"
+    "                         ATE and RPE of a trajectory against a reference, as evo\n"
+    "                         (see 'wisp eval --help')\n"
+    "  results FILE... [--json]\n"
+    "                         eval results and runs' metrics.json side by side (as evo_res)\n"
     "  compare CONFIG [--set key=value]... [--output DIR] [--jobs N] [--quiet]\n"
     "                         run variants x seeds of an experiment on identical input and\n"
     "                         tabulate them (e.g. graph vs ekf)\n"
@@ -77,13 +80,14 @@ int main(int argc, char** argv) {
     if (command == "eval")
       return wisp::run_eval_command(rest, std::cout, std::cerr, ext.eval_formats);
     if (command == "compare") return wisp::compare_command(rest, std::cout, std::cerr);
+    if (command == "results") return wisp::run_results_command(rest, std::cout, std::cerr);
     if (command == "simulate") return wisp::simulate_command(rest, std::cout, std::cerr);
     if (command == "codec") return wisp::codec_command(rest, std::cout, std::cerr);
     if (command == "plugins") return wisp::plugins_command(rest, std::cout, std::cerr);
     if (command == "config") return wisp::config_command(rest, std::cout, std::cerr);
     for (const auto& c : ext.commands)
       if (c.name == command) return c.run(rest, std::cout, std::cerr);
-    std::vector<std::string> commands = {"run",     "eval",   "compare", "simulate",
+    std::vector<std::string> commands = {"run",     "eval",   "compare", "results", "simulate",
                                          "codec",   "plugins", "config", "version", "help"};
     for (const auto& c : ext.commands) commands.push_back(c.name);
     const std::string best = wisp::closest(command, commands);

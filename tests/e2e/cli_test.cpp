@@ -52,7 +52,14 @@ TEST(CliE2E, EveryCommandExplainsItselfWithHelp) {
       {"run --help", {"--set key=value", "--output DIR", "--quiet", "exit codes"}},
       {"compare --help", {"--jobs N", "--output DIR", "variant"}},
       {"plugins --help", {"--plugin-path", "--json", "WISP_PLUGIN_PATH"}},
-      {"config --help", {"explain PLUGIN", "show CONFIG", "--markdown"}}};
+      {"config --help", {"explain PLUGIN", "show CONFIG", "--markdown"}},
+      {"eval --help",
+       {"--ref FILE", "--est FILE", "--format", "--ref-topic", "--est-topic", "-a, --align",
+        "-s, --correct_scale", "--align_origin", "--align none|se3|sim3|scale|origin|se2|sim2",
+        "--n_to_align N", "--t_max_diff S", "--max-diff S", "-r, --pose_relation", "--rpe ",
+        "--delta D", "--rpe-delta D", "--delta_unit f|m|d|r|s", "--rpe-unit U", "--all_pairs",
+        "--delta_tol T", "--save_aligned FILE", "--save_results FILE", "--json", "--help"}},
+      {"results --help", {"FILE", "metrics.json", "--json", "--help"}}};
   for (const auto& [args, parts] : expected) {
     const CliResult r = run_wisp(args);
     EXPECT_EQ(r.exit_code, 0) << args << ": " << r.output;

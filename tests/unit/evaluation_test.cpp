@@ -1055,5 +1055,37 @@ TEST(EvalRpe, DegreesJoinPosesWhereTheTurnReachesDelta) {
   EXPECT_EQ(compute_rpe(t, t, radians).pairs.size(), 16u);  // (i, i + 5)
 }
 
+TEST(EvalCommand, SavesTheAlignedEstimateAndTheResults) {
+  SKIP_WITHOUT(data_file("fr2_desk_ORB.txt"));
+  TempDir dir;
+  const std::string ref = data_file("fr2_desk_groundtruth.txt");
+  const std::string aligned = dir.path("aligned.tum"), results = dir.path("results.json");
+  const CommandResult r = run({"--ref", ref, "--est", data_file("fr2_desk_ORB.txt"), "-a", "--rpe",
+                               "--save_aligned", aligned, "--save_results", results, "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json shown = nlohmann::json::parse(r.out);
+  // The saved estimate is already on the reference: evaluating it unaligned gives the same ATE.
+  const Trajectory saved = read_tum(aligned);
+  EXPECT_EQ(saved.size(), 2174u);
+  const CommandResult again = run({"--ref", ref, "--est", aligned, "--json"});
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_LE(relative_deviation(nlohmann::json::parse(again.out)["ate"]["rmse"].get<double>(),
+                               shown["ate"]["rmse"].get<double>()),
+            1e-6);
+  // The results file: the printed statistics, every error with its time, and the options.
+  std::ifstream file(results);
+  const nlohmann::json j = nlohmann::json::parse(file);
+  EXPECT_EQ(j["ate"]["rmse"], shown["ate"]["rmse"]);
+  EXPECT_EQ(j["options"]["alignment"], "se3");
+  EXPECT_EQ(j["options"]["t_max_diff"].get<double>(), 0.01);
+  const std::vector<double> errors = j["ate"]["errors"].get<std::vector<double>>();
+  ASSERT_EQ(errors.size(), 2174u);
+  EXPECT_EQ(j["ate"]["timestamps"].size(), errors.size());
+  EXPECT_DOUBLE_EQ(error_stats(errors).rmse, j["ate"]["rmse"].get<double>());
+  EXPECT_EQ(j["rpe"]["errors"].size(), j["rpe"]["count"].get<size_t>());
+  EXPECT_EQ(j["rpe"]["timestamps"].size(), j["rpe"]["count"].get<size_t>());
+  EXPECT_GT(j["rpe"]["timestamps"][0].get<double>(), j["ate"]["timestamps"][0].get<double>());
+}
+
 }  // namespace
 }  // namespace wisp
