@@ -538,7 +538,7 @@ nlohmann::json result_json(const EvalArgs& a, const Evaluation& e, bool per_pose
   j["options"] = options_json(a);
   j["ate"] = stats_json(e.ate.stats);
   j["ate"]["pose_relation"] = to_string(relation);
-  j["ate"]["unit"] = unit_of(relation);
+  j["ate"]["error_unit"] = unit_of(relation);
   if (per_pose) {
     j["ate"]["errors"] = e.ate.errors;
     j["ate"]["timestamps"] = e.ate.times;
