@@ -6,9 +6,11 @@
                 t_max_diff; no de-duplication
   alignment     evo.core.geometry.umeyama_alignment (Umeyama 1991, eq. 34-43) applied as
                 PosePath3D.align: positions scaled, then the rigid part left-multiplied
+  alignment -s  the scale of that fit alone, applied to the positions (evo's -s without -a)
   APE           E = P^-1 Q (P estimate, Q reference); trans_part is |p - q|
   RPE           E = (Qi^-1 Qj)^-1 (Pi^-1 Pj) over evo's pairs (filters.filter_pairs_by_index,
-                filter_pairs_by_path), consecutive or all pairs, chosen on the estimate
+                filter_pairs_by_path, filter_pairs_by_angle), consecutive or all pairs,
+                chosen on the estimate
   relations     trans_part |t(E)|, rot_part |R(E) - I|_F, full |E - I|_F, angle of R(E)
 
 Usage:
@@ -44,10 +46,10 @@ DATASETS = {
     "fr2_desk": ("fr2_desk_groundtruth.txt", "fr2_desk_ORB.txt", "tum"),
     "kitti_00": ("KITTI_00_gt.txt", "KITTI_00_ORB.txt", "kitti"),
 }
-ALIGNMENTS = {"none": [], "-a": ["-a"], "-as": ["-as"]}
+ALIGNMENTS = {"none": [], "-a": ["-a"], "-as": ["-as"], "-s": ["-s"]}
 RELATIONS = ["trans_part", "angle_deg", "full"]
 RPE_CASES = [  # delta, unit, all_pairs
-    (1, "f", False), (1, "f", True), (1, "m", False), (1, "m", True)]
+    (1, "f", False), (1, "f", True), (1, "m", False), (1, "m", True), (5, "d", False)]
 
 
 # --- poses -------------------------------------------------------------------------------------
@@ -142,9 +144,11 @@ def umeyama(x, y, with_scale):
 def align(ref, est, how):
     if how == "none":
         return est
-    r, t, c = umeyama(est[:, :3, 3].T, ref[:, :3, 3].T, how == "-as")
+    r, t, c = umeyama(est[:, :3, 3].T, ref[:, :3, 3].T, how in ("-as", "-s"))
     out = est.copy()
     out[:, :3, 3] *= c
+    if how == "-s":  # evo's -s alone: the scale only
+        return out
     T = np.eye(4)
     T[:3, :3], T[:3, 3] = r, t
     return np.einsum("ij,njk->nik", T, out)
@@ -206,8 +210,22 @@ def pairs_by_path(positions, delta, tol, all_pairs):
     return list(zip(ids, ids[1:]))
 
 
+def pairs_by_angle(poses, delta):
+    """Consecutive pairs where the summed angle between successive poses reaches delta."""
+    steps = [rotation_angle(p[:3, :3].T @ q[:3, :3]) for p, q in zip(poses, poses[1:])]
+    pairs, total, start = [], 0.0, 0
+    for i, step in enumerate(steps):
+        total += step
+        if total >= delta:
+            pairs.append((start, i + 1))
+            total, start = 0.0, i + 1
+    return pairs
+
+
 def rpe(ref, est, relation, delta, unit, all_pairs, delta_tol=0.1):
-    if unit == "f":
+    if unit == "d":
+        pairs = pairs_by_angle(est, np.deg2rad(delta))
+    elif unit == "f":
         pairs = pairs_by_index(len(est), int(delta), all_pairs)
     else:
         pairs = pairs_by_path(est[:, :3, 3], delta, delta * delta_tol, all_pairs)

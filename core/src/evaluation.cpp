@@ -18,8 +18,8 @@
 //  - seconds: the same rule with the time elapsed between successive matched poses (evo has
 //    no time unit for RPE; this is its path rule with time in place of distance).
 //  - degrees, radians (evo's filter_pairs_by_angle): the rotation angle between successive
-//    poses is summed; when the sum reaches delta the pair (start, here) is taken and the next
-//    pair starts here. The first pair starts at index 0.
+//    poses is summed (in radians, delta converted); when the sum reaches delta the pair
+//    (start, here) is taken and the next pair starts here. The first pair starts at index 0.
 // All pairs (evo's --all_pairs): frames, (i, i + delta) for every i; metres, for every i the
 // later pose whose travelled distance from i is nearest delta (first on a tie), kept when
 // within delta_tol·delta; seconds the same with time; angles, every j > i whose rotation
@@ -73,9 +73,9 @@ double error_of(const Pose3& E, PoseRelation relation) {
   return 0.0;
 }
 
-// Rotation angle from pose a to pose b, in degrees or radians.
-double angle_between(const Pose3& a, const Pose3& b, bool degrees) {
-  return error_of(a.between(b), degrees ? PoseRelation::kAngleDeg : PoseRelation::kAngleRad);
+// Rotation angle from pose a to pose b, radians.
+double angle_between(const Pose3& a, const Pose3& b) {
+  return error_of(a.between(b), PoseRelation::kAngleRad);
 }
 
 // --- association ----------------------------------------------------------------------------
@@ -286,10 +286,10 @@ std::vector<size_t> ids_by_accumulation(const std::vector<double>& steps, double
 }
 
 // Rotation angle between successive poses, in the unit of delta.
-std::vector<double> angle_steps(const Trajectory& t, bool degrees) {
+std::vector<double> angle_steps(const Trajectory& t) {
   std::vector<double> steps(t.size(), 0.0);
   for (size_t i = 1; i < t.size(); ++i)
-    steps[i] = angle_between(t[i - 1].pose, t[i].pose, degrees);
+    steps[i] = angle_between(t[i - 1].pose, t[i].pose);
   return steps;
 }
 
@@ -333,11 +333,11 @@ std::vector<std::pair<size_t, size_t>> all_pairs_nearest(const std::vector<doubl
 }
 
 std::vector<std::pair<size_t, size_t>> all_pairs_by_angle(const Trajectory& t, double delta,
-                                                          double tol, bool degrees) {
+                                                          double tol) {
   std::vector<std::pair<size_t, size_t>> pairs;
   for (size_t i = 0; i + 1 < t.size(); ++i) {
     for (size_t j = i + 1; j < t.size(); ++j) {
-      const double a = angle_between(t[i].pose, t[j].pose, degrees);
+      const double a = angle_between(t[i].pose, t[j].pose);
       if (delta - tol <= a && a <= delta + tol) pairs.emplace_back(i, j);
     }
   }
@@ -399,6 +399,11 @@ void validate_max_diff(double max_time_diff_s) {
   }
 }
 
+// Angle deltas are compared in radians, as evo converts a degree delta first.
+double radians(double angle, DeltaUnit unit) {
+  return unit == DeltaUnit::kDegrees ? angle * (kPi / 180.0) : angle;
+}
+
 std::vector<std::pair<size_t, size_t>> select_all_pairs(const Trajectory& estimate,
                                                         const RpeOptions& o) {
   const double tol = o.delta * o.delta_tol;
@@ -415,7 +420,7 @@ std::vector<std::pair<size_t, size_t>> select_all_pairs(const Trajectory& estima
       return all_pairs_nearest(time_steps(estimate), o.delta, tol);
     case DeltaUnit::kDegrees:
     case DeltaUnit::kRadians:
-      return all_pairs_by_angle(estimate, o.delta, tol, o.unit == DeltaUnit::kDegrees);
+      return all_pairs_by_angle(estimate, radians(o.delta, o.unit), radians(tol, o.unit));
   }
   return {};
 }
@@ -432,8 +437,7 @@ std::vector<std::pair<size_t, size_t>> select_pairs(const Trajectory& estimate,
       return consecutive(ids_by_accumulation(time_steps(estimate), o.delta));
     case DeltaUnit::kDegrees:
     case DeltaUnit::kRadians:
-      return pairs_by_accumulated_angle(angle_steps(estimate, o.unit == DeltaUnit::kDegrees),
-                                        o.delta);
+      return pairs_by_accumulated_angle(angle_steps(estimate), radians(o.delta, o.unit));
   }
   return {};
 }
