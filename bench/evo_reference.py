@@ -12,6 +12,8 @@
                 filter_pairs_by_path, filter_pairs_by_angle), consecutive or all pairs,
                 chosen on the estimate
   relations     trans_part |t(E)|, rot_part |R(E) - I|_F, full |E - I|_F, angle of R(E)
+  KITTI         the devkit's segment errors (evaluate_odometry.cpp): segments of 100..800 m
+                of the reference from every 10th pose, distances summed in float32 as there
 
 Usage:
   evo_reference.py --data DIR                 print the reference figures as JSON
@@ -243,6 +245,27 @@ def stats(errors):
             "min": float(np.min(errors)), "max": float(np.max(errors)), "count": int(len(errors))}
 
 
+def kitti_segments(ref, est):
+    steps = (ref[:-1, :3, 3] - ref[1:, :3, 3]).astype(np.float32)
+    dist = np.zeros(len(ref), dtype=np.float32)
+    for i, s in enumerate(steps):
+        dist[i + 1] = dist[i] + np.sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2])
+    t_err, r_err = [], []
+    for first in range(0, len(ref), 10):
+        for length in range(100, 900, 100):
+            beyond = np.nonzero(dist[first:] > dist[first] + np.float32(length))[0]
+            if beyond.size == 0:
+                continue
+            last = first + int(beyond[0])
+            gt = se3_inverse(ref[first]) @ ref[last]
+            res = se3_inverse(est[first]) @ est[last]
+            e = se3_inverse(res) @ gt
+            t_err.append(np.linalg.norm(e[:3, 3]) / length)
+            r_err.append(np.arccos(np.clip(0.5 * (np.trace(e[:3, :3]) - 1), -1, 1)) / length)
+    return {"translation_percent": 100 * float(np.mean(t_err)),
+            "rotation_deg_per_100m": 100 * float(np.rad2deg(np.mean(r_err))), "count": len(t_err)}
+
+
 # --- cases -------------------------------------------------------------------------------------
 
 def load(data, name, kitti_as_printed):
@@ -276,6 +299,9 @@ def cases(data, name, kitti_as_printed):
     # Scale changes the RPE (rigid alignment does not): -as with a metre delta.
     out.append((base + ["-as", "--delta", "1", "--delta_unit", "m"], "rpe", "RPE 1 m -as",
                 stats(rpe(ref, align(ref, est, "-as"), "trans_part", 1, "m", False))))
+    if fmt == "kitti":
+        out.append((base + ["--kitti_segments"], "kitti_segments", "KITTI segments",
+                    kitti_segments(ref, est)))
     return out
 
 
@@ -292,9 +318,10 @@ def compare(wisp, data, kitti_as_printed):
                 failures.append(f"{name} {label}: wisp exited {run.returncode}: {run.stderr}")
                 continue
             got = json.loads(run.stdout)[metric]
-            if got["count"] != expected["count"]:
-                failures.append(f"{name} {label}: count {got['count']} != {expected['count']}")
-            for key in ("rmse", "mean", "median", "std", "min", "max"):
+            count = got["segments" if metric == "kitti_segments" else "count"]
+            if count != expected["count"]:
+                failures.append(f"{name} {label}: count {count} != {expected['count']}")
+            for key in (k for k in expected if k != "count"):
                 d = deviation(got[key], expected[key])
                 worst[name] = max(worst.get(name, 0.0), d)
                 if d > REL_TOL:

@@ -15,6 +15,7 @@
 
 #include "wisp/error.hpp"
 #include "wisp/evaluation.hpp"
+#include "wisp/kitti_segments.hpp"
 
 namespace wisp {
 namespace {
@@ -54,6 +55,8 @@ constexpr const char* kUsage =
     "  --rpe-unit U           the same as --delta_unit\n"
     "  --all_pairs            RPE over all pairs D apart instead of consecutive ones\n"
     "  --delta_tol T          relative tolerance of D for --all_pairs in m, d, r, s (default 0.1)\n"
+    "  --kitti_segments       KITTI devkit errors: translation % and rotation deg/100 m over\n"
+    "                         100, 200, ..., 800 m segments of the reference\n"
     "  --save_aligned FILE    write the matched, aligned estimate as TUM\n"
     "  --save_results FILE    write the statistics, per-pose errors, timestamps and options\n"
     "                         as JSON (read by 'wisp results')\n"
@@ -80,6 +83,7 @@ struct EvalArgs {
   std::optional<double> delta_tol;
   bool rpe = false;
   bool all_pairs = false;
+  bool kitti_segments = false;
   std::string save_aligned, save_results;
   bool json = false;
   bool help = false;
@@ -175,7 +179,7 @@ bool takes_value(const std::string& flag) {
 }
 
 bool is_switch(const std::string& flag) {
-  return flag == "--json" || flag == "--rpe" || flag == "--all_pairs" ||
+  return flag == "--json" || flag == "--rpe" || flag == "--all_pairs" || flag == "--kitti_segments" ||
          flag == "--correct_scale" || flag == "--align_origin";
 }
 
@@ -183,6 +187,7 @@ void apply_switch(EvalArgs& a, AlignmentFlags& align, const std::string& flag) {
   if (flag == "--json") a.json = true;
   if (flag == "--rpe") a.rpe = true;
   if (flag == "--all_pairs") a.all_pairs = true;
+  if (flag == "--kitti_segments") a.kitti_segments = true;
   if (flag == "--correct_scale") align.correct_scale = true;
   if (flag == "--align_origin") align.origin = true;
 }
@@ -352,7 +357,8 @@ EvalArgs parse_args(const std::vector<std::string>& args) {
                           "'; expected --ref, --est, --format, -a/--align, -s/--correct_scale, "
                           "--align_origin, --n_to_align, --t_max_diff/--max-diff, "
                           "-r/--pose_relation, --rpe, --delta/--rpe-delta, "
-                          "--delta_unit/--rpe-unit, --all_pairs, --delta_tol, --save_aligned, "
+                          "--delta_unit/--rpe-unit, --all_pairs, --delta_tol, --kitti_segments, "
+                          "--save_aligned, "
                           "--save_results, --ref-topic, --est-topic, --json or --help");
       }
       files.push_back(args[i]);  // a BAG of --format bag; checked below
@@ -386,6 +392,7 @@ Trajectory read(const std::string& path, Format format, const std::string& topic
 struct Evaluation {
   AteResult ate;
   std::optional<RpeResult> rpe;
+  std::optional<KittiSegmentResult> segments;
   std::vector<std::string> notes;  // where wisp's figures may differ from evo's
 };
 
@@ -411,6 +418,11 @@ std::vector<std::string> evo_differences(const EvalArgs& a) {
   if (a.alignment == Alignment::kSE2 || a.alignment == Alignment::kSim2)
     notes.push_back(std::string("alignment ") + to_string(a.alignment) +
                     " is wisp's own (evo aligns in 3-D only)");
+  if (a.kitti_segments)
+    notes.push_back("KITTI segments are wisp's (evo has none), computed as the KITTI devkit's" +
+                    std::string(a.alignment == Alignment::kNone
+                                    ? ""
+                                    : " but on the aligned estimate (the devkit aligns nothing)"));
   if (a.wants_rpe() && a.unit() == DeltaUnit::kSeconds)
     notes.push_back("delta unit s (seconds) is wisp's own: evo's path rule with time elapsed "
                     "in place of distance");
@@ -443,6 +455,8 @@ Evaluation evaluate(const EvalArgs& a, const EvalFormats& formats) {
       o.n_to_align = ate.n_to_align;
       e.rpe = compute_rpe(ref, est, o);
     }
+    if (a.kitti_segments)
+      e.segments = kitti_segment_errors(e.ate.reference, e.ate.aligned_estimate);
     e.notes = evo_differences(a);
     return e;
   } catch (const DataError& e) {
@@ -556,6 +570,18 @@ nlohmann::json result_json(const EvalArgs& a, const Evaluation& e, bool per_pose
       j["rpe"]["timestamps"] = e.rpe->times;
     }
   }
+  if (e.segments) {
+    nlohmann::json lengths = nlohmann::json::array();
+    for (const KittiSegmentLength& l : e.segments->lengths)
+      lengths.push_back({{"length_m", l.length_m},
+                         {"segments", l.segments},
+                         {"translation_percent", l.translation_percent},
+                         {"rotation_deg_per_100m", l.rotation_deg_per_100m}});
+    j["kitti_segments"] = {{"segments", e.segments->segments},
+                           {"translation_percent", e.segments->translation_percent},
+                           {"rotation_deg_per_100m", e.segments->rotation_deg_per_100m},
+                           {"lengths", lengths}};
+  }
   j["notes"] = e.notes;
   return j;
 }
@@ -593,6 +619,19 @@ void print_table(const EvalArgs& a, const Evaluation& e, std::ostream& out) {
         << a.rpe_delta.value_or(1.0) << " " << unit_text(a.unit())
         << (a.all_pairs ? ", all pairs" : "") << "\n";
     print_stats(e.rpe->stats, out);
+  }
+  if (e.segments) {
+    out << "\nKITTI segments (every 10th pose, 100-800 m of the reference)\n"
+        << std::setw(10) << "length" << std::setw(10) << "segments" << std::setw(12) << "t_err %"
+        << std::setw(18) << "r_err deg/100m" << "\n";
+    const auto row = [&](const std::string& name, size_t n, double t, double r) {
+      out << std::setw(10) << name << std::setw(10) << n << std::fixed << std::setprecision(4)
+          << std::setw(12) << t << std::setw(18) << r << "\n";
+    };
+    for (const KittiSegmentLength& l : e.segments->lengths)
+      row(shortest(l.length_m) + " m", l.segments, l.translation_percent, l.rotation_deg_per_100m);
+    row("all", e.segments->segments, e.segments->translation_percent,
+        e.segments->rotation_deg_per_100m);
   }
   if (!e.notes.empty()) out << "\n";
   for (const std::string& note : e.notes) out << "note: " << note << "\n";

@@ -2,6 +2,7 @@
 // command. Real-data numbers are checked against an independent numpy implementation of
 // evo's semantics (tests/tools/reference_metrics.py).
 #include "wisp/evaluation.hpp"
+#include "wisp/kitti_segments.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -1085,6 +1086,37 @@ TEST(EvalCommand, SavesTheAlignedEstimateAndTheResults) {
   EXPECT_EQ(j["rpe"]["errors"].size(), j["rpe"]["count"].get<size_t>());
   EXPECT_EQ(j["rpe"]["timestamps"].size(), j["rpe"]["count"].get<size_t>());
   EXPECT_GT(j["rpe"]["timestamps"][0].get<double>(), j["ate"]["timestamps"][0].get<double>());
+}
+
+// --- KITTI segments ----------------------------------------------------------------------------
+
+TEST(EvalKittiSegments, AScaleErrorOfOnePercentIsOnePercent) {
+  // A straight 1000 m line in 1 m steps; the estimate is 1 % too long everywhere. A segment
+  // ends at the first pose beyond its length, so it is one step longer than named.
+  const Trajectory ref = line(1001, 1.0);
+  Trajectory est = ref;
+  for (StampedPose& p : est) p.pose.t *= 1.01;
+  const KittiSegmentResult r = kitti_segment_errors(ref, est);
+  ASSERT_EQ(r.lengths.size(), 8u);
+  EXPECT_EQ(r.lengths[0].segments, 90u);  // starts 0, 10, ..., 890 have 101 m ahead
+  EXPECT_NEAR(r.lengths[0].translation_percent, 1.0 * 101 / 100, 1e-9);
+  EXPECT_NEAR(r.lengths[7].translation_percent, 1.0 * 801 / 800, 1e-9);
+  EXPECT_NEAR(r.rotation_deg_per_100m, 0.0, 1e-12);
+  EXPECT_THROW(kitti_segment_errors(line(50, 1.0), line(50, 1.0)), DataError);
+}
+
+// ORB-SLAM2's paper (Mur-Artal and Tardos 2017, table 2) reports 0.70 % and 0.25 deg/100 m on
+// KITTI 00 for this estimate; wisp prints the devkit's figures to those digits.
+TEST(EvalKittiSegments, Kitti00OrbGivesThePublishedFigures) {
+  SKIP_WITHOUT(data_file("KITTI_00_ORB.txt"));
+  const CommandResult r = run({"--ref", data_file("KITTI_00_gt.txt"), "--est",
+                               data_file("KITTI_00_ORB.txt"), "--format", "kitti",
+                               "--kitti_segments", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json k = nlohmann::json::parse(r.out)["kitti_segments"];
+  EXPECT_NEAR(k["translation_percent"].get<double>(), 0.70, 0.005);
+  EXPECT_NEAR(k["rotation_deg_per_100m"].get<double>(), 0.25, 0.005);
+  EXPECT_EQ(k["lengths"].size(), 8u);
 }
 
 }  // namespace
