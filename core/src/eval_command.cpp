@@ -30,7 +30,10 @@ constexpr const char* kUsage =
     "\n"
     "  --ref FILE             reference (ground-truth) trajectory\n"
     "  --est FILE             estimated trajectory\n"
-    "  --format tum|kitti|bag file format (default tum); kitti pairs pose i with pose i;\n"
+    "  --format tum|kitti|euroc|bag\n"
+    "                         file format (default tum); kitti pairs pose i with pose i;\n"
+    "                         euroc: REF is EuRoC's CSV (ns timestamps, position,\n"
+    "                         q_RS_w..z), EST EuRoC CSV or TUM, as evo_ape euroc reads them;\n"
     "                         bag reads the poses of a topic of a ROS 1 bag (PoseStamped,\n"
     "                         PoseWithCovarianceStamped, TransformStamped, Odometry) by\n"
     "                         header stamp, as evo does (needs wisp built with ROS)\n"
@@ -68,7 +71,7 @@ constexpr const char* kUsage =
 // evo's --t_max_diff default; runs keep their own (evaluation.max_time_diff_s).
 constexpr double kDefaultMaxDiff = 0.01;
 
-enum class Format { kTum, kKitti, kBag };
+enum class Format { kTum, kKitti, kBag, kEuroc };
 
 struct EvalArgs {
   std::string ref, est;
@@ -134,7 +137,9 @@ Format parse_format(const std::string& text) {
   if (text == "tum") return Format::kTum;
   if (text == "kitti") return Format::kKitti;
   if (text == "bag") return Format::kBag;
-  throw usage_error("--format expects tum or kitti, or bag for a ROS bag, found '" + text + "'");
+  if (text == "euroc") return Format::kEuroc;
+  throw usage_error("--format expects tum, kitti or euroc, or bag for a ROS bag, found '" + text +
+                    "'");
 }
 
 // Re-raises a parser's ConfigError with the flag it came from.
@@ -292,7 +297,8 @@ void check_consistency(EvalArgs& a, const std::vector<std::string>& files) {
   if (a.est.empty()) throw usage_error("missing --est FILE (the estimated trajectory)");
   if (a.format == Format::kKitti && a.max_diff) {
     throw usage_error(a.max_diff_flag +
-                      " applies to tum files only; kitti poses are matched by index");
+                      " applies to tum, euroc and bag files only; kitti poses are matched by "
+                      "index");
   }
   if (a.n_to_align && a.alignment != Alignment::kSE3 && a.alignment != Alignment::kSim3 &&
       a.alignment != Alignment::kScale && a.alignment != Alignment::kSE2 &&
@@ -386,6 +392,7 @@ Trajectory read(const std::string& path, Format format, const std::string& topic
                         "(configure with -DWISP_WITH_ROS=ON, or run ./setup.sh --with-ros)");
     return formats.bag(path, topic);
   }
+  if (format == Format::kEuroc) return read_euroc(path);
   return format == Format::kKitti ? read_kitti(path) : read_tum(path);
 }
 
@@ -429,9 +436,22 @@ std::vector<std::string> evo_differences(const EvalArgs& a) {
   return notes;
 }
 
+// evo_ape euroc takes a TUM estimate; a comma in the first data line means EuRoC's CSV.
+bool looks_like_csv(const std::string& path) {
+  std::ifstream file(path);
+  for (std::string line; std::getline(file, line);) {
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    return line.find(',') != std::string::npos;
+  }
+  return true;  // empty or missing: the EuRoC reader names the problem
+}
+
 Evaluation evaluate(const EvalArgs& a, const EvalFormats& formats) {
   const Trajectory ref = read(a.ref, a.format, a.ref_topic, formats);
-  const Trajectory est = read(a.est, a.format, a.est_topic, formats);
+  const Format est_format =
+      a.format == Format::kEuroc && !looks_like_csv(a.est) ? Format::kTum : a.format;
+  const Trajectory est = read(a.est, est_format, a.est_topic, formats);
   const bool by_index = a.format == Format::kKitti;
   try {
     Evaluation e;
@@ -522,7 +542,7 @@ nlohmann::json alignment_json(Alignment method, const Similarity3& s) {
 }
 
 nlohmann::json options_json(const EvalArgs& a) {
-  const char* formats[] = {"tum", "kitti", "bag"};
+  const char* formats[] = {"tum", "kitti", "bag", "euroc"};
   nlohmann::json o = {
       {"format", formats[static_cast<int>(a.format)]},
       {"alignment", to_string(a.alignment)},

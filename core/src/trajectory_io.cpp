@@ -128,7 +128,45 @@ Pose3 kitti_pose(const std::vector<double>& v, const std::string& where) {
   return Pose3(Eigen::Vector3d(v[3], v[7], v[11]), Eigen::Quaterniond(R));
 }
 
+constexpr const char* kEurocLayout = "#timestamp [ns], p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], "
+                                     "q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [], ...";
+constexpr const char* kEurocNames[] = {"timestamp [ns]", "p_RS_R_x", "p_RS_R_y", "p_RS_R_z",
+                                       "q_RS_w",         "q_RS_x",   "q_RS_y",   "q_RS_z"};
+constexpr size_t kEurocFields = 8;  // further columns (velocities, biases) are not read
+
+// Comma-separated fields, surrounding blanks removed.
+std::vector<std::string> split_commas(const std::string& line) {
+  std::vector<std::string> fields;
+  std::istringstream stream(line);
+  for (std::string field; std::getline(stream, field, ',');) {
+    const size_t a = field.find_first_not_of(" \t"), b = field.find_last_not_of(" \t");
+    fields.push_back(a == std::string::npos ? "" : field.substr(a, b - a + 1));
+  }
+  return fields;
+}
+
 }  // namespace
+
+Trajectory read_euroc(const std::string& path) {
+  Trajectory trajectory;
+  for_each_data_line(path, [&](const std::string& line, const std::string& where) {
+    const std::vector<std::string> fields = split_commas(line);
+    if (fields.size() < kEurocFields) {
+      throw DataError(where + "expected at least 8 comma-separated numbers (" + kEurocLayout +
+                      "), found " + std::to_string(fields.size()) + " in " + quoted(line));
+    }
+    std::string first8;
+    for (size_t i = 0; i < kEurocFields; ++i) first8 += fields[i] + " ";
+    const std::vector<double> v = parse_numbers(first8, kEurocFields, kEurocLayout, kEurocNames, where);
+    const Eigen::Quaterniond q(v[4], v[5], v[6], v[7]);  // file order is w x y z
+    if (q.norm() < kMinQuaternionNorm)
+      throw DataError(where + "expected a non-zero quaternion (q_RS_w..z), found " + quoted(line));
+    // Nanoseconds as a double divided by 1e9, exactly as evo reads them.
+    trajectory.push_back({v[0] / 1e9, Pose3(Eigen::Vector3d(v[1], v[2], v[3]), q)});
+  });
+  require_poses(trajectory, path, kEurocLayout);
+  return trajectory;
+}
 
 Trajectory read_tum(const std::string& path) {
   Trajectory trajectory;

@@ -756,7 +756,7 @@ TEST(EvalCommand, UsageErrorsSayWhatWasExpected) {
   expect_usage_error(
       {"--ref", "a", "--est", "b", "--align", "affine"},
       "expected an alignment of none, se3, sim3, scale, origin, se2 or sim2, found 'affine'");
-  expect_usage_error({"--ref", "a", "--est", "b", "--format", "csv"}, "tum or kitti");
+  expect_usage_error({"--ref", "a", "--est", "b", "--format", "csv"}, "tum, kitti or euroc");
   expect_usage_error({"--ref", "a", "--est", "b", "--max-diff", "abc"},
                      "--max-diff expects a non-negative number of seconds, found 'abc'");
   expect_usage_error({"--ref", "a", "--est", "b", "--max-diff", "-1"}, "non-negative");
@@ -767,7 +767,7 @@ TEST(EvalCommand, UsageErrorsSayWhatWasExpected) {
   expect_usage_error({"--ref", "a", "--est", "b", "--rpe-delta", "1", "--rpe-unit", "km"},
                      "found 'km'");
   expect_usage_error({"--ref", "a", "--est", "b", "--format", "kitti", "--max-diff", "0.1"},
-                     "tum files only");
+                     "applies to tum, euroc and bag files only");
   expect_usage_error({"--ref", "a", "--est"}, "--est expects a value");
   expect_usage_error({"--ref", "a", "--ref", "b"}, "given more than once");
   expect_usage_error({"--ref", "a", "--est", "b", "extra"}, "unexpected argument 'extra'");
@@ -1117,6 +1117,69 @@ TEST(EvalKittiSegments, Kitti00OrbGivesThePublishedFigures) {
   EXPECT_NEAR(k["translation_percent"].get<double>(), 0.70, 0.005);
   EXPECT_NEAR(k["rotation_deg_per_100m"].get<double>(), 0.25, 0.005);
   EXPECT_EQ(k["lengths"].size(), 8u);
+}
+
+// --- EuRoC CSV ---------------------------------------------------------------------------------
+
+// EuRoC's ground-truth layout: ns, position, quaternion w x y z, then velocity and biases.
+std::string euroc_csv(const Trajectory& t) {
+  std::string text =
+      "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], "
+      "q_RS_z [], v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], b_w_RS_S_x [rad s^-1], "
+      "b_w_RS_S_y [rad s^-1], b_w_RS_S_z [rad s^-1], b_a_RS_S_x [m s^-2], b_a_RS_S_y [m s^-2], "
+      "b_a_RS_S_z [m s^-2]\n";
+  char line[512];
+  for (const StampedPose& s : t) {
+    const long long ns = 1403636580838555648LL + static_cast<long long>(std::llround(s.t * 1e9));
+    std::snprintf(line, sizeof line, "%lld,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,0,0,0,0,0,0,0,0,0\n",
+                  ns, s.pose.t.x(), s.pose.t.y(), s.pose.t.z(), s.pose.q.w(), s.pose.q.x(),
+                  s.pose.q.y(), s.pose.q.z());
+    text += line;
+  }
+  return text;
+}
+
+TEST(EvalEuroc, ReadsNanosecondsPositionsAndWxyzQuaternions) {
+  TempDir dir;
+  const Trajectory t = helix(20);
+  const Trajectory read = read_euroc(dir.write("gt.csv", euroc_csv(t)));
+  ASSERT_EQ(read.size(), t.size());
+  EXPECT_NEAR(read[3].t - read[0].t, t[3].t - t[0].t, 1e-6);
+  EXPECT_NEAR(read[0].t, 1403636580.838555648, 1e-6);
+  for (size_t i = 0; i < t.size(); ++i) {
+    EXPECT_LT((read[i].pose.t - t[i].pose.t).norm(), 1e-8);
+    EXPECT_LT(read[i].pose.q.angularDistance(t[i].pose.q), 1e-8);
+  }
+  const std::string bad = dir.write("bad.csv", "#timestamp\n1,2,3\n");
+  try {
+    read_euroc(bad);
+    FAIL() << "expected a DataError";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(bad + ":2: expected at least 8 comma-separated numbers"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(EvalEuroc, EvalTakesAEurocReferenceAndATumOrEurocEstimate) {
+  TempDir dir;
+  const Trajectory t = helix(60);
+  Trajectory shifted = t;
+  for (StampedPose& p : shifted) p.pose.t += Eigen::Vector3d(0.0, 0.0, 0.1);
+  const std::string ref = dir.write("gt.csv", euroc_csv(t));
+  // The TUM estimate carries the same stamps in seconds, as EuRoC runs write them.
+  Trajectory in_seconds = shifted;
+  for (StampedPose& p : in_seconds) p.t += 1403636580.838555648;
+  write_tum(in_seconds, dir.path("est.tum"));
+  const std::string csv = dir.write("est.csv", euroc_csv(shifted));
+  for (const std::string& est : {dir.path("est.tum"), csv}) {
+    const CommandResult r = run({"--ref", ref, "--est", est, "--format", "euroc", "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["matched"].get<int>(), 60) << est;
+    EXPECT_NEAR(j["ate"]["rmse"].get<double>(), 0.1, 1e-8) << est;
+    EXPECT_EQ(j["options"]["format"], "euroc");
+  }
 }
 
 }  // namespace

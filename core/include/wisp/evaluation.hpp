@@ -14,6 +14,9 @@ namespace wisp {
 Trajectory read_tum(const std::string& path);
 /// Writes TUM format with full precision (%.9f time, %.9g values), one pose a line.
 void write_tum(const Trajectory& trajectory, const std::string& path);
+/// Reads EuRoC CSV ("#timestamp [ns], p_RS_R_x [m], ..., q_RS_w [], q_RS_x [], ...": time in
+/// nanoseconds, position, quaternion w x y z; further columns ignored), as evo does.
+Trajectory read_euroc(const std::string& path);
 /// Reads KITTI poses (12 numbers a line: 3×4 row-major); times are the line indices 0, 1, 2…
 Trajectory read_kitti(const std::string& path);
 
