@@ -23,7 +23,7 @@ const char* kUsage =
     "commands:\n"
     "  run CONFIG [--set key=value]... [--output DIR] [--quiet]\n"
     "                         run the experiment a YAML file describes\n"
-    "  eval --ref REF --est EST [--format tum|kitti|bag] [-a] [-s] [--t_max_diff S]\n"
+    "  eval --ref REF --est EST [--format tum|kitti|euroc|bag] [-a] [-s] [--t_max_diff S]\n"
     "       [-r RELATION] [--rpe] [--delta D --delta_unit f|m|d|r|s] [--json] ...\n"
     "                         ATE and RPE of a trajectory against a reference, as evo\n"
     "                         (see 'wisp eval --help')\n"
