@@ -48,6 +48,7 @@ constexpr const char* kUsage =
     "  --n_to_align N         fit the -a/-s alignment on the first N matched poses only\n"
     "  --t_max_diff S         time association tolerance in seconds (tum, bag; default 0.01)\n"
     "  --max-diff S           the same as --t_max_diff\n"
+    "  --t_offset S           seconds added to the estimate's stamps before association\n"
     "  -r, --pose_relation trans_part|rot_part|full|angle_deg|angle_rad|point_distance\n"
     "                         what the ATE and RPE measure (default trans_part)\n"
     "  --rpe                  also compute the RPE (delta 1 frame unless --delta)\n"
@@ -79,6 +80,7 @@ struct EvalArgs {
   Format format = Format::kTum;
   Alignment alignment = Alignment::kNone;
   std::optional<double> max_diff;
+  std::optional<double> t_offset;
   std::optional<long> n_to_align;
   std::optional<PoseRelation> relation;
   std::optional<double> rpe_delta;
@@ -177,7 +179,7 @@ bool takes_value(const std::string& flag) {
   static const char* const kValueFlags[] = {
       "--ref",       "--est",         "--ref-topic", "--est-topic",  "--format",
       "--max-diff",  "--rpe-delta",   "--rpe-unit",  "--n_to_align", "--pose_relation",
-      "--delta_tol", "--save_aligned", "--save_results"};
+      "--delta_tol", "--save_aligned", "--save_results", "--t_offset"};
   for (const char* f : kValueFlags)
     if (flag == f) return true;
   return false;
@@ -224,6 +226,8 @@ void apply_flag(EvalArgs& a, const std::string& typed, const std::string& value,
   } else if (flag == "--rpe-unit") {
     set_once(a.rpe_unit, typed, parse_flag_value(typed, value, parse_delta_unit));
     a.unit_flag = typed;
+  } else if (flag == "--t_offset") {
+    set_once(a.t_offset, typed, parse_number(typed, value, "a number of seconds"));
   } else if (flag == "--n_to_align") {
     set_once(a.n_to_align, typed, parse_count(typed, value));
   } else if (flag == "--pose_relation") {
@@ -295,6 +299,9 @@ void check_consistency(EvalArgs& a, const std::vector<std::string>& files) {
   }
   if (a.ref.empty()) throw usage_error("missing --ref FILE (the reference trajectory)");
   if (a.est.empty()) throw usage_error("missing --est FILE (the estimated trajectory)");
+  if (a.format == Format::kKitti && a.t_offset)
+    throw usage_error("--t_offset applies to tum, euroc and bag files only; kitti poses are "
+                      "matched by index");
   if (a.format == Format::kKitti && a.max_diff) {
     throw usage_error(a.max_diff_flag +
                       " applies to tum, euroc and bag files only; kitti poses are matched by "
@@ -361,7 +368,7 @@ EvalArgs parse_args(const std::vector<std::string>& args) {
       if (flag.rfind("-", 0) == 0) {
         throw usage_error("unknown option '" + args[i] +
                           "'; expected --ref, --est, --format, -a/--align, -s/--correct_scale, "
-                          "--align_origin, --n_to_align, --t_max_diff/--max-diff, "
+                          "--align_origin, --n_to_align, --t_max_diff/--max-diff, --t_offset, "
                           "-r/--pose_relation, --rpe, --delta/--rpe-delta, "
                           "--delta_unit/--rpe-unit, --all_pairs, --delta_tol, --kitti_segments, "
                           "--save_aligned, "
@@ -461,6 +468,7 @@ Evaluation evaluate(const EvalArgs& a, const EvalFormats& formats) {
     ate.match_by_index = by_index;
     ate.relation = a.relation.value_or(PoseRelation::kTransPart);
     ate.n_to_align = a.n_to_align.value_or(-1);
+    ate.time_offset_s = a.t_offset.value_or(0.0);
     e.ate = compute_ate(ref, est, ate);
     if (a.wants_rpe()) {
       RpeOptions o;
@@ -473,6 +481,7 @@ Evaluation evaluate(const EvalArgs& a, const EvalFormats& formats) {
       o.all_pairs = a.all_pairs;
       o.delta_tol = a.delta_tol.value_or(RpeOptions{}.delta_tol);
       o.n_to_align = ate.n_to_align;
+      o.time_offset_s = ate.time_offset_s;
       e.rpe = compute_rpe(ref, est, o);
     }
     if (a.kitti_segments)
@@ -548,6 +557,7 @@ nlohmann::json options_json(const EvalArgs& a) {
       {"alignment", to_string(a.alignment)},
       {"t_max_diff", a.format == Format::kKitti ? nlohmann::json(nullptr)
                                                 : nlohmann::json(max_diff_of(a))},
+      {"t_offset", a.t_offset.value_or(0.0)},
       {"n_to_align", a.n_to_align.value_or(-1)},
       {"pose_relation", to_string(a.relation.value_or(PoseRelation::kTransPart))},
       {"rpe", a.wants_rpe()}};

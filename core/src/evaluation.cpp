@@ -116,7 +116,7 @@ struct Matched {
 };
 
 Matched match_poses(const Trajectory& reference, const Trajectory& estimate, double max_time_diff_s,
-                    bool match_by_index) {
+                    bool match_by_index, double time_offset_s) {
   Matched m;
   if (match_by_index) {
     if (reference.size() != estimate.size()) {
@@ -128,7 +128,7 @@ Matched match_poses(const Trajectory& reference, const Trajectory& estimate, dou
     m.estimate = estimate;
     return m;
   }
-  for (const auto& [r, e] : associate(reference, estimate, max_time_diff_s)) {
+  for (const auto& [r, e] : associate(reference, estimate, max_time_diff_s, time_offset_s)) {
     m.reference.push_back(reference[r]);
     m.estimate.push_back(estimate[e]);
   }
@@ -607,7 +607,8 @@ AteResult compute_ate(const Trajectory& reference, const Trajectory& estimate,
                       const AteOptions& options) {
   if (!options.match_by_index) validate_max_diff(options.max_time_diff_s);
   const Matched m =
-      match_poses(reference, estimate, options.max_time_diff_s, options.match_by_index);
+      match_poses(reference, estimate, options.max_time_diff_s, options.match_by_index,
+                  options.time_offset_s);
   require_matches(m.estimate.size(), options.alignment, options.max_time_diff_s,
                   options.match_by_index);
   AteResult r;
@@ -628,7 +629,8 @@ RpeResult compute_rpe(const Trajectory& reference, const Trajectory& estimate,
   validate(options);
   if (!options.match_by_index) validate_max_diff(options.max_time_diff_s);
   const Matched m =
-      match_poses(reference, estimate, options.max_time_diff_s, options.match_by_index);
+      match_poses(reference, estimate, options.max_time_diff_s, options.match_by_index,
+                  options.time_offset_s);
   require_matches(m.estimate.size(), options.alignment, options.max_time_diff_s,
                   options.match_by_index);
   const Trajectory& Q = m.reference;

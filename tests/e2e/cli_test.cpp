@@ -56,7 +56,7 @@ TEST(CliE2E, EveryCommandExplainsItselfWithHelp) {
       {"eval --help",
        {"--ref FILE", "--est FILE", "--format", "--ref-topic", "--est-topic", "-a, --align",
         "-s, --correct_scale", "--align_origin", "--align none|se3|sim3|scale|origin|se2|sim2",
-        "--n_to_align N", "--t_max_diff S", "--max-diff S", "-r, --pose_relation", "--rpe ",
+        "--n_to_align N", "--t_max_diff S", "--max-diff S", "--t_offset S", "-r, --pose_relation", "--rpe ",
         "--delta D", "--rpe-delta D", "--delta_unit f|m|d|r|s", "--rpe-unit U", "--all_pairs",
         "--delta_tol T", "--kitti_segments", "--save_aligned FILE", "--save_results FILE", "--json", "--help"}},
       {"results --help", {"FILE", "metrics.json", "--json", "--help"}}};

@@ -1182,5 +1182,22 @@ TEST(EvalEuroc, EvalTakesAEurocReferenceAndATumOrEurocEstimate) {
   }
 }
 
+TEST(EvalEvo, TimeOffsetShiftsTheEstimatesStampsBeforeAssociation) {
+  TempDir dir;
+  const Trajectory t = helix(60);
+  Trajectory late = t;
+  for (StampedPose& p : late) p.t += 100.0;  // the estimate's clock runs 100 s ahead
+  write_tum(t, dir.path("ref.txt"));
+  write_tum(late, dir.path("est.txt"));
+  const CommandResult none = run({"--ref", dir.path("ref.txt"), "--est", dir.path("est.txt")});
+  EXPECT_EQ(none.code, kExitInputData);
+  const CommandResult r = run({"--ref", dir.path("ref.txt"), "--est", dir.path("est.txt"),
+                               "--t_offset", "-100", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["matched"].get<int>(), 60);
+  EXPECT_LT(j["ate"]["max"].get<double>(), 1e-9);
+}
+
 }  // namespace
 }  // namespace wisp

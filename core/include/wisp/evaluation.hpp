@@ -82,6 +82,7 @@ struct AteOptions {
   bool match_by_index = false;    ///< KITTI: pose i pairs with pose i
   PoseRelation relation = PoseRelation::kTransPart;
   long n_to_align = -1;  ///< fit the alignment on the first n matched poses only; -1: all
+  double time_offset_s = 0.0;  ///< added to the estimate's stamps before association (evo's t_offset)
 };
 
 struct AteResult {
@@ -111,6 +112,7 @@ struct RpeOptions {
   bool all_pairs = false;   ///< every pair delta apart instead of consecutive ones
   double delta_tol = 0.1;   ///< all pairs in m, s, d, r: |distance − delta| ≤ delta_tol·delta
   long n_to_align = -1;
+  double time_offset_s = 0.0;
 };
 struct RpeResult {
   ErrorStats stats;                               ///< options.relation, its unit
