@@ -57,7 +57,6 @@ TEST(CliE2E, EveryCommandExplainsItselfWithHelp) {
       {"compare --help",
        {"--set key=value", "--output DIR", "--jobs N", "--executor", "--partition P", "--time T",
         "--cpus-per-task N", "--sbatch-arg ARG", "--collect DIR", "--plugin-path DIR", "--quiet"}},
-      {"eval --help", {"--ref", "--est", "--format", "--json"}},
       {"simulate --help", {"--output DIR", "--set key=value", "--source N", "--plugin-path DIR"}},
       {"plugins --help", {"--plugin-path", "--json", "WISP_PLUGIN_PATH"}},
       {"config --help", {"explain PLUGIN", "show CONFIG", "--markdown", "--set", "--plugin-path"}},
@@ -68,7 +67,14 @@ TEST(CliE2E, EveryCommandExplainsItselfWithHelp) {
       {"codec encode --help", {"--codec NAME"}},
       {"codec decode --help", {"--codec NAME"}},
       {"codec bench --help", {"--frames N"}},
-      {"stream --help", {"usage: wisp stream"}}};
+      {"stream --help", {"usage: wisp stream"}},
+      {"eval --help",
+       {"--ref FILE", "--est FILE", "--format", "--ref-topic", "--est-topic", "-a, --align",
+        "-s, --correct_scale", "--align_origin", "--align none|se3|sim3|scale|origin|se2|sim2",
+        "--n_to_align N", "--t_max_diff S", "--max-diff S", "--t_offset S", "-r, --pose_relation", "--rpe ",
+        "--delta D", "--rpe-delta D", "--delta_unit f|m|d|r|s", "--rpe-unit U", "--all_pairs",
+        "--delta_tol T", "--kitti_segments", "--save_aligned FILE", "--save_results FILE", "--json", "--help"}},
+      {"results --help", {"FILE", "metrics.json", "--json", "--help"}}};
   for (const auto& [args, parts] : expected) {
     const CliResult r = run_wisp(args);
     EXPECT_EQ(r.exit_code, 0) << args << ": " << r.output;
