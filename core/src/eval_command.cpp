@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "eval_plots.hpp"
 #include "wisp/error.hpp"
 #include "wisp/evaluation.hpp"
 #include "wisp/kitti_segments.hpp"
@@ -62,6 +63,9 @@ constexpr const char* kUsage =
     "  --kitti_segments       KITTI devkit errors: translation % and rotation deg/100 m over\n"
     "                         100, 200, ..., 800 m segments of the reference\n"
     "  --save_aligned FILE    write the matched, aligned estimate as TUM\n"
+    "  --save_plot DIR        write trajectory.svg (the aligned estimate over the reference,\n"
+    "                         coloured by its error), ate.svg and rpe.svg (errors over time)\n"
+    "                         into DIR (evo's --plot is a window; these are its figures)\n"
     "  --save_results FILE    write the statistics, per-pose errors, timestamps and options\n"
     "                         as JSON (read by 'wisp results')\n"
     "  --json                 print a JSON object instead of a table\n"
@@ -89,7 +93,7 @@ struct EvalArgs {
   bool rpe = false;
   bool all_pairs = false;
   bool kitti_segments = false;
-  std::string save_aligned, save_results;
+  std::string save_aligned, save_results, save_plot;
   bool json = false;
   bool help = false;
   // The spellings used, so that messages name the flag the user typed.
@@ -179,7 +183,7 @@ bool takes_value(const std::string& flag) {
   static const char* const kValueFlags[] = {
       "--ref",       "--est",         "--ref-topic", "--est-topic",  "--format",
       "--max-diff",  "--rpe-delta",   "--rpe-unit",  "--n_to_align", "--pose_relation",
-      "--delta_tol", "--save_aligned", "--save_results", "--t_offset"};
+      "--delta_tol", "--save_aligned", "--save_results", "--save_plot", "--t_offset"};
   for (const char* f : kValueFlags)
     if (flag == f) return true;
   return false;
@@ -240,6 +244,8 @@ void apply_flag(EvalArgs& a, const std::string& typed, const std::string& value,
     set_once(a.save_aligned, typed, value);
   } else if (flag == "--save_results") {
     set_once(a.save_results, typed, value);
+  } else if (flag == "--save_plot") {
+    set_once(a.save_plot, typed, value);
   }
 }
 
@@ -372,7 +378,7 @@ EvalArgs parse_args(const std::vector<std::string>& args) {
                           "-r/--pose_relation, --rpe, --delta/--rpe-delta, "
                           "--delta_unit/--rpe-unit, --all_pairs, --delta_tol, --kitti_segments, "
                           "--save_aligned, "
-                          "--save_results, --ref-topic, --est-topic, --json or --help");
+                          "--save_results, --save_plot, --ref-topic, --est-topic, --json or --help");
       }
       files.push_back(args[i]);  // a BAG of --format bag; checked below
       continue;
@@ -404,6 +410,7 @@ Trajectory read(const std::string& path, Format format, const std::string& topic
 }
 
 struct Evaluation {
+  Trajectory reference;  // as read, for the plots
   AteResult ate;
   std::optional<RpeResult> rpe;
   std::optional<KittiSegmentResult> segments;
@@ -462,6 +469,7 @@ Evaluation evaluate(const EvalArgs& a, const EvalFormats& formats) {
   const bool by_index = a.format == Format::kKitti;
   try {
     Evaluation e;
+    e.reference = ref;
     AteOptions ate;
     ate.alignment = a.alignment;
     ate.max_time_diff_s = max_diff_of(a);
@@ -687,6 +695,11 @@ int run_eval_command(const std::vector<std::string>& args, std::ostream& out, st
     const Evaluation e = evaluate(a, formats);
     if (!a.save_aligned.empty()) write_tum(e.ate.aligned_estimate, a.save_aligned);
     if (!a.save_results.empty()) save_results(a.save_results, result_json(a, e, true));
+    if (!a.save_plot.empty())
+      for (const std::string& f :
+           write_eval_plots(a.save_plot, e.reference, e.ate, e.rpe,
+                            a.relation.value_or(PoseRelation::kTransPart), a.alignment))
+        err << "wrote " << f << "\n";
     if (a.json) {
       out << result_json(a, e, false).dump(2) << "\n";
     } else {

@@ -73,7 +73,7 @@ TEST(CliE2E, EveryCommandExplainsItselfWithHelp) {
         "-s, --correct_scale", "--align_origin", "--align none|se3|sim3|scale|origin|se2|sim2",
         "--n_to_align N", "--t_max_diff S", "--max-diff S", "--t_offset S", "-r, --pose_relation", "--rpe ",
         "--delta D", "--rpe-delta D", "--delta_unit f|m|d|r|s", "--rpe-unit U", "--all_pairs",
-        "--delta_tol T", "--kitti_segments", "--save_aligned FILE", "--save_results FILE", "--json", "--help"}},
+        "--delta_tol T", "--kitti_segments", "--save_aligned FILE", "--save_results FILE", "--save_plot DIR", "--json", "--help"}},
       {"results --help", {"FILE", "metrics.json", "--json", "--help"}}};
   for (const auto& [args, parts] : expected) {
     const CliResult r = run_wisp(args);

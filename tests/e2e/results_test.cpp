@@ -53,6 +53,26 @@ TEST(ResultsE2E, TabulatesARunAndEvalResultsSideBySide) {
       << table.output;
 }
 
+TEST(EvalE2E, SavePlotWritesTheTrajectoryColouredByErrorAndTheErrorsOverTime) {
+  const std::string ref = traj_file("fr2_desk_groundtruth.txt"), est = traj_file("fr2_desk_ORB.txt");
+  if (!std::filesystem::exists(est)) GTEST_SKIP() << "real data not found at " << est;
+  TempDir dir;
+  const CliResult r = run_wisp("eval --ref " + ref + " --est " + est +
+                               " -a -r angle_deg --delta 1 --delta_unit m --save_plot " +
+                               dir.file("plots"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"trajectory.svg", "ate.svg", "rpe.svg"}) {
+    const std::string svg = read_file(dir.file(std::string("plots/") + f));
+    EXPECT_EQ(svg.rfind("<svg", 0), 0u) << f;
+    EXPECT_NE(svg.find("[deg]"), std::string::npos) << f;  // the pose relation's unit
+  }
+  EXPECT_NE(read_file(dir.file("plots/trajectory.svg")).find("aligned: se3"), std::string::npos);
+  const CliResult no_rpe = run_wisp("eval --ref " + ref + " --est " + est + " --save_plot " +
+                                    dir.file("plain"));
+  ASSERT_EQ(no_rpe.exit_code, 0) << no_rpe.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("plain/rpe.svg")));
+}
+
 TEST(ResultsE2E, FilesThatAreNotResultsAreDataErrors) {
   TempDir dir;
   const CliResult missing = run_wisp("results " + dir.file("none.json"));

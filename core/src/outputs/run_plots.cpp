@@ -282,21 +282,12 @@ std::string rpe_svg(const RunRecord& record, const RunEvaluation& e) {
   options.y_label = "error [m]";
   options.height = 360;
   options.y_from_zero = true;
-  // The pairs index the RPE's matched poses; those are the ATE's when both associate alike.
-  const bool same_matches =
-      e.has_ate && record.rpe_options.max_time_diff_s == record.ate_options.max_time_diff_s &&
-      record.rpe_options.match_by_index == record.ate_options.match_by_index;
-  if (!same_matches) options.x_label = "pose pair";
   svg::Plot plot(options);
   if (!e.has_rpe || e.rpe.errors.empty()) return plot.render();
+  const double t0 = start_time(record);
   std::vector<double> t;
-  if (same_matches) {
-    const double t0 = start_time(record);
-    for (const auto& pair : e.rpe.pairs) t.push_back(e.ate.times.at(pair.second) - t0);
-    mark_spans(record, t0, plot);
-  } else {
-    for (size_t k = 0; k < e.rpe.pairs.size(); ++k) t.push_back(static_cast<double>(k));
-  }
+  for (double time : e.rpe.times) t.push_back(time - t0);
+  mark_spans(record, t0, plot);
   plot.add_line("translation error", t, e.rpe.errors, {svg::palette_colour(0), 1.5, false});
   plot.add_hline("rmse " + format_general(e.rpe.stats.rmse, 3) + " m", e.rpe.stats.rmse,
                  {svg::palette_colour(1), 1.0, true});
