@@ -67,6 +67,7 @@ struct RunRecord {
   RpeOptions rpe_options;
   bool rpe_enabled = false;
   bool plots = true;
+  std::vector<std::string> trajectory_formats;  ///< outputs.formats: "kitti", "euroc"
 };
 
 }  // namespace wisp

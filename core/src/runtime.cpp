@@ -71,6 +71,11 @@ Schema run_schema() {
   s.add("evaluation.rpe_unit", ValueType::kEnum, "m", "", "Unit of rpe_delta: frames, metres, seconds.")
       .one_of({"f", "m", "s"});
   s.add("outputs.plots", ValueType::kBool, "true", "", "Write the SVG plots.");
+  s.add("outputs.formats", ValueType::kStringList, "[]", "",
+        "Trajectory formats written besides TUM (trajectory.tum, always): kitti (the estimate's "
+        "poses matched to the truth and the matched truth, pose i with pose i, as "
+        "trajectory.kitti / groundtruth.kitti with trajectory_kitti_times.txt), euroc "
+        "(trajectory_euroc.csv, groundtruth_euroc.csv).");
   FusionPolicy::add_schema(s);
   return s;
 }
@@ -233,6 +238,12 @@ struct Run::Impl {
     record.rpe_options.max_time_diff_s = record.ate_options.max_time_diff_s;
     record.rpe_enabled = record.rpe_options.delta > 0;
     record.plots = run.get_bool("outputs.plots");
+    for (const auto& f : run.get_strings("outputs.formats")) {
+      if (f != "kitti" && f != "euroc")
+        run.fail("outputs.formats", "expected kitti or euroc (TUM is always written), found '" +
+                                        f + "'");
+      record.trajectory_formats.push_back(f);
+    }
     for (const auto& s : run.get_strings("evaluation.groundtruth_streams"))
       groundtruth_streams.insert(s);
 

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -188,22 +189,55 @@ Trajectory read_kitti(const std::string& path) {
   return trajectory;
 }
 
-void write_tum(const Trajectory& trajectory, const std::string& path) {
+namespace {
+
+// Opens `path`, writes `header` and one line a pose through `line`, and reports any failure
+// naming the file.
+void write_poses(const Trajectory& trajectory, const std::string& path, const char* header,
+                 const std::function<void(std::FILE*, const StampedPose&)>& line) {
   std::FILE* file = std::fopen(path.c_str(), "w");
   if (file == nullptr) {
     throw Error("cannot write trajectory file '" + path + "': " + std::strerror(errno),
                 kExitFailure);
   }
-  for (const StampedPose& s : trajectory) {
-    const Eigen::Vector3d& t = s.pose.t;
-    const Eigen::Quaterniond& q = s.pose.q;
-    std::fprintf(file, "%.9f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", s.t, t.x(), t.y(), t.z(), q.x(),
-                 q.y(), q.z(), q.w());
-  }
+  if (header) std::fputs(header, file);
+  for (const StampedPose& s : trajectory) line(file, s);
   const bool failed = std::ferror(file) != 0;
   if (std::fclose(file) != 0 || failed) {
     throw Error("error while writing trajectory file '" + path + "'", kExitFailure);
   }
+}
+
+}  // namespace
+
+void write_tum(const Trajectory& trajectory, const std::string& path) {
+  write_poses(trajectory, path, nullptr, [](std::FILE* file, const StampedPose& s) {
+    const Eigen::Vector3d& t = s.pose.t;
+    const Eigen::Quaterniond& q = s.pose.q;
+    std::fprintf(file, "%.9f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", s.t, t.x(), t.y(), t.z(), q.x(),
+                 q.y(), q.z(), q.w());
+  });
+}
+
+void write_kitti(const Trajectory& trajectory, const std::string& path) {
+  write_poses(trajectory, path, nullptr, [](std::FILE* file, const StampedPose& s) {
+    const Eigen::Matrix3d R = s.pose.q.normalized().toRotationMatrix();
+    const Eigen::Vector3d& t = s.pose.t;
+    for (int r = 0; r < 3; ++r)
+      std::fprintf(file, "%s%.9g %.9g %.9g %.9g", r ? " " : "", R(r, 0), R(r, 1), R(r, 2), t[r]);
+    std::fputc('\n', file);
+  });
+}
+
+void write_euroc(const Trajectory& trajectory, const std::string& path) {
+  const std::string header = std::string(kEurocLayout).substr(0, std::string(kEurocLayout).rfind(", ...")) + "\n";
+  write_poses(trajectory, path, header.c_str(), [](std::FILE* file, const StampedPose& s) {
+    const Eigen::Vector3d& t = s.pose.t;
+    const Eigen::Quaterniond& q = s.pose.q;
+    std::fprintf(file, "%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                 static_cast<long long>(std::llround(s.t * 1e9)), t.x(), t.y(), t.z(), q.w(),
+                 q.x(), q.y(), q.z());
+  });
 }
 
 }  // namespace wisp

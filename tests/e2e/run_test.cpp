@@ -88,6 +88,28 @@ TEST(RunE2E, AnExistingRunIsNeverSilentlyOverwritten) {
     EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
 }
 
+TEST(RunE2E, KittiAndEurocOutputsEvaluateToTheRunsOwnAte) {
+  TempDir dir;
+  const std::string out = dir.file("run");
+  ASSERT_EQ(run_wisp("run config/sim_range.yaml --quiet --set sources.0.robot.laps=1 "
+                     "--set 'outputs.formats=[kitti, euroc]' --output " + out).exit_code, 0);
+  const double ate = nlohmann::json::parse(read_file(out + "/metrics.json")).at("ate_rmse_m");
+  for (const std::string& files :
+       {std::string("--format kitti --ref " + out + "/groundtruth.kitti --est " + out +
+                    "/trajectory.kitti"),
+        std::string("--format euroc --ref " + out + "/groundtruth_euroc.csv --est " + out +
+                    "/trajectory_euroc.csv --t_max_diff 0.02")}) {
+    const CliResult r = run_wisp("eval " + files + " -a --json");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const double eval = nlohmann::json::parse(r.output).at("ate").at("rmse").get<double>();
+    EXPECT_NEAR(eval, ate, 1e-6 * ate) << files;  // the files' 9 significant digits
+  }
+  const CliResult bad = run_wisp("run config/sim_range.yaml --quiet --set 'outputs.formats=[csv]' "
+                                 "--output " + dir.file("bad"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("expected kitti or euroc"), std::string::npos) << bad.output;
+}
+
 TEST(RunE2E, MalformedYamlIsAConfigErrorWithFileAndLine) {
   TempDir dir;
   const std::string path = dir.write("bad.yaml", "run:\n  seed: 1\nsources: [\n  - type: sim\n");

@@ -14,6 +14,10 @@ namespace wisp {
 Trajectory read_tum(const std::string& path);
 /// Writes TUM format with full precision (%.9f time, %.9g values), one pose a line.
 void write_tum(const Trajectory& trajectory, const std::string& path);
+/// KITTI: 12 numbers a line, the 3x4 [R | t] row-major, no time stamps.
+void write_kitti(const Trajectory& trajectory, const std::string& path);
+/// EuRoC's state CSV: "#timestamp [ns], p_RS_R_x [m], ..., q_RS_w [], q_RS_x [], ..." rows.
+void write_euroc(const Trajectory& trajectory, const std::string& path);
 /// Reads EuRoC CSV ("#timestamp [ns], p_RS_R_x [m], ..., q_RS_w [], q_RS_x [], ...": time in
 /// nanoseconds, position, quaternion w x y z; further columns ignored), as evo does.
 Trajectory read_euroc(const std::string& path);

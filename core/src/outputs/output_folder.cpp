@@ -27,9 +27,10 @@ bool holds_something(const fs::path& dir) {
 bool is_run_output(const fs::directory_entry& entry) {
   if (!entry.is_regular_file()) return false;
   const std::string ext = entry.path().extension().string();
-  for (const char* e : {".tum", ".svg", ".csv", ".json", ".md", ".html", ".partial", ".log"})
+  for (const char* e : {".tum", ".kitti", ".svg", ".csv", ".json", ".md", ".html", ".partial",
+                        ".log"})
     if (ext == e) return true;
-  return false;
+  return entry.path().filename() == "trajectory_kitti_times.txt";
 }
 
 // The first entry of `dir` that no run writes, or "" when there is none.

@@ -2,12 +2,14 @@
 
 #include <filesystem>
 #include <map>
+#include <sstream>
 #include <system_error>
 
 #include "outputs/aps_csv.hpp"
 #include "outputs/ate_errors_csv.hpp"
 #include "outputs/atomic_file.hpp"
 #include "outputs/metrics_json.hpp"
+#include "outputs/number_format.hpp"
 #include "outputs/output_folder.hpp"
 #include "outputs/report_md.hpp"
 #include "outputs/run_plots.hpp"
@@ -30,10 +32,12 @@ class OutputDirectory {
     summary_.files.push_back(path);
   }
   void trajectory(const std::string& name, const Trajectory& trajectory) {
+    trajectory_as(name, trajectory, &write_tum);
+  }
+  void trajectory_as(const std::string& name, const Trajectory& trajectory,
+                     void (*write)(const Trajectory&, const std::string&)) {
     const std::string path = path_of(name);
-    write_atomically_with(path, [&](const std::string& temporary) {
-      write_tum(trajectory, temporary);
-    });
+    write_atomically_with(path, [&](const std::string& temporary) { write(trajectory, temporary); });
     summary_.files.push_back(path);
   }
 
@@ -58,6 +62,25 @@ OutputSummary write_outputs(const RunRecord& record, const std::string& dir) {
   if (summary.has_ate) {
     out.trajectory("trajectory_aligned.tum", summary.ate.aligned_estimate);
     out.text("ate_errors.csv", ate_errors_csv(summary.ate));
+  }
+  for (const std::string& format : record.trajectory_formats) {
+    if (format == "euroc") {
+      out.trajectory_as("trajectory_euroc.csv", record.estimate, &write_euroc);
+      if (!record.groundtruth.empty())
+        out.trajectory_as("groundtruth_euroc.csv", record.groundtruth, &write_euroc);
+    } else if (format == "kitti" && summary.has_ate) {
+      // KITTI pairs pose i with pose i: the estimate's matched poses (as estimated, before the
+      // alignment) beside the truth they matched.
+      Trajectory matched;
+      std::ostringstream times;
+      for (double t : summary.ate.times) {
+        matched.push_back(*nearest_in_time(record.estimate, t));
+        times << format_general(t, 17) << "\n";
+      }
+      out.trajectory_as("trajectory.kitti", matched, &write_kitti);
+      out.trajectory_as("groundtruth.kitti", summary.ate.reference, &write_kitti);
+      out.text("trajectory_kitti_times.txt", times.str());
+    }
   }
   out.text("aps.csv", aps_csv(record, summary));
   for (const auto& [instance, map] : summary.sensor_landmarks)
