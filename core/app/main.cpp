@@ -1,6 +1,7 @@
 // The `wisp` command: a thin dispatcher over libwisp_core. Every error ends here as a message
 // and a distinct exit code (see wisp/error.hpp), never as an uncaught exception.
 #include <exception>
+#include <csignal>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -65,6 +66,9 @@ std::string usage(const wisp::AppExtensions& ext) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) or a full disk must fail the write with an error the output
+  // writers report, not kill the process with SIGXFSZ half-way through a file.
+  std::signal(SIGXFSZ, SIG_IGN);
   std::vector<std::string> args(argv + 1, argv + argc);
   const wisp::AppExtensions ext = wisp::app_extensions();
   const std::string help = usage(ext);
