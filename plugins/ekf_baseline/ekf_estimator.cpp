@@ -209,7 +209,8 @@ class EkfEstimator : public Estimator {
     Metrics m{{"state_size", static_cast<double>(filter_.size())},
               {"predictions", static_cast<double>(predictions_)},
               {"prefilter_clamped", static_cast<double>(prefilter_.clamped())},
-              {"loop_closures_ignored", static_cast<double>(loops_ignored_)}};
+              {"loop_closures_ignored", static_cast<double>(loops_ignored_)},
+              {"model_measurements_ignored", static_cast<double>(models_ignored_)}};
     size_t initialised = 0, fixed = 0;
     for (const auto& [id, lm] : landmarks_) {
       initialised += lm.index >= 0 || lm.fixed;
@@ -422,6 +423,32 @@ class EkfEstimator : public Estimator {
 
   void on(const LoopClosure&) { ++loops_ignored_; }
 
+  // A plugin's measurement type on the current pose: h(x) and H from the model, through the
+  // planar state [x y θ]. A filter holds one pose, so models of two poses are not used.
+  void on(const ModelMeasurement& m) {
+    if (!m.model || m.model->pose_count() != 1 || m.times.size() != 1 ||
+        !std::isfinite(m.times[0])) {
+      ++models_ignored_;
+      return;
+    }
+    advance(m.times[0]);
+    const int n = m.model->residual_size();
+    double pose[7], conversion[21];
+    const Eigen::Vector3d robot = filter_.x().head<3>();
+    planar_pose_numbers(robot.data(), pose, conversion);
+    Eigen::VectorXd r(n);
+    Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor> J(n, 7);
+    const double* poses[] = {pose};
+    double* jacobians[] = {J.data()};
+    if (!m.model->evaluate(poses, r.data(), jacobians) || !r.allFinite() || !J.allFinite()) {
+      count(m.model->type(), Filter::Outcome::kFailed);
+      return;
+    }
+    const Eigen::MatrixXd H =
+        J * Eigen::Map<const Eigen::Matrix<double, 7, 3, Eigen::RowMajor>>(conversion);
+    count(m.model->type(), filter_.update(r, H, {0, 1, 2}, gate(n)));
+  }
+
   // Buffers a reading of an unknown landmark, and adds the landmark to the state once the
   // readings fix it by trilateration (the trilateration covariance grows the state).
   void buffer(Landmark& lm, double value, double sigma, bool rssi) {
@@ -467,7 +494,7 @@ class EkfEstimator : public Estimator {
   double t_ = 0;
   std::map<std::string, Landmark> landmarks_;
   Trajectory trajectory_;
-  size_t predictions_ = 0, loops_ignored_ = 0;
+  size_t predictions_ = 0, loops_ignored_ = 0, models_ignored_ = 0;
   std::map<std::string, size_t> counts_;
 };
 

@@ -137,6 +137,7 @@ class PfEstimator : public Estimator {
             {"rssi_unknown_ap", double(unknown_ap_)},
             {"range_unknown_landmark", double(unknown_beacon_)},
             {"ignored.loop_closures", double(ignored_loops_)},
+            {"ignored.model_measurements", double(ignored_models_)},
             {"ignored.relative_poses", double(ignored_motion_)},
             {"ignored.before_first_fix", double(before_first_fix_)},
             {"converged_at_s", converged_at_},
@@ -319,6 +320,30 @@ class PfEstimator : public Estimator {
   }
 
   void on(const LoopClosure&) { ++ignored_loops_; }
+
+  // A plugin's measurement type: each particle weighed by exp(-ρ(|r|²)/2) of the model's
+  // whitened residual at its pose (the same robust loss as the built-in likelihoods). A
+  // particle holds one pose, so models of two poses are not used.
+  void on(const ModelMeasurement& m) {
+    if (!m.model || m.model->pose_count() != 1 || m.times.size() != 1 ||
+        !std::isfinite(m.times[0])) {
+      ++ignored_models_;
+      return;
+    }
+    if (!begin_observation(m.times[0], nullptr)) return;
+    const int n = m.model->residual_size();
+    weigh([&](size_t i) {
+      const double xyt[3] = {particles_.x[i], particles_.y[i], particles_.theta[i]};
+      double pose[7];
+      planar_pose_numbers(xyt, pose, nullptr);
+      const double* poses[] = {pose};
+      std::vector<double> r(n);
+      if (!m.model->evaluate(poses, r.data(), nullptr)) return 0.0;  // says nothing there
+      double sq = 0;
+      for (double v : r) sq += v * v;
+      return std::isfinite(sq) ? -0.5 * robust(sq, loss_, o_.loss_scale) : 0.0;
+    });
+  }
 
   // Starts the filter if needed and moves the particles to t. False when the observation
   // cannot be used yet (first_fix start before the first fix).
@@ -558,7 +583,7 @@ class PfEstimator : public Estimator {
   size_t next_cloud_ = 0;
 
   size_t observations_ = 0, resamples_ = 0, reinitialisations_ = 0, killed_ = 0,
-         unknown_ap_ = 0, unknown_beacon_ = 0, ignored_loops_ = 0, ignored_motion_ = 0,
+         unknown_ap_ = 0, unknown_beacon_ = 0, ignored_loops_ = 0, ignored_models_ = 0, ignored_motion_ = 0,
          before_first_fix_ = 0, breaks_ = 0, dropped_ = 0;
 };
 

@@ -4,3 +4,5 @@ cmake_minimum_required(VERSION 3.16)
 project(dead_reckoning_plugin LANGUAGES CXX)
 find_package(wisp REQUIRED)
 wisp_add_plugin(dead_reckoning SOURCES dead_reckoning.cpp)
+# A sensor with a measurement type of its own (a PoseResidualModel).
+wisp_add_plugin(wall_distance SOURCES wall_distance.cpp)

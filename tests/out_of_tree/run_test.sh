@@ -13,6 +13,7 @@ cmake -S "$src/tests/out_of_tree" -B "$tmp/build" -DCMAKE_BUILD_TYPE=Release \
       -DCMAKE_PREFIX_PATH="$tmp/prefix" > "$tmp/configure.log" || { cat "$tmp/configure.log"; exit 1; }
 cmake --build "$tmp/build" > "$tmp/build.log" || { cat "$tmp/build.log"; exit 1; }
 test -f "$tmp/build/wisp_plugin_dead_reckoning.so"
+test -f "$tmp/build/wisp_plugin_wall_distance.so"
 
 cat > "$tmp/run.yaml" <<YAML
 plugin_path: [$tmp/build]
@@ -36,4 +37,34 @@ grep -q dead_reckoning "$tmp/plugins.txt"
 # The installed wisp finds its own plugins next to itself, not in the build tree.
 "$tmp/prefix/bin/wisp" plugins --json > "$tmp/plugins.json" 2>/dev/null
 grep -q "$tmp/prefix/lib/wisp/plugins/wisp_plugin_sim.so" "$tmp/plugins.json"
-echo "out-of-tree plugin built, found and run"
+
+# A measurement type core does not know (wall_distance's PoseResidualModel), used by the graph
+# and by the EKF with no change to core: with it, the drift of odometry alone shrinks.
+ate() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['ate_rmse_m'])" "$1"; }
+for estimator in graph ekf; do
+  for with in no yes; do
+    sensors="  - {type: odometry, inputs: [odom]}"
+    [ "$with" = yes ] && sensors="$sensors
+  - {type: wall_distance, inputs: [groundtruth], wall_y_m: -5, sigma_m: 0.05}"
+    cat > "$tmp/wall_${estimator}_${with}.yaml" <<YAML
+plugin_path: [$tmp/build]
+run: {name: wall, seed: 3}
+sources:
+  - type: sim
+    robot: {laps: 2}
+    odometry: {rate_hz: 50, noise_trans: 0.05, noise_rot: 0.05, noise_rot_per_m: 0.02}
+sensors:
+$sensors
+estimator: {type: $estimator}
+YAML
+    "$tmp/prefix/bin/wisp" run "$tmp/wall_${estimator}_${with}.yaml" --quiet --output "$tmp/wall_${estimator}_$with"
+  done
+  without=$(ate "$tmp/wall_${estimator}_no/metrics.json")
+  with_wall=$(ate "$tmp/wall_${estimator}_yes/metrics.json")
+  echo "$estimator: ATE $without m with odometry alone, $with_wall m with the wall distances"
+  python3 -c "import sys; sys.exit(0 if float(sys.argv[2]) < 0.8 * float(sys.argv[1]) else 1)" \
+    "$without" "$with_wall" || { echo "$estimator did not use the wall distances"; exit 1; }
+done
+grep -q '"factors.model.wall_distance"' "$tmp/wall_graph_yes/metrics.json"
+grep -q '"updates.wall_distance.applied"' "$tmp/wall_ekf_yes/metrics.json"
+echo "out-of-tree plugins built, found and run; their measurement type used by graph and EKF"

@@ -3,6 +3,8 @@
 // plan without walkable area, and every particle dying.
 #include <gtest/gtest.h>
 
+#include "wisp/pose_residual.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -217,6 +219,38 @@ TEST(PfStart, AFirstFixStartsWhereItSaysAndALooseMotionIsABreak) {
   const auto m = pf->metrics();
   EXPECT_EQ(m.at("breaks"), 1);
   EXPECT_EQ(m.at("ignored.before_first_fix"), 1);
+}
+
+// A measurement type the filter does not know: y against a target, through PoseResidualModel.
+struct YIs {
+  double y, sigma;
+  template <class T>
+  bool operator()(const T* pose, T* r) const {
+    r[0] = (pose[1] - T(y)) / T(sigma);
+    return true;
+  }
+};
+
+TEST(PfModel, APluginsMeasurementTypeWeighsTheParticles) {
+  auto pf = make_pf("particles: 2000\ninit: first_fix\ninit_sigma_xy_m: 2\n");
+  pf->add(position_fix(0, 10, 20, 2.0));
+  pf->update();
+  ASSERT_TRUE(pf->latest_pose());
+  for (int k = 1; k <= 5; ++k) {
+    ModelMeasurement m;
+    m.times = {static_cast<double>(k) * 0.1};
+    m.model = std::make_shared<AutoDiffPoseResidual<YIs, 1>>("y_is", YIs{21.0, 0.1});
+    pf->add(m);
+    pf->update();
+  }
+  // The spread in y collapses onto the measured 21 m; x keeps the fix's spread.
+  EXPECT_NEAR(pf->latest_pose()->pose.t.y(), 21.0, 0.1);
+  EXPECT_NEAR(pf->latest_pose()->pose.t.x(), 10.0, 1.0);
+  ModelMeasurement two_poses;
+  two_poses.times = {0.6, 0.7};
+  two_poses.model = std::make_shared<AutoDiffPoseResidual<YIs, 1>>("y_is", YIs{21.0, 0.1});
+  pf->add(two_poses);  // a time a pose of the model does not have: not used
+  EXPECT_EQ(pf->metrics().at("ignored.model_measurements"), 1);
 }
 
 TEST(PfSlam, ParticlesLearnTheApsOfALoopFromTheirOwnPaths) {

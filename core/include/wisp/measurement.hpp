@@ -3,10 +3,13 @@
 // estimator sees the same values; the models that explain them are the residual functors in
 // wisp/residuals/. Covariances are in the tangent order [tx ty tz rx ry rz] (metres, radians),
 // the rotation part being a perturbation on the right: T_perturbed = T * Exp(delta).
+#include <memory>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "wisp/geometry.hpp"
+#include "wisp/pose_residual.hpp"
 
 namespace wisp {
 
@@ -52,7 +55,14 @@ struct LoopClosure {
   Matrix6d covariance = Matrix6d::Identity();
 };
 
-using Measurement = std::variant<RelativePose, PoseFix, Rssi, Range, LoopClosure>;
+/// A measurement of a type a plugin defines (wisp/pose_residual.hpp): the model's whitened
+/// residual on the poses at `times` (one per pose of the model, in its order).
+struct ModelMeasurement {
+  std::vector<double> times;
+  std::shared_ptr<const PoseResidualModel> model;
+};
+
+using Measurement = std::variant<RelativePose, PoseFix, Rssi, Range, LoopClosure, ModelMeasurement>;
 
 /// Time of a measurement, the latest time it refers to.
 inline double measurement_time(const Measurement& m) {
@@ -62,6 +72,11 @@ inline double measurement_time(const Measurement& m) {
     double operator()(const Rssi& r) const { return r.t; }
     double operator()(const Range& r) const { return r.t; }
     double operator()(const LoopClosure& r) const { return r.t_a > r.t_b ? r.t_a : r.t_b; }
+    double operator()(const ModelMeasurement& r) const {
+      double latest = r.times.empty() ? 0 : r.times.front();
+      for (double t : r.times) latest = t > latest ? t : latest;
+      return latest;
+    }
   };
   return std::visit(V{}, m);
 }

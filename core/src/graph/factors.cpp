@@ -32,6 +32,8 @@ const char* to_string(FactorType type) {
       return "loop_closure";
     case FactorType::kPathLossPrior:
       return "path_loss_prior";
+    case FactorType::kModel:
+      return "model";
   }
   return "unknown";
 }

@@ -24,8 +24,9 @@ enum class FactorType : int {
   kRange,
   kLoopClosure,
   kPathLossPrior,
+  kModel,  ///< a plugin's PoseResidualModel (graph/model_factor.hpp)
 };
-inline constexpr int kNumFactorTypes = 7;
+inline constexpr int kNumFactorTypes = 8;
 const char* to_string(FactorType type);
 
 /// A Ceres loss for the options (nullptr for none). The caller owns it.

@@ -14,6 +14,7 @@
 #include <ceres/solver.h>
 
 #include "graph/factors.hpp"
+#include "graph/model_factor.hpp"
 #include "graph/information.hpp"
 #include "wisp/landmark_init.hpp"
 #include "graph/motion_accumulator.hpp"
@@ -135,6 +136,7 @@ struct GraphEstimator::Impl {
   // Bookkeeping for metrics().
   int nodes_since_solve = 0;
   std::array<int, kNumFactorTypes> factor_counts{};
+  std::map<std::string, size_t> model_counts;  // by PoseResidualModel::type()
   int removed_factors = 0, skipped_constant = 0, dropped = 0, odometry_gaps = 0;
   int forced_inits = 0, solves = 0, failed_solves = 0, cov_fallbacks = 0, cov_failures = 0;
   long solver_iterations = 0;
@@ -349,6 +351,33 @@ struct GraphEstimator::Impl {
       return;
     }
     add_reading(aps[m.ap_id], true, {n, m.rssi_dbm, m.sigma_db});
+  }
+
+  // A plugin's measurement type: on the nodes nearest its times, as Range readings attach.
+  void add(const ModelMeasurement& m) {
+    if (!m.model || static_cast<int>(m.times.size()) != m.model->pose_count()) {
+      ++dropped;
+      return;
+    }
+    std::vector<PoseNode*> nodes;
+    for (double t : m.times) {
+      PoseNode* n = std::isfinite(t) ? node_for(t) : nullptr;
+      if (!n) {
+        ++dropped;
+        return;
+      }
+      nodes.push_back(n);
+    }
+    std::vector<double*> blocks;
+    for (PoseNode* n : nodes) {
+      const std::vector<double*> b = poses.blocks(*n);
+      blocks.insert(blocks.end(), b.begin(), b.end());
+    }
+    ++model_counts[m.model->type()];
+    if (nodes.size() == 1)
+      add_factor(FactorType::kModel, make_model_cost(se3, m.model), blocks, {nodes[0]});
+    else
+      add_factor(FactorType::kModel, make_model_cost(se3, m.model), blocks, {nodes[0], nodes[1]});
   }
 
   void add(const LoopClosure& m) {
@@ -697,6 +726,7 @@ Metrics GraphEstimator::metrics() const {
   for (int i = 0; i < kNumFactorTypes; ++i) {
     out[std::string("factors.") + to_string(static_cast<FactorType>(i))] = m.factor_counts[i];
   }
+  for (const auto& [type, n] : m.model_counts) out["factors.model." + type] = static_cast<double>(n);
   out["factors_removed"] = m.removed_factors;
   out["factors_skipped_constant"] = m.skipped_constant;
   int initialised = 0, pending = 0;
