@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "wisp/error.hpp"
+#include "wisp/limits.hpp"
 
 namespace fs = std::filesystem;
 
@@ -182,13 +183,44 @@ ConfigNode convert(const YAML::Node& yaml, const SourceLocation& location,
   return node;
 }
 
-ConfigNode parse_yaml(const std::string& text, const std::string& file) {
+// Walks the YAML graph as convert() will expand it, before anything is built: an alias is a
+// pointer into the graph, so a few hundred bytes of nested aliases expand to billions of nodes.
+void check_size(const YAML::Node& yaml, const std::string& file, size_t depth, size_t& nodes) {
+  if (++nodes > kMaxConfigNodes) {
+    throw ConfigError(at(location_of(yaml.Mark(), file)) + "expected at most " +
+                      std::to_string(kMaxConfigNodes) +
+                      " values once YAML aliases (*name) are expanded, found more (the limit on "
+                      "alias expansion; an alias bomb?)");
+  }
+  if (depth > kMaxConfigDepth) {
+    throw ConfigError(at(location_of(yaml.Mark(), file)) + "expected lists and maps nested at most " +
+                      std::to_string(kMaxConfigDepth) + " levels deep, found deeper nesting (the "
+                      "limit on config depth)");
+  }
+  if (yaml.IsSequence()) {
+    for (const YAML::Node& item : yaml) check_size(item, file, depth + 1, nodes);
+  } else if (yaml.IsMap()) {
+    for (auto it = yaml.begin(); it != yaml.end(); ++it) {
+      check_size(it->first, file, depth + 1, nodes);
+      check_size(it->second, file, depth + 1, nodes);
+    }
+  }
+}
+
+YAML::Node load_yaml(const std::string& text, const std::string& file) {
   YAML::Node yaml;
   try {
     yaml = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(at(location_of(e.mark, file)) + "YAML syntax error: " + e.msg);
   }
+  size_t nodes = 0;
+  check_size(yaml, file, 0, nodes);
+  return yaml;
+}
+
+ConfigNode parse_yaml(const std::string& text, const std::string& file) {
+  const YAML::Node yaml = load_yaml(text, file);
   SourceLocation root_location = location_of(yaml.Mark(), file);
   if (root_location.line == 0) root_location = SourceLocation{file, 1, 1};
   return convert(yaml, root_location, file);
@@ -233,15 +265,13 @@ std::string identity_of(const fs::path& path) {
   return ec ? fs::absolute(path).lexically_normal().string() : canonical.string();
 }
 
-bool read_file(const std::string& path, std::string* text) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) return false;  // a directory "opens" but reads as nothing
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  *text = buffer.str();
-  return true;
+// "cannot open config file 'x': No such file or directory", "config file '/dev/zero': expected
+// a regular file, found a character device".
+std::string file_problem(const std::string& path, const std::string& problem) {
+  const std::string kOpen = "cannot open";
+  if (problem.rfind(kOpen, 0) == 0)
+    return "cannot open config file '" + path + "'" + problem.substr(kOpen.size());
+  return "config file '" + path + "': " + problem;
 }
 
 ConfigNode load_with_includes(const std::string& text, const std::string& name,
@@ -258,9 +288,15 @@ ConfigNode load_included(const ConfigNode& entry, const fs::path& base_dir, Incl
   if (std::find(chain.keys.begin(), chain.keys.end(), key) != chain.keys.end()) {
     throw ConfigError(at(entry.location) + "include cycle: " + chain_text(chain, name));
   }
+  if (chain.names.size() >= kMaxIncludeDepth) {
+    throw ConfigError(at(entry.location) + "include: expected config files nested at most " +
+                      std::to_string(kMaxIncludeDepth) + " includes deep, found a deeper chain " +
+                      "(the limit on include depth): " + chain_text(chain, name));
+  }
   std::string text;
-  if (!read_file(name, &text)) {
-    throw ConfigError(at(entry.location) + "include: cannot open config file '" + name + "'");
+  const std::string problem = read_input_file(name, &text);
+  if (!problem.empty()) {
+    throw ConfigError(at(entry.location) + "include: " + file_problem(name, problem));
   }
   chain.keys.push_back(key);
   chain.names.push_back(name);
@@ -424,7 +460,8 @@ bool ConfigNode::erase(const std::string& key) {
 
 ConfigNode load_config_file(const std::string& path) {
   std::string text;
-  if (!read_file(path, &text)) throw ConfigError("cannot open config file '" + path + "'");
+  const std::string problem = read_input_file(path, &text);
+  if (!problem.empty()) throw ConfigError(file_problem(path, problem));
   IncludeChain chain{{identity_of(path)}, {path}};
   return load_with_includes(text, path, fs::path(path).parent_path(), chain);
 }
@@ -451,12 +488,15 @@ void apply_override(ConfigNode& root, const std::string& assignment) {
   }
 
   const SourceLocation location{where, 0, 0};
-  ConfigNode value;
+  YAML::Node yaml;
   try {
-    value = convert(YAML::Load(assignment.substr(equals + 1)), location, where);
+    yaml = YAML::Load(assignment.substr(equals + 1));
   } catch (const YAML::Exception& e) {
     throw ConfigError(where + ": YAML syntax error in the value: " + e.msg);
   }
+  size_t nodes = 0;
+  check_size(yaml, where, 0, nodes);
+  ConfigNode value = convert(yaml, location, where);
   relocate(value, location);
 
   ConfigNode* node = &root;
