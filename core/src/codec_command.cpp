@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include "wisp/codec.hpp"
 #include "wisp/config.hpp"
 #include "wisp/error.hpp"
+#include "wisp/limits.hpp"
 
 namespace wisp {
 namespace {
@@ -71,10 +73,16 @@ Options parse(const std::vector<std::string>& args) {
     else if (a == "--depth-unit") {
       const std::string v = value();
       try {
-        o.depth_unit_m = std::stod(v);
+        size_t used = 0;
+        o.depth_unit_m = std::stod(v, &used);
+        if (used != v.size()) throw std::invalid_argument(v);
       } catch (const std::exception&) {
         usage("--depth-unit: expected metres per unit, found '" + v + "'");
       }
+      // NaN, inf and 0 would turn every depth into NaN, inf or 0 without a word.
+      if (!std::isfinite(o.depth_unit_m) || o.depth_unit_m <= 0)
+        usage("--depth-unit: expected a finite number of metres per unit above 0, found '" + v +
+              "'");
     } else if (a == "--json") o.json = true;
     else if (a.size() > 2 && a.compare(0, 2, "--") == 0) usage("unknown option '" + a + "'");
     else o.positional.push_back(a);
@@ -116,10 +124,12 @@ class CodecMaker {
 };
 
 std::shared_ptr<std::vector<uint8_t>> read_bytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw DataError("cannot read '" + path + "': no such file or not readable");
-  return std::make_shared<std::vector<uint8_t>>(std::istreambuf_iterator<char>(f),
-                                                std::istreambuf_iterator<char>());
+  std::string text;
+  const std::string problem = read_input_file(path, &text, kMaxImageFileBytes);
+  if (problem.rfind("cannot open", 0) == 0)
+    throw DataError("cannot read '" + path + "': no such file or not readable");
+  if (!problem.empty()) throw DataError("'" + path + "': " + problem);
+  return std::make_shared<std::vector<uint8_t>>(text.begin(), text.end());
 }
 
 void write_bytes(const std::string& path, const std::vector<uint8_t>& bytes) {
@@ -140,6 +150,15 @@ PixelFormat format_of(const std::string& name) {
   usage("--format: expected depth16, gray8, rgb8 or bgr8, found '" + name + "'");
 }
 
+/// `codec` decoding the bytes of `path`: a codec names the byte offset but cannot know the file.
+Image decode_file(const Codec& codec, const Image& encoded, const std::string& path) {
+  try {
+    return codec.decode(encoded);
+  } catch (const DataError& e) {
+    throw DataError("'" + path + "': " + e.what());
+  }
+}
+
 /// Raw pixels from a PNG file (through codec_png) or a raw buffer described by the options.
 Image read_raw(CodecMaker& maker, const std::string& path, const Options& o) {
   Image img;
@@ -150,7 +169,7 @@ Image read_raw(CodecMaker& maker, const std::string& path, const Options& o) {
   if (is_png(path)) {
     img.encoding = "png";
     img.format = PixelFormat::kDepth16;  // a hint only: the file says what it holds
-    Image raw = maker.make("png")->decode(img);
+    Image raw = decode_file(*maker.make("png"), img, path);
     raw.depth_unit_m = o.depth_unit_m;
     return raw;
   }
@@ -185,7 +204,7 @@ int encode_or_decode(CodecMaker& maker, const Options& o, bool encode, std::ostr
   enc.encoding = codec->encoding();
   enc.data = read_bytes(in);
   enc.depth_unit_m = o.depth_unit_m;
-  const Image raw = codec->decode(enc);
+  const Image raw = decode_file(*codec, enc, in);
   if (is_png(dst))
     write_bytes(dst, *maker.make("png")->encode(raw).data);
   else

@@ -16,6 +16,7 @@
 #include "wisp/error.hpp"
 #include "wisp/evaluation.hpp"
 #include "wisp/kitti_segments.hpp"
+#include "wisp/limits.hpp"
 
 namespace wisp {
 namespace {
@@ -445,8 +446,9 @@ std::vector<std::string> evo_differences(const EvalArgs& a) {
 
 // evo_ape euroc takes a TUM estimate; a comma in the first data line means EuRoC's CSV.
 bool looks_like_csv(const std::string& path) {
+  if (!input_file_problem(path, UINT64_MAX).empty()) return true;  // the reader says why
   std::ifstream file(path);
-  for (std::string line; std::getline(file, line);) {
+  for (std::string line; read_line(file, line) == LineRead::kLine;) {
     const size_t first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
     return line.find(',') != std::string::npos;

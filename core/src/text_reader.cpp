@@ -6,18 +6,26 @@
 #include <cstring>
 
 #include "wisp/error.hpp"
+#include "wisp/limits.hpp"
 
 namespace wisp {
 
 TextReader::TextReader(std::string path) : path_(std::move(path)) {
+  // Any size: the file is read a line at a time. Devices and FIFOs never end (or never start).
+  const std::string problem = input_file_problem(path_, UINT64_MAX);
+  if (!problem.empty() && problem.rfind("cannot open", 0) != 0)
+    throw DataError(path_ + ": " + problem + " (a data file)");
   in_.open(path_, std::ios::binary);
   if (!in_) throw DataError(path_ + ": cannot open data file: " + std::strerror(errno));
 }
 
 bool TextReader::next(std::string& line) {
-  if (!std::getline(in_, line)) return false;
-  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const LineRead read = read_line(in_, line);
+  if (read == LineRead::kEnd) return false;
   ++line_;
+  if (read == LineRead::kTooLong)
+    fail("line " + std::to_string(line_) + " is longer than " + byte_size_text(kMaxLineBytes) +
+         " (the limit on a line of a data file; not a text file?)");
   return true;
 }
 

@@ -13,6 +13,7 @@
 
 #include "wisp/error.hpp"
 #include "wisp/evaluation.hpp"
+#include "wisp/limits.hpp"
 
 namespace wisp {
 namespace {
@@ -77,13 +78,22 @@ std::vector<double> parse_numbers(const std::string& line, size_t count, const c
 // Calls `parse(line, where)` for every data line; a final line without '\n' counts too.
 template <typename ParseLine>
 void for_each_data_line(const std::string& path, ParseLine parse) {
+  const std::string problem = input_file_problem(path, UINT64_MAX);  // read a line at a time
+  if (!problem.empty() && problem.rfind("cannot open", 0) != 0)
+    throw DataError("trajectory file '" + path + "': " + problem);
   std::ifstream file(path);
   if (!file) {
     throw DataError("cannot open trajectory file '" + path + "': " + std::strerror(errno));
   }
   std::string line;
-  for (size_t number = 1; std::getline(file, line); ++number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
+  for (size_t number = 1;; ++number) {
+    const LineRead read = read_line(file, line);  // drops the '\r' of CRLF files
+    if (read == LineRead::kEnd) break;
+    if (read == LineRead::kTooLong) {
+      throw DataError(location(path, number) + "line " + std::to_string(number) +
+                      " is longer than " + byte_size_text(kMaxLineBytes) +
+                      " (the limit on a line of a trajectory file)");
+    }
     if (is_data_line(line)) parse(line, location(path, number));
   }
   if (file.bad()) throw DataError("error while reading trajectory file '" + path + "'");

@@ -1,0 +1,78 @@
+// Hostile input files given to the `wisp` command: devices, overlong lines, bad numbers. Each
+// fails with its exit code and names the file, instead of reading forever.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "wisp_cli.hpp"
+
+namespace wisp::test {
+namespace {
+
+bool has(const CliResult& r, const std::string& part) {
+  return r.output.find(part) != std::string::npos;
+}
+
+TEST(InputFaultsE2E, EvalOfDevZeroIsAnInputDataError) {
+  const CliResult r = run_wisp("eval --ref /dev/zero --est x");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(has(r, "'/dev/zero': expected a regular file, found a character device"))
+      << r.output;
+}
+
+TEST(InputFaultsE2E, EvalOfAnEstimateOnDevZeroIsAnInputDataError) {
+  TempDir dir;
+  const std::string ref = dir.write("ref.txt", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n");
+  const CliResult r = run_wisp("eval --ref " + ref + " --est /dev/zero");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(has(r, "/dev/zero")) << r.output;
+}
+
+TEST(InputFaultsE2E, EvalOfATrajectoryWithAnOverlongLineNamesFileAndLine) {
+  TempDir dir;
+  const std::string ref = dir.write("ref.txt", "# t x y z qx qy qz qw\n" + std::string(2 << 20, '1'));
+  const CliResult r = run_wisp("eval --ref " + ref + " --est " + ref);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(has(r, ref + ":2")) << r.output;
+  EXPECT_TRUE(has(r, "longer than 1 MiB")) << r.output;
+}
+
+TEST(InputFaultsE2E, CodecDecodeOfDevZeroIsRefused) {
+  TempDir dir;
+  const CliResult r = run_wisp("codec decode --codec rvl /dev/zero " + dir.file("out.raw"));
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(has(r, "'/dev/zero': expected a regular file")) << r.output;
+}
+
+TEST(InputFaultsE2E, CodecEncodeRefusesADepthUnitThatIsNotAFiniteNumber) {
+  TempDir dir;
+  const std::string raw = dir.write("d.raw", std::string(8, '\0'));
+  for (const std::string unit : {"nan", "inf", "-0.001", "0"}) {
+    const CliResult r =
+        run_wisp("codec encode --codec rvl --width 2 --height 2 --format depth16 --depth-unit " +
+                 unit + " " + raw + " " + dir.file("d.rvl"));
+    EXPECT_EQ(r.exit_code, 2) << unit << ": " << r.output;
+    EXPECT_TRUE(has(r, "--depth-unit: expected a finite number of metres per unit above 0, found '" +
+                           unit + "'"))
+        << r.output;
+  }
+}
+
+TEST(InputFaultsE2E, CodecErrorsInAFileNameTheFile) {
+  TempDir dir;
+  const std::string bad = dir.write("broken.png", "\x89PNG\r\n\x1a\nnot really");
+  const CliResult encode =
+      run_wisp("codec encode --codec rvl " + bad + " " + dir.file("out.rvl"));
+  EXPECT_EQ(encode.exit_code, 3) << encode.output;
+  EXPECT_TRUE(has(encode, "'" + bad + "': ")) << encode.output;
+  const CliResult bench = run_wisp("codec bench " + dir.str());
+  EXPECT_EQ(bench.exit_code, 3) << bench.output;
+  EXPECT_TRUE(has(bench, "'" + bad + "': ")) << bench.output;
+  const std::string stream = dir.write("frame.rvl", "garbage, not an RVL stream");
+  const CliResult decode = run_wisp("codec decode --codec rvl " + stream + " " + dir.file("o.raw"));
+  EXPECT_EQ(decode.exit_code, 3) << decode.output;
+  EXPECT_TRUE(has(decode, "'" + stream + "': ")) << decode.output;
+}
+
+}  // namespace
+}  // namespace wisp::test
