@@ -36,6 +36,18 @@ foreach(_src ${_fixtures})
                         LIBRARY_OUTPUT_DIRECTORY ${WISP_TEST_PLUGIN_DIR})
   list(APPEND _fixture_targets wisp_plugin_${_name})
 endforeach()
+# Hostile fixtures (a null descriptor, null fields, ...) in a folder of their own, so only the
+# tests that pass --plugin-path .../hostile meet them.
+file(GLOB _hostile CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plugins/fixtures/hostile/*.cpp)
+foreach(_src ${_hostile})
+  get_filename_component(_name ${_src} NAME_WE)
+  add_library(wisp_hostile_plugin_${_name} MODULE ${_src})
+  target_link_libraries(wisp_hostile_plugin_${_name} PRIVATE wisp_core)
+  set_target_properties(wisp_hostile_plugin_${_name} PROPERTIES PREFIX ""
+                        OUTPUT_NAME wisp_plugin_${_name}
+                        LIBRARY_OUTPUT_DIRECTORY ${WISP_TEST_PLUGIN_DIR}/hostile)
+  list(APPEND _fixture_targets wisp_hostile_plugin_${_name})
+endforeach()
 
 file(GLOB _unit CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 if(_unit)

@@ -238,7 +238,8 @@ int config_command(const std::vector<std::string>& args, std::ostream& out, std:
       return kExitOk;
     }
     PluginLoader loader;
-    for (const auto& p : loader.discover())
+    std::vector<std::string> errors;
+    for (const auto& p : loader.discover(&errors))
       if (rest[0] == p.descriptor->name) {
         const Schema schema = p.descriptor->schema();
         out << (markdown ? markdown_table(schema)
@@ -247,6 +248,10 @@ int config_command(const std::vector<std::string>& args, std::ostream& out, std:
                                           p.descriptor->version + ")"));
         return kExitOk;
       }
+    // A library named for the plugin that failed to load says why better than "not found".
+    for (const auto& e : errors)
+      if (e.find("/" + plugin_file_name(rest[0]) + ":") != std::string::npos)
+        throw PluginError("wisp config explain " + rest[0] + ": " + e);
     throw PluginError("wisp config explain: no plugin named '" + rest[0] +
                       "' found (`wisp plugins` lists them; `run` explains the run file)");
   }

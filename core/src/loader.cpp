@@ -1,7 +1,11 @@
 #include "loader.hpp"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -80,6 +84,21 @@ void check_descriptor(const PluginDescriptor* d, const std::string& file) {
   if (!d->name || !d->version || !d->schema || !d->create)
     throw PluginError(file + ": the plugin's descriptor is incomplete (name, version, schema "
                              "and create are required)");
+  const int kind = static_cast<int>(d->kind);
+  if (kind < static_cast<int>(PluginKind::kSource) || kind > static_cast<int>(PluginKind::kEstimator))
+    throw PluginError(file + ": the plugin's descriptor has kind " + std::to_string(kind) +
+                      ", expected 0-3 (source, sensor, codec or estimator)");
+}
+
+// Why dlopen refused `file`, in words: boost reports every failure as "Bad file descriptor".
+std::string load_failure(const std::string& file) {
+  char magic[4] = {};
+  std::ifstream in(file, std::ios::binary);
+  in.read(magic, sizeof magic);
+  if (in.gcount() < 4 || std::memcmp(magic, "\x7f" "ELF", 4) != 0)
+    return "not a shared library (expected an ELF file, found no ELF header)";
+  const char* reason = ::dlerror();
+  return reason ? reason : "the dynamic loader refused it";
 }
 
 }  // namespace
@@ -98,7 +117,7 @@ FoundPlugin PluginLoader::load_file(const std::string& file) const {
   auto library = std::make_shared<boost::dll::shared_library>();
   boost::system::error_code ec;
   library->load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, ec);
-  if (ec) throw PluginError(file + ": cannot load shared library: " + ec.message());
+  if (ec) throw PluginError(file + ": cannot load shared library: " + load_failure(file));
   if (!library->has(kPluginSymbol)) {
     throw PluginError(file + ": not a wisp plugin: it exports no symbol '" +
                       std::string(kPluginSymbol) + "' (define it with WISP_PLUGIN(...))");
@@ -106,7 +125,15 @@ FoundPlugin PluginLoader::load_file(const std::string& file) const {
   using DescriptorFn = const PluginDescriptor*();
   const PluginDescriptor* d = nullptr;
   try {
-    d = library->get_alias<DescriptorFn>(kPluginSymbol)();
+    // The symbol is a variable holding the function's address (BOOST_DLL_ALIAS); a null one
+    // would be called as address 0.
+    DescriptorFn* fn = library->get<DescriptorFn*>(kPluginSymbol);
+    if (fn == nullptr)
+      throw PluginError(file + ": the plugin's symbol '" + std::string(kPluginSymbol) +
+                        "' is null (expected the address of its descriptor function)");
+    d = fn();
+  } catch (const PluginError&) {
+    throw;
   } catch (const std::exception& e) {
     throw PluginError(file + ": cannot read the plugin descriptor: " + e.what());
   }

@@ -93,6 +93,18 @@ TEST(Loader, DiscoverReportsBrokenLibrariesWithoutFailing) {
   EXPECT_GE(errors.size(), 2u);  // wrong_api and no_symbol
 }
 
+TEST(Loader, HostileLibrariesAreRefusedByFileNeverCalled) {
+  const std::string dir = std::string(WISP_TEST_PLUGIN_DIR) + "/hostile";
+  PluginLoader loader({dir});
+  std::vector<std::string> errors;
+  loader.discover(&errors);
+  // bad_kind, null_descriptor, null_fields, null_name, null_symbol
+  EXPECT_EQ(errors.size(), 5u);
+  for (const auto& e : errors) EXPECT_NE(e.find(dir + "/wisp_plugin_"), std::string::npos) << e;
+  const std::string msg = message_of([&] { loader.find("null_symbol", PluginKind::kSource); });
+  EXPECT_NE(msg.find("wisp_plugin_null_symbol.so: the plugin's symbol"), std::string::npos) << msg;
+}
+
 TEST(Loader, HandleKeepsTheLibraryAliveLongerThanTheObject) {
   PluginHandle<Source> handle;
   {
