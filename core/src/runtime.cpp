@@ -115,6 +115,7 @@ struct SensorSlot {
 struct SourceSlot {
   std::string instance;
   PluginHandle<Source> source;
+  std::string origin;  ///< "sources[0] (type x, path p) at file:line", for messages
 };
 
 struct CodecSlot {
@@ -253,6 +254,15 @@ struct Run::Impl {
       SourceSlot slot;
       slot.source = make<Source>(list->items[i], path, PluginKind::kSource, slot.instance, errors);
       unique_instance(slot.instance, list->items[i], path);
+      const ConfigNode& section = list->items[i];
+      slot.origin = path;
+      if (const ConfigNode* type = section.find("type"); type && type->is_scalar())
+        slot.origin += " (type " + type->scalar;
+      for (const char* key : {"path", "file"})
+        if (const ConfigNode* file = section.find(key); file && file->is_scalar())
+          slot.origin += std::string(", ") + key + " '" + file->scalar + "'";
+      if (slot.origin != path) slot.origin += ")";
+      if (!section.location.str().empty()) slot.origin += " at " + section.location.str();
       if (slot.source) sources.push_back(std::move(slot));
     }
     list = root->find("codecs");
@@ -454,6 +464,12 @@ struct Run::Impl {
       queue.push({head[i]->t, i, seq++});
     };
     for (size_t i = 0; i < sources.size(); ++i) pull(i);
+    // A source with nothing to give would produce an empty run that looks like a success.
+    for (size_t i = 0; i < sources.size(); ++i)
+      if (!head[i])
+        throw DataError("no samples from source '" + sources[i].instance + "', " +
+                        sources[i].origin +
+                        ": expected at least one (does its data file hold only a header?)");
 
     std::vector<SensorSlot*> saw;  // the sensors of the current sample, reused step to step
     while (!queue.empty() && (max_samples == 0 || record.samples < max_samples)) {

@@ -31,6 +31,15 @@ void check_order(const TextReader& reader, const char* type, int64_t t_ms, int64
   last_ms = t_ms;
 }
 
+// A known line type has exactly its fields: an extra one means a shifted or merged line,
+// whose numbers would otherwise be read from the wrong columns without a word.
+void expect_fields(const LineFields& f, const TextReader& reader, size_t n, const char* layout) {
+  f.expect_at_least(n, layout);
+  if (f.size() > n)
+    reader.fail("expected " + std::to_string(n) + " tab-separated fields (" + layout +
+                "), found " + std::to_string(f.size()) + " (extra fields)");
+}
+
 class Parser {
  public:
   Parser(const std::string& path, const PathFileOptions& options, WifiScanCounts& counts)
@@ -70,7 +79,7 @@ class Parser {
 
  private:
   void wifi(const LineFields& f) {
-    f.expect_at_least(7, kWifiLayout);
+    expect_fields(f, reader_, 7, kWifiLayout);
     const int64_t t_ms = f.integer(0, "t_ms");
     check_order(reader_, "TYPE_WIFI", t_ms, last_wifi_ms_);
     if (pending_has_lines_ && t_ms != pending_.t_ms) flush();
@@ -92,7 +101,7 @@ class Parser {
   }
 
   void waypoint(const LineFields& f) {
-    f.expect_at_least(4, kWaypointLayout);
+    expect_fields(f, reader_, 4, kWaypointLayout);
     Waypoint w;
     w.t_ms = f.integer(0, "t_ms");
     check_order(reader_, "TYPE_WAYPOINT", w.t_ms, last_waypoint_ms_);
@@ -103,7 +112,7 @@ class Parser {
 
   void imu(const LineFields& f, ImuType type) {
     const ImuLineType& line = kImuLines[static_cast<int>(type)];
-    f.expect_at_least(6, line.layout);
+    expect_fields(f, reader_, 6, line.layout);
     ImuRecord r;
     r.t_ms = f.integer(0, "t_ms");
     check_order(reader_, line.name, r.t_ms, last_imu_ms_[static_cast<int>(type)]);

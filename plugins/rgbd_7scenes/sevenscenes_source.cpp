@@ -48,9 +48,22 @@ Eigen::MatrixXd read_matrix(const std::string& path, int rows, int cols) {
   return m;
 }
 
+// Largest |R^T R - I| entry of a pose's rotation block.
+constexpr double kMaxRotationDefect = 1e-3;
+
 Pose3 read_pose(const std::string& path) {
   const Eigen::MatrixXd m = read_matrix(path, 4, 4);
   Eigen::Matrix3d R = m.block<3, 3>(0, 0);
+  // Rounding leaves the rotations slightly non-orthogonal; a scaled, sheared or garbled block
+  // is far off, and re-orthonormalising it would invent a pose.
+  const double defect = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(defect < kMaxRotationDefect) || !(R.determinant() > 0)) {
+    char found[96];
+    std::snprintf(found, sizeof found, "|R^T R - I| up to %.3g, det %.3g", defect,
+                  R.determinant());
+    throw DataError(path + ":1-3: expected a rotation in the upper-left 3x3 block (|R^T R - I| < " +
+                    "1e-3, det > 0), found " + found);
+  }
   // Re-orthonormalise: the files carry 8 digits and slightly non-orthogonal rotations.
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   R = svd.matrixU() * svd.matrixV().transpose();
@@ -113,6 +126,9 @@ class SevenScenesSource : public Source {
       throw DataError(dir_ + ": expected a 7-Scenes sequence folder, found " +
                        (fs::exists(dir_, ec) ? "a file" : "nothing"));
     last_ = c.get_int("last");
+    if (last_ >= 0 && last_ < next_)  // the config contradicts itself, whatever the data
+      c.fail("last", "expected at least first (" + std::to_string(next_) + "), found " +
+                         std::to_string(last_));
     if (last_ < 0) last_ = last_frame(dir_, next_);
     if (last_ < next_)
       throw DataError(dir_ + ": no frames from index " + std::to_string(next_) +

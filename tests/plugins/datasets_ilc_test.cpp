@@ -155,6 +155,22 @@ TEST(DatasetsIlc, MissingColumnNamesTheLine) {
       << msg;
 }
 
+TEST(DatasetsIlc, ExtraFieldsNameTheLine) {
+  TempDir dir;
+  // A WiFi line with an eighth field: a shifted or merged line, not one to read by position.
+  std::string line = wifi_line("2000", "aa:bb:cc:dd:ee:01", "-50");
+  line.insert(line.size() - 1, "\t77");
+  const std::string msg = error_for(one_walk(dir, line));
+  EXPECT_NE(msg.find("w.txt:3: expected 7 tab-separated fields (t_ms, TYPE_WIFI, ssid, bssid, "
+                     "rssi_dbm, freq_mhz, last_seen_ms), found 8 (extra fields)"),
+            std::string::npos)
+      << msg;
+  TempDir dir2;
+  const std::string waypoint = error_for(one_walk(dir2, "2000\tTYPE_WAYPOINT\t5\t6\t7\n"));
+  EXPECT_NE(waypoint.find("w.txt:3: expected 4 tab-separated fields"), std::string::npos)
+      << waypoint;
+}
+
 TEST(DatasetsIlc, EmptyFileIsAnError) {
   TempDir dir;
   std::filesystem::create_directories(dir.file("walks"));

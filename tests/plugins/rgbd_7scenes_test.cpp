@@ -2,6 +2,7 @@
 // truth, frame ranges, and DataErrors naming the file for missing or malformed images.
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "datasets_support.hpp"
 
@@ -76,6 +77,51 @@ TEST(Rgbd7Scenes, MissingOrBadImagesAreDataErrorsNamingTheFile) {
 
   msg = data_error_of([&] { make_source("rgbd_7scenes", "path: " + tmp.str() + "/nowhere\n"); });
   EXPECT_NE(msg.find("nowhere"), std::string::npos) << msg;
+}
+
+// A pose file whose rotation block is `rotation` (three rows), with a translation and the last row.
+std::string pose_text(const std::string& rotation_rows) {
+  std::istringstream rows(rotation_rows);
+  std::string text, row;
+  for (int i = 0; std::getline(rows, row); ++i) text += row + " " + std::to_string(i) + "\n";
+  return text + "0 0 0 1\n";
+}
+
+TEST(Rgbd7Scenes, APoseWhoseBlockIsNotARotationIsADataErrorNamingTheFile) {
+  test::TempDir tmp;
+  const std::string cases[] = {
+      "2 0 0\n0 2 0\n0 0 2",      // scaled
+      "1 0 0\n0 1 0\n0 0 -1",     // a reflection: orthonormal, det -1
+      "1 0.1 0\n0 1 0\n0 0 1"};   // sheared
+  for (const std::string& rotation : cases) {
+    std::ofstream(tmp.file("frame-000000.pose.txt")) << pose_text(rotation);
+    auto s = make_source("rgbd_7scenes", "path: " + tmp.str() +
+                                             "\nlast: 0\nintrinsics: [585, 585, 320, 240]\n");
+    const std::string msg = data_error_of([&] { s->next(); });
+    EXPECT_NE(msg.find(tmp.file("frame-000000.pose.txt") + ":1-3: expected a rotation"),
+              std::string::npos)
+        << rotation << ": " << msg;
+  }
+  // Rounding in the last digits is what the real files carry: still accepted.
+  std::ofstream(tmp.file("frame-000000.pose.txt")) << pose_text("1 0.00001 0\n0 1 0\n0 0 1");
+  auto ok = make_source("rgbd_7scenes", "path: " + tmp.str() +
+                                            "\nlast: 0\nintrinsics: [585, 585, 320, 240]\n");
+  const auto sample = ok->next();
+  ASSERT_TRUE(sample.has_value());
+  EXPECT_EQ(sample->stream, "groundtruth");
+}
+
+TEST(Rgbd7Scenes, FirstAfterLastIsAConfigError) {
+  test::TempDir tmp;
+  try {
+    make_source("rgbd_7scenes", "path: " + tmp.str() + "\nfirst: 5\nlast: 2\n");
+    ADD_FAILURE() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.exit_code(), kExitUsage);
+    EXPECT_NE(std::string(e.what()).find("last: expected at least first (5), found 2"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
