@@ -25,13 +25,15 @@ bool take_flag_value(const std::vector<std::string>& args, size_t& i, const std:
     if (i + 1 >= args.size())
       throw ConfigError("wisp " + command + ": " + flag + ": expected a value after it");
     value = args[++i];
-    return true;
-  }
-  if (a.rfind(flag + "=", 0) == 0) {
+  } else if (a.rfind(flag + "=", 0) == 0) {
     value = a.substr(flag.size() + 1);
-    return true;
+  } else {
+    return false;
   }
-  return false;
+  // An empty folder would silently fall back to the default one.
+  if (value.empty() && (flag == "--output" || flag == "-o"))
+    throw ConfigError("wisp " + command + ": " + flag + ": expected a folder, found an empty value");
+  return true;
 }
 
 bool take_plugin_path(const std::vector<std::string>& args, size_t& i, const std::string& command) {

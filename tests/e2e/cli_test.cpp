@@ -151,5 +151,14 @@ TEST(CliE2E, EvalOfAMissingFileIsAnInputDataError) {
   EXPECT_NE(r.output.find("/nonexistent/ref.txt"), std::string::npos) << r.output;
 }
 
+TEST(CliE2E, AnEmptyOutputFolderIsAUsageError) {
+  for (const std::string flag : {"--output ''", "-o ''", "--output="}) {
+    const CliResult r = run_wisp("run config/sim_range.yaml --quiet " + flag);
+    EXPECT_EQ(r.exit_code, 2) << flag << ": " << r.output;
+    EXPECT_NE(r.output.find(": expected a folder, found an empty value"), std::string::npos)
+        << flag << ": " << r.output;
+  }
+}
+
 }  // namespace
 }  // namespace wisp::test
