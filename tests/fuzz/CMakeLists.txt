@@ -1,5 +1,5 @@
 # libFuzzer targets, one per decoder (RVL stream, RVL framings incl. ROS compressedDepth, PNG,
-# JPEG, codec_zstd's stream), instrumented with ASan + UBSan, and a seed-corpus generator that
+# JPEG, codec_zstd's stream) and for the config loader and text readers, instrumented with ASan + UBSan, and a seed-corpus generator that
 # crops real frames. Each target compiles only the plugin sources it exercises.
 #   cmake -S . -B build-fuzz -G Ninja -DWISP_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++
 #   ninja -C build-fuzz fuzz_run          # every target for FUZZ_SECONDS (default 60) each
@@ -33,6 +33,25 @@ foreach(_t rvl_stream rvl_framing png_decode jpeg_decode zstd_stream)
   target_compile_options(fuzz_${_t} PRIVATE ${_sanitize})
   target_link_options(fuzz_${_t} PRIVATE ${_sanitize})
   target_link_libraries(fuzz_${_t} PRIVATE ${_libs})
+  list(APPEND _targets fuzz_${_t})
+endforeach()
+
+# Core's readers of hostile text: the config loader (YAML, includes, --set) and the line
+# readers of data files, each with just the core sources it runs.
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+set(_core ${PROJECT_SOURCE_DIR}/core/src)
+add_executable(fuzz_config_loader fuzz_config_loader.cpp ${_core}/config.cpp ${_core}/limits.cpp
+               ${_core}/error.cpp)
+target_link_libraries(fuzz_config_loader PRIVATE yaml-cpp)
+add_executable(fuzz_text_readers fuzz_text_readers.cpp ${_core}/text_reader.cpp
+               ${_core}/trajectory_io.cpp ${_core}/limits.cpp ${_core}/error.cpp)
+target_link_libraries(fuzz_text_readers PRIVATE Eigen3::Eigen)
+foreach(_t config_loader text_readers)
+  target_include_directories(fuzz_${_t} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+  target_compile_definitions(fuzz_${_t} PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
+  target_compile_options(fuzz_${_t} PRIVATE ${_sanitize})
+  target_link_options(fuzz_${_t} PRIVATE ${_sanitize})
   list(APPEND _targets fuzz_${_t})
 endforeach()
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds the decoders' libFuzzer targets with clang + ASan/UBSan into build-fuzz/ and runs each
-# for FUZZ_SECONDS (default 30) from a seed corpus made of real frames. Any finding fails.
+# Builds the libFuzzer targets (decoders, config loader, text readers) with clang + ASan/UBSan
+# into build-fuzz/ and runs each for FUZZ_SECONDS (default 30) from a seed corpus (real frames
+# for the decoders). Any finding fails.
 #   tests/fuzz/ci.sh            (from the project root; .ci/run calls it after ./test.sh)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
