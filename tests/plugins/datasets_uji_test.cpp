@@ -76,6 +76,25 @@ TEST(DatasetsUji, MissingFileNamesThePath) {
   EXPECT_NE(msg.find("/nonexistent/trainingData.csv: cannot open"), std::string::npos) << msg;
 }
 
+TEST(DatasetsUji, ADirectoryOrDeviceWhereTheFileIsExpectedIsNamed) {
+  TempDir dir;
+  // Opening a directory succeeds on Linux and reads as nothing: it must not pass for 0 rows.
+  std::string msg = error_for(dir.str());
+  EXPECT_NE(msg.find(dir.str() + ": expected a regular file, found a directory"), std::string::npos)
+      << msg;
+  msg = error_for("/dev/zero");
+  EXPECT_NE(msg.find("/dev/zero: expected a regular file, found a character device"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(DatasetsUji, AnOverlongLineNamesFileAndLine) {
+  TempDir dir;
+  const std::string msg =
+      error_for(dir.write("long.csv", std::string(kHeader) + std::string(2 << 20, '9') + "\n"));
+  EXPECT_NE(msg.find("long.csv:2: line 2 is longer than 1 MiB"), std::string::npos) << msg;
+}
+
 TEST(DatasetsUji, EmptyFileAndMissingColumn) {
   TempDir dir;
   EXPECT_NE(error_for(dir.write("e.csv", "")).find("e.csv: empty file"), std::string::npos);
