@@ -25,13 +25,15 @@ bool take_flag_value(const std::vector<std::string>& args, size_t& i, const std:
     if (i + 1 >= args.size())
       throw ConfigError("wisp " + command + ": " + flag + ": expected a value after it");
     value = args[++i];
-    return true;
-  }
-  if (a.rfind(flag + "=", 0) == 0) {
+  } else if (a.rfind(flag + "=", 0) == 0) {
     value = a.substr(flag.size() + 1);
-    return true;
+  } else {
+    return false;
   }
-  return false;
+  // An empty folder would silently fall back to the default one.
+  if (value.empty() && (flag == "--output" || flag == "-o"))
+    throw ConfigError("wisp " + command + ": " + flag + ": expected a folder, found an empty value");
+  return true;
 }
 
 bool take_plugin_path(const std::vector<std::string>& args, size_t& i, const std::string& command) {
@@ -238,7 +240,8 @@ int config_command(const std::vector<std::string>& args, std::ostream& out, std:
       return kExitOk;
     }
     PluginLoader loader;
-    for (const auto& p : loader.discover())
+    std::vector<std::string> errors;
+    for (const auto& p : loader.discover(&errors))
       if (rest[0] == p.descriptor->name) {
         const Schema schema = p.descriptor->schema();
         out << (markdown ? markdown_table(schema)
@@ -247,6 +250,10 @@ int config_command(const std::vector<std::string>& args, std::ostream& out, std:
                                           p.descriptor->version + ")"));
         return kExitOk;
       }
+    // A library named for the plugin that failed to load says why better than "not found".
+    for (const auto& e : errors)
+      if (e.find("/" + plugin_file_name(rest[0]) + ":") != std::string::npos)
+        throw PluginError("wisp config explain " + rest[0] + ": " + e);
     throw PluginError("wisp config explain: no plugin named '" + rest[0] +
                       "' found (`wisp plugins` lists them; `run` explains the run file)");
   }
