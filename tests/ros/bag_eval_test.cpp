@@ -57,11 +57,19 @@ TEST_P(BagEval, AgreesExactlyWithTheTumExportOfTheSameTopics) {
   ASSERT_EQ(export_tum("groundtruth", dir.file("gt.tum")), 12765u);
   const std::string stored = est_topic[0] == '/' ? est_topic + 1 : est_topic;  // as recorded
   ASSERT_GT(export_tum(stored, dir.file("est.tum")), 5000u);
+  // The 0.02 s window these bounds were measured with; evo's default (0.01 s) must agree too.
   const auto bag = eval_json("--format bag --ref-topic groundtruth --est-topic " +
-                             std::string(est_topic) + " --align " + align + " " + kBag);
+                             std::string(est_topic) + " --align " + align + " --t_max_diff 0.02 " +
+                             kBag);
   const auto tum = eval_json("--format tum --ref " + dir.file("gt.tum") + " --est " +
-                             dir.file("est.tum") + " --align " + align);
+                             dir.file("est.tum") + " --align " + align + " --t_max_diff 0.02");
   EXPECT_EQ(bag["matched"], tum["matched"]);
+  const auto bag_default = eval_json("--format bag --ref-topic groundtruth --est-topic " +
+                                     std::string(est_topic) + " --align " + align + " " + kBag);
+  const auto tum_default = eval_json("--format tum --ref " + dir.file("gt.tum") + " --est " +
+                                     dir.file("est.tum") + " --align " + align);
+  EXPECT_EQ(bag_default["matched"], tum_default["matched"]);
+  EXPECT_EQ(bag_default["ate"]["rmse"], tum_default["ate"]["rmse"]);
   for (const char* k : {"rmse", "mean", "median", "std", "min", "max", "count"})
     EXPECT_EQ(bag["ate"][k], tum["ate"][k]) << k;
   const double rmse = bag["ate"]["rmse"].get<double>();
