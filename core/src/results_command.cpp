@@ -6,6 +6,8 @@
 
 #include <boost/filesystem.hpp>
 #include <fstream>
+
+#include "wisp/limits.hpp"
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -95,11 +97,12 @@ std::string eval_metric(const char* name, const json& doc) {
 std::vector<Row> rows_of(const std::string& given) {
   std::string path = given;
   if (boost::filesystem::is_directory(path)) path = (boost::filesystem::path(path) / "metrics.json").string();
-  std::ifstream file(path);
-  if (!file) throw DataError("cannot open results file '" + path + "'");
+  std::string text;
+  const std::string problem = read_input_file(path, &text);
+  if (!problem.empty()) throw DataError("results file '" + path + "': " + problem);
   json doc;
   try {
-    doc = json::parse(file);
+    doc = json::parse(text);
   } catch (const json::exception& e) {
     throw DataError(path + ": expected JSON, found a parse error: " + e.what());
   }

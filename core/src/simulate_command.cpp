@@ -70,6 +70,7 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out, st
       overrides.push_back(v);
     } else if (take_plugin_path(args, i, "simulate")) {
     } else if (take_value(args, i, "--output", v) || take_value(args, i, "-o", v)) {
+      if (v.empty()) throw ConfigError("wisp simulate: --output: expected a folder, found ''");
       output = v;
     } else if (take_value(args, i, "--source", v)) {
       source_index = v;

@@ -12,6 +12,7 @@
 #include "path_file.hpp"
 #include "walk_selection.hpp"
 #include "wisp/error.hpp"
+#include "wisp/limits.hpp"
 #include "wisp/source.hpp"
 #include "wisp/text_reader.hpp"
 
@@ -36,11 +37,10 @@ std::vector<std::string> list_walks(const std::string& folder) {
 
 // Reads "width" and "height" of floor_info.json ({"map_info": {"height": H, "width": W}}).
 bool read_floor_size(const std::string& path, double& width, double& height) {
-  std::ifstream in(path);
-  if (!in) return false;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  if (!std::filesystem::exists(path)) return false;
+  std::string text;
+  const std::string problem = read_input_file(path, &text);
+  if (!problem.empty()) throw DataError(path + ": " + problem);
   auto number = [&](const char* key, double& out) {
     std::smatch m;
     const std::regex re(std::string("\"") + key + "\"\\s*:\\s*([-+0-9.eE]+)");

@@ -3,9 +3,11 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "wisp/error.hpp"
+#include "wisp/text_reader.hpp"
 
 namespace wisp::wifi {
 namespace {
@@ -34,13 +36,11 @@ double number(const std::string& s, const std::string& file, size_t line, const 
                   ", found '" + s + "'");
 }
 
-std::ifstream open(const std::string& file, const char* header) {
-  std::ifstream in(file);
-  if (!in) throw DataError(file + ": cannot open the WiFi map file");
+// A map file after its header line; TextReader bounds each line and refuses non-files.
+std::unique_ptr<TextReader> open(const std::string& file, const char* header) {
+  auto in = std::make_unique<TextReader>(file);
   std::string first;
-  std::getline(in, first);
-  if (!first.empty() && first.back() == '\r') first.pop_back();
-  if (first != header)
+  if (!in->next(first) || first != header)
     throw DataError(file + ":1: expected the header '" + std::string(header) + "', found '" +
                     first + "'");
   return in;
@@ -74,10 +74,10 @@ StoredMap load_map(const std::string& dir) {
   StoredMap out;
   const std::string af = (fs::path(dir) / "aps.csv").string();
   {
-    std::ifstream in = open(af, kApsHeader);
+    const auto in = open(af, kApsHeader);
     std::string line;
-    for (size_t n = 2; std::getline(in, line); ++n) {
-      if (!line.empty() && line.back() == '\r') line.pop_back();
+    while (in->next(line)) {
+      const size_t n = in->line_number();
       if (line.empty()) continue;
       const auto f = split(line);
       if (f.size() != 10)
@@ -96,11 +96,11 @@ StoredMap load_map(const std::string& dir) {
     }
   }
   const std::string rf = (fs::path(dir) / "radiomap.csv").string();
-  std::ifstream in = open(rf, kRadioHeader);
+  const auto in = open(rf, kRadioHeader);
   std::string line;
   long last = -1;
-  for (size_t n = 2; std::getline(in, line); ++n) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (in->next(line)) {
+    const size_t n = in->line_number();
     if (line.empty()) continue;
     const auto f = split(line);
     if (f.size() != 6)

@@ -74,5 +74,25 @@ TEST(InputFaultsE2E, CodecErrorsInAFileNameTheFile) {
   EXPECT_TRUE(has(decode, "'" + stream + "': ")) << decode.output;
 }
 
+TEST(InputFaultsE2E, AWifiMapOrAResultsFileOnADeviceIsRefusedNamingIt) {
+  TempDir dir;
+  // A stored WiFi map whose aps.csv is /dev/zero: refused at once, never read.
+  std::filesystem::create_directories(dir.file("map"));
+  std::filesystem::create_symlink("/dev/zero", dir.file("map/aps.csv"));
+  const std::string cfg = dir.write(
+      "run.yaml", "sources: [{type: sim, robot: {laps: 1}}]\n"
+                  "sensors: [{type: odometry, inputs: [odom]}, {type: wifi_rssi, load_map: " +
+                      dir.file("map") + "}]\nestimator: {type: graph}\n");
+  const CliResult map = run_wisp("run " + cfg + " --quiet --output " + dir.file("out"));
+  EXPECT_EQ(map.exit_code, 3) << map.output;
+  EXPECT_NE(map.output.find(dir.file("map/aps.csv")), std::string::npos) << map.output;
+  EXPECT_NE(map.output.find("expected a regular file"), std::string::npos) << map.output;
+  const CliResult results = run_wisp("results /dev/zero");
+  EXPECT_EQ(results.exit_code, 3) << results.output;
+  EXPECT_NE(results.output.find("expected a regular file"), std::string::npos) << results.output;
+  const CliResult simulate = run_wisp("simulate config/sim_range.yaml --output ''");
+  EXPECT_EQ(simulate.exit_code, 2) << simulate.output;
+}
+
 }  // namespace
 }  // namespace wisp::test
