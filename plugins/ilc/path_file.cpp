@@ -117,7 +117,11 @@ class Parser {
     r.t_ms = f.integer(0, "t_ms");
     check_order(reader_, line.name, r.t_ms, last_imu_ms_[static_cast<int>(type)]);
     const Eigen::Vector3d v(f.number(2, "x"), f.number(3, "y"), f.number(4, "z"));
-    const double accuracy = f.number(5, "accuracy");
+    // Android's SENSOR_STATUS_* values: -1 (no contact) to 3 (high).
+    const int64_t accuracy = f.integer(5, "accuracy");
+    if (accuracy < -1 || accuracy > 3)
+      f.fail(5, "accuracy", "expected an Android sensor accuracy from -1 to 3, found " +
+                                std::to_string(accuracy));
     switch (type) {
       case ImuType::kAccelerometer: r.imu.accelerometer = v; break;
       case ImuType::kGyroscope: r.imu.gyroscope = v; break;

@@ -47,7 +47,17 @@ target_link_libraries(fuzz_config_loader PRIVATE yaml-cpp)
 add_executable(fuzz_text_readers fuzz_text_readers.cpp ${_core}/text_reader.cpp
                ${_core}/trajectory_io.cpp ${_core}/limits.cpp ${_core}/error.cpp)
 target_link_libraries(fuzz_text_readers PRIVATE Eigen3::Eigen)
-foreach(_t config_loader text_readers)
+add_executable(fuzz_dataset_readers fuzz_dataset_readers.cpp
+               ${_plugins}/ilc/path_file.cpp ${_plugins}/ujiindoorloc/uji_file.cpp
+               ${_plugins}/herolab/datalog.cpp ${_plugins}/wifi_csv/csv_log.cpp
+               ${_plugins}/rgbd_7scenes/pose_file.cpp
+               ${_core}/text_reader.cpp ${_core}/wifi_scan_checks.cpp ${_core}/limits.cpp
+               ${_core}/error.cpp)
+target_include_directories(fuzz_dataset_readers PRIVATE ${_plugins}/ilc ${_plugins}/ujiindoorloc
+                                                        ${_plugins}/herolab ${_plugins}/wifi_csv
+                                                        ${_plugins}/rgbd_7scenes)
+target_link_libraries(fuzz_dataset_readers PRIVATE Eigen3::Eigen)
+foreach(_t config_loader text_readers dataset_readers)
   target_include_directories(fuzz_${_t} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
   target_compile_definitions(fuzz_${_t} PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
   target_compile_options(fuzz_${_t} PRIVATE ${_sanitize})

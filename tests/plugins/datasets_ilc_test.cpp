@@ -360,6 +360,18 @@ TEST(DatasetsIlcImu, ARotationVectorLongerThanOneNamesTheLine) {
   EXPECT_NE(msg.find("unit quaternion"), std::string::npos) << msg;
 }
 
+// Found by fuzz_dataset_readers: an accuracy far outside int's range was cast to int (UB).
+TEST(DatasetsIlcImu, AnAccuracyThatIsNoAndroidSensorStatusNamesTheLine) {
+  TempDir dir;
+  for (const char* accuracy : {"8.5e15", "7", "2.5"}) {
+    const std::string folder = one_walk(
+        dir, std::string("1500\tTYPE_ROTATION_VECTOR\t0.1\t0.1\t0\t") + accuracy + "\n");
+    const std::string msg = error_for(folder);
+    EXPECT_NE(msg.find("w.txt:3"), std::string::npos) << accuracy << ": " << msg;
+    EXPECT_NE(msg.find("accuracy"), std::string::npos) << accuracy << ": " << msg;
+  }
+}
+
 TEST(DatasetsIlcImu, ImuTimeGoingBackwardsNamesTheLine) {
   TempDir dir;
   const std::string folder = one_walk(dir, imu_lines("1500") + imu_lines("1400"));
