@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (decoders, config loader, text readers) with clang + ASan/UBSan
+# Builds the libFuzzer targets (decoders, config loader, text and dataset readers) with clang + ASan/UBSan
 # into build-fuzz/ and runs each for FUZZ_SECONDS (default 30) from a seed corpus (real frames
 # for the decoders). Any finding fails.
 #   tests/fuzz/ci.sh            (from the project root; .ci/run calls it after ./test.sh)
