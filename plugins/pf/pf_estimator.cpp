@@ -337,10 +337,11 @@ class PfEstimator : public Estimator {
       double pose[7];
       planar_pose_numbers(xyt, pose, nullptr);
       const double* poses[] = {pose};
-      std::vector<double> r(n);
+      thread_local std::vector<double> r;  // weighed per particle: no allocation per call
+      r.resize(n);
       if (!m.model->evaluate(poses, r.data(), nullptr)) return 0.0;  // says nothing there
       double sq = 0;
-      for (double v : r) sq += v * v;
+      for (int k = 0; k < n; ++k) sq += r[k] * r[k];
       return std::isfinite(sq) ? -0.5 * robust(sq, loss_, o_.loss_scale) : 0.0;
     });
   }

@@ -40,20 +40,8 @@ nlohmann::json compare_json(const std::string& dir) {
   return nlohmann::json::parse(read_file(dir + "/compare.json"));
 }
 
-CliResult shell(const std::string& command) {
-  CliResult r;
-  FILE* pipe = ::popen((command + " </dev/null 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
-
 CliResult run_task_by_hand(const std::string& out, int task) {
-  return shell("SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " bash " +
+  return run_shell("SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " bash " +
                shell_quote(out + "/slurm/array.sh"));
 }
 
@@ -122,7 +110,7 @@ TEST(CompareBatchE2E, CollectOfAFolderThatIsNoCompareSaysWhatItNeeds) {
 class OneNodeCluster {
  public:
   OneNodeCluster() : script_(std::string(WISP_SOURCE_DIR) + "/tests/slurm/cluster.sh") {
-    const CliResult r = shell(shell_quote(script_) + " start " + shell_quote(state_.str()));
+    const CliResult r = run_shell(shell_quote(script_) + " start " + shell_quote(state_.str()));
     if (r.exit_code == 0) {
       conf_ = r.output.substr(0, r.output.find('\n'));
     } else {
@@ -130,13 +118,13 @@ class OneNodeCluster {
     }
   }
   ~OneNodeCluster() {
-    if (!conf_.empty()) shell(shell_quote(script_) + " stop " + shell_quote(state_.str()));
+    if (!conf_.empty()) run_shell(shell_quote(script_) + " stop " + shell_quote(state_.str()));
   }
   bool up() const { return !conf_.empty(); }
   const std::string& reason() const { return reason_; }
   // `command` with this cluster's SLURM_CONF.
   CliResult run(const std::string& command) const {
-    return shell("SLURM_CONF=" + shell_quote(conf_) + " " + command);
+    return run_shell("SLURM_CONF=" + shell_quote(conf_) + " " + command);
   }
   CliResult wisp(const std::string& args) const { return run(shell_quote(WISP_EXE) + " " + args); }
   // Waits until no job is queued or running; false after `seconds`.

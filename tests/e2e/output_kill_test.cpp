@@ -128,18 +128,10 @@ TEST(OutputFaultsE2E, AFileSizeLimitFailsTheRunWithAMessageAndKeepsThePreviousRu
                      out).exit_code, 0);
   const auto previous = deterministic_files(out);
   // 64 KiB a file: the trajectory fits, the plots do not.
-  const std::string cmd = "cd " + shell_quote(WISP_SOURCE_DIR) + " && ulimit -f 64 && " +
-                          shell_quote(WISP_EXE) +
-                          " run config/sim_range.yaml --quiet --set sources.0.robot.laps=1 "
-                          "--set run.seed=5 --output " + shell_quote(out) + " --force 2>&1";
-  CliResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  const CliResult r = run_shell("cd " + shell_quote(WISP_SOURCE_DIR) + " && ulimit -f 64 && " +
+                                shell_quote(WISP_EXE) +
+                                " run config/sim_range.yaml --quiet --set sources.0.robot.laps=1 "
+                                "--set run.seed=5 --output " + shell_quote(out) + " --force");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("cannot write output file"), std::string::npos) << r.output;
   EXPECT_EQ(differences(deterministic_files(out), previous), "");

@@ -20,17 +20,8 @@ size_t svg_files(const std::string& dir) {
 }
 
 CliResult check_in_browser(const std::string& html, size_t expected_plots) {
-  const std::string cmd = shell_quote(std::string(WISP_SOURCE_DIR) + "/tests/browser/check_report.sh") +
-                          " " + shell_quote(html) + " " + std::to_string(expected_plots) + " 2>&1";
-  CliResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
+  return run_shell(shell_quote(std::string(WISP_SOURCE_DIR) + "/tests/browser/check_report.sh") +
+                   " " + shell_quote(html) + " " + std::to_string(expected_plots));
 }
 
 // Replaces the first inline plot of `html` with one that has no size.

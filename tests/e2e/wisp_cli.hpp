@@ -23,10 +23,9 @@ inline std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-/// Runs `wisp <args>` in `cwd` (the source tree by default), with stdin closed.
-inline CliResult run_wisp(const std::string& args, const std::string& cwd = WISP_SOURCE_DIR) {
-  const std::string cmd = "cd " + shell_quote(cwd) + " && " + shell_quote(WISP_EXE) + " " + args +
-                          " </dev/null 2>&1";
+/// Runs `command` through the shell with stdin closed; stdout and stderr captured together.
+inline CliResult run_shell(const std::string& command) {
+  const std::string cmd = command + " </dev/null 2>&1";
   CliResult r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (!pipe) return r;
@@ -36,6 +35,11 @@ inline CliResult run_wisp(const std::string& args, const std::string& cwd = WISP
   const int status = ::pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+/// Runs `wisp <args>` in `cwd` (the source tree by default), with stdin closed.
+inline CliResult run_wisp(const std::string& args, const std::string& cwd = WISP_SOURCE_DIR) {
+  return run_shell("cd " + shell_quote(cwd) + " && " + shell_quote(WISP_EXE) + " " + args);
 }
 
 /// A fresh folder under the system temp dir, removed when the object dies.

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "wisp/config.hpp"
+#include "e2e/wisp_cli.hpp"
 #include "wisp/error.hpp"
 #include "wisp/limits.hpp"
 
@@ -20,24 +21,13 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
+// Each test in a fresh folder of its own (removed after it).
 class ConfigLimits : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("wisp_config_limits_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
   std::string write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path.string();
+    return dir_.write(name, text);
   }
-  fs::path dir_;
+  test::TempDir dir_;
 };
 
 template <typename F>
@@ -113,16 +103,16 @@ TEST_F(ConfigLimits, IncludeOfDevUrandomIsRefused) {
 }
 
 TEST_F(ConfigLimits, FifoAndDirectoryAreRefusedWithoutBlocking) {
-  const std::string fifo = (dir_ / "pipe.yaml").string();
+  const std::string fifo = dir_.file("pipe.yaml");
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   EXPECT_THAT(config_error([&] { load_config_file(fifo); }),
               HasSubstr("expected a regular file, found a FIFO"));
-  EXPECT_THAT(config_error([&] { load_config_file(dir_.string()); }),
+  EXPECT_THAT(config_error([&] { load_config_file(dir_.str()); }),
               HasSubstr("expected a regular file, found a directory"));
 }
 
 TEST_F(ConfigLimits, ConfigFileOverTheSizeLimitIsRefused) {
-  const std::string path = (dir_ / "big.yaml").string();
+  const std::string path = dir_.file("big.yaml");
   { std::ofstream(path) << "x: 1\n"; }
   fs::resize_file(path, kMaxInputFileBytes + 1);  // sparse: no disk or time spent
   const std::string message = config_error([&] { load_config_file(path); });
@@ -135,7 +125,7 @@ TEST_F(ConfigLimits, IncludeChainDeeperThanTheLimitIsRefused) {
     write("f" + std::to_string(i) + ".yaml", "include: f" + std::to_string(i + 1) + ".yaml\n");
   write("f" + std::to_string(kMaxIncludeDepth + 1) + ".yaml", "x: 1\n");
   const std::string message =
-      config_error([&] { load_config_file((dir_ / "f0.yaml").string()); });
+      config_error([&] { load_config_file(dir_.file("f0.yaml")); });
   EXPECT_THAT(message, HasSubstr("at most " + std::to_string(kMaxIncludeDepth) + " includes deep"));
   EXPECT_THAT(message, HasSubstr(":1:"));
 }
@@ -144,7 +134,7 @@ TEST_F(ConfigLimits, IncludeChainWithinTheLimitLoads) {
   for (size_t i = 0; i + 1 < kMaxIncludeDepth; ++i)
     write("f" + std::to_string(i) + ".yaml", "include: f" + std::to_string(i + 1) + ".yaml\n");
   write("f" + std::to_string(kMaxIncludeDepth - 1) + ".yaml", "x: 1\n");
-  const ConfigNode root = load_config_file((dir_ / "f0.yaml").string());
+  const ConfigNode root = load_config_file(dir_.file("f0.yaml"));
   ASSERT_NE(root.find("x"), nullptr);
 }
 

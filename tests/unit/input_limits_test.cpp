@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "e2e/wisp_cli.hpp"
 #include "wisp/error.hpp"
 #include "wisp/limits.hpp"
 #include "wisp/text_reader.hpp"
@@ -21,24 +22,13 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
+// Each test in a fresh folder of its own (removed after it).
 class InputLimits : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("wisp_input_limits_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
   std::string write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path, std::ios::binary) << text;
-    return path.string();
+    return dir_.write(name, text);
   }
-  fs::path dir_;
+  test::TempDir dir_;
 };
 
 template <typename F>
@@ -84,16 +74,16 @@ TEST_F(InputLimits, TextReaderRefusesDevZero) {
 }
 
 TEST_F(InputLimits, TextReaderRefusesAFifoAndADirectory) {
-  const std::string fifo = (dir_ / "pipe.csv").string();
+  const std::string fifo = dir_.file("pipe.csv");
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   EXPECT_THAT(data_error([&] { TextReader reader(fifo); }),
               HasSubstr(fifo + ": expected a regular file, found a FIFO"));
-  EXPECT_THAT(data_error([&] { TextReader reader(dir_.string()); }),
+  EXPECT_THAT(data_error([&] { TextReader reader(dir_.str()); }),
               HasSubstr("expected a regular file, found a directory"));
 }
 
 TEST_F(InputLimits, TextReaderStillNamesAMissingFile) {
-  const std::string path = (dir_ / "missing.csv").string();
+  const std::string path = dir_.file("missing.csv");
   EXPECT_THAT(data_error([&] { TextReader reader(path); }),
               HasSubstr(path + ": cannot open data file"));
 }

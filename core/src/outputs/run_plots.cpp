@@ -224,74 +224,68 @@ std::string trajectory_svg(const RunRecord& record, const RunEvaluation& e, Plot
   return plot.render();
 }
 
-std::string error_svg(const RunRecord& record, const RunEvaluation& e) {
+namespace {
+
+// One error series over time since the run's start, its rmse as a dashed line and the sources'
+// marked stretches shaded; "no data" when `times` is empty.
+std::string over_time_svg(const RunRecord& record, const std::string& title,
+                          const std::string& y_label, const std::string& series,
+                          const std::vector<double>& times, const std::vector<double>& values,
+                          double rmse, const std::string& unit) {
   svg::PlotOptions options;
-  options.title = "Absolute trajectory error, translation";
+  options.title = title;
   options.x_label = "time since start [s]";
-  options.y_label = "error [m]";
+  options.y_label = y_label;
   options.height = 360;
   options.y_from_zero = true;
   svg::Plot plot(options);
-  if (!e.has_ate) return plot.render();
+  if (times.empty()) return plot.render();
   const double t0 = start_time(record);
   std::vector<double> t;
-  for (double time : e.ate.times) t.push_back(time - t0);
+  for (double time : times) t.push_back(time - t0);
   mark_spans(record, t0, plot);
-  plot.add_line("translation error", t, e.ate.errors, {svg::palette_colour(0), 1.5, false});
-  plot.add_hline("rmse " + format_general(e.ate.stats.rmse, 3) + " m", e.ate.stats.rmse,
+  plot.add_line(series, t, values, {svg::palette_colour(0), 1.5, false});
+  plot.add_hline("rmse " + format_general(rmse, 3) + " " + unit, rmse,
                  {svg::palette_colour(1), 1.0, true});
   return plot.render();
+}
+
+}  // namespace
+
+std::string error_svg(const RunRecord& record, const RunEvaluation& e) {
+  static const std::vector<double> none;
+  return over_time_svg(record, "Absolute trajectory error, translation", "error [m]",
+                       "translation error", e.has_ate ? e.ate.times : none, e.ate.errors,
+                       e.ate.stats.rmse, "m");
 }
 
 std::string rotation_error_svg(const RunRecord& record, const RunEvaluation& e) {
-  svg::PlotOptions options;
-  options.title = "Absolute trajectory error, rotation";
-  options.x_label = "time since start [s]";
-  options.y_label = "rotation error [deg]";
-  options.height = 360;
-  options.y_from_zero = true;
-  svg::Plot plot(options);
-  if (!e.has_ate) return plot.render();
-  const double t0 = start_time(record);
-  std::vector<double> t, angle;
+  std::vector<double> times, angle;
   double sum_sq = 0;
-  for (size_t i = 0; i < e.ate.times.size(); ++i) {
-    const Eigen::Quaterniond& qr = e.ate.reference[i].pose.q;
-    const Eigen::Quaterniond& qe = e.ate.aligned_estimate[i].pose.q;
-    const double a = Eigen::AngleAxisd(qr.conjugate() * qe).angle() * 180.0 / M_PI;
-    t.push_back(e.ate.times[i] - t0);
-    angle.push_back(a);
-    sum_sq += a * a;
-  }
-  mark_spans(record, t0, plot);
-  plot.add_line("rotation error", t, angle, {svg::palette_colour(0), 1.5, false});
+  if (e.has_ate)
+    for (size_t i = 0; i < e.ate.times.size(); ++i) {
+      const Eigen::Quaterniond& qr = e.ate.reference[i].pose.q;
+      const Eigen::Quaterniond& qe = e.ate.aligned_estimate[i].pose.q;
+      const double a = Eigen::AngleAxisd(qr.conjugate() * qe).angle() * 180.0 / M_PI;
+      times.push_back(e.ate.times[i]);
+      angle.push_back(a);
+      sum_sq += a * a;
+    }
   const double rmse = std::sqrt(sum_sq / std::max<size_t>(1, angle.size()));
-  plot.add_hline("rmse " + format_general(rmse, 3) + " deg", rmse,
-                 {svg::palette_colour(1), 1.0, true});
-  return plot.render();
+  return over_time_svg(record, "Absolute trajectory error, rotation", "rotation error [deg]",
+                       "rotation error", times, angle, rmse, "deg");
 }
 
 std::string rpe_svg(const RunRecord& record, const RunEvaluation& e) {
-  svg::PlotOptions options;
   const char* unit = record.rpe_options.unit == DeltaUnit::kFrames   ? " frame(s)"
                      : record.rpe_options.unit == DeltaUnit::kMetres ? " m"
                                                                      : " s";
-  options.title = "Relative pose error, translation (delta " +
-                  format_general(record.rpe_options.delta, 6) + unit + ")";
-  options.x_label = "time since start [s]";
-  options.y_label = "error [m]";
-  options.height = 360;
-  options.y_from_zero = true;
-  svg::Plot plot(options);
-  if (!e.has_rpe || e.rpe.errors.empty()) return plot.render();
-  const double t0 = start_time(record);
-  std::vector<double> t;
-  for (double time : e.rpe.times) t.push_back(time - t0);
-  mark_spans(record, t0, plot);
-  plot.add_line("translation error", t, e.rpe.errors, {svg::palette_colour(0), 1.5, false});
-  plot.add_hline("rmse " + format_general(e.rpe.stats.rmse, 3) + " m", e.rpe.stats.rmse,
-                 {svg::palette_colour(1), 1.0, true});
-  return plot.render();
+  static const std::vector<double> none;
+  return over_time_svg(record,
+                       "Relative pose error, translation (delta " +
+                           format_general(record.rpe_options.delta, 6) + unit + ")",
+                       "error [m]", "translation error", e.has_rpe ? e.rpe.times : none,
+                       e.rpe.errors, e.rpe.stats.rmse, "m");
 }
 
 std::string eigen_svg(const RunRecord& record) {
