@@ -1,6 +1,8 @@
 # WiFi SLAM on real smartphone walks (ILC 2.0, site 2, floor F4): the APs are mapped from the
 # ground-truth poses of the mapping walks (Algorithm 1), then each scan of the held-out walks
-# is located from the AP map alone (Algorithm 2). The graph estimator turns each fix into a
+# is located on the radio map alone: each AP's path-loss fit plus a Gaussian process over its
+# readings' residuals (model.kind gp, plugins/wifi_rssi/README.md), a scan scored as one
+# joint likelihood over the mapped area, its covariance calibrated on the survey. The graph estimator turns each fix into a
 # pose (no odometry), so ate_rmse_m is the tracking error, in the floor's frame (no
 # alignment). The NN / WKNN fingerprint baselines on the same split are in
 # sensors.wifi_rssi.baselines.* of metrics.json.
@@ -19,6 +21,8 @@ sources:
     path: ../../shared/data/wifi/ilc-site2-F4/path_data_files
     # Fixed split: every 5th walk (in file-name order) is held out, the other 21 map.
     test_walks: [0, 5, 10, 15, 20, 25]
+    # Readings the phone last saw more than max_age_s (5 s, the default) before the scan are
+    # dropped at the source.
 
 sensors:
   - type: wifi_rssi
@@ -27,8 +31,10 @@ sensors:
     # held-out scans with fewer than three mapped APs (bench/wifi_tables, threshold table).
     rssi_threshold_dbm: -80
     min_observations: 3
-    model: {min_distance_m: 3}             # phone held ~1.5 m below ceiling APs
+    # phone held ~1.5 m below ceiling APs: model.min_distance_m 3
     mapping: {position_prior_sigma_m: 10}  # an AP heard along one corridor stays near it
+    model: {kind: gp, min_distance_m: 3}
+    tracking: {calibrate: true}
 
 estimator:
   type: graph

@@ -77,6 +77,12 @@ if(TARGET wisp_vision_orb_loop)
   endif()
 endif()
 
+# wifi_rssi's radio map (GP over path-loss residuals, grid locator), linked in.
+if(TARGET wisp_wifi_radio)
+  wisp_add_test_suite(wisp_wifi_radio_tests SOURCES wifi_radio/gp_radio_map_test.cpp
+                      LIBRARIES wisp_wifi_radio)
+endif()
+
 file(GLOB _e2e CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp)
 if(_e2e)
   wisp_add_test_suite(wisp_e2e_tests SOURCES ${_e2e})

@@ -17,6 +17,12 @@ void ApMapper::add(const std::string& ap, const Eigen::Vector2d& pose, double rs
   ++readings_;
 }
 
+const std::vector<ApMapper::Reading>& ApMapper::readings_of(const std::string& ap) const {
+  static const std::vector<Reading> kNone;
+  const auto it = tracks_.find(ap);
+  return it == tracks_.end() ? kNone : it->second.readings;
+}
+
 void ApMapper::mark_unsolved() {
   for (auto& [id, track] : tracks_)
     if (!aps_.count(id)) track.dirty = true;

@@ -63,10 +63,14 @@ class ApMapper {
   size_t heard() const { return tracks_.size(); }
   size_t readings() const { return readings_; }
 
- private:
+  /// One reading, where it was taken.
   struct Reading {
     double x, y, rssi_dbm;
   };
+  /// The readings of `ap` (empty for an AP never heard), e.g. for a GP over their residuals.
+  const std::vector<Reading>& readings_of(const std::string& ap) const;
+
+ private:
   struct Track {
     std::vector<Reading> readings;
     bool dirty = false;

@@ -8,7 +8,11 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include <optional>
+#include <utility>
+
 #include "ap_mapper.hpp"
+#include "gp_options.hpp"
 #include "radio_map.hpp"
 #include "scan_filter.hpp"
 #include "tracker.hpp"
@@ -20,6 +24,9 @@ struct CalibrationScan {
   Eigen::Vector2d pose = Eigen::Vector2d::Zero();
   std::vector<UsableReading> strong;       ///< readings at or above β (mapping, tracking)
   std::vector<UsableReading> fingerprint;  ///< readings at or above the fingerprint threshold
+  /// The readings mapped from this scan and where each was taken (mapping.at_last_seen);
+  /// empty: `strong` at `pose`.
+  std::vector<std::pair<UsableReading, Eigen::Vector2d>> mapped;
 };
 
 struct FixInflation {
@@ -37,5 +44,30 @@ FixInflation calibrate_fix_covariances(const std::vector<CalibrationScan>& scans
                                        const FixCalibrationOptions& options,
                                        const ApMapperOptions& mapper, const TrackerOptions& tracker,
                                        const RadioMapOptions& radio);
+
+/// The GP fix's temperature, by the same cross-validation: each fold's scans are located on
+/// the GP map of the other fold's readings, and τ is the smallest candidate at which 95 % of
+/// the errors lie inside their 95 % ellipses (squared Mahalanobis distance under the
+/// posterior covariance at most χ²(2)'s 95 % quantile). If even the largest is too
+/// confident, the covariance is also inflated (`inflation`) by what remains.
+///
+/// With more than one candidate threshold (gp.calibration_thresholds_dbm), the same folds
+/// first choose β: the candidate whose held-out fixes have the smallest RMSE. Weak readings
+/// help where the map has heard them often (a dense survey) and hurt where it has not.
+struct GpCalibration {
+  double temperature = 1.0, inflation = 1.0;
+  double threshold_dbm = -1e9;  ///< β chosen (the lowest reading mapped and tracked)
+  size_t fixes = 0;
+  std::vector<std::pair<double, double>> threshold_rmse_m;  ///< each candidate's held-out RMSE
+};
+
+GpCalibration calibrate_gp(const std::vector<CalibrationScan>& scans,
+                           const FixCalibrationOptions& options, const ApMapperOptions& mapper,
+                           const GpOptions& gp, int min_aps, std::vector<double> thresholds_dbm,
+                           const std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& floor_box);
+
+/// An AP mapper fed with the mapped readings (at or above `threshold_dbm`) of `scans`.
+ApMapper map_scans(const std::vector<CalibrationScan>& scans, const ApMapperOptions& options,
+                   double threshold_dbm, const std::vector<int>* walk = nullptr, int skip_fold = -1);
 
 }  // namespace wisp::wifi

@@ -19,7 +19,7 @@ std::vector<UsableReading> ScanFilter::filter(const WifiScan& scan, ScanIssues& 
   auto note = [&](const std::string& what) {
     if (first_problem && first_problem->empty()) *first_problem = what;
   };
-  std::map<std::string, double> best;  // ordered: deterministic output
+  std::map<std::string, UsableReading> best;  // ordered: deterministic output
   for (const auto& r : scan.readings) {
     if (!std::isfinite(r.rssi_dbm) || r.rssi_dbm > options_.max_valid_dbm ||
         r.rssi_dbm < options_.min_valid_dbm) {
@@ -41,19 +41,19 @@ std::vector<UsableReading> ScanFilter::filter(const WifiScan& scan, ScanIssues& 
       continue;
     }
     const std::string k = key(r);
-    auto [it, inserted] = best.emplace(k, r.rssi_dbm);
+    auto [it, inserted] = best.emplace(k, UsableReading{k, r.rssi_dbm, r.age_s});
     if (!inserted) {
       ++issues.duplicates;
       std::ostringstream m;
-      m << "AP " << k << " appears more than once in one scan (" << it->second << " and "
-        << r.rssi_dbm << " dBm): keeping the strongest";
+      m << "AP " << k << " appears more than once in one scan (" << it->second.rssi_dbm
+        << " and " << r.rssi_dbm << " dBm): keeping the strongest";
       note(m.str());
-      it->second = std::max(it->second, r.rssi_dbm);
+      if (r.rssi_dbm > it->second.rssi_dbm) it->second = UsableReading{k, r.rssi_dbm, r.age_s};
     }
   }
   std::vector<UsableReading> out;
   out.reserve(best.size());
-  for (const auto& [k, v] : best) out.push_back({k, v});
+  for (const auto& [k, v] : best) out.push_back(v);
   std::stable_sort(out.begin(), out.end(), [](const UsableReading& a, const UsableReading& b) {
     return a.rssi_dbm > b.rssi_dbm;
   });

@@ -15,6 +15,7 @@ namespace wisp::wifi {
 struct UsableReading {
   std::string ap;     ///< AP identity (BSSID, or BSSID@band when keyed by band)
   double rssi_dbm = 0;
+  double age_s = 0;   ///< how long before the scan the AP was last seen (cached readings)
 };
 
 struct ScanFilterOptions {

@@ -3,14 +3,21 @@
 // radio map with NN / WKNN baselines, and persists both maps between runs.
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <iostream>
+#include <memory>
 #include <random>
+
+#include <Eigen/Eigenvalues>
 
 #include "ap_mapper.hpp"
 #include "fix_calibration.hpp"
+#include "gp_locator.hpp"
+#include "gp_options.hpp"
+#include "gp_radio_map.hpp"
 #include "error_stats.hpp"
 #include "map_io.hpp"
 #include "radio_map.hpp"
@@ -81,6 +88,14 @@ class WifiRssiSensor : public Sensor {
     s.add("strict", ValueType::kBool, "false", "",
           "Data anomalies (duplicate BSSID, RSSI outside [-120, 0] dBm, time going backwards) "
           "are errors (exit 3) instead of counted warnings.");
+    s.add("model.kind", ValueType::kEnum, "log_distance", "",
+          "Radio map tracking locates scans on: `log_distance` (each AP's path-loss fit, LM "
+          "from a few starts, information J^T J) or `gp` (the fit plus a Gaussian process over "
+          "its readings' residuals, gp.*; a scan scored as one joint likelihood on a grid "
+          "over the mapped area, the fix its posterior mean and covariance). gp needs "
+          "pose_source groundtruth (or load_map).")
+        .one_of({"log_distance", "gp"});
+    wifi::gp_binding().add_to(s);
     s.add("model.sigma_db", ValueType::kDouble, "6", "dB", "Shadowing sigma of one reading.")
         .range(0.01, 100);
     s.add("model.d0_m", ValueType::kDouble, "1", "m", "Reference distance of P(d0).")
@@ -118,6 +133,15 @@ class WifiRssiSensor : public Sensor {
           "A mapped AP is re-solved when its readings grew by this fraction since its last "
           "solve (0: on every new reading); all are brought up to date at the end.")
         .range(0, 1e6);
+    s.add("mapping.at_last_seen", ValueType::kBool, "false", "",
+          "A reading is mapped at the survey pose of the time its AP was last seen (the scan "
+          "time less the reading's age, interpolated between the walk's survey poses), not "
+          "at the scan's: a phone reports cached readings taken metres back. A cached copy "
+          "of a reading already mapped (same AP, same last-seen time) is not mapped again.");
+    s.add("tracking.max_age_s", ValueType::kDouble, "1e9", "s",
+          "Readings older than this at the scan are left out of its tracking (the walker "
+          "has moved on since); mapping and fingerprints keep them.")
+        .range(0, 1e12);
     s.add("mapping.update_every", ValueType::kInt, "1", "scans",
           "Re-solve the APs with new readings every this many mapping scans (and at the end).")
         .range(1, 1e9);
@@ -165,6 +189,10 @@ class WifiRssiSensor : public Sensor {
     s.add("fingerprint.rssi_threshold_dbm", ValueType::kDouble, "-120", "dBm",
           "Readings below are left out of fingerprints.")
         .range(-1000, 0);
+    s.add("fingerprint.max_age_s", ValueType::kDouble, "1e9", "s",
+          "Readings older than this at the scan are left out of fingerprints and their "
+          "queries (NN / WKNN compare scans as the phone reported them at one time).")
+        .range(0, 1e12);
     s.add("fingerprint.strongest", ValueType::kInt, "10", "",
           "APs of each scan compared: the strongest ones.")
         .range(1, 1e6);
@@ -206,6 +234,19 @@ class WifiRssiSensor : public Sensor {
         radio_(radio_options(c)),
         rng_(c.seed()) {
     calibrate_ = c.get_bool("tracking.calibrate");
+    at_last_seen_ = c.get_bool("mapping.at_last_seen");
+    track_max_age_ = c.get_double("tracking.max_age_s");
+    gp_ = c.get_string("model.kind") == "gp";
+    gp_opts_ = wifi::gp_binding().read(c);
+    for (const char* key : {"gp.length_m", "gp.signal_sigma_db", "gp.noise_sigma_db"})
+      if (c.get_doubles(key).empty()) c.fail(key, "expected at least one candidate value");
+    gp_opts_.locator.min_aps = static_cast<int>(c.get_int("tracking.min_aps"));
+    temperature_ = gp_opts_.locator.temperature;
+    if (gp_ && c.get_string("pose_source") == "estimator")
+      c.fail("model.kind", "gp needs a fixed map: pose_source groundtruth (the survey) or "
+                           "load_map, not pose_source estimator");
+    if (model.floor_plan && !model.floor_plan->empty())
+      floor_box_ = std::make_pair(model.floor_plan->lo(), model.floor_plan->hi());
     mapper_opts_ = mapper_options(c, model);
     tracker_opts_ = tracker_options(c, model);
     radio_opts_ = radio_options(c);
@@ -231,6 +272,7 @@ class WifiRssiSensor : public Sensor {
     sigma_db_ = c.get_double("model.sigma_db");
     fingerprints_ = c.get_bool("fingerprint.enabled");
     fp_threshold_ = c.get_double("fingerprint.rssi_threshold_dbm");
+    fp_max_age_ = c.get_double("fingerprint.max_age_s");
     score_dt_ = c.get_double("score_max_dt_s");
     report_aps_ = static_cast<size_t>(c.get_int("report_aps"));
     if (c.has("truth_ap")) {
@@ -255,6 +297,7 @@ class WifiRssiSensor : public Sensor {
     }
     mapper_.mark_unsolved();
     mapper_.update();
+    gp_stale_ = true;
     loaded_aps_ = stored.aps.size();
     loaded_fingerprints_ = stored.fingerprints.size();
   }
@@ -297,6 +340,7 @@ class WifiRssiSensor : public Sensor {
       // Leaving a mapping walk: the tracked walk gets the fully solved map.
       if (map_stale_) {
         mapper_.update(/*force=*/true);
+        gp_stale_ = true;
         if (calibrate_) calibrate();
       }
       map_stale_ = false;
@@ -353,6 +397,28 @@ class WifiRssiSensor : public Sensor {
       m["tracking.covariance_inflation.wknn"] = inflation_.wknn;
       m["tracking.calibration_fixes.model"] = static_cast<double>(inflation_.model_fixes);
       m["tracking.calibration_fixes.wknn"] = static_cast<double>(inflation_.wknn_fixes);
+    }
+    if (gp_) {
+      m["tracking.multimodal_scans"] = static_cast<double>(multimodal_);
+      m["tracking.temperature"] = temperature_;
+      if (calibrate_) {
+        m["gp.threshold_dbm"] = gp_calibration_.threshold_dbm;
+        for (const auto& [b, e] : gp_calibration_.threshold_rmse_m)
+          m["gp.calibration_rmse_m." + std::to_string(static_cast<int>(std::lround(b)))] = e;
+        m["tracking.covariance_inflation.gp"] = gp_calibration_.inflation;
+        m["tracking.calibration_fixes.gp"] = static_cast<double>(gp_calibration_.fixes);
+      }
+      if (gp_map_) {
+        const auto& h = gp_map_->hyperparameters();
+        m["gp.length_m"] = h.length_m;
+        m["gp.signal_sigma_db"] = h.signal_sigma_db;
+        m["gp.noise_sigma_db"] = h.noise_sigma_db;
+        m["gp.estimation_aps"] = static_cast<double>(h.aps);
+        m["gp.estimation_cells"] = static_cast<double>(h.cells);
+        m["gp.aps"] = static_cast<double>(gp_map_->aps());
+        m["gp.aps_with_gp"] = static_cast<double>(gp_map_->aps_with_gp());
+        m["timing.gp_build_s"] = gp_build_s_;
+      }
     }
     m["no_fix.too_few_aps"] = static_cast<double>(too_few_);
     m["no_fix.degenerate"] = static_cast<double>(degenerate_);
@@ -446,6 +512,24 @@ class WifiRssiSensor : public Sensor {
     return o;
   }
 
+  // The survey pose at `t`, interpolated between the walk's survey poses; none before the
+  // walk's first (the AP was heard on another walk, or before the survey began).
+  std::optional<Eigen::Vector2d> survey_pose_at(double t) const {
+    if (survey_history_.empty() || t > survey_history_.back().t + survey_max_dt_) return std::nullopt;
+    auto it = std::lower_bound(survey_history_.begin(), survey_history_.end(), t,
+                               [](const Stamped& a, double u) { return a.t < u; });
+    if (it == survey_history_.end()) return survey_history_.back().p;
+    if (it == survey_history_.begin()) {
+      if (it->t - t > survey_max_dt_) return std::nullopt;
+      return it->p;
+    }
+    const Stamped& a = *std::prev(it);
+    const Stamped& b = *it;
+    if (b.t - a.t > reset_gap_) return std::nullopt;  // between two walks
+    const double f = (t - a.t) / (b.t - a.t);
+    return Eigen::Vector2d(a.p + f * (b.p - a.p));
+  }
+
   // A survey pose, with the configured drift and noise added.
   void survey(double t, const Eigen::Vector2d& truth) {
     std::normal_distribution<double> n01(0.0, 1.0);
@@ -459,19 +543,39 @@ class WifiRssiSensor : public Sensor {
     Eigen::Vector2d p = truth + drift_offset_;
     if (white_ > 0) p += white_ * Eigen::Vector2d(n01(rng_), n01(rng_));
     survey_ = Stamped{t, p};
+    if (at_last_seen_) {
+      survey_history_.push_back(*survey_);
+      // Readings are never cached for minutes; two minutes of poses is plenty.
+      while (survey_history_.size() > 2 && t - survey_history_.front().t > 120.0)
+        survey_history_.pop_front();
+    }
   }
 
   void map(double t, const Eigen::Vector2d& pose, const std::vector<wifi::UsableReading>& usable,
            const std::vector<wifi::UsableReading>& strong) {
     ++mapping_scans_;
     map_stale_ = true;
-    for (const auto& r : strong) mapper_.add(r.ap, pose, r.rssi_dbm);
+    std::vector<std::pair<wifi::UsableReading, Eigen::Vector2d>> mapped;
+    for (const auto& r : strong) {
+      std::optional<Eigen::Vector2d> at = pose;
+      if (at_last_seen_ && r.age_s > 0) {
+        const double seen = t - r.age_s;
+        auto [it, fresh] = last_mapped_.try_emplace(r.ap, seen);
+        if (!fresh && std::abs(it->second - seen) < 1e-4) continue;  // a cached copy
+        it->second = seen;
+        at = survey_pose_at(seen);
+      }
+      if (!at) continue;
+      mapper_.add(r.ap, *at, r.rssi_dbm);
+      if (calibrate_) mapped.emplace_back(r, *at);
+    }
     if (fingerprints_) {
-      wifi::Fingerprint fp{t, pose, wifi::above(usable, fp_threshold_)};
+      wifi::Fingerprint fp{t, pose, fingerprint_of(usable)};
       if (!fp.readings.empty()) radio_.add(std::move(fp));
     }
     if (calibrate_)
-      calibration_scans_.push_back({t, pose, strong, wifi::above(usable, fp_threshold_)});
+      calibration_scans_.push_back(
+          {t, pose, recent_of(strong), fingerprint_of(usable), std::move(mapped)});
     if (mapping_scans_ % update_every_ == 0) mapper_.update();
   }
 
@@ -482,6 +586,71 @@ class WifiRssiSensor : public Sensor {
     o.min_eigenvalue = min_eig_;
     inflation_ = wifi::calibrate_fix_covariances(calibration_scans_, o, mapper_opts_,
                                                  tracker_opts_, radio_opts_);
+    if (gp_) {
+      std::vector<double> betas = gp_opts_.thresholds_dbm;
+      if (betas.empty()) betas.push_back(beta_);
+      for (double b : betas)
+        if (b < beta_)
+          throw ConfigError("wifi_rssi: gp.calibration_thresholds_dbm holds " + std::to_string(b) +
+                            " dBm, below rssi_threshold_dbm (" + std::to_string(beta_) +
+                            " dBm): readings that weak are not kept");
+      gp_calibration_ = wifi::calibrate_gp(calibration_scans_, o, mapper_opts_, gp_opts_,
+                                           gp_opts_.locator.min_aps, betas, floor_box_);
+      temperature_ = gp_calibration_.temperature;
+      gp_beta_ = gp_calibration_.threshold_dbm;
+      gp_mapper_.reset();
+      if (gp_beta_ > beta_)
+        gp_mapper_ = std::make_unique<wifi::ApMapper>(
+            wifi::map_scans(calibration_scans_, mapper_opts_, gp_beta_));
+      gp_stale_ = true;
+    }
+  }
+
+  // A scan's readings as a fingerprint: strong enough and fresh enough.
+  std::vector<wifi::UsableReading> fingerprint_of(const std::vector<wifi::UsableReading>& usable) const {
+    std::vector<wifi::UsableReading> out;
+    for (const auto& r : wifi::above(usable, fp_threshold_))
+      if (r.age_s <= fp_max_age_) out.push_back(r);
+    return out;
+  }
+
+  // The readings tracking uses: those not older than tracking.max_age_s.
+  std::vector<wifi::UsableReading> recent_of(const std::vector<wifi::UsableReading>& strong) const {
+    std::vector<wifi::UsableReading> recent;
+    for (const auto& r : strong)
+      if (r.age_s <= track_max_age_) recent.push_back(r);
+    return recent;
+  }
+
+  // The GP map and its grid, rebuilt from the mapper's fits and readings when they changed.
+  void refresh_gp() {
+    if (!gp_stale_ && gp_locator_) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    gp_locator_.reset();
+    const wifi::ApMapper& mapper = gp_mapper_ ? *gp_mapper_ : mapper_;
+    gp_map_ = std::make_unique<wifi::GpRadioMap>(mapper, mapper_opts_.model, gp_opts_.map);
+    gp_locator_ = std::make_unique<wifi::GpLocator>(*gp_map_, mapper, gp_opts_.locator, floor_box_);
+    gp_build_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    gp_stale_ = false;
+  }
+
+  // A GP fix in the Tracker's terms: the posterior covariance (inflated as calibrated) is
+  // the fix's covariance, its inverse the information.
+  wifi::TrackResult locate_gp(const std::vector<wifi::UsableReading>& strong) {
+    refresh_gp();
+    const wifi::GpFix f = gp_locator_->locate(wifi::above(strong, gp_beta_), temperature_);
+    wifi::TrackResult r;
+    r.aps_used = f.aps_used;
+    if (!f.ok) return r;
+    const Eigen::Matrix2d cov = gp_calibration_.inflation * f.covariance;
+    if (!(cov.determinant() > 0)) return r;
+    multimodal_ += f.multimodal ? 1 : 0;
+    r.ok = true;
+    r.position = f.position;
+    r.covariance = cov;
+    r.information = cov.inverse();
+    r.min_eigenvalue = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(r.information).eigenvalues()(0);
+    return r;
   }
 
   void track(double t, const std::vector<wifi::UsableReading>& usable,
@@ -499,7 +668,7 @@ class WifiRssiSensor : public Sensor {
       }
     } commit{estimates_file_, estimate_rows_, row};
     if (fingerprints_ && !radio_.entries().empty()) {
-      const auto query = wifi::above(usable, fp_threshold_);
+      const auto query = fingerprint_of(usable);
       const auto nb = radio_.neighbours(query);
       if (!nb.empty()) {
         nn_.push_back({t, radio_.entries()[nb.front().first].position});
@@ -526,8 +695,10 @@ class WifiRssiSensor : public Sensor {
     const bool rssi_now = emit_rssi_ && rssi_every_scan_;
     if (rssi_now) emit_readings(t, strong, out);
     const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<wifi::UsableReading> recent = recent_of(strong);
     const wifi::TrackResult r =
-        tracker_.locate(strong, mapper_.aps(), t, wknn_start_ ? wknn : std::nullopt);
+        gp_ ? locate_gp(recent)
+            : tracker_.locate(recent, mapper_.aps(), t, wknn_start_ ? wknn : std::nullopt);
     track_ms_.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     out.health.push_back(HealthReport{t, r.ok ? r.min_eigenvalue : 0.0});
@@ -541,7 +712,8 @@ class WifiRssiSensor : public Sensor {
     }
     ++fixes_;
     row.fix = r.position;
-    const Eigen::Matrix2d information = info_scale_ / inflation_.model * r.information;
+    const Eigen::Matrix2d information =
+        info_scale_ / (gp_ ? 1.0 : inflation_.model) * r.information;
     if (information.determinant() > 0) row.fix_cov = information.inverse();
     tracked_.push_back({t, r.position});
     if (wknn) hybrid_.push_back({t, 0.5 * (r.position + *wknn)});
@@ -694,6 +866,19 @@ class WifiRssiSensor : public Sensor {
   wifi::RadioMapOptions radio_opts_;
   std::vector<wifi::CalibrationScan> calibration_scans_;
   wifi::FixInflation inflation_;
+  bool gp_ = false, gp_stale_ = true, at_last_seen_ = false;
+  double track_max_age_ = 1e9;
+  std::deque<Stamped> survey_history_;
+  std::map<std::string, double> last_mapped_;  ///< AP -> last-seen time of its last mapped reading
+  wifi::GpOptions gp_opts_;
+  wifi::GpCalibration gp_calibration_;
+  double temperature_ = 1, gp_build_s_ = 0;
+  size_t multimodal_ = 0;
+  std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> floor_box_;
+  std::unique_ptr<wifi::ApMapper> gp_mapper_;  ///< at the calibrated β, when above rssi_threshold_dbm
+  double gp_beta_ = -1e9;
+  std::unique_ptr<wifi::GpRadioMap> gp_map_;
+  std::unique_ptr<wifi::GpLocator> gp_locator_;
   double wknn_floor_m_ = 1;
   bool fingerprints_ = true, map_stale_ = false;
   std::string survey_stream_, truth_stream_, save_dir_, estimates_file_;
@@ -705,6 +890,7 @@ class WifiRssiSensor : public Sensor {
   };
   std::vector<EstimateRow> estimate_rows_;
   double survey_max_dt_ = 0, drift_ = 0, white_ = 0, reset_gap_ = 0, beta_ = -60;
+  double fp_max_age_ = 1e9;
   double min_eig_ = 0, info_scale_ = 1, sigma_db_ = 6, fp_threshold_ = -120, score_dt_ = 0;
   int64_t update_every_ = 1;
   size_t report_aps_ = 10;

@@ -83,6 +83,25 @@ class OptionBinding {
     return *this;
   }
 
+  /// A list-of-numbers member with its unit and the inclusive range of each number.
+  OptionBinding& numbers(std::string key, std::string unit, double lo, double hi, std::string doc,
+                         std::vector<double>& (*field)(Options&)) {
+    Options d;
+    std::string def = "[";
+    for (double v : field(d)) def += (def.size() > 1 ? ", " : "") + format(v);
+    def += "]";
+    entries_.push_back({[=](Schema& s) { s.add(key, ValueType::kDoubleList, def, unit, doc); },
+                        [=](const Config& c, Options& o) {
+                          std::vector<double> v = c.get_doubles(key);
+                          for (double x : v)
+                            if (!(x >= lo && x <= hi))
+                              c.fail(key, "expected numbers in [" + format(lo) + ", " +
+                                              format(hi) + "], found " + format(x));
+                          field(o) = std::move(v);
+                        }});
+    return *this;
+  }
+
   /// Every bound key, in the order bound, with the struct's defaults.
   Schema schema() const {
     Schema s;
