@@ -36,6 +36,21 @@ GpLocator::GpLocator(const GpRadioMap& map, const ApMapper& mapper, GpLocatorOpt
   cells_x_ = std::max(1, static_cast<int>(std::ceil((hi_.x() - lo_.x()) / g)));
   cells_y_ = std::max(1, static_cast<int>(std::ceil((hi_.y() - lo_.y()) / g)));
 
+  if (options_.walked_radius_m > 0) {
+    walked_.assign(static_cast<size_t>(cells_x_) * cells_y_, 0);
+    const int reach = static_cast<int>(std::ceil(options_.walked_radius_m / g));
+    const double r2 = options_.walked_radius_m * options_.walked_radius_m;
+    for (const auto& [id, ap] : mapper.aps())
+      for (const auto& rd : mapper.readings_of(id)) {
+        const int ci = static_cast<int>(std::floor((rd.x - lo_.x()) / g));
+        const int cj = static_cast<int>(std::floor((rd.y - lo_.y()) / g));
+        for (int i = std::max(0, ci - reach); i <= std::min(cells_x_ - 1, ci + reach); ++i)
+          for (int j = std::max(0, cj - reach); j <= std::min(cells_y_ - 1, cj + reach); ++j)
+            if ((centre(i, j) - Eigen::Vector2d(rd.x, rd.y)).squaredNorm() <= r2)
+              walked_[static_cast<size_t>(i) * cells_y_ + j] = 1;
+      }
+  }
+
   for (const auto& [id, ap] : mapper.aps()) {
     if (!map_.has_gp(id)) continue;
     Eigen::Vector2d a, b;
@@ -132,6 +147,19 @@ ScanLikelihood GpLocator::likelihood(const std::vector<UsableReading>& scan) con
         ll[j - j0] -= 0.5 * e * e * t.prior_inv_variance + t.prior_half_log_variance;
       }
     }
+  }
+  if (!walked_.empty()) {  // keep only the cells a walker can be in
+    size_t kept = 0;
+    for (int i = i0; i < i1; ++i)
+      for (int j = j0; j < j1; ++j) {
+        const size_t k = static_cast<size_t>(i - i0) * nj + (j - j0);
+        if (!walked_[static_cast<size_t>(i) * cells_y_ + j]) continue;
+        out.cells[kept] = out.cells[k];
+        out.log_likelihood[kept] = out.log_likelihood[k];
+        ++kept;
+      }
+    out.cells.resize(kept);
+    out.log_likelihood.resize(kept);
   }
   return out;
 }

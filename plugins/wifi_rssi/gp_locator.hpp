@@ -31,6 +31,10 @@ struct GpLocatorOptions {
   /// APs, each grown by 3 ℓ, overlap (a reading that strong was heard near them all); their
   /// union if they do not.
   int region_aps = 3;
+  /// Where a walker can be: cells farther than this from every mapping reading's position
+  /// carry no posterior weight (the survey walked the corridors; the shops and voids between
+  /// them are not where a fix belongs). 0: every cell of the mapped area.
+  double walked_radius_m = 0.0;
   /// Fewer readings of mapped APs: no fix.
   int min_aps = 3;
   /// τ, the summed log-likelihood's divisor.
@@ -90,6 +94,7 @@ class GpLocator {
   Eigen::Vector2d lo_, hi_;
   int cells_x_ = 0, cells_y_ = 0;
   std::map<std::string, Table> tables_;
+  std::vector<char> walked_;  ///< per cell (i * cells_y + j): within walked_radius_m of a reading
 };
 
 }  // namespace wisp::wifi

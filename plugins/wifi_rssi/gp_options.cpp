@@ -38,6 +38,11 @@ const OptionBinding<GpOptions>& gp_binding() {
                   "The grid covers the box of every mapping reading grown by this, within "
                   "model.floor_plan's box when there is one: no fix lies beyond it.",
                   [](GpOptions& o) -> double& { return o.locator.domain_margin_m; })
+          .number("gp.walked_radius_m", "m", 0, 10000,
+                  "Cells farther than this from every mapping reading's position carry no "
+                  "posterior weight: a fix stays where the survey walked. 0: the whole mapped "
+                  "area.",
+                  [](GpOptions& o) -> double& { return o.locator.walked_radius_m; })
           .integer("gp.region_aps", "", 1, 1000000,
                    "A scan is located within the readings' boxes (grown by 3 length scales) "
                    "of its strongest this many mapped APs.",

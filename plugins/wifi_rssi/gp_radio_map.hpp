@@ -29,8 +29,8 @@ struct GpRadioMapOptions {
   /// Candidate values of the hyperparameters; the pooled marginal likelihood picks one of
   /// each. A single value fixes it.
   std::vector<double> length_m = {2, 4, 8, 16};
-  std::vector<double> signal_sigma_db = {3, 5, 8};
-  std::vector<double> noise_sigma_db = {3, 5, 7};
+  std::vector<double> signal_sigma_db = {2, 3, 5, 8};
+  std::vector<double> noise_sigma_db = {2, 3, 5, 7};
   /// The hyperparameters are estimated on at most this many APs (those with the most cells):
   /// they are shared, and more APs change them little but cost O(n³) each.
   int estimation_aps = 300;

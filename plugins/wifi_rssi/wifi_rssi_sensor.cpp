@@ -20,6 +20,7 @@
 #include "gp_radio_map.hpp"
 #include "error_stats.hpp"
 #include "map_io.hpp"
+#include "online_fix_calibration.hpp"
 #include "radio_map.hpp"
 #include "scan_filter.hpp"
 #include "tracker.hpp"
@@ -175,6 +176,15 @@ class WifiRssiSensor : public Sensor {
           "map and fingerprints) and inflate the model's and the WKNN fix's covariance by the "
           "median squared Mahalanobis distance over its value for a right covariance "
           "(metrics tracking.covariance_inflation.*); pose_source groundtruth only.");
+    s.add("tracking.self_calibrate", ValueType::kBool, "false", "",
+          "pose_source estimator: weigh each model fix by how its predecessors agreed with the "
+          "estimator's own pose at their times (held by another sensor): information J^T J "
+          "over the median squared Mahalanobis innovation / 2 ln 2 and over the innovations' "
+          "integrated autocorrelation (consecutive fixes share one online map's errors). "
+          "No fix is emitted before tracking.self_calibrate_min_fixes innovations.");
+    s.add("tracking.self_calibrate_min_fixes", ValueType::kInt, "20", "",
+          "Innovations before tracking.self_calibrate trusts its estimate.")
+        .range(2, 1e9);
     s.add("tracking.wknn_sigma_floor_m", ValueType::kDouble, "1", "m",
           "Added in quadrature to the WKNN fix's spread: its neighbours may all sit in one "
           "spot, the walker never exactly there.")
@@ -234,6 +244,15 @@ class WifiRssiSensor : public Sensor {
         radio_(radio_options(c)),
         rng_(c.seed()) {
     calibrate_ = c.get_bool("tracking.calibrate");
+    self_calibrate_ = c.get_bool("tracking.self_calibrate");
+    if (self_calibrate_ && c.get_string("pose_source") != "estimator")
+      c.fail("tracking.self_calibrate", "needs pose_source estimator (with a survey, use "
+                                        "tracking.calibrate)");
+    {
+      wifi::OnlineFixCalibrationOptions o;
+      o.min_fixes = static_cast<size_t>(c.get_int("tracking.self_calibrate_min_fixes"));
+      online_calibration_ = wifi::OnlineFixCalibration(o);
+    }
     at_last_seen_ = c.get_bool("mapping.at_last_seen");
     track_max_age_ = c.get_double("tracking.max_age_s");
     gp_ = c.get_string("model.kind") == "gp";
@@ -333,7 +352,7 @@ class WifiRssiSensor : public Sensor {
     std::optional<Eigen::Vector2d> mapping_pose;
     if (from_estimator_) {
       if (auto p = estimator.pose_at(s.t)) mapping_pose = p->t.head<2>();
-      track(s.t, usable, strong, out);
+      track(s.t, usable, strong, out, &estimator);
     } else if (survey_ && std::abs(s.t - survey_->t) <= survey_max_dt_) {
       mapping_pose = survey_->p;
     } else {
@@ -419,6 +438,12 @@ class WifiRssiSensor : public Sensor {
         m["gp.aps_with_gp"] = static_cast<double>(gp_map_->aps_with_gp());
         m["timing.gp_build_s"] = gp_build_s_;
       }
+    }
+    if (self_calibrate_) {
+      m["tracking.covariance_inflation.online"] = online_calibration_.inflation();
+      m["tracking.correlation_factor.online"] = online_calibration_.correlation_factor();
+      m["tracking.calibration_fixes.online"] = static_cast<double>(online_calibration_.samples());
+      m["no_fix.uncalibrated"] = static_cast<double>(uncalibrated_);
     }
     m["no_fix.too_few_aps"] = static_cast<double>(too_few_);
     m["no_fix.degenerate"] = static_cast<double>(degenerate_);
@@ -654,7 +679,8 @@ class WifiRssiSensor : public Sensor {
   }
 
   void track(double t, const std::vector<wifi::UsableReading>& usable,
-             const std::vector<wifi::UsableReading>& strong, SensorOutput& out) {
+             const std::vector<wifi::UsableReading>& strong, SensorOutput& out,
+             const Estimator* estimator = nullptr) {
     ++tracking_scans_;
     std::optional<Eigen::Vector2d> wknn;
     EstimateRow row;
@@ -710,10 +736,22 @@ class WifiRssiSensor : public Sensor {
       ++degenerate_;
       return;
     }
+    double online = 1.0;
+    if (self_calibrate_) {
+      const bool ready = online_calibration_.ready();
+      online = online_calibration_.inflation() * online_calibration_.correlation_factor();
+      if (estimator)
+        if (const auto ref = estimator->pose_at(t))
+          online_calibration_.add(r.position, r.information, ref->t.head<2>());
+      if (!ready) {
+        ++uncalibrated_;
+        return;
+      }
+    }
     ++fixes_;
     row.fix = r.position;
     const Eigen::Matrix2d information =
-        info_scale_ / (gp_ ? 1.0 : inflation_.model) * r.information;
+        info_scale_ / (gp_ ? 1.0 : inflation_.model) / online * r.information;
     if (information.determinant() > 0) row.fix_cov = information.inverse();
     tracked_.push_back({t, r.position});
     if (wknn) hybrid_.push_back({t, 0.5 * (r.position + *wknn)});
@@ -866,7 +904,9 @@ class WifiRssiSensor : public Sensor {
   wifi::RadioMapOptions radio_opts_;
   std::vector<wifi::CalibrationScan> calibration_scans_;
   wifi::FixInflation inflation_;
-  bool gp_ = false, gp_stale_ = true, at_last_seen_ = false;
+  bool gp_ = false, gp_stale_ = true, at_last_seen_ = false, self_calibrate_ = false;
+  wifi::OnlineFixCalibration online_calibration_;
+  size_t uncalibrated_ = 0;
   double track_max_age_ = 1e9;
   std::deque<Stamped> survey_history_;
   std::map<std::string, double> last_mapped_;  ///< AP -> last-seen time of its last mapped reading
