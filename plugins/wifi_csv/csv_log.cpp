@@ -33,7 +33,9 @@ Columns read_header(TextReader& reader, std::string& line) {
   const auto names = split_fields(line, ',');
   c.count = names.size();
   for (size_t i = 0; i < names.size(); ++i) {
-    const std::string name(trim(names[i]));
+    std::string name(trim(names[i]));
+    // `wisp simulate` writes its wifi.csv with frequency_mhz: the same column.
+    if (name == "frequency_mhz") name = "freq_mhz";
     if (std::find(kKnownColumns.begin(), kKnownColumns.end(), name) == kKnownColumns.end())
       reader.fail("header column " + std::to_string(i + 1) + ": expected one of t, bssid, "
                   "rssi_dbm, freq_mhz, ssid, age_s, found '" + name + "'");

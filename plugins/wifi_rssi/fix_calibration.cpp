@@ -16,18 +16,27 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
+// The fold unit: a walk (a new one after each gap). A survey that is one long walk (a robot's
+// laps) is cut into eight stretches of equal duration instead, so the folds alternate.
 static std::vector<int> walks_of(const std::vector<CalibrationScan>& scans, double gap_s) {
   std::vector<int> walk(scans.size(), 0);
   for (size_t i = 1; i < scans.size(); ++i)
     walk[i] = walk[i - 1] + (scans[i].t - scans[i - 1].t > gap_s ? 1 : 0);
+  if (scans.size() >= 2 && walk.back() == 0) {
+    const double t0 = scans.front().t, span = scans.back().t - t0;
+    if (span > 0)
+      for (size_t i = 0; i < scans.size(); ++i)
+        walk[i] = std::min(7, static_cast<int>(8.0 * (scans[i].t - t0) / span));
+  }
   return walk;
 }
 
 ApMapper map_scans(const std::vector<CalibrationScan>& scans, const ApMapperOptions& options,
-                   double threshold_dbm, const std::vector<int>* walk, int skip_fold) {
+                   double threshold_dbm, const std::vector<int>* walk, int skip_fold,
+                   int folds) {
   ApMapper mapper(options);
   for (size_t i = 0; i < scans.size(); ++i) {
-    if (walk && (*walk)[i] % 2 == skip_fold) continue;
+    if (walk && (*walk)[i] % folds == skip_fold) continue;
     if (scans[i].mapped.empty()) {
       for (const auto& r : scans[i].strong)
         if (r.rssi_dbm >= threshold_dbm) mapper.add(r.ap, scans[i].pose, r.rssi_dbm);
@@ -54,13 +63,13 @@ GpCalibration calibrate_gp(const std::vector<CalibrationScan>& scans,
   // The held-out likelihoods of every scan at threshold β.
   const auto held_out = [&](double beta) {
     std::vector<Held> held;
-    for (int fold = 0; fold < 2; ++fold) {
-      const ApMapper mapper = map_scans(scans, mapper_options, beta, &walk, fold);
+    for (int fold = 0; fold < gp.calibration_folds; ++fold) {
+      const ApMapper mapper = map_scans(scans, mapper_options, beta, &walk, fold, gp.calibration_folds);
       if (mapper.aps().empty()) continue;
       const GpRadioMap map(mapper, mapper_options.model, gp.map);
       const GpLocator loc(map, mapper, locator, floor_box);
       for (size_t i = 0; i < scans.size(); ++i) {
-        if (walk[i] % 2 != fold) continue;
+        if (walk[i] % gp.calibration_folds != fold) continue;
         ScanLikelihood l = loc.likelihood(above(scans[i].strong, beta));
         if (!l.cells.empty()) held.push_back({std::move(l), scans[i].pose});
       }

@@ -45,8 +45,10 @@ FixInflation calibrate_fix_covariances(const std::vector<CalibrationScan>& scans
                                        const ApMapperOptions& mapper, const TrackerOptions& tracker,
                                        const RadioMapOptions& radio);
 
-/// The GP fix's temperature, by the same cross-validation: each fold's scans are located on
-/// the GP map of the other fold's readings, and τ is the smallest candidate at which 95 % of
+/// The GP fix's temperature, by cross-validation over gp.calibration_folds folds of the
+/// mapping walks (walk k in fold k mod K): each fold's scans are located on the GP map of the
+/// other folds' readings (a map of (K−1)/K of the survey, so its errors are close to the full
+/// map's), and τ is the smallest candidate at which 95 % of
 /// the errors lie inside their 95 % ellipses (squared Mahalanobis distance under the
 /// posterior covariance at most χ²(2)'s 95 % quantile). If even the largest is too
 /// confident, the covariance is also inflated (`inflation`) by what remains.
@@ -68,6 +70,7 @@ GpCalibration calibrate_gp(const std::vector<CalibrationScan>& scans,
 
 /// An AP mapper fed with the mapped readings (at or above `threshold_dbm`) of `scans`.
 ApMapper map_scans(const std::vector<CalibrationScan>& scans, const ApMapperOptions& options,
-                   double threshold_dbm, const std::vector<int>* walk = nullptr, int skip_fold = -1);
+                   double threshold_dbm, const std::vector<int>* walk = nullptr, int skip_fold = -1,
+                   int folds = 2);
 
 }  // namespace wisp::wifi

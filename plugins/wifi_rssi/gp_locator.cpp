@@ -13,6 +13,7 @@ Eigen::Vector2d GpLocator::centre(int i, int j) const {
 GpLocator::GpLocator(const GpRadioMap& map, const ApMapper& mapper, GpLocatorOptions options,
                      const std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& floor_box)
     : map_(map), options_(std::move(options)) {
+  if (!(options_.grid_m > 0)) options_.grid_m = map_.hyperparameters().length_m / 4.0;
   // The mapped area: every reading's position, grown by the margin, within the floor.
   lo_ = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
   hi_ = -lo_;
@@ -86,6 +87,7 @@ GpLocator::GpLocator(const GpRadioMap& map, const ApMapper& mapper, GpLocatorOpt
 
 ScanLikelihood GpLocator::likelihood(const std::vector<UsableReading>& scan) const {
   ScanLikelihood out;
+  out.cell_m = options_.grid_m;
   std::vector<std::pair<const Table*, const UsableReading*>> known;
   for (const auto& r : scan) {
     const auto it = tables_.find(r.ap);
@@ -194,7 +196,7 @@ GpFix posterior_fix(const ScanLikelihood& l, double temperature, const GpLocator
   double far = 0, tempered_far = 0;
   moments(1.0, nullptr, &mean, &second, &far);
   if (temperature != 1.0) moments(temperature, &mean, &tempered_mean, &second, &tempered_far);
-  second += (options.grid_m * options.grid_m / 12.0) * Eigen::Matrix2d::Identity();
+  second += (l.cell_m * l.cell_m / 12.0) * Eigen::Matrix2d::Identity();
   f.position = mean;
   f.covariance = second;
   f.multimodal = far >= options.mode_mass;

@@ -23,8 +23,9 @@ namespace wisp::wifi {
 
 struct GpLocatorOptions {
   /// Side of a cell of the likelihood grid. The posterior mean interpolates between cells,
-  /// and each cell adds its own spread, grid_m² / 12, to the covariance.
-  double grid_m = 2.0;
+  /// and each cell adds its own spread, grid_m² / 12, to the covariance. 0: a quarter of the
+  /// GP's length scale (its mean changes little within that).
+  double grid_m = 0.0;
   /// The grid covers the mapped area: the box of every AP's mapping readings grown by this.
   double domain_margin_m = 5.0;
   /// Where to look: where the boxes of the readings of the scan's strongest this many mapped
@@ -50,6 +51,7 @@ struct ScanLikelihood {
   std::vector<Eigen::Vector2d> cells;
   std::vector<double> log_likelihood;
   int aps_used = 0;
+  double cell_m = 0;  ///< side of a cell
 };
 
 struct GpFix {
@@ -61,7 +63,7 @@ struct GpFix {
   bool multimodal = false;  ///< mode_mass of the posterior lies mode_distance_m from best_cell
 };
 
-/// The fix from a likelihood grid at temperature τ (uses the options' grid_m and mode keys).
+/// The fix from a likelihood grid at temperature τ (uses the options' mode keys).
 GpFix posterior_fix(const ScanLikelihood& l, double temperature, const GpLocatorOptions& options);
 
 class GpLocator {
@@ -76,6 +78,8 @@ class GpLocator {
     return posterior_fix(likelihood(scan), temperature, options_);
   }
 
+  /// The grid's cell size in use (grid_m, or its default from the length scale).
+  double cell_m() const { return options_.grid_m; }
   /// The grid's corners (cell centres run from lo + grid/2).
   const Eigen::Vector2d& lo() const { return lo_; }
   const Eigen::Vector2d& hi() const { return hi_; }

@@ -31,8 +31,9 @@ const OptionBinding<GpOptions>& gp_binding() {
                    "Cells of readings an AP needs for a GP; with fewer, its path-loss fit alone "
                    "with the prior variance.",
                    [](GpOptions& o) -> int& { return o.map.min_cells; })
-          .number("gp.grid_m", "m", 0.05, 100,
-                  "Cell of the grid a scan's joint likelihood is evaluated on.",
+          .number("gp.grid_m", "m", 0, 100,
+                  "Cell of the grid a scan's joint likelihood is evaluated on; 0: a quarter of "
+                  "the estimated length scale (metric gp.grid_m).",
                   [](GpOptions& o) -> double& { return o.locator.grid_m; })
           .number("gp.domain_margin_m", "m", 0, 10000,
                   "The grid covers the box of every mapping reading grown by this, within "
@@ -47,14 +48,19 @@ const OptionBinding<GpOptions>& gp_binding() {
                    "A scan is located within the readings' boxes (grown by 3 length scales) "
                    "of its strongest this many mapped APs.",
                    [](GpOptions& o) -> int& { return o.locator.region_aps; })
-          .number("gp.temperature", "", 1, 1e6,
+          .number("gp.temperature", "", 0.01, 1e6,
                   "The scan's summed log-likelihood is divided by this (its readings are not "
                   "independent); with tracking.calibrate it is estimated instead.",
                   [](GpOptions& o) -> double& { return o.locator.temperature; })
-          .numbers("gp.calibration_temperatures", "", 1, 1e6,
+          .numbers("gp.calibration_temperatures", "", 0.01, 1e6,
                    "tracking.calibrate: the candidates; the smallest at which 95 % of the "
                    "cross-validated errors lie inside their 95 % ellipses.",
                    [](GpOptions& o) -> std::vector<double>& { return o.temperatures; })
+          .integer("gp.calibration_folds", "", 2, 1000,
+                   "tracking.calibrate: folds of the mapping walks (walk k in fold k mod K); each "
+                   "is located on the GP map of the others, so the held-out errors are those of "
+                   "a map of (K-1)/K of the survey.",
+                   [](GpOptions& o) -> int& { return o.calibration_folds; })
           .numbers("gp.calibration_thresholds_dbm", "dBm", -1000, 0,
                    "tracking.calibrate: candidate thresholds beta for the GP (each at or above "
                    "rssi_threshold_dbm); the one whose cross-validated fixes have the smallest "

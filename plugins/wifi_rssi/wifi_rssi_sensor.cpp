@@ -423,7 +423,8 @@ class WifiRssiSensor : public Sensor {
       if (calibrate_) {
         m["gp.threshold_dbm"] = gp_calibration_.threshold_dbm;
         for (const auto& [b, e] : gp_calibration_.threshold_rmse_m)
-          m["gp.calibration_rmse_m." + std::to_string(static_cast<int>(std::lround(b)))] = e;
+          if (std::isfinite(e))
+            m["gp.calibration_rmse_m." + std::to_string(static_cast<int>(std::lround(b)))] = e;
         m["tracking.covariance_inflation.gp"] = gp_calibration_.inflation;
         m["tracking.calibration_fixes.gp"] = static_cast<double>(gp_calibration_.fixes);
       }
@@ -435,6 +436,7 @@ class WifiRssiSensor : public Sensor {
         m["gp.estimation_aps"] = static_cast<double>(h.aps);
         m["gp.estimation_cells"] = static_cast<double>(h.cells);
         m["gp.aps"] = static_cast<double>(gp_map_->aps());
+        if (gp_locator_) m["gp.grid_m"] = gp_locator_->cell_m();
         m["gp.aps_with_gp"] = static_cast<double>(gp_map_->aps_with_gp());
         m["timing.gp_build_s"] = gp_build_s_;
       }

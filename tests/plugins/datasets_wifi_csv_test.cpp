@@ -47,6 +47,20 @@ TEST(DatasetsWifiCsv, RoleBothYieldsBothPoseStreams) {
   EXPECT_EQ(samples[2].stream, "wifi");
 }
 
+// The header `wisp simulate` writes (frequency_mhz, age_s) reads as the documented one.
+TEST(DatasetsWifiCsv, ReadsTheSimulatorsExportWithItsFrequencyColumnName) {
+  TempDir dir;
+  const std::string csv = dir.write("wifi.csv", "t,bssid,ssid,rssi_dbm,frequency_mhz,age_s\n"
+                                                "0.3,02:00:00:00:00:00,wisp-0,-68,5200,0.3\n");
+  auto src = make_source("wifi_csv", "path: " + csv + "\n");
+  const auto samples = drain(*src.source);
+  ASSERT_EQ(samples.size(), 1u);
+  const auto& r = samples[0].as<WifiScan>()->readings.at(0);
+  EXPECT_EQ(r.frequency_mhz, 5200);
+  EXPECT_EQ(r.rssi_dbm, -68);
+  EXPECT_DOUBLE_EQ(r.age_s, 0.3);
+}
+
 TEST(DatasetsWifiCsv, OutOfRangeRssiIsDroppedAndCounted) {
   TempDir dir;
   auto src = make_source("wifi_csv", "path: " + dir.write("l.csv", "t,bssid,rssi_dbm,freq_mhz\n"
