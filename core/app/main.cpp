@@ -1,6 +1,7 @@
 // The `wisp` command: a thin dispatcher over libwisp_core. Every error ends here as a message
 // and a distinct exit code (see wisp/error.hpp), never as an uncaught exception.
 #include <exception>
+#include <filesystem>
 #include <csignal>
 #include <iostream>
 #include <string>
@@ -91,7 +92,11 @@ int main(int argc, char** argv) {
     if (command == "compare") return wisp::compare_command(rest, std::cout, std::cerr);
     if (command == "results") return wisp::run_results_command(rest, std::cout, std::cerr);
     if (command == "simulate") return wisp::simulate_command(rest, std::cout, std::cerr);
-    if (command == "codec") return wisp::codec_command(rest, std::cout, std::cerr);
+    if (command == "codec") {
+      std::error_code error;  // no path: bench then measures this process's malloc only
+      const std::string self = std::filesystem::read_symlink("/proc/self/exe", error).string();
+      return wisp::codec_command(rest, std::cout, std::cerr, error ? "" : self);
+    }
     if (command == "plugins") return wisp::plugins_command(rest, std::cout, std::cerr);
     if (command == "config") return wisp::config_command(rest, std::cout, std::cerr);
     for (const auto& c : ext.commands)

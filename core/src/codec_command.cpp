@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -26,7 +27,8 @@ const char* const kUsage =
     "usage: wisp codec encode --codec NAME [--set k=v]... [--width W --height H --format "
     "depth16|gray8|rgb8|bgr8 --depth-unit M] IN OUT\n"
     "       wisp codec decode --codec NAME [--set k=v]... IN OUT\n"
-    "       wisp codec bench DIR [--json] [--codec NAME[:k=v,...]]... [--frames N]\n"
+    "       wisp codec bench DIR [--json] [--codec NAME[:k=v,...]]... [--frames N] "
+    "[--this-allocator]\n"
     "       (all take --plugin-path DIR)";
 
 [[noreturn]] void usage(const std::string& what) {
@@ -42,6 +44,7 @@ struct Options {
   std::string format;
   double depth_unit_m = 0.001;
   bool json = false;
+  bool this_allocator_only = false;  // bench: no child run with the other malloc setting
   size_t frames = 0;  // 0: all
 };
 
@@ -84,6 +87,7 @@ Options parse(const std::vector<std::string>& args) {
         usage("--depth-unit: expected a finite number of metres per unit above 0, found '" + v +
               "'");
     } else if (a == "--json") o.json = true;
+    else if (a == "--this-allocator") o.this_allocator_only = true;
     else if (a.size() > 2 && a.compare(0, 2, "--") == 0) usage("unknown option '" + a + "'");
     else o.positional.push_back(a);
   }
@@ -219,7 +223,98 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-int bench(CodecMaker& maker, const Options& o, std::ostream& out) {
+// The glibc settings under which freed memory is kept rather than returned to the kernel, so
+// that a fresh buffer a frame costs no page faults; the bench compares against them.
+const char* const kKeepMemoryEnv =
+    "MALLOC_MMAP_THRESHOLD_=1000000000 MALLOC_TRIM_THRESHOLD_=1000000000";
+
+std::string allocator_label() {
+  return std::getenv("MALLOC_MMAP_THRESHOLD_") || std::getenv("MALLOC_TRIM_THRESHOLD_")
+             ? "glibc keeps"
+             : "default";
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// One codec over the frames, either through encode()/decode() (a new buffer each call) or
+/// through encode_into()/decode_into() with one encoded and one decoded image kept across
+/// frames (what a live link does).
+nlohmann::json bench_one(const Codec& codec, const std::string& spec,
+                         const std::vector<Image>& frames, bool reuse) {
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> enc_ms, dec_ms;
+  double raw_bytes = 0, enc_bytes = 0;
+  bool exact = true;
+  Image enc_kept, dec_kept;
+  for (const Image& raw : frames) {
+    const Image* enc = &enc_kept;
+    const Image* dec = &dec_kept;
+    Image enc_new, dec_new;
+    const auto t0 = Clock::now();
+    if (reuse)
+      codec.encode_image_into(raw, enc_kept);
+    else
+      enc = &(enc_new = codec.encode(raw));
+    const auto t1 = Clock::now();
+    if (reuse)
+      codec.decode_into(enc_kept, dec_kept);
+    else
+      dec = &(dec_new = codec.decode(*enc));
+    const auto t2 = Clock::now();
+    enc_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    dec_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    raw_bytes += raw.raw_size();
+    enc_bytes += enc->data->size();
+    exact = exact && *dec->data == *raw.data && dec->width == raw.width &&
+            dec->height == raw.height && dec->format == raw.format;
+  }
+  const double frame_mb = raw_bytes / frames.size() / 1e6;
+  return {{"codec", spec},
+          {"buffers", reuse ? "reused" : "new"},
+          {"allocator", allocator_label()},
+          {"frames", frames.size()},
+          {"ratio", raw_bytes / enc_bytes},
+          {"encode_ms", median(enc_ms)},
+          {"decode_ms", median(dec_ms)},
+          {"encode_mb_s", frame_mb / (median(enc_ms) / 1e3)},
+          {"decode_mb_s", frame_mb / (median(dec_ms) / 1e3)},
+          {"bit_exact", exact}};
+}
+
+/// The same bench in a child `wisp` run with kKeepMemoryEnv; empty when it cannot be run.
+nlohmann::json bench_keeping_memory(const Options& o, const std::string& self, std::string* why) {
+  std::string cmd = std::string(kKeepMemoryEnv) + " " + shell_quote(self) + " codec bench " +
+                    shell_quote(o.positional[0]) + " --json --this-allocator";
+  for (const auto& c : o.codecs) cmd += " --codec " + shell_quote(c);
+  for (const auto& p : o.plugin_paths) cmd += " --plugin-path " + shell_quote(p);
+  if (o.frames) cmd += " --frames " + std::to_string(o.frames);
+  cmd += " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) {
+    *why = "cannot start " + self;
+    return {};
+  }
+  std::string text;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) text.append(buf, n);
+  const int status = ::pclose(pipe);
+  if (status != 0) {
+    *why = "the child run failed: " + text;
+    return {};
+  }
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const std::exception&) {
+    *why = "the child run printed no JSON: " + text;
+    return {};
+  }
+}
+
+int bench(CodecMaker& maker, const Options& o, const std::string& self, std::ostream& out) {
   if (o.positional.size() != 1) usage("expected DIR, a folder of depth PNGs");
   const std::string dir = o.positional[0];
   if (!fs::is_directory(dir)) throw DataError("'" + dir + "': not a folder");
@@ -237,64 +332,82 @@ int bench(CodecMaker& maker, const Options& o, std::ostream& out) {
   if (frames.empty()) throw DataError("'" + dir + "': no 16-bit depth PNG files");
   const std::vector<std::string> specs =
       o.codecs.empty() ? std::vector<std::string>{"rvl", "zstd", "png:level=1"} : o.codecs;
-  using Clock = std::chrono::steady_clock;
   nlohmann::json results = nlohmann::json::array();
   for (const auto& spec : specs) {
     auto codec = maker.make(spec);
-    std::vector<double> enc_ms, dec_ms;
-    double raw_bytes = 0, enc_bytes = 0;
-    bool exact = true;
-    for (const Image& raw : frames) {
-      const auto t0 = Clock::now();
-      const Image enc = codec->encode(raw);
-      const auto t1 = Clock::now();
-      const Image dec = codec->decode(enc);
-      const auto t2 = Clock::now();
-      enc_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-      dec_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
-      raw_bytes += raw.raw_size();
-      enc_bytes += enc.data->size();
-      exact = exact && *dec.data == *raw.data;
-    }
-    const double frame_mb = raw_bytes / frames.size() / 1e6;
-    results.push_back({{"codec", spec},
-                       {"frames", frames.size()},
-                       {"ratio", raw_bytes / enc_bytes},
-                       {"encode_ms", median(enc_ms)},
-                       {"decode_ms", median(dec_ms)},
-                       {"encode_mb_s", frame_mb / (median(enc_ms) / 1e3)},
-                       {"decode_mb_s", frame_mb / (median(dec_ms) / 1e3)},
-                       {"bit_exact", exact}});
+    results.push_back(bench_one(*codec, spec, frames, false));
+    results.push_back(bench_one(*codec, spec, frames, true));
   }
+  // The other allocator setting, measured by a child process in the same run.
+  std::string why = "run through the wisp program to measure it";
+  nlohmann::json kept;
+  if (!o.this_allocator_only && !self.empty() && allocator_label() == "default")
+    kept = bench_keeping_memory(o, self, &why);
+  if (kept.is_array())
+    for (auto& r : kept) results.push_back(r);
   if (o.json) {
     out << results.dump(2) << "\n";
     return kExitOk;
   }
   char line[256];
-  std::snprintf(line, sizeof line, "%-28s %7s %10s %10s %10s %10s  %s\n", "codec", "ratio",
-                "enc ms", "dec ms", "enc MB/s", "dec MB/s", "bit-exact");
+  std::snprintf(line, sizeof line, "%-22s %-7s %-12s %6s %9s %9s %9s %9s  %s\n", "codec",
+                "buffers", "malloc", "ratio", "enc ms", "dec ms", "enc MB/s", "dec MB/s",
+                "bit-exact");
   out << line;
-  for (const auto& r : results) {
-    std::snprintf(line, sizeof line, "%-28s %7.2f %10.3f %10.3f %10.0f %10.0f  %s\n",
-                  r["codec"].get<std::string>().c_str(), r["ratio"].get<double>(),
-                  r["encode_ms"].get<double>(), r["decode_ms"].get<double>(),
-                  r["encode_mb_s"].get<double>(), r["decode_mb_s"].get<double>(),
-                  r["bit_exact"].get<bool>() ? "yes" : "NO");
+  auto find = [&](const std::string& spec, const std::string& buffers,
+                  const std::string& alloc) -> const nlohmann::json* {
+    for (const auto& r : results)
+      if (r["codec"] == spec && r["buffers"] == buffers && r["allocator"] == alloc) return &r;
+    return nullptr;
+  };
+  for (const auto& spec : specs)
+    for (const char* alloc : {"default", "glibc keeps"})
+      for (const char* buffers : {"new", "reused"}) {
+        const nlohmann::json* r = find(spec, buffers, alloc);
+        if (!r) continue;
+        std::snprintf(line, sizeof line, "%-22s %-7s %-12s %6.2f %9.3f %9.3f %9.0f %9.0f  %s\n",
+                      spec.c_str(), buffers, alloc, (*r)["ratio"].get<double>(),
+                      (*r)["encode_ms"].get<double>(), (*r)["decode_ms"].get<double>(),
+                      (*r)["encode_mb_s"].get<double>(), (*r)["decode_mb_s"].get<double>(),
+                      (*r)["bit_exact"].get<bool>() ? "yes" : "NO");
+        out << line;
+      }
+  out << frames.size() << " frames from " << dir << " (medians per frame); malloc \"glibc keeps\": "
+      << kKeepMemoryEnv << (kept.is_array() ? "" : " (not measured: " + why + ")") << "\n";
+  // The figure that matters for a live link: reused buffers with the default allocator,
+  // against fresh buffers when glibc keeps freed memory (no page faults either way).
+  for (const auto& spec : specs) {
+    const nlohmann::json* live = find(spec, "reused", "default");
+    const nlohmann::json* ideal = find(spec, "new", "glibc keeps");
+    if (!live || !ideal) continue;
+    std::snprintf(line, sizeof line,
+                  "%s reused/default vs new/glibc keeps: encode %.2fx, decode %.2fx\n",
+                  spec.c_str(),
+                  (*live)["encode_mb_s"].get<double>() / (*ideal)["encode_mb_s"].get<double>(),
+                  (*live)["decode_mb_s"].get<double>() / (*ideal)["decode_mb_s"].get<double>());
     out << line;
   }
-  out << frames.size() << " frames from " << dir << " (medians per frame)\n";
+  if (frames.size() < 400)
+    out << "note: " << frames.size()
+        << " frames; on fewer than ~400 the cost of fresh buffers may not show (malloc's "
+           "threshold adapts)\n";
   return kExitOk;
 }
 
 }  // namespace
 
-int codec_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int codec_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                  const std::string& self) {
   for (const auto& a : args)
     if (a == "-h" || a == "--help") {
       out << kUsage
           << "\n\n"
              "Encodes or decodes one image with a codec plugin, or measures every codec (ratio,\n"
-             "encode and decode speed, bit-exactness) on a folder of 16-bit depth PNGs.\n"
+             "encode and decode speed, bit-exactness) on a folder of 16-bit depth PNGs: with\n"
+             "new buffers each frame (encode/decode) and with buffers reused across frames\n"
+             "(encode_into/decode_into), under the default malloc and, in a child run, with\n"
+             "glibc keeping freed memory (MALLOC_MMAP_THRESHOLD_ and MALLOC_TRIM_THRESHOLD_\n"
+             "1e9), all in one table.\n"
              "\n"
              "  --codec NAME      the codec plugin (rvl, png, zstd, ...); bench: repeatable,\n"
              "                    NAME:k=v,... sets its keys (default: every codec found)\n"
@@ -303,7 +416,8 @@ int codec_command(const std::vector<std::string>& args, std::ostream& out, std::
              "                    encode of a raw file: its size, pixel format and metres per\n"
              "                    depth unit (default 0.001)\n"
              "  --frames N        bench: the first N frames only\n"
-             "  --json            bench: a JSON object instead of the table\n"
+             "  --json            bench: a JSON array instead of the table\n"
+             "  --this-allocator  bench: only this process's malloc setting (no child run)\n"
              "  --plugin-path DIR look for codec plugins in DIR first (repeatable)\n"
              "  -h, --help        this text\n";
       return kExitOk;
@@ -317,7 +431,7 @@ int codec_command(const std::vector<std::string>& args, std::ostream& out, std::
     // plugin's library, which must still be mapped when we read what() from it.
     CodecMaker maker(o.plugin_paths);
     try {
-      if (args[0] == "bench") return bench(maker, o, out);
+      if (args[0] == "bench") return bench(maker, o, self, out);
       return encode_or_decode(maker, o, args[0] == "encode", out);
     } catch (const Error& e) {
       err << "wisp codec: " << e.what() << "\n";

@@ -5,7 +5,7 @@
 //
 //   wisp codec encode --codec NAME [--set k=v]... [raw options] IN OUT
 //   wisp codec decode --codec NAME [--set k=v]... IN OUT
-//   wisp codec bench DIR [--json] [--codec NAME[:k=v,...]]... [--frames N]
+//   wisp codec bench DIR [--json] [--codec NAME[:k=v,...]]... [--frames N] [--this-allocator]
 //   (raw options: --width W --height H --format depth16|gray8|rgb8|bgr8 --depth-unit M;
 //    every subcommand also takes --plugin-path DIR)
 //
@@ -20,7 +20,10 @@ namespace wisp {
 /// Runs `wisp codec` with `args` (the words after "wisp codec"). Results go to `out`, messages
 /// (prefixed "wisp codec: ") to `err`. Returns 0, kExitUsage (bad command line or codec
 /// config), kExitInputData (missing, corrupt or truncated input, with the byte offset) or
-/// kExitPluginLoad (codec plugin missing).
-int codec_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+/// kExitPluginLoad (codec plugin missing). `self` is the wisp program, which `codec bench`
+/// runs again with glibc keeping freed memory to compare; empty (in-process callers): that
+/// setting is not measured.
+int codec_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                  const std::string& self = "");
 
 }  // namespace wisp

@@ -57,28 +57,26 @@ class PngCodec : public Codec {
 
   std::string encoding() const override { return jpeg_ ? "jpeg" : "png"; }
 
-  Image encode(const Image& raw) const override {
-    Image out = raw;
+  void encode_into(const Image& raw, std::vector<uint8_t>& out) const override {
     if (jpeg_) {
       if (raw.format == PixelFormat::kDepth16)
         config_.fail("format", "expected png for 16-bit depth: jpeg is lossy and would break "
                                "the depth geometry");
-      out.data = std::make_shared<std::vector<uint8_t>>(jpeg::encode(raw, quality_));
+      jpeg::encode(raw, quality_, out);
     } else {
-      out.data = std::make_shared<std::vector<uint8_t>>(png::encode(raw, options_));
+      png::encode(raw, options_, out);
     }
-    out.encoding = encoding();
     ++encoded_;
-    return out;
   }
 
-  Image decode(const Image& encoded) const override {
+  void decode_into(const Image& encoded, Image& out) const override {
     if (!encoded.data || encoded.data->empty())
       throw DataError(encoding() + " stream: empty, stream ends at byte offset 0");
     const bool bgr = encoded.format == PixelFormat::kBgr8;
-    Image out = jpeg_ ? jpeg::decode(encoded.data->data(), encoded.data->size(), bgr)
-                      : png::decode(encoded.data->data(), encoded.data->size(), bgr,
-                                    encoded.depth_unit_m);
+    if (jpeg_)
+      jpeg::decode(encoded.data->data(), encoded.data->size(), bgr, out);
+    else
+      png::decode(encoded.data->data(), encoded.data->size(), bgr, encoded.depth_unit_m, out);
     if ((encoded.width && encoded.width != out.width) ||
         (encoded.height && encoded.height != out.height))
       throw DataError(encoding() + " stream: header says " + std::to_string(out.width) + "x" +
@@ -87,7 +85,6 @@ class PngCodec : public Codec {
                       " (byte offset 16)");
     out.depth_unit_m = encoded.depth_unit_m;
     ++decoded_;
-    return out;
   }
 
   Metrics metrics() const override {

@@ -1,6 +1,7 @@
 // libjpeg glue. As with libpng, errors longjmp: the setjmp frames hold no C++ objects.
 #include "jpeg_io.hpp"
 
+#include <algorithm>
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
@@ -36,11 +37,39 @@ J_COLOR_SPACE space_of(PixelFormat f) {
   }
 }
 
+// A destination writing straight into the caller's vector (jpeg_mem_dest would malloc a
+// buffer of its own each frame); it grows by doubling and keeps its capacity across frames.
+struct VectorDest {
+  jpeg_destination_mgr base;  // first: libjpeg hands us a pointer to it
+  std::vector<uint8_t>* out;
+};
+void dest_init(j_compress_ptr c) {
+  auto* d = reinterpret_cast<VectorDest*>(c->dest);
+  d->out->resize(std::max<size_t>(d->out->capacity(), 64 * 1024));
+  d->base.next_output_byte = d->out->data();
+  d->base.free_in_buffer = d->out->size();
+}
+boolean dest_grow(j_compress_ptr c) {  // the buffer is full
+  auto* d = reinterpret_cast<VectorDest*>(c->dest);
+  const size_t used = d->out->size();
+  d->out->resize(2 * used);
+  d->base.next_output_byte = d->out->data() + used;
+  d->base.free_in_buffer = d->out->size() - used;
+  return TRUE;
+}
+void dest_term(j_compress_ptr c) {
+  auto* d = reinterpret_cast<VectorDest*>(c->dest);
+  d->out->resize(d->out->size() - d->base.free_in_buffer);
+}
+
 bool compress(jpeg_compress_struct& c, ErrorManager& err, const Image& raw, int quality,
-              unsigned char** buffer, unsigned long* size) {
+              VectorDest& dest) {
   if (setjmp(err.jump)) return false;
   jpeg_create_compress(&c);
-  jpeg_mem_dest(&c, buffer, size);
+  dest.base.init_destination = dest_init;
+  dest.base.empty_output_buffer = dest_grow;
+  dest.base.term_destination = dest_term;
+  c.dest = &dest.base;
   c.image_width = static_cast<JDIMENSION>(raw.width);
   c.image_height = static_cast<JDIMENSION>(raw.height);
   c.input_components = bytes_per_pixel(raw.format);
@@ -82,7 +111,7 @@ bool read_rows(jpeg_decompress_struct& d, ErrorManager& err, uint8_t* out, size_
 
 }  // namespace
 
-std::vector<uint8_t> encode(const Image& raw, int quality) {
+void encode(const Image& raw, int quality, std::vector<uint8_t>& out) {
   if (!raw.data || raw.data->size() != raw.raw_size() || raw.width <= 0 || raw.height <= 0)
     throw DataError("jpeg encode: expected " + std::to_string(raw.raw_size()) +
                     " bytes of pixels, found " + std::to_string(raw.data ? raw.data->size() : 0));
@@ -91,18 +120,14 @@ std::vector<uint8_t> encode(const Image& raw, int quality) {
   c.err = jpeg_std_error(&err.base);
   err.base.error_exit = on_error;
   err.base.output_message = on_message;
-  unsigned char* buffer = nullptr;
-  unsigned long size = 0;
-  const bool ok = compress(c, err, raw, quality, &buffer, &size);
+  VectorDest dest{};
+  dest.out = &out;
+  const bool ok = compress(c, err, raw, quality, dest);
   jpeg_destroy_compress(&c);
-  std::vector<uint8_t> out;
-  if (ok) out.assign(buffer, buffer + size);
-  std::free(buffer);
   if (!ok) throw Error(std::string("jpeg encode: ") + err.message, kExitFailure);
-  return out;
 }
 
-Image decode(const uint8_t* data, size_t size, bool want_bgr) {
+void decode(const uint8_t* data, size_t size, bool want_bgr, Image& img) {
   jpeg_decompress_struct d{};
   ErrorManager err{};
   d.err = jpeg_std_error(&err.base);
@@ -125,18 +150,16 @@ Image decode(const uint8_t* data, size_t size, bool want_bgr) {
                   d.output_width, d.output_height);
     fail();
   }
-  Image img;
   img.width = static_cast<int>(d.output_width);
   img.height = static_cast<int>(d.output_height);
   img.format = d.output_components == 1 ? PixelFormat::kGray8
                : want_bgr               ? PixelFormat::kBgr8
                                         : PixelFormat::kRgb8;
-  auto pixels = std::make_shared<std::vector<uint8_t>>(img.raw_size());
-  if (!read_rows(d, err, pixels->data(), static_cast<size_t>(img.width) * d.output_components))
+  img.encoding.clear();
+  std::vector<uint8_t>& pixels = reusable_bytes(img, img.raw_size());
+  if (!read_rows(d, err, pixels.data(), static_cast<size_t>(img.width) * d.output_components))
     fail();
   jpeg_destroy_decompress(&d);
-  img.data = std::move(pixels);
-  return img;
 }
 
 }  // namespace wisp::jpeg

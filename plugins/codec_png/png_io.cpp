@@ -111,12 +111,12 @@ bool read_rows(png_structp p, png_bytep* rows) {
 
 }  // namespace
 
-std::vector<uint8_t> encode(const Image& raw, const WriteOptions& options) {
+void encode(const Image& raw, const WriteOptions& options, std::vector<uint8_t>& out) {
   if (!raw.data || raw.data->size() != raw.raw_size() || raw.width <= 0 || raw.height <= 0)
     throw DataError("png encode: expected " + std::to_string(raw.raw_size()) +
                     " bytes of pixels, found " + std::to_string(raw.data ? raw.data->size() : 0));
   Context ctx;
-  std::vector<uint8_t> out;
+  out.clear();  // keeps its capacity
   out.reserve(raw.raw_size() / 2);
   ctx.out = &out;
   const int bpp = bytes_per_pixel(raw.format);
@@ -154,10 +154,9 @@ std::vector<uint8_t> encode(const Image& raw, const WriteOptions& options) {
   const bool ok = write_frame(p, info, job);
   png_destroy_write_struct(&p, &info);
   if (!ok) throw Error(std::string("png encode: ") + ctx.message, kExitFailure);
-  return out;
 }
 
-Image decode(const uint8_t* data, size_t size, bool want_bgr, double depth_unit_m) {
+void decode(const uint8_t* data, size_t size, bool want_bgr, double depth_unit_m, Image& img) {
   static const uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   if (size < 8 || std::memcmp(data, kSignature, 8) != 0)
     throw DataError("png stream: expected the PNG signature, found other bytes at byte offset 0");
@@ -177,16 +176,13 @@ Image decode(const uint8_t* data, size_t size, bool want_bgr, double depth_unit_
   };
   ReadResult r;
   if (!read_header(p, info, want_bgr, r)) fail();
-  Image img;
-  img.width = static_cast<int>(r.width);
-  img.height = static_cast<int>(r.height);
-  img.depth_unit_m = depth_unit_m;
+  PixelFormat format;
   if (r.channels == 1 && r.bit_depth == 16)
-    img.format = PixelFormat::kDepth16;
+    format = PixelFormat::kDepth16;
   else if (r.channels == 1 && r.bit_depth == 8)
-    img.format = PixelFormat::kGray8;
+    format = PixelFormat::kGray8;
   else if (r.channels == 3 && r.bit_depth == 8)
-    img.format = want_bgr ? PixelFormat::kBgr8 : PixelFormat::kRgb8;
+    format = want_bgr ? PixelFormat::kBgr8 : PixelFormat::kRgb8;
   else {
     std::snprintf(ctx.message, sizeof(ctx.message), "unsupported layout: %d channels of %d bits",
                   r.channels, r.bit_depth);
@@ -199,19 +195,22 @@ Image decode(const uint8_t* data, size_t size, bool want_bgr, double depth_unit_
     ctx.pos = 16;
     fail();
   }
-  auto pixels = std::make_shared<std::vector<uint8_t>>(img.raw_size());
+  img.width = static_cast<int>(r.width);
+  img.height = static_cast<int>(r.height);
+  img.format = format;
+  img.depth_unit_m = depth_unit_m;
+  img.encoding.clear();
+  std::vector<uint8_t>& pixels = reusable_bytes(img, img.raw_size());
   const size_t stride = static_cast<size_t>(img.width) * bytes_per_pixel(img.format);
   std::vector<png_bytep> rows(img.height);
-  for (int y = 0; y < img.height; ++y) rows[y] = pixels->data() + y * stride;
+  for (int y = 0; y < img.height; ++y) rows[y] = pixels.data() + y * stride;
   if (!read_rows(p, rows.data())) fail();
   png_destroy_read_struct(&p, &info, nullptr);
   if (img.format == PixelFormat::kDepth16 && r.has_invalid && r.invalid > 0 && r.invalid < 65536) {
-    auto* px = reinterpret_cast<uint16_t*>(pixels->data());
+    auto* px = reinterpret_cast<uint16_t*>(pixels.data());
     const auto inv = static_cast<uint16_t>(r.invalid);
-    for (size_t i = 0, n = pixels->size() / 2; i < n; ++i) px[i] = swap_invalid(px[i], inv);
+    for (size_t i = 0, n = pixels.size() / 2; i < n; ++i) px[i] = swap_invalid(px[i], inv);
   }
-  img.data = std::move(pixels);
-  return img;
 }
 
 }  // namespace wisp::png

@@ -17,13 +17,25 @@ struct WriteOptions {
   uint16_t invalid = 0;   ///< depth: swapped with 0 before coding, noted in a tEXt chunk
 };
 
-/// Encodes raw pixels (any PixelFormat) as a PNG file.
-std::vector<uint8_t> encode(const Image& raw, const WriteOptions& options);
+/// Encodes raw pixels (any PixelFormat) as a PNG file into `out` (resized; capacity reused).
+void encode(const Image& raw, const WriteOptions& options, std::vector<uint8_t>& out);
 
-/// Decodes a PNG file. Grey 16-bit becomes kDepth16 (host order), grey 8-bit kGray8, colour
-/// kRgb8 (kBgr8 when `want_bgr`); palettes are expanded, alpha and 16-bit colour reduced.
-/// `depth_unit_m` is copied into a depth result.
-Image decode(const uint8_t* data, size_t size, bool want_bgr, double depth_unit_m);
+/// Decodes a PNG file into `out` (pixels through reusable_bytes()). Grey 16-bit becomes
+/// kDepth16 (host order), grey 8-bit kGray8, colour kRgb8 (kBgr8 when `want_bgr`); palettes
+/// are expanded, alpha and 16-bit colour reduced. `depth_unit_m` is copied into the result.
+void decode(const uint8_t* data, size_t size, bool want_bgr, double depth_unit_m, Image& out);
+
+/// The same, into new storage (the fuzz targets and seed corpus use these).
+inline std::vector<uint8_t> encode(const Image& raw, const WriteOptions& options) {
+  std::vector<uint8_t> out;
+  encode(raw, options, out);
+  return out;
+}
+inline Image decode(const uint8_t* data, size_t size, bool want_bgr, double depth_unit_m) {
+  Image out;
+  decode(data, size, want_bgr, depth_unit_m, out);
+  return out;
+}
 
 /// Keyword of the tEXt chunk holding a non-zero invalid_value.
 inline constexpr char kInvalidKey[] = "wisp-invalid-value";

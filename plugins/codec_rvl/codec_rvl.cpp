@@ -48,7 +48,7 @@ class RvlCodec : public Codec {
 
   std::string encoding() const override { return "rvl"; }
 
-  Image encode(const Image& raw) const override {
+  void encode_into(const Image& raw, std::vector<uint8_t>& bytes) const override {
     if (raw.format != PixelFormat::kDepth16)
       throw DataError("rvl codes 16-bit depth (kDepth16) only, found pixel format " +
                       std::to_string(static_cast<int>(raw.format)));
@@ -59,36 +59,31 @@ class RvlCodec : public Codec {
                       std::to_string(raw.data ? raw.data->size() : 0));
     const size_t count = static_cast<size_t>(raw.width) * raw.height;
     const auto* px = reinterpret_cast<const uint16_t*>(raw.data->data());
-    auto bytes = std::make_shared<std::vector<uint8_t>>();
     rvl::Header h;
     h.width = static_cast<uint32_t>(raw.width);
     h.height = static_cast<uint32_t>(raw.height);
     if (ros_) {
-      bytes->resize(rvl::kRosHeaderSize);
-      rvl::encode(px, count, 0, *bytes, kernel_);
-      rvl::finish_ros(*bytes, h.width, h.height);
+      bytes.resize(rvl::kRosHeaderSize);
+      rvl::encode(px, count, 0, bytes, kernel_);
+      rvl::finish_ros(bytes, h.width, h.height);
     } else {
-      bytes->resize(rvl::kWispHeaderSize);
+      bytes.resize(rvl::kWispHeaderSize);
       const uint16_t swap = rvl::choose_swap(px, count, invalid_, kernel_);
-      rvl::encode(px, count, swap, *bytes, kernel_);
+      rvl::encode(px, count, swap, bytes, kernel_);
       h.invalid = invalid_;
       h.swap_skipped = invalid_ != 0 && swap == 0;
       h.depth_unit_m = raw.depth_unit_m;
-      if (bytes->size() - rvl::kWispHeaderSize > 2 * count) {  // noise: store instead
+      if (bytes.size() - rvl::kWispHeaderSize > 2 * count) {  // noise: store instead
         h.stored = true;
-        bytes->resize(rvl::kWispHeaderSize);
-        bytes->insert(bytes->end(), raw.data->begin(), raw.data->end());
+        bytes.resize(rvl::kWispHeaderSize);
+        bytes.insert(bytes.end(), raw.data->begin(), raw.data->end());
       }
-      rvl::finish_wisp(*bytes, h);
+      rvl::finish_wisp(bytes, h);
     }
     ++encoded_;
-    Image out = raw;
-    out.encoding = "rvl";
-    out.data = std::move(bytes);
-    return out;
   }
 
-  Image decode(const Image& encoded) const override {
+  void decode_into(const Image& encoded, Image& out) const override {
     if (!encoded.data) throw DataError("rvl stream: empty, stream ends at byte offset 0");
     const std::vector<uint8_t>& in = *encoded.data;
     const rvl::Header h = rvl::parse(in.data(), in.size());
@@ -99,22 +94,19 @@ class RvlCodec : public Codec {
                       std::to_string(encoded.width) + "x" + std::to_string(encoded.height) +
                       " (byte offset " + std::to_string(h.ros ? 12 : 8) + ")");
     const size_t count = static_cast<size_t>(h.width) * h.height;
-    auto pixels = std::make_shared<std::vector<uint8_t>>(2 * count);
-    auto* px = reinterpret_cast<uint16_t*>(pixels->data());
+    const double unit = h.ros ? encoded.depth_unit_m : h.depth_unit_m;
+    auto* px = reinterpret_cast<uint16_t*>(reusable_bytes(out, 2 * count).data());
     if (h.stored)
       std::memcpy(px, in.data() + h.payload_offset, 2 * count);
     else
       rvl::decode(in.data() + h.payload_offset, h.payload_size, h.payload_offset, px, count,
                   h.swap(), kernel_);
     ++decoded_;
-    Image out = encoded;
     out.width = static_cast<int>(h.width);
     out.height = static_cast<int>(h.height);
     out.format = PixelFormat::kDepth16;
-    if (!h.ros) out.depth_unit_m = h.depth_unit_m;
+    out.depth_unit_m = unit;
     out.encoding.clear();
-    out.data = std::move(pixels);
-    return out;
   }
 
   Metrics metrics() const override {

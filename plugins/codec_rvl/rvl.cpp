@@ -727,10 +727,16 @@ template <bool kSwap>
 WISP_RVL_SSE size_t decode_sse(const uint8_t* in, size_t size, size_t base, uint16_t* px,
                                size_t count, uint16_t invalid) {
   const size_t words = size / 4;
-  std::unique_ptr<uint8_t[]> nib(new uint8_t[8 * words + SseDecoder::kPad]);
-  spread_nibbles(in, words, nib.get());
-  std::memset(nib.get() + 8 * words, 0, SseDecoder::kPad);
-  SseDecoder d(nib.get(), 8 * words, size, base);
+  // Kept per thread and grown only: a fresh 8-bytes-a-word buffer each frame (0.35 MB for a
+  // 7-Scenes frame) is above malloc's mmap threshold, and faulting it in cost more than the
+  // decode. Per thread keeps decode() reentrant.
+  thread_local std::vector<uint8_t> scratch;
+  const size_t need = 8 * words + SseDecoder::kPad;
+  if (scratch.size() < need) scratch.resize(need);
+  uint8_t* nib = scratch.data();
+  spread_nibbles(in, words, nib);
+  std::memset(nib + 8 * words, 0, SseDecoder::kPad);
+  SseDecoder d(nib, 8 * words, size, base);
   return d.run_all<kSwap>(px, count, invalid);
 }
 

@@ -76,28 +76,23 @@ class ZstdCodec : public Codec {
 
   std::string encoding() const override { return "zstd"; }
 
-  Image encode(const Image& raw) const override {
-    Image out = raw;
+  void encode_into(const Image& raw, std::vector<uint8_t>& out) const override {
     {
       auto lease = cctx_.take();
-      out.data = std::make_shared<std::vector<uint8_t>>(zstd_stream::encode(raw, params_, lease.ctx));
+      zstd_stream::encode(raw, params_, lease.ctx, out);
     }
-    out.encoding = "zstd";
     ++encoded_;
-    return out;
   }
 
-  Image decode(const Image& encoded) const override {
+  void decode_into(const Image& encoded, Image& out) const override {
     if (!encoded.data) throw DataError("zstd stream: empty, stream ends at byte offset 0");
-    Image out;
     {
       auto lease = dctx_.take();
-      out = zstd_stream::decode(encoded.data->data(), encoded.data->size(), encoded.width,
-                                encoded.height, lease.ctx);
+      zstd_stream::decode(encoded.data->data(), encoded.data->size(), encoded.width,
+                          encoded.height, lease.ctx, out);
     }
     if (out.format != PixelFormat::kDepth16) out.depth_unit_m = encoded.depth_unit_m;
     ++decoded_;
-    return out;
   }
 
   Metrics metrics() const override {

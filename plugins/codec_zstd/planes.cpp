@@ -31,7 +31,10 @@ void split_depth(const uint16_t* px, int width, int height, uint16_t invalid, Pr
   const size_t n = static_cast<size_t>(width) * height;
   uint8_t* lo = out;
   uint8_t* hi = out + n;
-  std::vector<uint16_t> row(width), above(width, 0);
+  // Per thread and reused: no allocation a frame.
+  thread_local std::vector<uint16_t> row, above;
+  row.assign(width, 0);
+  above.assign(width, 0);
   for (int y = 0; y < height; ++y) {
     const uint16_t* in = px + static_cast<size_t>(y) * width;
     for (int x = 0; x < width; ++x) row[x] = swap_invalid(in[x], invalid);
@@ -63,7 +66,8 @@ void join_depth(const uint8_t* in, int width, int height, uint16_t invalid, Pred
   const size_t n = static_cast<size_t>(width) * height;
   const uint8_t* lo = in;
   const uint8_t* hi = in + n;
-  std::vector<uint16_t> above(width, 0);
+  thread_local std::vector<uint16_t> above;  // per thread and reused: no allocation a frame
+  above.assign(width, 0);
   for (int y = 0; y < height; ++y) {
     const size_t o = static_cast<size_t>(y) * width;
     uint16_t* out = px + o;

@@ -25,9 +25,17 @@ uint32_t get32(const uint8_t* p) {
   throw DataError("zstd stream: " + what + " at byte offset " + std::to_string(offset));
 }
 
+/// The residual planes between the predictor and zstd, kept per thread and grown only, so a
+/// frame allocates nothing (and faults no fresh pages in) once the first has been coded.
+uint8_t* planes_scratch(size_t size) {
+  thread_local std::vector<uint8_t> scratch;
+  if (scratch.size() < size) scratch.resize(size);
+  return scratch.data();
+}
+
 }  // namespace
 
-std::vector<uint8_t> encode(const Image& raw, const Params& params, ZSTD_CCtx* ctx) {
+void encode(const Image& raw, const Params& params, ZSTD_CCtx* ctx, std::vector<uint8_t>& bytes) {
   if (!raw.data || raw.data->size() != raw.raw_size() || raw.width <= 0 || raw.height <= 0)
     throw DataError("zstd encode: expected " + std::to_string(raw.raw_size()) +
                     " bytes of pixels for " + std::to_string(raw.width) + "x" +
@@ -35,16 +43,16 @@ std::vector<uint8_t> encode(const Image& raw, const Params& params, ZSTD_CCtx* c
                     std::to_string(raw.data ? raw.data->size() : 0));
   const size_t size = raw.raw_size();
   const bool depth = raw.format == PixelFormat::kDepth16;
-  std::unique_ptr<uint8_t[]> split(new uint8_t[size]);
+  uint8_t* split = planes_scratch(size);
   if (depth)
     planes::split_depth(reinterpret_cast<const uint16_t*>(raw.data->data()), raw.width,
-                        raw.height, params.invalid, params.predictor, split.get());
+                        raw.height, params.invalid, params.predictor, split);
   else
     planes::split_bytes(raw.data->data(), raw.width, raw.height, bytes_per_pixel(raw.format),
-                        params.predictor, split.get());
-  std::vector<uint8_t> bytes(kHeader + ZSTD_compressBound(size));
+                        params.predictor, split);
+  bytes.resize(kHeader + ZSTD_compressBound(size));
   const size_t n = ZSTD_compressCCtx(ctx, bytes.data() + kHeader, bytes.size() - kHeader,
-                                     split.get(), size, params.level);
+                                     split, size, params.level);
   if (ZSTD_isError(n))
     throw Error(std::string("zstd encode: ") + ZSTD_getErrorName(n), kExitFailure);
   bytes.resize(kHeader + n);
@@ -62,10 +70,9 @@ std::vector<uint8_t> encode(const Image& raw, const Params& params, ZSTD_CCtx* c
   h[18] = h[19] = 0;
   std::memcpy(h + 20, &raw.depth_unit_m, 8);
   put32(h + 28, static_cast<uint32_t>(n));
-  return bytes;
 }
 
-Image decode(const uint8_t* h, size_t size, int width, int height, ZSTD_DCtx* ctx) {
+void decode(const uint8_t* h, size_t size, int width, int height, ZSTD_DCtx* ctx, Image& result) {
   if (size < kHeader)
     fail(size, "truncated header: expected " + std::to_string(kHeader) + " bytes, found " +
                    std::to_string(size));
@@ -76,7 +83,7 @@ Image decode(const uint8_t* h, size_t size, int width, int height, ZSTD_DCtx* ct
     fail(5, "unknown pixel format " + std::to_string(h[5]));
   if (h[6] > static_cast<uint8_t>(planes::Predictor::kUp))
     fail(6, "unknown predictor " + std::to_string(h[6]));
-  Image out;
+  Image out;  // the header's fields; the pixels go straight into `result`
   out.format = static_cast<PixelFormat>(h[5]);
   const auto predictor = static_cast<planes::Predictor>(h[6]);
   const uint32_t w = get32(h + 8), ht = get32(h + 12);
@@ -101,22 +108,25 @@ Image decode(const uint8_t* h, size_t size, int width, int height, ZSTD_DCtx* ct
                       (content == ZSTD_CONTENTSIZE_ERROR     ? std::string("no valid frame")
                        : content == ZSTD_CONTENTSIZE_UNKNOWN ? std::string("an unknown size")
                                                              : std::to_string(content)));
-  std::unique_ptr<uint8_t[]> split(new uint8_t[raw]);
-  const size_t n = ZSTD_decompressDCtx(ctx, split.get(), raw, h + kHeader, frame);
+  uint8_t* split = planes_scratch(raw);
+  const size_t n = ZSTD_decompressDCtx(ctx, split, raw, h + kHeader, frame);
   if (ZSTD_isError(n))
     fail(kHeader, std::string("corrupt zstd frame (") + ZSTD_getErrorName(n) + ")");
   if (n != raw)
     fail(kHeader, "zstd frame decodes to " + std::to_string(n) + " bytes, expected " +
                       std::to_string(raw));
-  auto pixels = std::make_shared<std::vector<uint8_t>>(raw);
+  std::vector<uint8_t>& pixels = reusable_bytes(result, raw);
   if (out.format == PixelFormat::kDepth16)
-    planes::join_depth(split.get(), out.width, out.height, invalid, predictor,
-                       reinterpret_cast<uint16_t*>(pixels->data()));
+    planes::join_depth(split, out.width, out.height, invalid, predictor,
+                       reinterpret_cast<uint16_t*>(pixels.data()));
   else
-    planes::join_bytes(split.get(), out.width, out.height, bytes_per_pixel(out.format),
-                       predictor, pixels->data());
-  out.data = std::move(pixels);
-  return out;
+    planes::join_bytes(split, out.width, out.height, bytes_per_pixel(out.format), predictor,
+                       pixels.data());
+  result.width = out.width;
+  result.height = out.height;
+  result.format = out.format;
+  result.depth_unit_m = out.depth_unit_m;
+  result.encoding.clear();
 }
 
 }  // namespace wisp::zstd_stream

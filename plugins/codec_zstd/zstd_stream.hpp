@@ -22,10 +22,23 @@ struct Params {
   uint16_t invalid = 0;  ///< depth only
 };
 
-/// Encodes raw pixels (any PixelFormat) with `ctx`.
-std::vector<uint8_t> encode(const Image& raw, const Params& params, ZSTD_CCtx* ctx);
+/// Encodes raw pixels (any PixelFormat) with `ctx` into `out` (resized; capacity reused).
+void encode(const Image& raw, const Params& params, ZSTD_CCtx* ctx, std::vector<uint8_t>& out);
 
-/// Decodes a stream. `width`/`height` are what the caller expects (0: take the header's).
-Image decode(const uint8_t* data, size_t size, int width, int height, ZSTD_DCtx* ctx);
+/// Decodes a stream into `out` (its pixels through reusable_bytes). `width`/`height` are what
+/// the caller expects (0: take the header's).
+void decode(const uint8_t* data, size_t size, int width, int height, ZSTD_DCtx* ctx, Image& out);
+
+/// The same, into new storage (the fuzz targets and seed corpus use these).
+inline std::vector<uint8_t> encode(const Image& raw, const Params& params, ZSTD_CCtx* ctx) {
+  std::vector<uint8_t> out;
+  encode(raw, params, ctx, out);
+  return out;
+}
+inline Image decode(const uint8_t* data, size_t size, int width, int height, ZSTD_DCtx* ctx) {
+  Image out;
+  decode(data, size, width, height, ctx, out);
+  return out;
+}
 
 }  // namespace wisp::zstd_stream

@@ -2,6 +2,7 @@
 // frame it cannot decode stops a file's run and is dropped (counted) from a live source's.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "wisp_cli.hpp"
@@ -88,6 +89,40 @@ TEST(CodecPathE2E, AfterUpdateSeesTheEstimateOfItsSample) {
   EXPECT_EQ(probe["after_update_calls"].get<double>(), 12) << probe.dump();
   EXPECT_EQ(probe["pose_of_sample_after_update"].get<double>(), 12) << probe.dump();
   EXPECT_EQ(probe["pose_of_sample_in_process"].get<double>(), 0) << probe.dump();
+}
+
+}  // namespace
+}  // namespace wisp::test
+
+namespace wisp::test {
+namespace {
+
+TEST(CodecBenchE2E, MeasuresNewAndReusedBuffersUnderBothMallocSettingsInOneRun) {
+  namespace fs = std::filesystem;
+  const fs::path src = fs::path(WISP_DATA_DIR) / "rgbd" / "7scenes";
+  if (!fs::exists(src / "frame-000000.depth.png"))
+    GTEST_SKIP() << "no 7-Scenes frames under " << WISP_DATA_DIR;
+  TempDir dir;
+  for (int i = 0; i < 3; ++i) {
+    const std::string name = "frame-00000" + std::to_string(i) + ".depth.png";
+    fs::copy_file(src / name, dir.file(name));
+  }
+  const CliResult r = run_wisp("codec bench " + dir.str() + " --json --codec rvl --codec zstd");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j.size(), 8u) << r.output;  // 2 codecs x {new, reused} x {default, glibc keeps}
+  int kept = 0;
+  for (const auto& row : j) {
+    EXPECT_TRUE(row["bit_exact"].get<bool>()) << row.dump();
+    EXPECT_EQ(row["frames"], 3) << row.dump();
+    kept += row["allocator"] == "glibc keeps";
+  }
+  EXPECT_EQ(kept, 4);
+  const CliResult table = run_wisp("codec bench " + dir.str() + " --codec rvl");
+  ASSERT_EQ(table.exit_code, 0) << table.output;
+  EXPECT_NE(table.output.find("glibc keeps"), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("rvl reused/default vs new/glibc keeps: encode "), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("note: 3 frames"), std::string::npos) << table.output;
 }
 
 }  // namespace

@@ -72,15 +72,22 @@ TEST_F(CodecCommand, BenchReportsEveryCodecBitExact) {
                   "zstd:level=3,predictor=up", "--codec", "png:level=1"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j.size(), 3u);
+  // In-process (no wisp program to run again): each codec with new and with reused buffers,
+  // under this process's malloc only.
+  ASSERT_EQ(j.size(), 6u);
+  int reused = 0;
   for (const auto& c : j) {
     EXPECT_EQ(c["frames"], 3);
     EXPECT_TRUE(c["bit_exact"].get<bool>()) << c.dump();
     EXPECT_GT(c["ratio"].get<double>(), 2.0) << c.dump();
+    EXPECT_EQ(c["allocator"], "default") << c.dump();
+    reused += c["buffers"] == "reused";
   }
+  EXPECT_EQ(reused, 3);
   r = run({"bench", dir_.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("bit-exact"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not measured"), std::string::npos) << r.out;
 }
 
 TEST_F(CodecCommand, CorruptInputIsExitThreeWithTheOffset) {

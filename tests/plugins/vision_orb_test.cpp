@@ -74,13 +74,13 @@ TEST(VisionOrb, BundleAdjustmentRecoversAPerturbedToyScene) {
 Image gray(int w, int h, uint8_t fill) {
   Image i;
   i.width = w, i.height = h, i.format = PixelFormat::kGray8;
-  i.data = std::make_shared<const std::vector<uint8_t>>(size_t(w) * h, fill);
+  i.data = std::make_shared<std::vector<uint8_t>>(size_t(w) * h, fill);
   return i;
 }
 Image depth16(int w, int h, uint16_t v) {
   Image i;
   i.width = w, i.height = h, i.format = PixelFormat::kDepth16;
-  i.data = std::make_shared<const std::vector<uint8_t>>(std::vector<uint8_t>(size_t(w) * h * 2, 0));
+  i.data = std::make_shared<std::vector<uint8_t>>(std::vector<uint8_t>(size_t(w) * h * 2, 0));
   auto* p = reinterpret_cast<uint16_t*>(const_cast<uint8_t*>(i.data->data()));
   for (size_t k = 0; k < size_t(w) * h; ++k) p[k] = v;
   return i;

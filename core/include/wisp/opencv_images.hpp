@@ -36,7 +36,7 @@ inline Image wrap(const cv::Mat& m, PixelFormat f) {
   img.height = m.rows;
   img.format = f;
   const cv::Mat c = m.isContinuous() ? m : m.clone();
-  img.data = std::make_shared<const std::vector<uint8_t>>(c.datastart, c.dataend);
+  img.data = std::make_shared<std::vector<uint8_t>>(c.datastart, c.dataend);
   return img;
 }
 
