@@ -25,6 +25,17 @@ if(TARGET bench_vision_7scenes)
   endif()
 endif()
 
+# The allocation count covers the ROS bridge's encoder and message conversion when it is built.
+if(TARGET wisp_ros)
+  target_link_libraries(bench_alloc_per_frame PRIVATE wisp_ros)
+  target_compile_definitions(bench_alloc_per_frame PRIVATE WISP_BENCH_ROS=1)
+endif()
+foreach(_p codec_png codec_rvl codec_zstd)
+  if(TARGET wisp_plugin_${_p})
+    add_dependencies(bench_alloc_per_frame wisp_plugin_${_p})
+  endif()
+endforeach()
+
 # The ROS link bench needs the ROS bridge (WISP_WITH_ROS=ON).
 if(TARGET wisp_ros)
   add_subdirectory(ros_link)

@@ -21,6 +21,7 @@
 #include "outputs/output_folder.hpp"
 #include "loader.hpp"
 #include "progress.hpp"
+#include "frame_pools.hpp"
 #include "wisp/codec.hpp"
 #include "wisp/error.hpp"
 #include "wisp/estimator.hpp"
@@ -160,6 +161,7 @@ struct Run::Impl {
   std::optional<FusionPolicy> fusion;
   std::vector<CodecSlot> codecs;
   std::map<std::string, const Codec*> codec_by_encoding;
+  FramePools frame_pools;
   PluginHandle<Estimator> estimator;
   std::string estimator_instance;
 
@@ -351,7 +353,9 @@ struct Run::Impl {
   void decode_images(Sample& sample) {
     auto* frame = std::get_if<RgbdFrame>(&sample.payload);
     if (!frame) return;
+    int which = 0;
     for (Image* image : {&frame->color, &frame->depth}) {
+      ++which;
       if (!image->encoded()) continue;
       auto it = codec_by_encoding.find(image->encoding);
       if (it == codec_by_encoding.end()) {
@@ -359,7 +363,9 @@ struct Run::Impl {
                           "'-encoded images, but no codec for '" + image->encoding +
                           "' is configured: add it under `codecs:`");
       }
-      *image = it->second->decode(*image);
+      Image& slot = frame_pools.slot(sample.stream, which);
+      it->second->decode_into(*image, slot);
+      *image = slot;  // shares the slot's pixels until the sample is gone
     }
   }
 

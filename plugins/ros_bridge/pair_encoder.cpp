@@ -5,9 +5,15 @@
 namespace wisp::ros1 {
 namespace {
 
-Image encode_one(const Codec* codec, const Image& raw, double& ms) {
+// Encodes into `kept`, whose buffer is reused once the caller has let go of the previous
+// frame's copy (so a steady stream allocates nothing here).
+Image encode_one(const Codec* codec, const Image& raw, Image& kept, double& ms) {
   const auto t0 = std::chrono::steady_clock::now();
-  Image out = codec && !raw.empty() ? codec->encode(raw) : raw;
+  Image out = raw;
+  if (codec && !raw.empty()) {
+    codec->encode_image_into(raw, kept);
+    out = kept;
+  }
   ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
@@ -37,7 +43,7 @@ void PairEncoder::work() {
     double ms = 0;
     std::exception_ptr error;
     try {
-      out = encode_one(codec, *input, ms);
+      out = encode_one(codec, *input, color_kept_, ms);
     } catch (...) {
       error = std::current_exception();
     }
@@ -63,7 +69,7 @@ PairEncoder::Encoded PairEncoder::encode(const Codec* color_codec, const Image& 
   Encoded e;
   std::exception_ptr depth_error;
   try {
-    e.depth = encode_one(depth_codec, depth, e.depth_ms);
+    e.depth = encode_one(depth_codec, depth, depth_kept_, e.depth_ms);
   } catch (...) {
     depth_error = std::current_exception();
   }

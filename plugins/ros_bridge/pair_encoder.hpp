@@ -26,7 +26,9 @@ class PairEncoder {
   };
   /// Encodes `color` with `color_codec` and `depth` with `depth_codec` concurrently; a null
   /// codec or an empty image passes the image through unchanged. An encode's exception is
-  /// rethrown here (the colour's first).
+  /// rethrown here (the colour's first). The encoded images share buffers this encoder keeps:
+  /// drop them before the next call and it reuses them (no allocation a frame); kept longer,
+  /// they stay unchanged and the next frame gets new buffers.
   Encoded encode(const Codec* color_codec, const Image& color, const Codec* depth_codec,
                  const Image& depth);
 
@@ -38,6 +40,7 @@ class PairEncoder {
   const Codec* codec_ = nullptr;
   const Image* input_ = nullptr;
   Image output_;
+  Image color_kept_, depth_kept_;  // encoded into again and again
   double ms_ = 0;
   std::exception_ptr error_;
   bool pending_ = false, stopping_ = false;

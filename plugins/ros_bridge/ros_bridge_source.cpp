@@ -108,6 +108,8 @@ class RosBridgeSource : public Source {
         wifi_stream_(c.get_string("wifi.stream")),
         pairer_(c.get_double("rgbd.max_dt_s")) {
     intr_ = camera_from_config(c);
+    color_where_ = "topic " + color_topic_;  // made once: no string a message
+    depth_where_ = "topic " + depth_topic_;
     if (color_topic_.empty() && !depth_topic_.empty())
       c.fail("rgbd.color_topic", "expected a colour topic for the depth topic " + depth_topic_);
     if (const ConfigNode* node = c.child("poses").node())
@@ -141,7 +143,7 @@ class RosBridgeSource : public Source {
             color_topic_, queue_size_, [this](const sensor_msgs::ImageConstPtr& m) {
               guarded(color_topic_, [&] {
                 on_image(false, to_seconds(m->header.stamp),
-                         from_image_msg(*m, unit_, "topic " + color_topic_));
+                         from_image_msg(*m, unit_, color_where_));
               });
             }, ros::VoidConstPtr(), hints));
       else
@@ -149,7 +151,7 @@ class RosBridgeSource : public Source {
             color_topic_, queue_size_, [this](const sensor_msgs::CompressedImageConstPtr& m) {
               guarded(color_topic_, [&] {
                 on_image(false, to_seconds(m->header.stamp),
-                         from_compressed_msg(*m, color_format_, unit_, "topic " + color_topic_));
+                         from_compressed_msg(m, color_format_, unit_, color_where_));
               });
             }, ros::VoidConstPtr(), hints));
     }
@@ -159,7 +161,7 @@ class RosBridgeSource : public Source {
             depth_topic_, queue_size_, [this](const sensor_msgs::ImageConstPtr& m) {
               guarded(depth_topic_, [&] {
                 on_image(true, to_seconds(m->header.stamp),
-                         from_image_msg(*m, unit_, "topic " + depth_topic_));
+                         from_image_msg(*m, unit_, depth_where_));
               });
             }, ros::VoidConstPtr(), hints));
       else
@@ -167,7 +169,7 @@ class RosBridgeSource : public Source {
             depth_topic_, queue_size_, [this](const sensor_msgs::CompressedImageConstPtr& m) {
               guarded(depth_topic_, [&] {
                 on_image(true, to_seconds(m->header.stamp),
-                         from_compressed_msg(*m, color_format_, unit_, "topic " + depth_topic_));
+                         from_compressed_msg(m, color_format_, unit_, depth_where_));
               });
             }, ros::VoidConstPtr(), hints));
     }
@@ -337,7 +339,7 @@ class RosBridgeSource : public Source {
   size_t max_frames_;
   uint32_t queue_size_;
   double reorder_s_;
-  std::string color_topic_, depth_topic_;
+  std::string color_topic_, depth_topic_, color_where_, depth_where_;
   bool color_raw_, depth_raw_;
   std::string rgbd_stream_;
   double unit_;

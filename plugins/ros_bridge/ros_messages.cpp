@@ -195,11 +195,12 @@ CompressedKind parse_compressed_format(const std::string& format, const std::str
                           "'16UC1; compressedDepth rvl|png' (depth), found '" + format + "'");
 }
 
-Image from_compressed_msg(const sensor_msgs::CompressedImage& m, PixelFormat color_format,
-                          double depth_unit_m, const std::string& where) {
-  const CompressedKind kind = parse_compressed_format(m.format, where);
-  const uint8_t* p = m.data.data();
-  const size_t n = m.data.size();
+namespace {
+
+// The fields of the encoded Image a CompressedImage holds, its framing checked; the data is
+// left to the caller (a copy, or the message's own bytes).
+Image compressed_header(CompressedKind kind, const uint8_t* p, size_t n, PixelFormat color_format,
+                        double depth_unit_m, const std::string& where) {
   Image img;
   img.depth_unit_m = depth_unit_m;
   switch (kind) {
@@ -208,7 +209,6 @@ Image from_compressed_msg(const sensor_msgs::CompressedImage& m, PixelFormat col
       if (n == 0) throw DataError(where + ": empty CompressedImage data");
       img.format = color_format;
       img.encoding = kind == CompressedKind::kColorJpeg ? "jpeg" : "png";
-      img.data = std::make_shared<const std::vector<uint8_t>>(m.data);
       return img;
     case CompressedKind::kDepthRvl:
       if (n < kDepthConfigHeader + 8)
@@ -218,7 +218,6 @@ Image from_compressed_msg(const sensor_msgs::CompressedImage& m, PixelFormat col
       img.width = static_cast<int>(read_u32_le(p + kDepthConfigHeader));
       img.height = static_cast<int>(read_u32_le(p + kDepthConfigHeader + 4));
       img.encoding = "rvl";  // codec_rvl reads the ROS framing as is
-      img.data = std::make_shared<const std::vector<uint8_t>>(m.data);
       return img;
     case CompressedKind::kDepthPng:
       if (n <= kDepthConfigHeader)
@@ -228,11 +227,35 @@ Image from_compressed_msg(const sensor_msgs::CompressedImage& m, PixelFormat col
                img.height, where);
       img.format = PixelFormat::kDepth16;
       img.encoding = "png";
-      img.data = std::make_shared<const std::vector<uint8_t>>(m.data.begin() + kDepthConfigHeader,
-                                                              m.data.end());
       return img;
   }
   throw DataError(where + ": unknown CompressedImage kind");
+}
+
+}  // namespace
+
+Image from_compressed_msg(const sensor_msgs::CompressedImage& m, PixelFormat color_format,
+                          double depth_unit_m, const std::string& where) {
+  const CompressedKind kind = parse_compressed_format(m.format, where);
+  Image img = compressed_header(kind, m.data.data(), m.data.size(), color_format, depth_unit_m,
+                                where);
+  const size_t skip = kind == CompressedKind::kDepthPng ? kDepthConfigHeader : 0;
+  img.data = std::make_shared<std::vector<uint8_t>>(m.data.begin() + skip, m.data.end());
+  return img;
+}
+
+Image from_compressed_msg(const sensor_msgs::CompressedImageConstPtr& m, PixelFormat color_format,
+                          double depth_unit_m, const std::string& where) {
+  const CompressedKind kind = parse_compressed_format(m->format, where);
+  if (kind == CompressedKind::kDepthPng)
+    return from_compressed_msg(*m, color_format, depth_unit_m, where);
+  Image img = compressed_header(kind, m->data.data(), m->data.size(), color_format, depth_unit_m,
+                                where);
+  // roscpp hands out boost pointers: a deleter holding the message keeps it alive for the
+  // Image instead of a 0.2 MB copy of its bytes.
+  img.data = std::shared_ptr<const std::vector<uint8_t>>(
+      &m->data, [msg = m](const std::vector<uint8_t>*) mutable { msg.reset(); });
+  return img;
 }
 
 sensor_msgs::CompressedImage to_compressed_msg(const Image& encoded, double t,

@@ -56,6 +56,11 @@ CompressedKind parse_compressed_format(const std::string& format, const std::str
 /// colour decoder is asked for.
 Image from_compressed_msg(const sensor_msgs::CompressedImage& m, PixelFormat color_format,
                           double depth_unit_m, const std::string& where);
+/// The same for a received message, without copying its bytes where the codec reads them as
+/// they are (colour, RVL depth): the Image's data points into the message, which it keeps
+/// alive. PNG depth (behind a 12-byte config header) is copied.
+Image from_compressed_msg(const sensor_msgs::CompressedImageConstPtr& m, PixelFormat color_format,
+                          double depth_unit_m, const std::string& where);
 /// An encoded wisp Image as a CompressedImage: "jpeg"/"png" colour; "rvl" depth must be in the
 /// ROS framing (codec_rvl `framing: ros`), "png" depth gets the 12-byte config header.
 sensor_msgs::CompressedImage to_compressed_msg(const Image& encoded, double t,

@@ -90,29 +90,34 @@ class RosPublisher : public Sensor {
  private:
   geometry_msgs::PoseStamped stamped(const StampedPose& p) const {
     geometry_msgs::PoseStamped m;
-    m.header.stamp = to_ros_time(p.t);
-    m.header.frame_id = map_frame_;
-    m.pose = to_pose_msg(p.pose);
+    fill(p, m);
     return m;
   }
+  void fill(const StampedPose& p, geometry_msgs::PoseStamped& m) const {
+    m.header.stamp = to_ros_time(p.t);
+    m.header.frame_id = map_frame_;  // assigning into a kept message reuses its string
+    m.pose = to_pose_msg(p.pose);
+  }
 
+  // The pose and tf messages are kept and refilled, so a frame allocates nothing of ours
+  // (roscpp still serialises each into a buffer of its own).
   void publish_pose(const StampedPose& p) {
     if (p.t == last_t_) return;
     last_t_ = p.t;
-    pose_pub_.publish(stamped(p));
+    fill(p, pose_msg_);
+    pose_pub_.publish(pose_msg_);
     ++poses_;
     if (!tf_) return;
-    geometry_msgs::TransformStamped tf;
-    tf.header.stamp = to_ros_time(p.t);
+    if (tf_msg_.transforms.empty()) tf_msg_.transforms.resize(1);
+    geometry_msgs::TransformStamped& tf = tf_msg_.transforms[0];
+    tf.header.stamp = pose_msg_.header.stamp;
     tf.header.frame_id = map_frame_;
     tf.child_frame_id = base_frame_;
     tf.transform.translation.x = p.pose.t.x();
     tf.transform.translation.y = p.pose.t.y();
     tf.transform.translation.z = p.pose.t.z();
-    tf.transform.rotation = to_pose_msg(p.pose).orientation;
-    tf2_msgs::TFMessage msg;
-    msg.transforms.push_back(tf);
-    tf_pub_.publish(msg);
+    tf.transform.rotation = pose_msg_.pose.orientation;
+    tf_pub_.publish(tf_msg_);
   }
 
   void publish_path_and_map(const Estimator& estimator) {
@@ -157,6 +162,8 @@ class RosPublisher : public Sensor {
   std::unique_ptr<MasterWatchdog> watchdog_;  // a ros_bridge in the same run has one too: harmless
   size_t reregistrations_ = 0;
   size_t samples_ = 0, poses_ = 0, paths_ = 0;
+  geometry_msgs::PoseStamped pose_msg_;
+  tf2_msgs::TFMessage tf_msg_;
   double last_t_ = -1e300;
 };
 
