@@ -18,10 +18,12 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "bag_io.hpp"
 #include "ros_messages.hpp"
 #include "master_watchdog.hpp"
+#include "release_order.hpp"
 #include "ros_node.hpp"
 #include "wisp/error.hpp"
 #include "wisp/source.hpp"
@@ -53,8 +55,11 @@ class RosBridgeSource : public Source {
           "the end marker's count).")
         .range(1, 1e6);
     s.add("reorder_s", ValueType::kDouble, "0.5", "s",
-          "Samples are held this long (in message time) to put the topics back in time order; a "
-          "sample older than one already yielded is dropped (metric `late_samples`).")
+          "Deadline of the time ordering, in message time: a sample is released as soon as "
+          "every input with a publisher (colour, each pose topic, WiFi) has delivered something "
+          "as new, or once the newest message is this much newer (a silent or slow input holds "
+          "the others at most this long). A sample older than one already released is late: "
+          "dropped and counted (metric `late_samples`).")
         .range(0, 60);
     s.add("rgbd.color_topic", ValueType::kString, "/wisp/color", "",
           "Colour images; empty: no RGB-D stream.");
@@ -118,6 +123,14 @@ class RosBridgeSource : public Source {
           c.fail("poses." + stream, "expected a topic name");
         pose_topics_.emplace_back(stream, topic.scalar);
       }
+    // The inputs the release order waits for: colour (the frames' times), each pose topic,
+    // WiFi. Depth is not one: a colour image waiting for its depth holds the order itself.
+    size_t inputs = 0;
+    if (!color_topic_.empty()) color_in_ = inputs++;
+    for (size_t i = 0; i < pose_topics_.size(); ++i) pose_in_.push_back(inputs++);
+    if (!wifi_topic_.empty()) wifi_in_ = inputs++;
+    order_ = ReleaseOrder(inputs, reorder_s_);
+    input_subs_.assign(inputs, std::nullopt);
   }
 
   std::vector<StreamInfo> streams() const override {
@@ -138,6 +151,7 @@ class RosBridgeSource : public Source {
     nh_->setCallbackQueue(&queue_);
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     if (!color_topic_.empty()) {
+      input_subs_[color_in_] = subs_.size();
       if (color_raw_)
         subs_.push_back(nh_->subscribe<sensor_msgs::Image>(
             color_topic_, queue_size_, [this](const sensor_msgs::ImageConstPtr& m) {
@@ -173,26 +187,33 @@ class RosBridgeSource : public Source {
               });
             }, ros::VoidConstPtr(), hints));
     }
-    for (const auto& [stream, topic] : pose_topics_) {
-      const std::string s = stream, t = topic;
+    for (size_t i = 0; i < pose_topics_.size(); ++i) {
+      const std::string s = pose_topics_[i].first, t = pose_topics_[i].second;
+      const size_t in = pose_in_[i];
+      input_subs_[in] = subs_.size();
       subs_.push_back(nh_->subscribe<geometry_msgs::PoseStamped>(
-          t, queue_size_, [this, s, t](const geometry_msgs::PoseStampedConstPtr& m) {
+          t, queue_size_, [this, s, t, in](const geometry_msgs::PoseStampedConstPtr& m) {
             guarded(t, [&] {
-              hold({to_seconds(m->header.stamp), s,
-                    GroundTruthSample{from_pose_msg(m->pose, "topic " + t)}});
+              const double stamp = to_seconds(m->header.stamp);
+              const Pose3 pose = from_pose_msg(m->pose, "topic " + t);
+              order_.heard(in, stamp);
+              hold({stamp, s, GroundTruthSample{pose}});
             });
           }, ros::VoidConstPtr(), hints));
     }
-    if (!wifi_topic_.empty())
+    if (!wifi_topic_.empty()) {
+      input_subs_[wifi_in_] = subs_.size();
       subs_.push_back(nh_->subscribe<std_msgs::String>(
           wifi_topic_, queue_size_, [this](const std_msgs::StringConstPtr& m) {
             guarded(wifi_topic_, [&] {
               // String has no header: the scan's time is the "t" of the JSON when present.
               double t = ros::Time::now().toSec();
               const WifiScan scan = wifi_from_json(m->data, "topic " + wifi_topic_, &t);
+              order_.heard(wifi_in_, t);
               hold({t, wifi_stream_, scan});
             });
           }, ros::VoidConstPtr(), hints));
+    }
     if (!end_topic_.empty())
       subs_.push_back(nh_->subscribe<std_msgs::String>(
           end_topic_, 10, [this](const std_msgs::StringConstPtr& m) {
@@ -244,6 +265,13 @@ class RosBridgeSource : public Source {
     }
   }
 
+  /// Message time between a sample's stamp and the newest input when it was released:
+  /// the wait the ordering cost it.
+  struct Lag {
+    double sum = 0, max = 0;
+    size_t n = 0;
+  };
+
   Metrics metrics() const override {
     // Frames the robot announced that never became a sample: lost, unpaired, or not received
     // at all (a dropped connection, a full queue).
@@ -258,6 +286,8 @@ class RosBridgeSource : public Source {
             {"lost_messages", static_cast<double>(lost_)},
             {"unpaired_images", static_cast<double>(pairer_.dropped())},
             {"late_samples", static_cast<double>(late_)},
+            {"release_wait_s_mean", lag_.n ? lag_.sum / lag_.n : 0.0},
+            {"release_wait_s_max", lag_.max},
             {"poses", static_cast<double>(poses_)},
             {"wifi_scans", static_cast<double>(wifi_scans_)}};
   }
@@ -286,12 +316,14 @@ class RosBridgeSource : public Source {
   void on_image(bool depth, double t, Image img) {
     if (depth != (img.format == PixelFormat::kDepth16))
       throw DataError("expected a " + std::string(depth ? "depth" : "colour") + " image");
+    if (!depth) order_.heard(color_in_, t);
     if (depth_topic_.empty()) {
       add_frame({t, std::move(img), Image{}});
       return;
     }
     (depth ? pairer_.add_depth(t, std::move(img)) : pairer_.add_color(t, std::move(img)));
     while (auto p = pairer_.pop()) add_frame(std::move(*p));
+    order_.waiting(color_in_, pairer_.oldest_waiting());
   }
 
   void add_frame(RgbdPairer::Pair p) {
@@ -305,25 +337,27 @@ class RosBridgeSource : public Source {
   }
 
   void hold(Sample s) {
-    if (s.t < last_released_) {
-      ++late_;
-      return;
-    }
-    newest_ = std::max(newest_, s.t);
-    held_.emplace(s.t, std::move(s));
+    const double t = s.t;
+    if (!held_.hold(t, std::move(s))) ++late_;
   }
 
-  // Moves held samples older than the reorder window (all of them at the end) to ready_.
+  // Moves the held samples the order allows (all of them at the end) to ready_. An input
+  // nobody publishes on cannot send anything, so it is not waited for.
   void release(bool all) {
-    while (!held_.empty() && (all || held_.begin()->first <= newest_ - reorder_s_)) {
-      Sample s = std::move(held_.begin()->second);
-      held_.erase(held_.begin());
-      last_released_ = s.t;
+    auto out = [this](double t, Sample s) {
+      const double lag = std::max(0.0, order_.newest() - t);
+      lag_.sum += lag;
+      lag_.max = std::max(lag_.max, lag);
+      ++lag_.n;
       if (s.as<RgbdFrame>()) ++frames_;
       if (s.as<GroundTruthSample>()) ++poses_;
       if (s.as<WifiScan>()) ++wifi_scans_;
       ready_.push_back(std::move(s));
-    }
+    };
+    if (all) return held_.release_all(out);
+    for (size_t i = 0; i < input_subs_.size(); ++i)
+      order_.active(i, input_subs_[i] && subs_[*input_subs_[i]].getNumPublishers() > 0);
+    held_.release(order_.watermark(), out);
   }
 
   void finish_input() {
@@ -355,9 +389,13 @@ class RosBridgeSource : public Source {
   std::unique_ptr<MasterWatchdog> watchdog_;
   size_t reregistrations_ = 0;
 
-  std::multimap<double, Sample> held_;
+  size_t color_in_ = 0, wifi_in_ = 0;
+  std::vector<size_t> pose_in_;
+  std::vector<std::optional<size_t>> input_subs_;  // each input's subscriber in subs_
+  ReleaseOrder order_{0, 0.5};
+  HeldSamples<Sample> held_;
+  Lag lag_;
   std::deque<Sample> ready_;
-  double newest_ = -1e300, last_released_ = -1e300;
   bool any_message_ = false, ended_ = false, finished_ = false;
   double frames_announced_ = -1;
   Clock::time_point started_at_, last_message_;

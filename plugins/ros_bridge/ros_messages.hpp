@@ -90,6 +90,11 @@ class RgbdPairer {
   /// The next pair, oldest first, once no closer partner can still arrive; `at_end`: no more
   /// images will come (pair what is there).
   std::optional<Pair> pop(bool at_end = false);
+  /// The oldest colour image still waiting for its depth (a pair to come has its time).
+  std::optional<double> oldest_waiting() const {
+    if (color_.empty()) return std::nullopt;
+    return color_.begin()->first;
+  }
   /// Images dropped unpaired so far (and still waiting, after flush()).
   size_t dropped() const { return dropped_; }
   /// Drops everything still waiting (call after pop(true) returned nullopt).

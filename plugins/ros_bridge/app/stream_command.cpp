@@ -235,7 +235,7 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
                                          : nh.advertise<sensor_msgs::Image>(a.prefix + "/color", q);
   ros::Publisher depth_pub = depth_codec ? nh.advertise<sensor_msgs::CompressedImage>(a.prefix + "/depth", q)
                                          : nh.advertise<sensor_msgs::Image>(a.prefix + "/depth", q);
-  ros::Publisher wifi_pub = nh.advertise<std_msgs::String>(a.prefix + "/wifi", q);
+  ros::Publisher wifi_pub;  // only when the source has WiFi: ros_bridge waits for every publisher
   ros::Publisher end_pub = nh.advertise<std_msgs::String>(a.prefix + "/end", 1, true);
   std::map<std::string, ros::Publisher> pose_pubs;
   bool has_rgbd = false, has_wifi = false;
@@ -246,6 +246,7 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
     has_rgbd |= info.payload_index == payload_index_of<RgbdFrame>();
     has_wifi |= info.payload_index == payload_index_of<WifiScan>();
   }
+  if (has_wifi) wifi_pub = nh.advertise<std_msgs::String>(a.prefix + "/wifi", q);
   std::vector<ros::Publisher*> waited;
   if (has_rgbd) waited = {&color_pub, &depth_pub};
   if (has_wifi) waited.push_back(&wifi_pub);
@@ -333,6 +334,7 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
         m.data = wifi_to_json(*w, s->t);
         stats["wifi"].bytes += m.data.size();
         ++stats["wifi"].messages;
+        if (!wifi_pub) wifi_pub = nh.advertise<std_msgs::String>(a.prefix + "/wifi", q);
         send(wifi_pub, a.prefix + "/wifi", m, s->t);
       }
     }
