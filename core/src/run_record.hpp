@@ -60,6 +60,7 @@ struct RunRecord {
 
   size_t samples = 0;              ///< samples processed
   size_t frames_undecodable = 0;   ///< frames of live sources dropped because a codec failed
+  size_t late_samples = 0;         ///< samples of live sources older than one before them, used
   std::vector<double> step_ms;     ///< wall time of each step (one sample through sensors+estimator)
   double runtime_s = 0;            ///< wall time of the whole run (excluding output writing)
 

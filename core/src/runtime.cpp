@@ -473,11 +473,17 @@ struct Run::Impl {
       if (!std::isfinite(head[i]->t))
         throw DataError("source '" + sources[i].instance + "' yielded a sample with time " +
                         std::to_string(head[i]->t) + " on stream '" + head[i]->stream + "'");
-      if (head[i]->t < last_t[i])
-        throw DataError("source '" + sources[i].instance + "' yielded t=" +
-                        std::to_string(head[i]->t) + " after t=" + std::to_string(last_t[i]) +
-                        ": samples of a source must be in time order");
-      last_t[i] = head[i]->t;
+      if (head[i]->t < last_t[i]) {
+        // A live source may hand on a measurement that arrived late (a WiFi scan after the
+        // frames around it): it goes to the sensors now and the estimator places it by its
+        // time (the graph) or says what it does (EKF, PF). From a file it is a broken input.
+        if (!sources[i].source->live())
+          throw DataError("source '" + sources[i].instance + "' yielded t=" +
+                          std::to_string(head[i]->t) + " after t=" + std::to_string(last_t[i]) +
+                          ": samples of a source must be in time order");
+        ++record.late_samples;
+      }
+      last_t[i] = std::max(last_t[i], head[i]->t);
       queue.push({head[i]->t, i, seq++});
     };
     for (size_t i = 0; i < sources.size(); ++i) pull(i);

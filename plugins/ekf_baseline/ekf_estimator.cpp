@@ -140,8 +140,22 @@ class EkfEstimator : public Estimator {
     read_known_landmarks(c);
   }
 
+  // A measurement older than the filter's time (a late WiFi scan of a live link) updates the
+  // current state, but is evaluated at the robot pose of its own time: the current pose less
+  // the motion the filter's trajectory made since (a 2 s old fix would otherwise pull the
+  // robot back 2 s of travel). The covariance is the current one. Counted as
+  // `late_measurements`.
   void add(const Measurement& m) override {
+    const double t = measurement_time(m);
+    if (started_ && t < t_ && !trajectory_.empty()) {
+      ++late_;
+      const Pose2 then = nearest_in_time(trajectory_, t)->pose.to_pose2();
+      const Pose2 now = filter_.robot();
+      late_offset_ = Eigen::Vector3d(now.x - then.x, now.y - then.y,
+                                     wrap_angle(now.theta - then.theta));
+    }
     std::visit([this](const auto& v) { on(v); }, m);
+    late_offset_.setZero();
   }
 
   // One trajectory entry per time: the filter's pose after every measurement of that time (a
@@ -210,7 +224,8 @@ class EkfEstimator : public Estimator {
               {"predictions", static_cast<double>(predictions_)},
               {"prefilter_clamped", static_cast<double>(prefilter_.clamped())},
               {"loop_closures_ignored", static_cast<double>(loops_ignored_)},
-              {"model_measurements_ignored", static_cast<double>(models_ignored_)}};
+              {"model_measurements_ignored", static_cast<double>(models_ignored_)},
+              {"late_measurements", static_cast<double>(late_)}};
     size_t initialised = 0, fixed = 0;
     for (const auto& [id, lm] : landmarks_) {
       initialised += lm.index >= 0 || lm.fixed;
@@ -293,6 +308,16 @@ class EkfEstimator : public Estimator {
     }
   }
 
+  /// The robot's [x y θ] a measurement is evaluated at: the current state, or for a late one
+  /// the state of its time (see add()).
+  Eigen::Vector3d robot() const {
+    Eigen::Vector3d r = filter_.x().head<3>();
+    if (late_offset_.isZero(0)) return r;  // on time: the state as it is, bit for bit
+    r -= late_offset_;
+    r.z() = wrap_angle(r.z());
+    return r;
+  }
+
   void start(double t, const Pose2& pose, double sxy, double sth) {
     filter_.reset(pose, sxy, sth);
     t_ = t;
@@ -342,7 +367,7 @@ class EkfEstimator : public Estimator {
     const PoseFix2Residual f(fix, sqrt_information<3>(info));
     Eigen::VectorXd r;
     Eigen::MatrixXd J;
-    const Eigen::Vector3d local = filter_.x().head<3>();
+    const Eigen::Vector3d local = robot();
     linearise<3, 3>(local, [&](const auto* v, auto* out) { f(v, out); }, &r, &J);
     const int dof = (info.diagonal().array() > 0).count();
     count("pose_fix", filter_.update(r, J, {0, 1, 2}, gate(std::max(dof, 1))));
@@ -355,7 +380,7 @@ class EkfEstimator : public Estimator {
     const RangeResidual<2> f(m.range_m, m.sigma_m);
     if (lm.fixed) {
       Eigen::Matrix<double, 5, 1> local;
-      local << filter_.x().head<3>(), lm.position;
+      local << robot(), lm.position;
       Eigen::VectorXd r;
       Eigen::MatrixXd J;
       linearise<5, 1>(local, [&](const auto* v, auto* out) { f(v, v + 3, out); }, &r, &J);
@@ -368,7 +393,7 @@ class EkfEstimator : public Estimator {
       return;
     }
     Eigen::Matrix<double, 5, 1> local;
-    local << filter_.x().head<3>(), filter_.x().segment<2>(lm.index);
+    local << robot(), filter_.x().segment<2>(lm.index);
     Eigen::VectorXd r;
     Eigen::MatrixXd J;
     linearise<5, 1>(local, [&](const auto* v, auto* out) { f(v, v + 3, out); }, &r, &J);
@@ -388,7 +413,7 @@ class EkfEstimator : public Estimator {
       // P(d0) held at its value: the AP's own (known map) or the global model's.
       const bool in_state = !lm.fixed;
       Eigen::Matrix<double, 5, 1> local;
-      local << filter_.x().head<3>(),
+      local << robot(),
           in_state ? Eigen::Vector2d(filter_.x().segment<2>(lm.index)) : lm.position;
       linearise<5, 1>(local, [&](const auto* v, auto* out) {
         using T = std::decay_t<decltype(v[0])>;
@@ -410,7 +435,7 @@ class EkfEstimator : public Estimator {
     // P(d0) in the state: [x y θ | l.x l.y P(d0) | η (constant)].
     const int i = lm.index;
     Eigen::Matrix<double, 7, 1> local;
-    local << filter_.x().head<3>(), filter_.x().segment<3>(i), model_.eta;
+    local << robot(), filter_.x().segment<3>(i), model_.eta;
     linearise<7, 1>(local, [&](const auto* v, auto* out) {
       using T = std::decay_t<decltype(v[0])>;
       const T pl[2] = {v[5], v[6]};
@@ -434,8 +459,8 @@ class EkfEstimator : public Estimator {
     advance(m.times[0]);
     const int n = m.model->residual_size();
     double pose[7], conversion[21];
-    const Eigen::Vector3d robot = filter_.x().head<3>();
-    planar_pose_numbers(robot.data(), pose, conversion);
+    const Eigen::Vector3d at = robot();
+    planar_pose_numbers(at.data(), pose, conversion);
     Eigen::VectorXd r(n);
     Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor> J(n, 7);
     const double* poses[] = {pose};
@@ -494,7 +519,8 @@ class EkfEstimator : public Estimator {
   double t_ = 0;
   std::map<std::string, Landmark> landmarks_;
   Trajectory trajectory_;
-  size_t predictions_ = 0, loops_ignored_ = 0, models_ignored_ = 0;
+  size_t predictions_ = 0, loops_ignored_ = 0, models_ignored_ = 0, late_ = 0;
+  Eigen::Vector3d late_offset_ = Eigen::Vector3d::Zero();
   std::map<std::string, size_t> counts_;
 };
 

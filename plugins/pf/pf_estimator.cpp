@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <deque>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -64,8 +65,30 @@ class PfEstimator : public Estimator {
     std::sort(cloud_times_.begin(), cloud_times_.end());
   }
 
+  // A measurement older than the filter's time (the newest odometry or observation; a late
+  // WiFi scan of a live link) weighs the particles as they are now, each taken back by the
+  // motion the odometry made since the measurement's time (past particle sets are not kept; a
+  // 2 s old fix would otherwise pull the cloud back 2 s of travel). Counted as
+  // `late_measurements`.
   void add(const Measurement& m) override {
+    const double t = measurement_time(m);
+    const double now = odom_.empty() ? t_ : std::max(t_, odom_.back().t);
+    if (started_ && t < now) {
+      ++late_;
+      late_now_ = now;
+      const Pose2 at_t = odometry_at(t), at_now = odom_.empty() ? Pose2() : odom_.back().cum;
+      const Pose2 since = at_t.inverse().compose(at_now);  // in the robot frame at t
+      // Heading at t: the mean's at the filter's time, turned by the odometry from then to t.
+      const double mean_th = trajectory_.empty() ? o_.init_theta_rad
+                                                 : trajectory_.back().pose.to_pose2().theta;
+      const double th = mean_th + (at_t.theta - odometry_at(t_).theta);
+      late_dx_ = std::cos(th) * since.x - std::sin(th) * since.y;
+      late_dy_ = std::sin(th) * since.x + std::cos(th) * since.y;
+      late_dth_ = since.theta;
+    }
     std::visit([this](const auto& v) { on(v); }, m);
+    late_dx_ = late_dy_ = late_dth_ = 0;
+    late_now_ = std::numeric_limits<double>::quiet_NaN();
   }
 
   void update() override {
@@ -128,6 +151,7 @@ class PfEstimator : public Estimator {
     }
     return {{"particles", double(o_.particles)},
             {"observations", double(observations_)},
+            {"late_measurements", double(late_)},
             {"updates", double(trajectory_.size())},
             {"resamples", double(resamples_)},
             {"reinitialisations", double(reinitialisations_)},
@@ -228,6 +252,9 @@ class PfEstimator : public Estimator {
     }
     if (!started_ && o_.init == "origin") start_filter(m.t_from, nullptr);
     motion_seen_ = true;
+    if (odom_.empty()) odom_.push_back({m.t_from, Pose2()});
+    odom_.push_back({m.t_to, odom_.back().cum.compose(m.delta.to_pose2())});
+    while (odom_.size() > 2 && odom_[1].t < m.t_to - kOdometryHistoryS) odom_.pop_front();
     // A motion that says the walker may be anywhere (PDR across the gap between two walks)
     // is a break: the filter starts again at the next observation, as at its first.
     const double sigma_xy = std::sqrt(std::max(m.covariance(0, 0), m.covariance(1, 1)));
@@ -242,6 +269,17 @@ class PfEstimator : public Estimator {
     composed_.add(m);
   }
 
+  /// The composed odometry at time t: the last mark at or before it (the first when none).
+  Pose2 odometry_at(double t) const {
+    if (odom_.empty()) return Pose2();
+    auto it = std::upper_bound(odom_.begin(), odom_.end(), t,
+                               [](double v, const OdometryMark& k) { return v < k.t; });
+    return it == odom_.begin() ? it->cum : std::prev(it)->cum;
+  }
+
+  // A heading taken back by a late measurement's turn (unchanged, bit for bit, otherwise).
+  double heading_then(double theta) const { return late_dth_ != 0 ? wrap_angle(theta - late_dth_) : theta; }
+
   void on(const PoseFix& f) {
     if (!finite(f.pose) || !f.information.allFinite() || !std::isfinite(f.t)) {
       ++dropped_;
@@ -249,8 +287,10 @@ class PfEstimator : public Estimator {
     }
     if (!begin_observation(f.t, &f)) return;
     const PoseFixLikelihood l(f);
-    weigh([&](size_t i) { return l(particles_.x[i], particles_.y[i], particles_.theta[i], loss_,
-                                   o_.loss_scale); });
+    weigh([&](size_t i) {
+      return l(particles_.x[i] - late_dx_, particles_.y[i] - late_dy_,
+               heading_then(particles_.theta[i]), loss_, o_.loss_scale);
+    });
   }
 
   // The readings of one scan are gathered and weighed in one pass (flush_rssi).
@@ -266,6 +306,8 @@ class PfEstimator : public Estimator {
     }
     if ((!pending_rssi_.empty() || learned_.queued()) && m.t != t_) flush_rssi();
     if (!begin_observation(m.t, nullptr)) return;
+    pending_dx_ = late_dx_;  // weighed at the flush, after add() has returned
+    pending_dy_ = late_dy_;
     if (it != ap_index_.end()) {
       pending_rssi_.push_back({it->second, RssiLikelihood(m, ap_list_[it->second], radio_)});
       return;
@@ -280,28 +322,35 @@ class PfEstimator : public Estimator {
         [&] { return weighted_mean(particles_, particles_.weights()).head<2>().eval(); });
     if (ready) {
       learned_.resize(particles_.size());
-      weigh([&](size_t i) { return learned_.weigh(i, particles_.x[i], particles_.y[i]); });
+      weigh([&](size_t i) {
+        return learned_.weigh(i, particles_.x[i] - pending_dx_, particles_.y[i] - pending_dy_);
+      });
     }
     learned_.clear_queue();
   }
 
   void flush_rssi() {
     weigh_learned();
-    if (pending_rssi_.empty()) return;
+    if (pending_rssi_.empty()) {
+      pending_dx_ = pending_dy_ = 0;
+      return;
+    }
     const bool walls = o_.radio_walls && wall_cache_.enabled();
     if (walls)
       for (const PendingRssi& r : pending_rssi_)
         for (size_t i = 0; i < particles_.size(); ++i)
           if (std::isfinite(particles_.log_w[i]))
-            wall_cache_.fill(r.ap, ap_list_[r.ap].position, particles_.x[i], particles_.y[i]);
+            wall_cache_.fill(r.ap, ap_list_[r.ap].position, particles_.x[i] - pending_dx_,
+                             particles_.y[i] - pending_dy_);
     weigh([&](size_t i) {
-      const double x = particles_.x[i], y = particles_.y[i];
+      const double x = particles_.x[i] - pending_dx_, y = particles_.y[i] - pending_dy_;
       double sum = 0;
       for (const PendingRssi& r : pending_rssi_)
         sum += r.likelihood(x, y, loss_, o_.loss_scale, walls ? wall_cache_.loss(r.ap, x, y) : 0.0);
       return sum;
     });
     pending_rssi_.clear();
+    pending_dx_ = pending_dy_ = 0;
   }
 
   void on(const Range& m) {
@@ -316,7 +365,9 @@ class PfEstimator : public Estimator {
     }
     if (!begin_observation(m.t, nullptr)) return;
     const RangeLikelihood l(m, it->second);
-    weigh([&](size_t i) { return l(particles_.x[i], particles_.y[i], loss_, o_.loss_scale); });
+    weigh([&](size_t i) {
+      return l(particles_.x[i] - late_dx_, particles_.y[i] - late_dy_, loss_, o_.loss_scale);
+    });
   }
 
   void on(const LoopClosure&) { ++ignored_loops_; }
@@ -333,7 +384,8 @@ class PfEstimator : public Estimator {
     if (!begin_observation(m.times[0], nullptr)) return;
     const int n = m.model->residual_size();
     weigh([&](size_t i) {
-      const double xyt[3] = {particles_.x[i], particles_.y[i], particles_.theta[i]};
+      const double xyt[3] = {particles_.x[i] - late_dx_, particles_.y[i] - late_dy_,
+                             heading_then(particles_.theta[i])};
       double pose[7];
       planar_pose_numbers(xyt, pose, nullptr);
       const double* poses[] = {pose};
@@ -358,7 +410,8 @@ class PfEstimator : public Estimator {
       }
       start_filter(t, fix);
     }
-    propagate_to(t);
+    // A late measurement: every motion up to now is applied (and the time is now's).
+    propagate_to(std::isnan(late_now_) ? t : late_now_);
     ++observations_;
     pending_ = true;
     return true;
@@ -583,6 +636,16 @@ class PfEstimator : public Estimator {
   std::vector<double> cloud_times_;
   size_t next_cloud_ = 0;
 
+  size_t late_ = 0;
+  struct OdometryMark {
+    double t;
+    Pose2 cum;  // odometry composed from the first step
+  };
+  static constexpr double kOdometryHistoryS = 60;  // how late a measurement can be taken back
+  std::deque<OdometryMark> odom_;
+  double late_now_ = std::numeric_limits<double>::quiet_NaN();
+  double late_dx_ = 0, late_dy_ = 0, late_dth_ = 0;  // motion since a late measurement's time
+  double pending_dx_ = 0, pending_dy_ = 0;           // that of the RSSI readings pending
   size_t observations_ = 0, resamples_ = 0, reinitialisations_ = 0, killed_ = 0,
          unknown_ap_ = 0, unknown_beacon_ = 0, ignored_loops_ = 0, ignored_models_ = 0, ignored_motion_ = 0,
          before_first_fix_ = 0, breaks_ = 0, dropped_ = 0;

@@ -59,7 +59,8 @@ class RosBridgeSource : public Source {
           "every input with a publisher (colour, each pose topic, WiFi) has delivered something "
           "as new, or once the newest message is this much newer (a silent or slow input holds "
           "the others at most this long). A sample older than one already released is late: "
-          "dropped and counted (metric `late_samples`).")
+          "a WiFi scan is handed on (the estimators take it out of order), a frame or pose "
+          "dropped; both counted (metrics `late_wifi_passed`, `late_samples`).")
         .range(0, 60);
     s.add("rgbd.color_topic", ValueType::kString, "/wisp/color", "",
           "Colour images; empty: no RGB-D stream.");
@@ -286,6 +287,7 @@ class RosBridgeSource : public Source {
             {"lost_messages", static_cast<double>(lost_)},
             {"unpaired_images", static_cast<double>(pairer_.dropped())},
             {"late_samples", static_cast<double>(late_)},
+            {"late_wifi_passed", static_cast<double>(late_wifi_)},
             {"release_wait_s_mean", lag_.n ? lag_.sum / lag_.n : 0.0},
             {"release_wait_s_max", lag_.max},
             {"poses", static_cast<double>(poses_)},
@@ -336,9 +338,21 @@ class RosBridgeSource : public Source {
     hold({p.t, rgbd_stream_, std::move(f)});
   }
 
+  // A late WiFi scan goes on at once (the runtime and the estimators take a live source's
+  // measurement out of order); a late frame or pose is dropped (trackers need frames in order).
   void hold(Sample s) {
     const double t = s.t;
-    if (!held_.hold(t, std::move(s))) ++late_;
+    if (t < held_.last_released()) {
+      if (s.as<WifiScan>()) {
+        ++late_wifi_;
+        ++wifi_scans_;
+        ready_.push_back(std::move(s));
+      } else {
+        ++late_;
+      }
+      return;
+    }
+    held_.hold(t, std::move(s));
   }
 
   // Moves the held samples the order allows (all of them at the end) to ready_. An input
@@ -400,6 +414,7 @@ class RosBridgeSource : public Source {
   double frames_announced_ = -1;
   Clock::time_point started_at_, last_message_;
   size_t frames_ = 0, frames_in_ = 0, poses_ = 0, wifi_scans_ = 0, lost_ = 0, late_ = 0;
+  size_t late_wifi_ = 0;
 };
 
 }  // namespace wisp::ros1

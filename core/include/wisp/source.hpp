@@ -22,7 +22,9 @@ class Source : public Plugin {
   /// The streams this source yields; names must be unique across the sources of a run.
   virtual std::vector<StreamInfo> streams() const = 0;
   /// The next sample, with a time not earlier than the previous one's; nullopt at the end.
-  /// Malformed input is a DataError naming the file and line.
+  /// Malformed input is a DataError naming the file and line. A live() source may yield a
+  /// measurement that arrived late (older than the previous sample): the runtime passes it
+  /// on and counts it (`late_samples` in metrics.json); from a file that is a DataError.
   virtual std::optional<Sample> next() = 0;
   /// Total number of samples when known in advance (for progress and ETA).
   virtual std::optional<size_t> size_hint() const { return std::nullopt; }

@@ -6,7 +6,8 @@
 #define WISP_API_VERSION 6  // 3: Source::live(), Sensor::after_update(); 4: ImuSample;
                             // 5: Sensor::mapped_landmarks(), status(),
                             //    ModelMeasurement (plugin-defined residuals);
-                            // 6: Codec::encode_into(), decode_into() (reusable buffers)
+                            // 6: Codec::encode_into(), decode_into() (reusable buffers),
+                            //    a live Source may yield a late sample
 
 /// Version of the wisp runtime itself (semantic versioning), printed by `wisp --version`.
 #define WISP_VERSION_STRING "0.1.0"

@@ -138,6 +138,11 @@ struct GraphEstimator::Impl {
   std::array<int, kNumFactorTypes> factor_counts{};
   std::map<std::string, size_t> model_counts;  // by PoseResidualModel::type()
   int removed_factors = 0, skipped_constant = 0, dropped = 0, odometry_gaps = 0;
+  // Measurements older than the newest one before them (a live link's late WiFi scan): they
+  // attach to the node nearest their own time like any other, so the graph uses them where
+  // they belong; counted so a run shows how many came late.
+  int late = 0;
+  double newest_t = -std::numeric_limits<double>::infinity();
   int forced_inits = 0, solves = 0, failed_solves = 0, cov_fallbacks = 0, cov_failures = 0;
   long solver_iterations = 0;
   double final_cost = kNaN;
@@ -621,6 +626,9 @@ Schema GraphEstimator::schema() { return GraphOptions::schema(); }
 const GraphOptions& GraphEstimator::options() const { return impl_->opt; }
 
 void GraphEstimator::add(const Measurement& measurement) {
+  const double t = measurement_time(measurement);
+  if (t < impl_->newest_t) ++impl_->late;
+  impl_->newest_t = std::max(impl_->newest_t, t);
   std::visit([this](const auto& m) { impl_->add(m); }, measurement);
 }
 
@@ -741,6 +749,7 @@ Metrics GraphEstimator::metrics() const {
   out["solver_iterations"] = static_cast<double>(m.solver_iterations);
   out["final_cost"] = m.final_cost;
   out["measurements_dropped"] = m.dropped;
+  out["late_measurements"] = m.late;
   out["odometry_gaps"] = m.odometry_gaps;
   out["covariance_fallbacks"] = m.cov_fallbacks;
   out["covariance_failures"] = m.cov_failures;

@@ -136,6 +136,7 @@ std::string metrics_json(const RunRecord& record, const RunEvaluation& evaluatio
   doc["online_frames"] = record.online.size();
   doc["samples"] = record.samples;
   doc["frames_undecodable"] = record.frames_undecodable;
+  doc["late_samples"] = record.late_samples;
   doc["landmarks"] = landmarks_json(record, evaluation);
   // The maps sensors keep themselves, by instance (e.g. wifi_rssi's APs).
   doc["sensor_landmarks"] = json::object();
