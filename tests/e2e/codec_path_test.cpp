@@ -79,6 +79,29 @@ TEST(CodecPathE2E, ACorruptFrameOfALiveSourceIsDroppedCountedAndTheRunGoesOn) {
 }
 
 // A sensor's after_update() sees the estimate of its own sample; its process() the one before.
+// A live source's frame that arrives 0.4 s late is used: the runtime hands it to the sensors
+// (late_samples), the graph attaches its pose fix where it belongs (late_measurements), and
+// the run's ATE stays that of the frames in order. From a file the same order is an error.
+TEST(CodecPathE2E, ALateSampleOfALiveSourceIsUsedAndCounted) {
+  TempDir dir;
+  const std::string late = "    late_frame: 3\n    late_by: 4\n";  // 12 frames, 0.1 s apart
+  const CliResult r =
+      run_wisp("run " + dir.write("c.yaml", config(true, false, "    live: true\n" + late)) +
+               " --quiet --output " + dir.file("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto m = nlohmann::json::parse(read_file(dir.file("out/metrics.json")));
+  EXPECT_EQ(m.at("late_samples").get<int>(), 1) << m.dump(2);
+  EXPECT_EQ(m["sensors"]["depth_check"]["frames_ok"].get<double>(), 12) << m.dump(2);
+  EXPECT_EQ(m["estimator"]["late_measurements"].get<double>(), 1) << m.dump(2);
+  EXPECT_EQ(m["estimator"]["measurements_dropped"].get<double>(), 0) << m.dump(2);
+  EXPECT_LT(m.at("ate_rmse_m").get<double>(), 0.01);
+  const CliResult file = run_wisp("run " + dir.write("f.yaml", config(true, false, late)) +
+                                  " --quiet --output " + dir.file("out2"));
+  EXPECT_EQ(file.exit_code, 3) << file.output;
+  EXPECT_NE(file.output.find("samples of a source must be in time order"), std::string::npos)
+      << file.output;
+}
+
 TEST(CodecPathE2E, AfterUpdateSeesTheEstimateOfItsSample) {
   TempDir dir;
   const CliResult r = run_wisp("run " + dir.write("c.yaml", config(true, false)) +
