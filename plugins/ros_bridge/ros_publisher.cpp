@@ -1,7 +1,7 @@
-// ros_publisher: publishes what the estimator knows, as a ROS node would: the latest pose
-// (geometry_msgs/PoseStamped), the trajectory (nav_msgs/Path), the landmark/AP map
-// (visualization_msgs/MarkerArray: a sphere and a text label per AP) and the tf transform
-// map_frame -> base_frame. A sensor plugin that adds no measurements: it publishes in
+// ros_publisher: publishes what the estimator knows, as a ROS node would: each sample's pose
+// (geometry_msgs/PoseStamped; every tracked frame's), the optimised trajectory
+// (nav_msgs/Path), the landmark/AP map (visualization_msgs/MarkerArray: a sphere and a text
+// label per AP) and the tf transform map_frame -> base_frame. A sensor plugin that adds no measurements: it publishes in
 // after_update(), so the pose of a sample is the estimate after that sample's measurements.
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Path.h>
@@ -11,6 +11,7 @@
 
 #include <memory>
 
+#include "frame_poses.hpp"
 #include "ros_messages.hpp"
 #include "master_watchdog.hpp"
 #include "ros_node.hpp"
@@ -27,7 +28,12 @@ class RosPublisher : public Sensor {
     s.add("master_timeout_s", ValueType::kDouble, "10", "s",
           "How long start() waits for the master.")
         .range(0, 1e6);
-    s.add("pose_topic", ValueType::kString, "/wisp/pose", "", "PoseStamped of the latest pose.");
+    s.add("pose_topic", ValueType::kString, "/wisp/pose", "",
+          "PoseStamped of each sample's pose, stamped with the sample's time, as soon as the "
+          "sample is processed: every tracked frame's, not only the keyframes the graph keeps.");
+    s.add("tracked_sensor", ValueType::kString, "", "",
+          "The sensor instance whose RelativePoses carry the pose from one frame to the next "
+          "between the estimator's own poses (empty: the first that emits one).");
     s.add("path_topic", ValueType::kString, "/wisp/path", "", "nav_msgs/Path of the trajectory.");
     s.add("map_topic", ValueType::kString, "/wisp/aps", "",
           "visualization_msgs/MarkerArray of the landmarks (APs, beacons).");
@@ -50,7 +56,8 @@ class RosPublisher : public Sensor {
         map_frame_(c.get_string("map_frame")),
         base_frame_(c.get_string("base_frame")),
         tf_(c.get_bool("tf")),
-        path_every_(static_cast<size_t>(c.get_int("path_every"))) {}
+        path_every_(static_cast<size_t>(c.get_int("path_every"))),
+        frames_(c.get_string("tracked_sensor")) {}
 
   void start() override {
     ensure_node(node_name_, master_timeout_s_);
@@ -72,8 +79,12 @@ class RosPublisher : public Sensor {
 
   void process(const Sample&, const Estimator&, SensorOutput&) override {}
 
-  void after_update(const Sample&, const Estimator& estimator) override {
-    if (const auto p = estimator.latest_pose()) publish_pose(*p);
+  void observe(const std::string& from, const Measurement& m) override { frames_.observe(from, m); }
+
+  // The sample's own pose: the estimator's at its time, or between the graph's keyframes the
+  // last pose composed with the tracker's motion for this frame (frame_poses.hpp).
+  void after_update(const Sample& sample, const Estimator& estimator) override {
+    if (const auto p = frames_.at(sample.t, estimator)) publish_pose(*p);
     if (++samples_ % path_every_ == 0) publish_path_and_map(estimator);
   }
 
@@ -162,6 +173,7 @@ class RosPublisher : public Sensor {
   std::unique_ptr<MasterWatchdog> watchdog_;  // a ros_bridge in the same run has one too: harmless
   size_t reregistrations_ = 0;
   size_t samples_ = 0, poses_ = 0, paths_ = 0;
+  FramePoses frames_;
   geometry_msgs::PoseStamped pose_msg_;
   tf2_msgs::TFMessage tf_msg_;
   double last_t_ = -1e300;
