@@ -180,7 +180,8 @@ int run(size_t n) {
     std::vector<Image> encoded;
     for (const Image& raw : *c.frames) encoded.push_back(c.codec->encode(raw));
     Image enc, dec;
-    const Counted e = count_pass(n, [&](size_t i) { c.codec->encode_image_into((*c.frames)[i], enc); });
+    const Counted e =
+        count_pass(n, [&](size_t i) { c.codec->encode_image_into((*c.frames)[i], enc); });
     const Counted d = count_pass(n, [&](size_t i) { c.codec->decode_into(encoded[i], dec); });
     const Counted e0 = count_pass(n, [&](size_t i) { (void)c.codec->encode((*c.frames)[i]); });
     const Counted d0 = count_pass(n, [&](size_t i) { (void)c.codec->decode(encoded[i]); });

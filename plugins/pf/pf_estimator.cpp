@@ -278,7 +278,9 @@ class PfEstimator : public Estimator {
   }
 
   // A heading taken back by a late measurement's turn (unchanged, bit for bit, otherwise).
-  double heading_then(double theta) const { return late_dth_ != 0 ? wrap_angle(theta - late_dth_) : theta; }
+  double heading_then(double theta) const {
+    return late_dth_ != 0 ? wrap_angle(theta - late_dth_) : theta;
+  }
 
   void on(const PoseFix& f) {
     if (!finite(f.pose) || !f.information.allFinite() || !std::isfinite(f.t)) {

@@ -1,8 +1,9 @@
 // ros_publisher: publishes what the estimator knows, as a ROS node would: each sample's pose
 // (geometry_msgs/PoseStamped; every tracked frame's), the optimised trajectory
 // (nav_msgs/Path), the landmark/AP map (visualization_msgs/MarkerArray: a sphere and a text
-// label per AP) and the tf transform map_frame -> base_frame. A sensor plugin that adds no measurements: it publishes in
-// after_update(), so the pose of a sample is the estimate after that sample's measurements.
+// label per AP) and the tf transform map_frame -> base_frame. A sensor plugin that adds no
+// measurements: it publishes in after_update(), so the pose of a sample is the estimate after
+// that sample's measurements.
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>

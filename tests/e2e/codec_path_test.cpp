@@ -144,7 +144,8 @@ TEST(CodecBenchE2E, MeasuresNewAndReusedBuffersUnderBothMallocSettingsInOneRun) 
   const CliResult table = run_wisp("codec bench " + dir.str() + " --codec rvl");
   ASSERT_EQ(table.exit_code, 0) << table.output;
   EXPECT_NE(table.output.find("glibc keeps"), std::string::npos) << table.output;
-  EXPECT_NE(table.output.find("rvl reused/default vs new/glibc keeps: encode "), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("rvl reused/default vs new/glibc keeps: encode "), std::string::npos)
+      << table.output;
   EXPECT_NE(table.output.find("note: 3 frames"), std::string::npos) << table.output;
 }
 

@@ -62,7 +62,8 @@ std::vector<Image> frames_for(const Case& c) {
     out.push_back(colour_image(64, 48, PixelFormat::kRgb8, 1));
     out.push_back(colour_image(96, 40, PixelFormat::kBgr8, 2));
     out.push_back(colour_image(33, 17, PixelFormat::kGray8, 3));
-    for (uint32_t s = 0; s < 4; ++s) out.push_back(colour_image(64, 48, PixelFormat::kRgb8, 10 + s));
+    for (uint32_t s = 0; s < 4; ++s)
+      out.push_back(colour_image(64, 48, PixelFormat::kRgb8, 10 + s));
   }
   return out;
 }

@@ -43,16 +43,23 @@ Outcome play(const std::vector<Message>& arrivals, size_t inputs, double deadlin
   return o;
 }
 
+void sort_by_stamp(std::vector<Message>& m) {
+  std::stable_sort(m.begin(), m.end(),
+                   [](const Message& a, const Message& b) { return a.t < b.t; });
+}
+
 /// `n` messages of each input at its rate, arriving in stamp order (ties: input order).
 std::vector<Message> streams(const std::vector<double>& rates_hz, double seconds) {
   std::vector<Message> m;
   for (size_t i = 0; i < rates_hz.size(); ++i)
     for (double t = 0; t < seconds; t += 1.0 / rates_hz[i]) m.push_back({i, t});
-  std::stable_sort(m.begin(), m.end(), [](const Message& a, const Message& b) { return a.t < b.t; });
+  sort_by_stamp(m);
   return m;
 }
 
-double max_of(const std::vector<double>& v) { return v.empty() ? 0 : *std::max_element(v.begin(), v.end()); }
+double max_of(const std::vector<double>& v) {
+  return v.empty() ? 0 : *std::max_element(v.begin(), v.end());
+}
 
 TEST(ReleaseOrder, EveryInputFlowingReleasesAtOnceInTimeOrder) {
   // Colour and a pose stream at the same stamps, as `wisp stream` sends them.
@@ -89,7 +96,7 @@ TEST(ReleaseOrder, ASilentInputCostsAtMostTheDeadline) {
   // A slow input (a scan every 2 s) holds the others up to the deadline, never 2 s.
   auto slow = flowing;
   for (double t = 0; t < 10; t += 2) slow.push_back({2, t});
-  std::stable_sort(slow.begin(), slow.end(), [](const Message& a, const Message& b) { return a.t < b.t; });
+  sort_by_stamp(slow);
   const Outcome s = play(slow, 3, 0.25);
   EXPECT_TRUE(std::is_sorted(s.released.begin(), s.released.end()));
   EXPECT_EQ(s.late, 0u);
@@ -101,7 +108,8 @@ TEST(ReleaseOrder, TopicsArrivingInterleavedWithJitterStayInTimeOrder) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> delay(0, 0.08);
   std::vector<std::pair<double, Message>> timed;
-  for (const Message& m : streams({30, 50, 1}, 20)) timed.push_back({m.t + (m.input == 1 ? delay(rng) : 0), m});
+  for (const Message& m : streams({30, 50, 1}, 20))
+    timed.push_back({m.t + (m.input == 1 ? delay(rng) : 0), m});
   // Per topic in order: a topic's delay only shifts it, it never reorders its own messages.
   double last = -1;
   for (auto& [arrive, m] : timed)
