@@ -1,8 +1,9 @@
-// ros_publisher: publishes what the estimator knows, as a ROS node would: the latest pose
-// (geometry_msgs/PoseStamped), the trajectory (nav_msgs/Path), the landmark/AP map
-// (visualization_msgs/MarkerArray: a sphere and a text label per AP) and the tf transform
-// map_frame -> base_frame. A sensor plugin that adds no measurements: it publishes in
-// after_update(), so the pose of a sample is the estimate after that sample's measurements.
+// ros_publisher: publishes what the estimator knows, as a ROS node would: each sample's pose
+// (geometry_msgs/PoseStamped; every tracked frame's), the optimised trajectory
+// (nav_msgs/Path), the landmark/AP map (visualization_msgs/MarkerArray: a sphere and a text
+// label per AP) and the tf transform map_frame -> base_frame. A sensor plugin that adds no
+// measurements: it publishes in after_update(), so the pose of a sample is the estimate after
+// that sample's measurements.
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
@@ -11,6 +12,7 @@
 
 #include <memory>
 
+#include "frame_poses.hpp"
 #include "ros_messages.hpp"
 #include "master_watchdog.hpp"
 #include "ros_node.hpp"
@@ -27,7 +29,12 @@ class RosPublisher : public Sensor {
     s.add("master_timeout_s", ValueType::kDouble, "10", "s",
           "How long start() waits for the master.")
         .range(0, 1e6);
-    s.add("pose_topic", ValueType::kString, "/wisp/pose", "", "PoseStamped of the latest pose.");
+    s.add("pose_topic", ValueType::kString, "/wisp/pose", "",
+          "PoseStamped of each sample's pose, stamped with the sample's time, as soon as the "
+          "sample is processed: every tracked frame's, not only the keyframes the graph keeps.");
+    s.add("tracked_sensor", ValueType::kString, "", "",
+          "The sensor instance whose RelativePoses carry the pose from one frame to the next "
+          "between the estimator's own poses (empty: the first that emits one).");
     s.add("path_topic", ValueType::kString, "/wisp/path", "", "nav_msgs/Path of the trajectory.");
     s.add("map_topic", ValueType::kString, "/wisp/aps", "",
           "visualization_msgs/MarkerArray of the landmarks (APs, beacons).");
@@ -50,7 +57,8 @@ class RosPublisher : public Sensor {
         map_frame_(c.get_string("map_frame")),
         base_frame_(c.get_string("base_frame")),
         tf_(c.get_bool("tf")),
-        path_every_(static_cast<size_t>(c.get_int("path_every"))) {}
+        path_every_(static_cast<size_t>(c.get_int("path_every"))),
+        frames_(c.get_string("tracked_sensor")) {}
 
   void start() override {
     ensure_node(node_name_, master_timeout_s_);
@@ -72,8 +80,12 @@ class RosPublisher : public Sensor {
 
   void process(const Sample&, const Estimator&, SensorOutput&) override {}
 
-  void after_update(const Sample&, const Estimator& estimator) override {
-    if (const auto p = estimator.latest_pose()) publish_pose(*p);
+  void observe(const std::string& from, const Measurement& m) override { frames_.observe(from, m); }
+
+  // The sample's own pose: the estimator's at its time, or between the graph's keyframes the
+  // last pose composed with the tracker's motion for this frame (frame_poses.hpp).
+  void after_update(const Sample& sample, const Estimator& estimator) override {
+    if (const auto p = frames_.at(sample.t, estimator)) publish_pose(*p);
     if (++samples_ % path_every_ == 0) publish_path_and_map(estimator);
   }
 
@@ -90,29 +102,34 @@ class RosPublisher : public Sensor {
  private:
   geometry_msgs::PoseStamped stamped(const StampedPose& p) const {
     geometry_msgs::PoseStamped m;
-    m.header.stamp = to_ros_time(p.t);
-    m.header.frame_id = map_frame_;
-    m.pose = to_pose_msg(p.pose);
+    fill(p, m);
     return m;
   }
+  void fill(const StampedPose& p, geometry_msgs::PoseStamped& m) const {
+    m.header.stamp = to_ros_time(p.t);
+    m.header.frame_id = map_frame_;  // assigning into a kept message reuses its string
+    m.pose = to_pose_msg(p.pose);
+  }
 
+  // The pose and tf messages are kept and refilled, so a frame allocates nothing of ours
+  // (roscpp still serialises each into a buffer of its own).
   void publish_pose(const StampedPose& p) {
     if (p.t == last_t_) return;
     last_t_ = p.t;
-    pose_pub_.publish(stamped(p));
+    fill(p, pose_msg_);
+    pose_pub_.publish(pose_msg_);
     ++poses_;
     if (!tf_) return;
-    geometry_msgs::TransformStamped tf;
-    tf.header.stamp = to_ros_time(p.t);
+    if (tf_msg_.transforms.empty()) tf_msg_.transforms.resize(1);
+    geometry_msgs::TransformStamped& tf = tf_msg_.transforms[0];
+    tf.header.stamp = pose_msg_.header.stamp;
     tf.header.frame_id = map_frame_;
     tf.child_frame_id = base_frame_;
     tf.transform.translation.x = p.pose.t.x();
     tf.transform.translation.y = p.pose.t.y();
     tf.transform.translation.z = p.pose.t.z();
-    tf.transform.rotation = to_pose_msg(p.pose).orientation;
-    tf2_msgs::TFMessage msg;
-    msg.transforms.push_back(tf);
-    tf_pub_.publish(msg);
+    tf.transform.rotation = pose_msg_.pose.orientation;
+    tf_pub_.publish(tf_msg_);
   }
 
   void publish_path_and_map(const Estimator& estimator) {
@@ -157,6 +174,9 @@ class RosPublisher : public Sensor {
   std::unique_ptr<MasterWatchdog> watchdog_;  // a ros_bridge in the same run has one too: harmless
   size_t reregistrations_ = 0;
   size_t samples_ = 0, poses_ = 0, paths_ = 0;
+  FramePoses frames_;
+  geometry_msgs::PoseStamped pose_msg_;
+  tf2_msgs::TFMessage tf_msg_;
   double last_t_ = -1e300;
 };
 

@@ -2,6 +2,7 @@
 // frame it cannot decode stops a file's run and is dropped (counted) from a live source's.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "wisp_cli.hpp"
@@ -78,6 +79,29 @@ TEST(CodecPathE2E, ACorruptFrameOfALiveSourceIsDroppedCountedAndTheRunGoesOn) {
 }
 
 // A sensor's after_update() sees the estimate of its own sample; its process() the one before.
+// A live source's frame that arrives 0.4 s late is used: the runtime hands it to the sensors
+// (late_samples), the graph attaches its pose fix where it belongs (late_measurements), and
+// the run's ATE stays that of the frames in order. From a file the same order is an error.
+TEST(CodecPathE2E, ALateSampleOfALiveSourceIsUsedAndCounted) {
+  TempDir dir;
+  const std::string late = "    late_frame: 3\n    late_by: 4\n";  // 12 frames, 0.1 s apart
+  const CliResult r =
+      run_wisp("run " + dir.write("c.yaml", config(true, false, "    live: true\n" + late)) +
+               " --quiet --output " + dir.file("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto m = nlohmann::json::parse(read_file(dir.file("out/metrics.json")));
+  EXPECT_EQ(m.at("late_samples").get<int>(), 1) << m.dump(2);
+  EXPECT_EQ(m["sensors"]["depth_check"]["frames_ok"].get<double>(), 12) << m.dump(2);
+  EXPECT_EQ(m["estimator"]["late_measurements"].get<double>(), 1) << m.dump(2);
+  EXPECT_EQ(m["estimator"]["measurements_dropped"].get<double>(), 0) << m.dump(2);
+  EXPECT_LT(m.at("ate_rmse_m").get<double>(), 0.01);
+  const CliResult file = run_wisp("run " + dir.write("f.yaml", config(true, false, late)) +
+                                  " --quiet --output " + dir.file("out2"));
+  EXPECT_EQ(file.exit_code, 3) << file.output;
+  EXPECT_NE(file.output.find("samples of a source must be in time order"), std::string::npos)
+      << file.output;
+}
+
 TEST(CodecPathE2E, AfterUpdateSeesTheEstimateOfItsSample) {
   TempDir dir;
   const CliResult r = run_wisp("run " + dir.write("c.yaml", config(true, false)) +
@@ -88,6 +112,41 @@ TEST(CodecPathE2E, AfterUpdateSeesTheEstimateOfItsSample) {
   EXPECT_EQ(probe["after_update_calls"].get<double>(), 12) << probe.dump();
   EXPECT_EQ(probe["pose_of_sample_after_update"].get<double>(), 12) << probe.dump();
   EXPECT_EQ(probe["pose_of_sample_in_process"].get<double>(), 0) << probe.dump();
+}
+
+}  // namespace
+}  // namespace wisp::test
+
+namespace wisp::test {
+namespace {
+
+TEST(CodecBenchE2E, MeasuresNewAndReusedBuffersUnderBothMallocSettingsInOneRun) {
+  namespace fs = std::filesystem;
+  const fs::path src = fs::path(WISP_DATA_DIR) / "rgbd" / "7scenes";
+  if (!fs::exists(src / "frame-000000.depth.png"))
+    GTEST_SKIP() << "no 7-Scenes frames under " << WISP_DATA_DIR;
+  TempDir dir;
+  for (int i = 0; i < 3; ++i) {
+    const std::string name = "frame-00000" + std::to_string(i) + ".depth.png";
+    fs::copy_file(src / name, dir.file(name));
+  }
+  const CliResult r = run_wisp("codec bench " + dir.str() + " --json --codec rvl --codec zstd");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j.size(), 8u) << r.output;  // 2 codecs x {new, reused} x {default, glibc keeps}
+  int kept = 0;
+  for (const auto& row : j) {
+    EXPECT_TRUE(row["bit_exact"].get<bool>()) << row.dump();
+    EXPECT_EQ(row["frames"], 3) << row.dump();
+    kept += row["allocator"] == "glibc keeps";
+  }
+  EXPECT_EQ(kept, 4);
+  const CliResult table = run_wisp("codec bench " + dir.str() + " --codec rvl");
+  ASSERT_EQ(table.exit_code, 0) << table.output;
+  EXPECT_NE(table.output.find("glibc keeps"), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("rvl reused/default vs new/glibc keeps: encode "), std::string::npos)
+      << table.output;
+  EXPECT_NE(table.output.find("note: 3 frames"), std::string::npos) << table.output;
 }
 
 }  // namespace
