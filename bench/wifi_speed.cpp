@@ -1,6 +1,7 @@
 // wifi_rssi speed bars, through the plugin as a run uses it, on a synthetic log-distance
-// world: tracking one scan that hears 100 mapped APs (bar: <= 1 ms median), and one mapping
-// update that solves 2,000 APs from 50,000 readings (bar: <= 1 s).
+// world: tracking one scan that hears 100 mapped APs (bar: <= 1 ms median; with the GP radio
+// map, model.kind gp, <= 2 ms), and one mapping update that solves 2,000 APs from 50,000
+// readings (bar: <= 1 s; with the GP map built too, <= 1 min).
 //   ./build/bench/bench_wifi_speed
 #include <benchmark/benchmark.h>
 
@@ -66,9 +67,13 @@ struct World {
   }
 };
 
+const char* model_key(const benchmark::State& state) {
+  return state.range(0) ? "model: {kind: gp}\n" : "";
+}
+
 void BM_TrackOneScanOf100Aps(benchmark::State& state) {
   World w(100, 60);
-  Harness h("rssi_threshold_dbm: -200\nfingerprint: {enabled: false}\n");
+  Harness h(std::string("rssi_threshold_dbm: -200\nfingerprint: {enabled: false}\n") + model_key(state));
   double t = 0;
   for (int i = 0; i < 400; ++i) {  // survey: every AP well mapped
     const auto p = w.random_point();
@@ -96,16 +101,19 @@ void BM_MappingUpdate2000Aps50000Readings(benchmark::State& state) {
     state.PauseTiming();
     World w(2000, 400);
     // update_every huge: readings only accumulate; finish() is the one update timed.
-    Harness h("rssi_threshold_dbm: -200\nfingerprint: {enabled: false}\nmapping: {update_every: 1000000000}\n");
+    Harness h(std::string("rssi_threshold_dbm: -200\nfingerprint: {enabled: false}\n"
+                          "mapping: {update_every: 1000000000}\n") + model_key(state));
     double t = 0;
     for (int i = 0; i < 2500; ++i) {  // 2,500 scans x 20 APs = 50,000 readings
       const auto p = w.random_point();
       h.feed(pose_sample(t += 1, p));
       h.feed(w.scan(t, p, 20));
     }
+    const Sample first_tracked = w.scan(t + 100, w.random_point(), 20);
     state.ResumeTiming();
     SensorOutput out;
-    h.sensor->finish(h.est, out);
+    // The first scan after the survey brings the map up to date (and builds the GP map).
+    h.sensor->process(first_tracked, h.est, out);
     state.PauseTiming();
     const Metrics m = h.sensor->metrics();
     state.counters["aps"] = m.at("aps");
@@ -114,13 +122,13 @@ void BM_MappingUpdate2000Aps50000Readings(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_TrackOneScanOf100Aps)->Unit(benchmark::kMicrosecond)->Repetitions(5)
+BENCHMARK(BM_TrackOneScanOf100Aps)->ArgName("gp")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->Repetitions(5)
     ->ComputeStatistics("median", [](const std::vector<double>& v) {
       auto c = v;
       std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
       return c[c.size() / 2];
     });
-BENCHMARK(BM_MappingUpdate2000Aps50000Readings)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_MappingUpdate2000Aps50000Readings)->ArgName("gp")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 
