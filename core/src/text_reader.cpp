@@ -24,7 +24,7 @@ bool TextReader::next(std::string& line) {
   if (read == LineRead::kEnd) return false;
   ++line_;
   if (read == LineRead::kTooLong)
-    fail("line " + std::to_string(line_) + " is longer than " + byte_size_text(kMaxLineBytes) +
+    fail("the line is longer than " + byte_size_text(kMaxLineBytes) +  // fail() names file:line
          " (the limit on a line of a data file; not a text file?)");
   return true;
 }

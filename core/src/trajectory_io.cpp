@@ -91,8 +91,8 @@ void for_each_data_line(const std::string& path, ParseLine parse) {
     const LineRead read = read_line(file, line);  // drops the '\r' of CRLF files
     if (read == LineRead::kEnd) break;
     if (read == LineRead::kTooLong) {
-      throw DataError(location(path, number) + "line " + std::to_string(number) +
-                      " is longer than " + byte_size_text(kMaxLineBytes) +
+      throw DataError(location(path, number) + "the line is longer than " +
+                      byte_size_text(kMaxLineBytes) +
                       " (the limit on a line of a trajectory file)");
     }
     if (is_data_line(line)) parse(line, location(path, number));

@@ -33,8 +33,8 @@ TEST(InputFaultsE2E, EvalOfATrajectoryWithAnOverlongLineNamesFileAndLine) {
   const std::string ref = dir.write("ref.txt", "# t x y z qx qy qz qw\n" + std::string(2 << 20, '1'));
   const CliResult r = run_wisp("eval --ref " + ref + " --est " + ref);
   EXPECT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_TRUE(has(r, ref + ":2")) << r.output;
-  EXPECT_TRUE(has(r, "longer than 1 MiB")) << r.output;
+  EXPECT_TRUE(has(r, ref + ":2: the line is longer than 1 MiB")) << r.output;
+  EXPECT_FALSE(has(r, "line 2")) << r.output;  // named once, as file:line
 }
 
 TEST(InputFaultsE2E, CodecDecodeOfDevZeroIsRefused) {

@@ -92,7 +92,8 @@ TEST(DatasetsUji, AnOverlongLineNamesFileAndLine) {
   TempDir dir;
   const std::string msg =
       error_for(dir.write("long.csv", std::string(kHeader) + std::string(2 << 20, '9') + "\n"));
-  EXPECT_NE(msg.find("long.csv:2: line 2 is longer than 1 MiB"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("long.csv:2: the line is longer than 1 MiB"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("line 2"), std::string::npos) << msg;  // file:line once, not repeated
 }
 
 TEST(DatasetsUji, EmptyFileAndMissingColumn) {

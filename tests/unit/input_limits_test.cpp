@@ -13,6 +13,7 @@
 
 #include "e2e/wisp_cli.hpp"
 #include "wisp/error.hpp"
+#include "wisp/evaluation.hpp"
 #include "wisp/limits.hpp"
 #include "wisp/text_reader.hpp"
 
@@ -53,7 +54,17 @@ void read_all(const std::string& path) {
 TEST_F(InputLimits, TextReaderRefusesALineLongerThanTheLimit) {
   const std::string path = write("long.csv", "a,b\n" + std::string(2 << 20, 'x') + "\n");
   const std::string message = data_error([&] { read_all(path); });
-  EXPECT_THAT(message, HasSubstr(path + ":2: line 2 is longer than 1 MiB"));
+  // file:line once, then what is wrong (the line number used to be repeated after it).
+  EXPECT_EQ(message, path + ":2: the line is longer than 1 MiB (the limit on a line of a data "
+                            "file; not a text file?)");
+}
+
+TEST_F(InputLimits, TrajectoryReaderNamesTheOverlongLineOnce) {
+  const std::string path =
+      write("long.tum", "# t x y z qx qy qz qw\n0 0 0 0 0 0 0 1\n" + std::string(2 << 20, '1'));
+  const std::string message = data_error([&] { (void)read_tum(path); });
+  EXPECT_EQ(message, path + ":3: the line is longer than 1 MiB (the limit on a line of a "
+                            "trajectory file)");
 }
 
 TEST_F(InputLimits, TextReaderReadsALineAtTheLimitAndCrlf) {
