@@ -9,10 +9,12 @@
 #include <filesystem>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include <boost/dll/runtime_symbol_info.hpp>
 
 #include "graph/graph_estimator.hpp"
+#include "plugin_descriptor_check.hpp"
 #include "wisp/error.hpp"
 
 namespace wisp {
@@ -68,26 +70,22 @@ std::vector<std::string> default_paths() {
 }
 
 void check_descriptor(const PluginDescriptor* d, const std::string& file) {
-  if (!d) throw PluginError(file + ": the plugin's descriptor function returned null");
-  if (d->api_version != WISP_API_VERSION) {
-    throw PluginError(file + ": plugin built against wisp API version " +
-                      std::to_string(d->api_version) + ", but this wisp has API version " +
-                      std::to_string(WISP_API_VERSION) +
-                      "; rebuild the plugin against this wisp");
+  const std::string problem = descriptor_problem(d);
+  if (!problem.empty()) throw PluginError(file + ": " + problem);
+}
+
+// schema and create are called later; all that can be known of them without a call is whether
+// they point into a loaded library at all (a wild pointer points into none).
+void check_function_addresses(const PluginDescriptor* d, const std::string& file) {
+  const std::pair<const void*, const char*> functions[] = {
+      {reinterpret_cast<const void*>(d->schema), "schema"},
+      {reinterpret_cast<const void*>(d->create), "create"}};
+  for (const auto& [address, field] : functions) {
+    Dl_info info{};
+    if (::dladdr(address, &info) == 0)
+      throw PluginError(file + ": the plugin's descriptor has a " + field +
+                        " function that lies in no loaded library (a wild pointer)");
   }
-  if (d->eigen_max_align_bytes != EIGEN_MAX_ALIGN_BYTES) {
-    throw PluginError(file + ": plugin built with EIGEN_MAX_ALIGN_BYTES=" +
-                      std::to_string(d->eigen_max_align_bytes) + ", wisp core with " +
-                      std::to_string(EIGEN_MAX_ALIGN_BYTES) +
-                      "; build it with wisp_add_plugin() from the wisp CMake package");
-  }
-  if (!d->name || !d->version || !d->schema || !d->create)
-    throw PluginError(file + ": the plugin's descriptor is incomplete (name, version, schema "
-                             "and create are required)");
-  const int kind = static_cast<int>(d->kind);
-  if (kind < static_cast<int>(PluginKind::kSource) || kind > static_cast<int>(PluginKind::kEstimator))
-    throw PluginError(file + ": the plugin's descriptor has kind " + std::to_string(kind) +
-                      ", expected 0-3 (source, sensor, codec or estimator)");
 }
 
 // Why dlopen refused `file`, in words: boost reports every failure as "Bad file descriptor".
@@ -138,6 +136,7 @@ FoundPlugin PluginLoader::load_file(const std::string& file) const {
     throw PluginError(file + ": cannot read the plugin descriptor: " + e.what());
   }
   check_descriptor(d, file);
+  check_function_addresses(d, file);
   return {d, std::move(library), file};
 }
 

@@ -28,6 +28,13 @@ TEST(PluginFaultsE2E, ListingWarnsAboutEachBrokenLibraryAndKeepsTheRest) {
   EXPECT_TRUE(has(r, "wisp_plugin_null_symbol.so: the plugin's symbol 'wisp_plugin_descriptor' "
                      "is null"))
       << r.output;
+  EXPECT_TRUE(has(r, "wisp_plugin_bad_name.so: the plugin's name starts with '.', expected a "
+                     "letter"))
+      << r.output;
+  EXPECT_TRUE(has(r, "wisp_plugin_wild_create.so: the plugin's descriptor has a create function "
+                     "that lies in no loaded library"))
+      << r.output;
+  EXPECT_FALSE(has(r, "\x1b")) << r.output;  // the bad name's escape is never printed
   EXPECT_TRUE(has(r, "sim ")) << r.output;  // the good plugins are still listed
 }
 

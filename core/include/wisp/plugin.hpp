@@ -43,9 +43,9 @@ struct PluginDescriptor {
   int api_version;
   int eigen_max_align_bytes;  ///< EIGEN_MAX_ALIGN_BYTES the plugin was built with
   PluginKind kind;
-  const char* name;     ///< the name a YAML file uses (`type: name`)
-  const char* version;  ///< the plugin's own version
-  const char* summary;  ///< one line for `wisp plugins`
+  const char* name;     ///< the name a YAML file uses (`type: name`): [A-Za-z][A-Za-z0-9_-]*, <= 64 bytes
+  const char* version;  ///< the plugin's own version: printable ASCII, <= 64 bytes
+  const char* summary;  ///< one line for `wisp plugins`: UTF-8, no control characters, <= 512 bytes
   Schema (*schema)();
   std::unique_ptr<Plugin> (*create)(const Config& config);
 };
