@@ -1,6 +1,8 @@
 # libFuzzer targets, one per decoder (RVL stream, RVL framings incl. ROS compressedDepth, PNG,
-# JPEG, codec_zstd's stream) and for the config loader and text readers, instrumented with ASan + UBSan, and a seed-corpus generator that
-# crops real frames. Each target compiles only the plugin sources it exercises.
+# JPEG, codec_zstd's stream) and for the config loader, the text and dataset readers and the
+# plugin descriptor check, instrumented with ASan + UBSan, and a seed-corpus generator that
+# crops real frames (run_fuzz.sh seeds the text targets). Each target compiles only the
+# sources it exercises.
 #   cmake -S . -B build-fuzz -G Ninja -DWISP_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++
 #   ninja -C build-fuzz fuzz_run          # every target for FUZZ_SECONDS (default 60) each
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -57,7 +59,13 @@ target_include_directories(fuzz_dataset_readers PRIVATE ${_plugins}/ilc ${_plugi
                                                         ${_plugins}/herolab ${_plugins}/wifi_csv
                                                         ${_plugins}/rgbd_7scenes)
 target_link_libraries(fuzz_dataset_readers PRIVATE Eigen3::Eigen)
-foreach(_t config_loader text_readers dataset_readers)
+# The loader's check of a plugin descriptor, as a pure function (no library is loaded); the
+# JSON library is its oracle for what `wisp plugins --json` can write.
+add_executable(fuzz_plugin_descriptor fuzz_plugin_descriptor.cpp
+               ${_core}/plugin_descriptor_check.cpp)
+target_include_directories(fuzz_plugin_descriptor PRIVATE ${_core})
+target_link_libraries(fuzz_plugin_descriptor PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+foreach(_t config_loader text_readers dataset_readers plugin_descriptor)
   target_include_directories(fuzz_${_t} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
   target_compile_definitions(fuzz_${_t} PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
   target_compile_options(fuzz_${_t} PRIVATE ${_sanitize})
