@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (decoders, config loader, text and dataset readers) with clang + ASan/UBSan
-# into build-fuzz/ and runs each for FUZZ_SECONDS (default 30) from a seed corpus (real frames
-# for the decoders). Any finding fails.
+# Builds the libFuzzer targets (decoders, config loader, text and dataset readers, plugin
+# descriptor check) with clang + ASan/UBSan into build-fuzz/ and runs each for FUZZ_SECONDS
+# (default 30) from a seed corpus: real frames for the decoders, crops of ../shared/data's text
+# files for the readers (skipped, with a message, without it), the repository's configs for the
+# config loader. Any finding fails. The budget is per target: 9 targets x 30 s = 4.5 min of
+# fuzzing, plus seeding (seconds) and the build.
 #   tests/fuzz/ci.sh            (from the project root; .ci/run calls it after ./test.sh)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
