@@ -13,6 +13,7 @@
 
 #include "frame.hpp"
 #include "wisp/error.hpp"
+#include "wisp/limits.hpp"
 
 namespace wisp::vision {
 namespace {
@@ -361,10 +362,13 @@ void Vocabulary::save(const std::string& path) const {
 }
 
 Vocabulary Vocabulary::load(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw DataError(path + ": cannot open the ORB vocabulary");
-  std::vector<uint8_t> b((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  const size_t size = b.size();
+  // Bounded like every whole-file read: a device or FIFO is refused, a huge file is refused
+  // by its size before anything is read (it used to be read whole, whatever its size).
+  std::string text;
+  const std::string problem = read_input_file(path, &text, kMaxModelFileBytes);
+  if (!problem.empty()) throw DataError(path + ": " + problem + " (the ORB vocabulary)");
+  const auto* b = reinterpret_cast<const uint8_t*>(text.data());
+  const size_t size = text.size();
   auto need = [&](size_t offset, size_t n, const char* what) {
     if (offset + n > size)
       fail(path, size, std::string("truncated: expected ") + what + " (" + std::to_string(n) +
@@ -372,7 +376,7 @@ Vocabulary Vocabulary::load(const std::string& path) {
                            std::to_string(size));
   };
   need(0, 8, "the magic \"WISPBOW1\"");
-  if (std::memcmp(b.data(), kMagic, 8) != 0) fail(path, 0, "not a wisp ORB vocabulary (bad magic)");
+  if (std::memcmp(b, kMagic, 8) != 0) fail(path, 0, "not a wisp ORB vocabulary (bad magic)");
   need(8, kHeaderBytes - 8, "the header");
   const uint32_t version = get_u32(&b[8]), k = get_u32(&b[12]), depth = get_u32(&b[16]),
                  count = get_u32(&b[20]), words = get_u32(&b[24]);
@@ -389,7 +393,7 @@ Vocabulary Vocabulary::load(const std::string& path) {
   if (size != expected)
     fail(path, expected, std::to_string(size - expected) + " trailing bytes after the checksum");
   const uint64_t sum = get_u64(&b[expected - 8]);
-  if (sum != fnv1a(b.data(), expected - 8))
+  if (sum != fnv1a(b, expected - 8))
     fail(path, expected - 8, "checksum mismatch: the file is corrupt");
 
   Vocabulary v;
@@ -436,7 +440,9 @@ static void vocabulary_anchor() {}
 std::string find_vocabulary(const std::string& override_path) {
   namespace fs = std::filesystem;
   if (!override_path.empty()) {
-    if (fs::is_regular_file(override_path)) return override_path;
+    // load() says what else is wrong with it (a device, a FIFO, too large).
+    std::error_code ec;
+    if (fs::exists(override_path, ec)) return override_path;
     throw DataError(override_path + ": ORB vocabulary not found");
   }
   std::vector<std::string> tried;

@@ -2,6 +2,8 @@
 // fails with its exit code and names the file, instead of reading forever.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "wisp_cli.hpp"
@@ -92,6 +94,37 @@ TEST(InputFaultsE2E, AWifiMapOrAResultsFileOnADeviceIsRefusedNamingIt) {
   EXPECT_NE(results.output.find("expected a regular file"), std::string::npos) << results.output;
   const CliResult simulate = run_wisp("simulate config/sim_range.yaml --output ''");
   EXPECT_EQ(simulate.exit_code, 2) << simulate.output;
+}
+
+// A run whose vision_orb reads `vocabulary` as its loop-closure vocabulary (read at start).
+CliResult run_with_vocabulary(const TempDir& dir, const std::string& vocabulary) {
+  const std::string cfg = dir.write(
+      "vision.yaml", "sources: [{type: sim, camera: {enabled: true}, robot: {laps: 1}}]\n"
+                     "sensors: [{type: vision_orb, inputs: [rgbd], loop: {enabled: true, "
+                     "vocabulary: " + vocabulary + "}}]\nestimator: {type: graph}\n");
+  return run_wisp("run " + cfg + " --quiet --output " + dir.file("out"));
+}
+
+TEST(InputFaultsE2E, AVocabularyOnADeviceIsRefusedNamingIt) {
+  TempDir dir;
+  const CliResult r = run_with_vocabulary(dir, "/dev/zero");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(has(r, "/dev/zero: expected a regular file, found a character device (the ORB "
+                     "vocabulary)"))
+      << r.output;
+}
+
+TEST(InputFaultsE2E, AHugeVocabularyIsRefusedByItsSizeUnread) {
+  TempDir dir;
+  // 8 GiB, sparse: read whole (as it once was) it would exhaust memory; its size refuses it.
+  const std::string huge = dir.file("huge.bin");
+  std::ofstream(huge).put('W');
+  std::filesystem::resize_file(huge, 8ull << 30);
+  const CliResult r = run_with_vocabulary(dir, huge);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(has(r, huge + ": the file holds 8589934592 bytes, more than the limit of 64 MiB "
+                            "(largest input file) (the ORB vocabulary)"))
+      << r.output;
 }
 
 }  // namespace

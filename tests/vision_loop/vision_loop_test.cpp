@@ -163,6 +163,16 @@ TEST(VisionLoopVocabulary, TruncatedOrCorruptFilesAreDataErrorsNamingFileAndOffs
   EXPECT_NE(msg.find("trailing"), std::string::npos) << msg;
   msg = load_error(temp_file("missing.bin"));
   EXPECT_NE(msg.find("cannot open"), std::string::npos) << msg;
+  // Bounded like every whole-file read: a device is refused, a file over 64 MiB too, unread.
+  EXPECT_EQ(load_error("/dev/zero"),
+            "/dev/zero: expected a regular file, found a character device (the ORB vocabulary)");
+  EXPECT_EQ(find_vocabulary("/dev/zero"), "/dev/zero");  // found; load() says what is wrong
+  write_bytes(bad, bytes);
+  fs::resize_file(bad, (64u << 20) + 1);
+  msg = load_error(bad);
+  EXPECT_NE(msg.find(bad + ": the file holds 67108865 bytes, more than the limit of 64 MiB"),
+            std::string::npos)
+      << msg;
   fs::remove(good), fs::remove(bad);
 }
 

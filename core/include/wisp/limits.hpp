@@ -13,6 +13,9 @@ namespace wisp {
 constexpr uint64_t kMaxInputFileBytes = 16ull << 20;
 /// Largest image or encoded frame `wisp codec` reads (an 8K RGB frame fits).
 constexpr uint64_t kMaxImageFileBytes = 256ull << 20;
+/// Largest trained model a plugin reads whole: vision_orb's ORB vocabulary (10^6 words, k = 10
+/// and depth 6, is 1.1 million nodes of 41 bytes: 46 MB).
+constexpr uint64_t kMaxModelFileBytes = 64ull << 20;
 /// Longest line of a text data file (TextReader, trajectory files).
 constexpr size_t kMaxLineBytes = 1u << 20;
 /// Most nodes a config may hold once YAML aliases are expanded (`*a` copies what `&a` names).
