@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "wisp/error.hpp"
+#include "wisp/limits.hpp"
 
 namespace wisp::sim {
 namespace {
@@ -197,6 +198,10 @@ void tiles(const TextureSpec& s, TextureImage& img) {
 }
 
 void picture(const TextureSpec& s, TextureImage& img) {
+  // Bounded like every image read: imread would block on a FIFO and read a huge file whole.
+  const std::string problem = input_file_problem(s.file, kMaxImageFileBytes);
+  if (!problem.empty())
+    throw DataError(s.file + ": " + problem + " (the image of texture '" + s.name + "')");
   cv::Mat bgr = cv::imread(s.file, cv::IMREAD_COLOR);
   if (bgr.empty())
     throw DataError(s.file + ": cannot read texture image of texture '" + s.name + "'");

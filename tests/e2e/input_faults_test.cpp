@@ -127,5 +127,21 @@ TEST(InputFaultsE2E, AHugeVocabularyIsRefusedByItsSizeUnread) {
       << r.output;
 }
 
+TEST(InputFaultsE2E, ATextureImageOnADeviceIsRefusedNamingIt) {
+  TempDir dir;
+  const std::string world = dir.write(
+      "world.yaml", "textures: [{name: pic, kind: image, file: /dev/zero}]\n"
+                    "walls: [{points: [[0, 0], [10, 0]], texture: pic}]\n");
+  const std::string cfg = dir.write(
+      "run.yaml", "sources: [{type: sim, world: {file: " + world + "}, camera: {enabled: true}, "
+                  "robot: {laps: 1}}]\nsensors: [{type: odometry, inputs: [odom]}]\n"
+                  "estimator: {type: graph}\n");
+  const CliResult r = run_wisp("run " + cfg + " --quiet --output " + dir.file("out"));
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(has(r, "/dev/zero: expected a regular file, found a character device (the image "
+                     "of texture 'pic')"))
+      << r.output;
+}
+
 }  // namespace
 }  // namespace wisp::test

@@ -11,7 +11,8 @@ namespace wisp {
 
 /// Largest file wisp reads whole into memory (configs, included configs, floor plans).
 constexpr uint64_t kMaxInputFileBytes = 16ull << 20;
-/// Largest image or encoded frame `wisp codec` reads (an 8K RGB frame fits).
+/// Largest image or encoded frame read (`wisp codec`, RGB-D frames, textures; an 8K RGB frame
+/// fits).
 constexpr uint64_t kMaxImageFileBytes = 256ull << 20;
 /// Largest trained model a plugin reads whole: vision_orb's ORB vocabulary (10^6 words, k = 10
 /// and depth 6, is 1.1 million nodes of 41 bytes: 46 MB).

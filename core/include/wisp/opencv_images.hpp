@@ -12,6 +12,7 @@
 
 #include "wisp/error.hpp"
 #include "wisp/image.hpp"
+#include "wisp/limits.hpp"
 
 namespace wisp::opencv {
 
@@ -19,7 +20,10 @@ namespace detail {
 
 inline cv::Mat load(const std::string& path, int flags) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw DataError(path + ": image file not found");
+  if (!std::filesystem::exists(path, ec)) throw DataError(path + ": image file not found");
+  // imread reads whatever it is given: a FIFO would block it, a huge file fill memory.
+  const std::string problem = input_file_problem(path, kMaxImageFileBytes);
+  if (!problem.empty()) throw DataError(path + ": " + problem + " (an image file)");
   cv::Mat m;
   try {
     m = cv::imread(path, flags);
