@@ -4,30 +4,21 @@
 // all 699 waypoints of site1 F2 inside the outline (shared/data/README.md).
 #include "geojson_floor_plan.hpp"
 
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "wisp/error.hpp"
+#include "wisp/limits.hpp"
 
 namespace wisp {
 namespace {
 
-constexpr std::uintmax_t kMaxBytes = 64u << 20;
-
 nlohmann::json read_json(const std::string& path, const char* what) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throw DataError(path + ": cannot open " + what + ": " + ec.message());
-  if (size > kMaxBytes)
-    throw DataError(path + ": " + std::to_string(size) + " bytes, more than the " +
-                    std::to_string(kMaxBytes >> 20) + " MiB a " + what + " may have");
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
+  // The limit of every whole-file read (README, "Resource limits"); regular files only.
+  std::string text;
+  const std::string problem = read_input_file(path, &text, kMaxInputFileBytes);
+  if (!problem.empty()) throw DataError(path + ": " + problem + " (the " + what + ")");
   try {
-    return nlohmann::json::parse(ss.str());
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw DataError(path + ": byte " + std::to_string(e.byte) + ": malformed JSON in the " +
                     what + " (" + e.what() + ")");

@@ -132,5 +132,30 @@ TEST(FloorPlanGeojson, MalformedFilesNameTheFile) {
   fs::remove_all(dir);
 }
 
+TEST(FloorPlanGeojson, ADeviceOrAnOversizedFileIsRefusedUnread) {
+  const fs::path dir = fs::temp_directory_path() / ("wisp_geojson_big_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "floor_info.json") << R"({"map_info": {"height": 10, "width": 20}})";
+  fs::create_symlink("/dev/zero", dir / "zero.json");
+  std::ofstream(dir / "big.json").put('{');
+  fs::resize_file(dir / "big.json", (16u << 20) + 1);  // sparse, one byte over the limit
+  auto message = [&](const char* name) -> std::string {
+    try {
+      load_floor_plan((dir / name).string(), 3.0);
+    } catch (const DataError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << name << ": expected a DataError";
+    return "";
+  };
+  EXPECT_EQ(message("zero.json"), (dir / "zero.json").string() +
+                                      ": expected a regular file, found a character device (the "
+                                      "GeoJSON floor plan)");
+  EXPECT_EQ(message("big.json"), (dir / "big.json").string() + ": the file holds 16777217 bytes, "
+                                     "more than the limit of 16 MiB (largest input file) (the "
+                                     "GeoJSON floor plan)");
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace wisp

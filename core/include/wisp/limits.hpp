@@ -9,7 +9,8 @@
 
 namespace wisp {
 
-/// Largest file wisp reads whole into memory (configs, included configs, floor plans).
+/// Largest file wisp reads whole into memory (configs, included configs, floor plans and
+/// floor_info.json, results files).
 constexpr uint64_t kMaxInputFileBytes = 16ull << 20;
 /// Largest image or encoded frame read (`wisp codec`, RGB-D frames, textures; an 8K RGB frame
 /// fits).
