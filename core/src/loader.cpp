@@ -16,6 +16,7 @@
 #include "graph/graph_estimator.hpp"
 #include "plugin_descriptor_check.hpp"
 #include "wisp/error.hpp"
+#include "wisp/limits.hpp"
 
 namespace wisp {
 namespace fs = std::filesystem;
@@ -112,6 +113,11 @@ PluginLoader::PluginLoader(std::vector<std::string> extra_paths) {
 }
 
 FoundPlugin PluginLoader::load_file(const std::string& file) const {
+  // dlopen would block on a FIFO until a writer came (discover() meets any file named like a
+  // plugin); a missing file is left to dlopen's own message.
+  const std::string problem = input_file_problem(file, UINT64_MAX);
+  if (!problem.empty() && problem.rfind("cannot open", 0) != 0)
+    throw PluginError(file + ": " + problem + " (a plugin library)");
   auto library = std::make_shared<boost::dll::shared_library>();
   boost::system::error_code ec;
   library->load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, ec);

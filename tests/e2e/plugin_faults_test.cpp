@@ -2,6 +2,8 @@
 // named like a plugin) are reported by file, as warnings in listings and exit 4 when asked for.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <string>
 
 #include "wisp_cli.hpp"
@@ -87,6 +89,26 @@ TEST(PluginFaultsE2E, TextFileNamedLikeAPluginIsNotASharedLibrary) {
   EXPECT_EQ(run.exit_code, 4) << run.output;
   EXPECT_TRUE(has(run, "wisp_plugin_fake.so: cannot load shared library: not a shared library"))
       << run.output;
+}
+
+TEST(PluginFaultsE2E, AFifoNamedLikeAPluginIsReportedNotWaitedOn) {
+  TempDir dir;
+  const std::string fifo = dir.file("wisp_plugin_pipe.so");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // timeout: dlopen on the FIFO used to block until a writer came, i.e. forever (exit 124).
+  const std::string wisp = "cd " + shell_quote(WISP_SOURCE_DIR) + " && timeout 60 " +
+                           shell_quote(WISP_EXE);
+  const CliResult list = run_shell(wisp + " plugins --plugin-path " + dir.str());
+  EXPECT_EQ(list.exit_code, 0) << list.output;
+  EXPECT_TRUE(has(list, fifo + ": expected a regular file, found a FIFO (named pipe) (a plugin "
+                               "library)"))
+      << list.output;
+  // A mistyped name loads every library in the path for its near-miss suggestion.
+  const CliResult run = run_shell(wisp + " run config/sim_range.yaml --quiet --plugin-path " +
+                                  dir.str() + " --set estimator.type=grapf --output " +
+                                  dir.file("out"));
+  EXPECT_EQ(run.exit_code, 4) << run.output;
+  EXPECT_TRUE(has(run, "plugin 'grapf' (estimator) not found")) << run.output;
 }
 
 }  // namespace
