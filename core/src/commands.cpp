@@ -162,7 +162,9 @@ int plugins_command(const std::vector<std::string>& args, std::ostream& out, std
                               {"summary", p.descriptor->summary ? p.descriptor->summary : ""},
                               {"file", p.file}});
     j["errors"] = errors;
-    out << j.dump(2) << "\n";
+    // File names are bytes, not always UTF-8 (the descriptor's strings are checked to be):
+    // an ill-formed one is written as U+FFFD instead of failing the listing.
+    out << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     out << "search paths:\n";
     for (const auto& p : loader.search_paths()) out << "  " << p << "\n";

@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "wisp_cli.hpp"
 
 namespace wisp::test {
@@ -45,6 +47,20 @@ TEST(PluginFaultsE2E, JsonListingCarriesTheErrors) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(has(r, "\"errors\"")) << r.output;
   EXPECT_TRUE(has(r, "wisp_plugin_null_descriptor.so")) << r.output;
+}
+
+TEST(PluginFaultsE2E, JsonListingOfAFileNameThatIsNotUtf8) {
+  TempDir dir;
+  dir.write("wisp_plugin_\xff.so", "text, not a library\n");
+  const CliResult r = run_wisp("plugins --json --plugin-path " + dir.str() + " 2>/dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;  // was 1: "internal error: [json.exception...316]"
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j.at("errors").size(), 1u) << r.output;
+  // The byte 0xFF is written as U+FFFD.
+  EXPECT_NE(j["errors"][0].get<std::string>().find(
+                "wisp_plugin_\xef\xbf\xbd.so: cannot load shared library: not a shared library"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(PluginFaultsE2E, ExplainingABrokenPluginNamesItsFile) {
