@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
-"""Are the WiFi fixes' covariances right? Per floor, every fifth walk held out (the others map,
-config/wifi_ilc.yaml's model, `--set sources.0.path=...`): the error of NN, WKNN and the AP
-model's fix (RMSE, mean, median, p90, max) and, for the two fixes that carry a covariance
-(the model's (J^T J)^-1, WKNN's neighbour spread plus its floor), the fraction of errors inside
-their 95 % ellipse (squared Mahalanobis distance <= 5.991) and the median of that distance
-(1.39 for a right covariance), also with `tracking.calibrate` (the inflation estimated by
-cross-validation over the mapping walks).
+"""The radio models side by side, and are their covariances right? Per floor, every fifth walk
+held out (the others map; config/wifi_ilc.yaml, `--set sources.0.path=...`): the error of NN,
+WKNN and each model's fix (RMSE, mean, median, p90, max): the log-distance cone, the cone with
+the floor plan's walls (the floor's geojson_map.json), the GP radio map (model.kind gp, the
+config's), and the GP on the walled cone. For the fixes that carry a covariance, the fraction
+of errors inside their 95 % ellipse (squared Mahalanobis distance <= 5.991) and the median of
+that distance (1.39 for a right covariance), as given and with `tracking.calibrate` (estimated
+by cross-validation over the mapping walks; the GP rows are always calibrated, as the config
+runs them).
 
-    /usr/bin/python3 bench/wifi_fix_covariance.py [--wisp build/wisp] [--floor DIR]...
+    /usr/bin/python3 bench/wifi_fix_covariance.py [--wisp build/wisp] [--floor DIR]... [--no-walls]
 """
 import argparse
 import math
@@ -22,13 +24,13 @@ FLOORS = ["../shared/data/wifi/ilc-site2-F4/path_data_files",
 CHI2_95 = 5.991
 
 
-def rows_of(wisp, floor, tmp, calibrate):
+def rows_of(wisp, floor, tmp, calibrate, extra=()):
     est = os.path.join(tmp, "estimates.csv")
     cmd = [wisp, "run", "config/wifi_ilc.yaml", "--quiet", "--output", os.path.join(tmp, "out"),
            "--set", "outputs.plots=false", "--set", f"sources.0.path={floor}",
            "--set", "sources.0.test_walks=[]", "--set", "sources.0.test_every=5",
            "--set", f"sensors.0.estimates_file={est}",
-           "--set", f"sensors.0.tracking.calibrate={'true' if calibrate else 'false'}"]
+           "--set", f"sensors.0.tracking.calibrate={'true' if calibrate else 'false'}"] + list(extra)
     r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"failed ({r.returncode}): {' '.join(cmd)}\n{r.stdout}{r.stderr}")
@@ -71,6 +73,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--wisp", default=os.path.join(ROOT, "build", "wisp"))
     ap.add_argument("--floor", action="append", help="ILC path_data_files folder (repeatable)")
+    ap.add_argument("--no-walls", action="store_true", help="skip the two walled variants")
     a = ap.parse_args()
     print("| floor | estimator | scans | RMSE [m] | mean [m] | median [m] | p90 [m] | max [m] "
           "| inside 95 % ellipse | median d² (1.39 if right) |")
@@ -80,13 +83,26 @@ def main():
             print(f"| {floor} | absent: skipped | | | | | | | | |")
             continue
         name = os.path.basename(os.path.dirname(os.path.normpath(floor)))
+        cone = ["--set", "sensors.0.model.kind=log_distance"]
+        plan = os.path.join(os.path.dirname(os.path.normpath(floor)), "geojson_map.json")
+        walls = ["--set", f"sensors.0.model.floor_plan={plan}"]
+        with_walls = not a.no_walls and os.path.exists(os.path.join(ROOT, plan))
         with tempfile.TemporaryDirectory() as tmp:
-            rows = rows_of(a.wisp, floor, tmp, False)
-            calibrated = rows_of(a.wisp, floor, tmp, True)
-        for label, key, cov, rr in (("NN", "nn", None, rows), ("WKNN", "wknn", "wknn", rows),
-                                    ("model fix", "fix", "fix", rows),
-                                    ("WKNN, calibrated", "wknn", "wknn", calibrated),
-                                    ("model fix, calibrated", "fix", "fix", calibrated)):
+            rows = rows_of(a.wisp, floor, tmp, False, cone)
+            calibrated = rows_of(a.wisp, floor, tmp, True, cone)
+            gp = rows_of(a.wisp, floor, tmp, True)
+            variants = [("NN", "nn", None, rows), ("WKNN", "wknn", "wknn", rows),
+                        ("log-distance fix", "fix", "fix", rows),
+                        ("WKNN, calibrated", "wknn", "wknn", calibrated),
+                        ("log-distance fix, calibrated", "fix", "fix", calibrated)]
+            if with_walls:
+                variants.append(("log-distance + walls fix, calibrated", "fix", "fix",
+                                 rows_of(a.wisp, floor, tmp, True, cone + walls)))
+            variants.append(("GP fix, calibrated", "fix", "fix", gp))
+            if with_walls:
+                variants.append(("GP + walls fix, calibrated", "fix", "fix",
+                                 rows_of(a.wisp, floor, tmp, True, walls)))
+        for label, key, cov, rr in variants:
             n, rmse, mean, med, p90, mx, inside, d2 = summary(rr, key, cov)
             ins = "-" if math.isnan(inside) else f"{100 * inside:.0f} %"
             d2s = "-" if math.isnan(d2) else f"{d2:.1f}"
