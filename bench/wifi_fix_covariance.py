@@ -10,6 +10,11 @@ by cross-validation over the mapping walks; the GP rows are always calibrated, a
 runs them).
 
     /usr/bin/python3 bench/wifi_fix_covariance.py [--wisp build/wisp] [--floor DIR]... [--no-walls]
+                                                  [--gp-walls]
+
+The GP on the walled cone is left out unless --gp-walls: its locator recomputes the walls
+between each AP and each grid cell outside the AP's table for every scan, which on the ILC
+geojson plans (thousands of wall segments) takes minutes a scan.
 """
 import argparse
 import math
@@ -73,7 +78,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--wisp", default=os.path.join(ROOT, "build", "wisp"))
     ap.add_argument("--floor", action="append", help="ILC path_data_files folder (repeatable)")
-    ap.add_argument("--no-walls", action="store_true", help="skip the two walled variants")
+    ap.add_argument("--no-walls", action="store_true", help="skip the walled variants")
+    ap.add_argument("--gp-walls", action="store_true", help="also the GP on the walled cone (slow)")
     a = ap.parse_args()
     print("| floor | estimator | scans | RMSE [m] | mean [m] | median [m] | p90 [m] | max [m] "
           "| inside 95 % ellipse | median d² (1.39 if right) |")
@@ -99,7 +105,7 @@ def main():
                 variants.append(("log-distance + walls fix, calibrated", "fix", "fix",
                                  rows_of(a.wisp, floor, tmp, True, cone + walls)))
             variants.append(("GP fix, calibrated", "fix", "fix", gp))
-            if with_walls:
+            if with_walls and a.gp_walls:
                 variants.append(("GP + walls fix, calibrated", "fix", "fix",
                                  rows_of(a.wisp, floor, tmp, True, walls)))
         for label, key, cov, rr in variants:
