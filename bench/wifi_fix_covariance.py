@@ -31,7 +31,7 @@ CHI2_95 = 5.991
 
 def rows_of(wisp, floor, tmp, calibrate, extra=()):
     est = os.path.join(tmp, "estimates.csv")
-    cmd = [wisp, "run", "config/wifi_ilc.yaml", "--quiet", "--output", os.path.join(tmp, "out"),
+    cmd = [wisp, "run", "config/wifi_ilc.yaml", "--quiet", "--force", "--output", os.path.join(tmp, "out"),
            "--set", "outputs.plots=false", "--set", f"sources.0.path={floor}",
            "--set", "sources.0.test_walks=[]", "--set", "sources.0.test_every=5",
            "--set", f"sensors.0.estimates_file={est}",
