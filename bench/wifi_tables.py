@@ -25,7 +25,7 @@ MAP_WALKS = [i for i in range(26) if i not in TEST_WALKS]
 
 
 def run(wisp, config, sets, out):
-    cmd = [wisp, "run", config, "--quiet", "--output", out, "--set", "outputs.plots=false"]
+    cmd = [wisp, "run", config, "--quiet", "--force", "--output", out, "--set", "outputs.plots=false"]
     for s in sets:
         cmd += ["--set", s]
     r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
