@@ -86,7 +86,8 @@ endif()
 
 file(GLOB _e2e CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp)
 if(_e2e)
-  wisp_add_test_suite(wisp_e2e_tests SOURCES ${_e2e})
+  find_package(ZLIB REQUIRED)  # the hostile-image test writes a PNG header's CRC
+  wisp_add_test_suite(wisp_e2e_tests SOURCES ${_e2e} LIBRARIES ZLIB::ZLIB)
   add_dependencies(wisp_e2e_tests wisp ${_fixture_targets})
   # The PDR test reads bench_pdr_ilc's table (bench/ is added after tests/).
   if(WISP_BUILD_BENCH)

@@ -103,6 +103,10 @@ std::string load_failure(const std::string& file) {
 }  // namespace
 
 PluginLoader::PluginLoader(std::vector<std::string> extra_paths) {
+  // OpenCV's image decoders read their pixel limit from the environment once, when its
+  // imgcodecs library is loaded, which is when the first plugin linking it is: set it before
+  // any plugin is loaded (a user's own value is kept).
+  ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS", std::to_string(kMaxImagePixels).c_str(), 0);
   std::set<std::string> seen;
   auto add = [&](const std::string& p) {
     if (seen.insert(p).second) search_paths_.push_back(p);

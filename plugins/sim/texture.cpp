@@ -202,7 +202,13 @@ void picture(const TextureSpec& s, TextureImage& img) {
   const std::string problem = input_file_problem(s.file, kMaxImageFileBytes);
   if (!problem.empty())
     throw DataError(s.file + ": " + problem + " (the image of texture '" + s.name + "')");
-  cv::Mat bgr = cv::imread(s.file, cv::IMREAD_COLOR);
+  cv::Mat bgr;
+  try {
+    bgr = cv::imread(s.file, cv::IMREAD_COLOR);
+  } catch (const cv::Exception& e) {  // e.g. more pixels declared than kMaxImagePixels
+    throw DataError(s.file + ": unreadable image of texture '" + s.name + "' (" + e.what() +
+                    "; at most " + std::to_string(kMaxImagePixels) + " pixels)");
+  }
   if (bgr.empty())
     throw DataError(s.file + ": cannot read texture image of texture '" + s.name + "'");
   cv::Mat scaled, rgb;

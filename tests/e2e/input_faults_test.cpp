@@ -6,10 +6,14 @@
 #include <fstream>
 #include <string>
 
+#include <zlib.h>
+
 #include "wisp_cli.hpp"
 
 namespace wisp::test {
 namespace {
+
+namespace fs = std::filesystem;
 
 bool has(const CliResult& r, const std::string& part) {
   return r.output.find(part) != std::string::npos;
@@ -141,6 +145,50 @@ TEST(InputFaultsE2E, ATextureImageOnADeviceIsRefusedNamingIt) {
   EXPECT_TRUE(has(r, "/dev/zero: expected a regular file, found a character device (the image "
                      "of texture 'pic')"))
       << r.output;
+}
+
+// A PNG of a few dozen bytes whose header declares 20000 x 20000 pixels (400 million, under
+// OpenCV's own default cap of 2^30): refused before it is decoded, not allocated (1.2 GB as
+// colour), even with only 1 GB of address space.
+std::string png_declaring(uint32_t width, uint32_t height) {
+  auto be32 = [](std::string& s, uint32_t v) {
+    for (int k = 3; k >= 0; --k) s.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
+  };
+  auto chunk = [&](std::string& png, const std::string& type, const std::string& data) {
+    be32(png, static_cast<uint32_t>(data.size()));
+    const std::string body = type + data;
+    png += body;
+    be32(png, static_cast<uint32_t>(
+                  crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size()))));
+  };
+  std::string png = "\x89PNG\r\n\x1a\n";
+  std::string ihdr;
+  be32(ihdr, width);
+  be32(ihdr, height);
+  ihdr += std::string("\x08\x00\x00\x00\x00", 5);  // 8-bit grey, deflate, no interlace
+  chunk(png, "IHDR", ihdr);
+  chunk(png, "IDAT", std::string("\x78\x9c\x03\x00\x00\x00\x00\x01", 8));
+  chunk(png, "IEND", "");
+  return png;
+}
+
+TEST(InputFaultsE2E, AnImageWhoseHeaderDeclaresHundredsOfMegapixelsIsRefusedNotAllocated) {
+  TempDir dir;
+  const std::string image = dir.write("bomb.png", png_declaring(20000, 20000));
+  ASSERT_LT(fs::file_size(image), 100u);
+  const std::string world = dir.write(
+      "world.yaml", "textures: [{name: pic, kind: image, file: " + image + "}]\n"
+                    "walls: [{points: [[0, 0], [10, 0]], texture: pic}]\n");
+  const std::string cfg = dir.write(
+      "run.yaml", "sources: [{type: sim, world: {file: " + world + "}, camera: {enabled: true}, "
+                  "robot: {laps: 1}}]\nsensors: [{type: odometry, inputs: [odom]}]\n"
+                  "estimator: {type: graph}\n");
+  const CliResult r = run_shell("ulimit -v 1000000; " + std::string(WISP_EXE) + " run " + cfg +
+                                " --quiet --output " + dir.file("out"));
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(has(r, "bomb.png")) << r.output;
+  EXPECT_FALSE(has(r, "Insufficient memory")) << r.output;  // refused, not tried
+  EXPECT_FALSE(has(r, "Failed to allocate")) << r.output;
 }
 
 }  // namespace

@@ -15,6 +15,9 @@ constexpr uint64_t kMaxInputFileBytes = 16ull << 20;
 /// Largest image or encoded frame read (`wisp codec`, RGB-D frames, textures; an 8K RGB frame
 /// fits).
 constexpr uint64_t kMaxImageFileBytes = 256ull << 20;
+/// Most pixels a decoded image may have (8192 x 8192): a compressed file of a few bytes can
+/// declare an image of billions. Handed to OpenCV's decoders as OPENCV_IO_MAX_IMAGE_PIXELS.
+constexpr uint64_t kMaxImagePixels = 1ull << 26;
 /// Largest trained model a plugin reads whole: vision_orb's ORB vocabulary (10^6 words, k = 10
 /// and depth 6, is 1.1 million nodes of 41 bytes: 46 MB).
 constexpr uint64_t kMaxModelFileBytes = 64ull << 20;

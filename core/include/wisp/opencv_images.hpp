@@ -27,8 +27,9 @@ inline cv::Mat load(const std::string& path, int flags) {
   cv::Mat m;
   try {
     m = cv::imread(path, flags);
-  } catch (const cv::Exception& e) {
-    throw DataError(path + ": unreadable image (" + e.what() + ")");
+  } catch (const cv::Exception& e) {  // e.g. more pixels declared than kMaxImagePixels
+    throw DataError(path + ": unreadable image (" + e.what() + "; at most " +
+                    std::to_string(kMaxImagePixels) + " pixels)");
   }
   if (m.empty()) throw DataError(path + ": unreadable image (not a format OpenCV decodes)");
   return m;
