@@ -132,15 +132,13 @@ FixInflation calibrate_fix_covariances(const std::vector<CalibrationScan>& scans
   const std::vector<int> walk = walks_of(scans, o.walk_gap_s);
   std::vector<double> model_d2, wknn_d2;
   for (int fold = 0; fold < 2; ++fold) {
-    ApMapper mapper(mapper_options);
+    // The other fold maps.
+    const ApMapper mapper = map_scans(scans, mapper_options,
+                                      -std::numeric_limits<double>::infinity(), &walk, fold);
     RadioMap radio(radio_options);
-    for (size_t i = 0; i < scans.size(); ++i) {
-      if (walk[i] % 2 == fold) continue;  // the other fold maps
-      for (const auto& r : scans[i].strong) mapper.add(r.ap, scans[i].pose, r.rssi_dbm);
-      if (!scans[i].fingerprint.empty())
+    for (size_t i = 0; i < scans.size(); ++i)
+      if (walk[i] % 2 != fold && !scans[i].fingerprint.empty())
         radio.add(Fingerprint{scans[i].t, scans[i].pose, scans[i].fingerprint});
-    }
-    mapper.update(/*force=*/true);
     Tracker tracker(tracker_options);
     for (size_t i = 0; i < scans.size(); ++i) {
       if (walk[i] % 2 != fold) continue;

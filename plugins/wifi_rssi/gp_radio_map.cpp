@@ -178,26 +178,14 @@ void GpRadioMap::support(const std::string& ap, double margin_m, Eigen::Vector2d
 
 RssiPrediction GpRadioMap::predict(const std::string& ap, const Eigen::Vector2d& receiver) const {
   const ApGp& g = aps_.at(ap);
-  const double sf2 = hyper_.signal_sigma_db * hyper_.signal_sigma_db;
-  const double sn2 = hyper_.noise_sigma_db * hyper_.noise_sigma_db;
-  RssiPrediction p;
-  p.mean_dbm = path_loss_at(g.fit, receiver);
-  p.variance_db2 = sf2 + sn2;
-  if (!g.has_gp) return p;
+  RssiPrediction p{path_loss_at(g.fit, receiver), prior_variance_db2()};
   const double reach = reach_m();
-  if ((receiver.array() < g.lo.array() - reach).any() ||
+  if (!g.has_gp || (receiver.array() < g.lo.array() - reach).any() ||
       (receiver.array() > g.hi.array() + reach).any())
     return p;
-  const double inv = -0.5 / (hyper_.length_m * hyper_.length_m);
-  const Eigen::Index n = g.cells.xy.rows();
-  Eigen::VectorXd k(n);
-  for (Eigen::Index i = 0; i < n; ++i)
-    k(i) = sf2 * std::exp(inv * ((g.cells.xy(i, 0) - receiver.x()) * (g.cells.xy(i, 0) - receiver.x()) +
-                                 (g.cells.xy(i, 1) - receiver.y()) * (g.cells.xy(i, 1) - receiver.y())));
-  p.mean_dbm += k.dot(g.alpha);
-  const Eigen::VectorXd v = g.l_inv.triangularView<Eigen::Lower>() * k;
-  p.variance_db2 = std::max(sf2 - v.squaredNorm(), 0.0) + sn2;
-  return p;
+  Eigen::VectorXd mean, variance;
+  predict(ap, Eigen::MatrixX2d(receiver.transpose()), &mean, &variance);
+  return {mean(0), variance(0)};
 }
 
 double GpRadioMap::prior_variance_db2() const {
