@@ -59,8 +59,8 @@ void collect_rings(const nlohmann::json& geometry, const std::string& path, size
 
 }  // namespace
 
-FloorPlan load_geojson_floor_plan(const std::string& path, const std::string& floor_info_path,
-                                  double default_loss_db) {
+std::vector<std::vector<std::vector<Eigen::Vector2d>>> load_geojson_features(
+    const std::string& path, const std::string& floor_info_path) {
   const nlohmann::json info = read_json(floor_info_path, "floor_info.json");
   if (!info.contains("map_info") || !info["map_info"].contains("width") ||
       !info["map_info"].contains("height") || !info["map_info"]["width"].is_number() ||
@@ -74,28 +74,37 @@ FloorPlan load_geojson_floor_plan(const std::string& path, const std::string& fl
   const nlohmann::json g = read_json(path, "GeoJSON floor plan");
   if (!g.is_object() || !g.contains("features") || !g["features"].is_array())
     throw DataError(path + ": expected a GeoJSON FeatureCollection with a features list");
-  std::vector<Ring> rings;
+  std::vector<std::vector<Ring>> features;
   for (size_t i = 0; i < g["features"].size(); ++i) {
     const auto& f = g["features"][i];
     if (!f.is_object() || !f.contains("geometry"))
       throw DataError(path + ": features[" + std::to_string(i) + "]: expected a geometry");
-    collect_rings(f["geometry"], path, i, rings);
+    features.emplace_back();
+    collect_rings(f["geometry"], path, i, features.back());
   }
   Eigen::Vector2d lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
-  for (const Ring& r : rings)
-    for (const auto& p : r) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
+  for (const auto& rings : features)
+    for (const Ring& r : rings)
+      for (const auto& p : r) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
   if (!(hi.x() > lo.x()) || !(hi.y() > lo.y()))
     throw DataError(path + ": the features span no area (expected polygons around a floor)");
   const Eigen::Vector2d scale(width / (hi.x() - lo.x()), height / (hi.y() - lo.y()));
+  for (auto& rings : features)
+    for (Ring& r : rings)
+      for (auto& p : r) p = (p - lo).cwiseProduct(scale);
+  return features;
+}
+
+FloorPlan load_geojson_floor_plan(const std::string& path, const std::string& floor_info_path,
+                                  double default_loss_db) {
   std::vector<WallSegment> walls;
-  for (const Ring& r : rings)
-    for (size_t k = 0; k + 1 < r.size(); ++k) {
-      const Eigen::Vector2d a = (r[k] - lo).cwiseProduct(scale), b = (r[k + 1] - lo).cwiseProduct(scale);
-      if ((b - a).norm() >= 1e-6) walls.push_back({a, b, -1.0});
-    }
+  for (const auto& rings : load_geojson_features(path, floor_info_path))
+    for (const Ring& r : rings)
+      for (size_t k = 0; k + 1 < r.size(); ++k)
+        if ((r[k + 1] - r[k]).norm() >= 1e-6) walls.push_back({r[k], r[k + 1], -1.0});
   return FloorPlan(std::move(walls), default_loss_db);
 }
 

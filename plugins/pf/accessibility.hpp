@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "wisp/floor_plan.hpp"
+#include "wisp/walkable_area.hpp"
 
 namespace wisp::pf {
 
@@ -17,6 +18,10 @@ class Accessibility {
   /// Walls, and the box [lo, hi] a walker stays in; `cell_m` is the grid's cell size.
   Accessibility(std::vector<WallSegment> walls, const Eigen::Vector2d& lo,
                 const Eigen::Vector2d& hi, double cell_m = 2.0);
+  /// The same, starts drawn only where `area` is walkable (e.g. a mall's corridors, not its
+  /// shops): `walkable_m2` is then the area's size, measured on a 0.5 m lattice of the box.
+  Accessibility(std::vector<WallSegment> walls, const Eigen::Vector2d& lo,
+                const Eigen::Vector2d& hi, WalkableArea area, double cell_m = 2.0);
 
   bool bounded() const { return bounded_; }
   const Eigen::Vector2d& lo() const { return lo_; }
@@ -27,8 +32,11 @@ class Accessibility {
   }
   /// True when the straight step a -> b crosses a wall or leaves the box.
   bool blocked(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
-  /// A point drawn uniformly from the box.
+  /// A point drawn uniformly from the walkable part of the box (the box when the area has
+  /// no polygons).
   Eigen::Vector2d sample(std::mt19937_64& rng) const;
+  /// The walkable part of the box, m² (0: nowhere to stand).
+  double walkable_m2() const { return walkable_m2_; }
 
  private:
   size_t cell_of(double x, double y) const;
@@ -39,6 +47,10 @@ class Accessibility {
   double cell_m_ = 2.0;
   int nx_ = 0, ny_ = 0;
   std::vector<std::vector<int>> cells_;  ///< wall indices whose box overlaps each cell
+  WalkableArea area_;
+  double walkable_m2_ = 0;
+  std::vector<Eigen::Vector2d> walkable_lattice_;  ///< walkable lattice points, for sample()
+  double lattice_m_ = 0.5;
 };
 
 }  // namespace wisp::pf

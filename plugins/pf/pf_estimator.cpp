@@ -25,6 +25,7 @@
 #include "wisp/error.hpp"
 #include "wisp/estimator.hpp"
 #include "wisp/floor_plan.hpp"
+#include "wisp/walkable_area.hpp"
 #include "wisp/landmark_map.hpp"
 
 namespace wisp::pf {
@@ -171,7 +172,8 @@ class PfEstimator : public Estimator {
             {"ess_min", trajectory_.empty() ? 0.0 : ess_min_},
             {"map_landmarks", double(map_.size())},
             {"learned_aps", double(learned_.count())},
-            {"floor_plan_walls", double(access_.wall_count())}};
+            {"floor_plan_walls", double(access_.wall_count())},
+            {"walkable_area_m2", access_.bounded() ? access_.walkable_m2() : 0.0}};
   }
 
  private:
@@ -189,9 +191,11 @@ class PfEstimator : public Estimator {
     Eigen::Vector2d lo, hi;
     bool have = false;
     std::string source;
+    WalkableArea area;
     if (c.has("floor_plan.file")) {
       source = c.get_path("floor_plan.file");
       const FloorPlan plan = load_floor_plan(source, o_.wall_loss_db);
+      area = load_walkable_area(source);
       radio_plan_ = plan;
       walls = plan.walls();
       have_radio_plan_ = true;
@@ -213,7 +217,13 @@ class PfEstimator : public Estimator {
       throw ConfigError(source + ": the floor plan has no walkable area (its walls span " +
                         std::to_string(hi.x() - lo.x()) + " m x " + std::to_string(hi.y() - lo.y()) +
                         " m); expected walls around an area, or floor_plan.bounds");
-    access_ = Accessibility(std::move(walls), lo, hi);
+    const bool polygons = area.bounded();
+    access_ = Accessibility(std::move(walls), lo, hi, std::move(area));
+    if (polygons && !(access_.walkable_m2() > 0))
+      throw ConfigError(source + ": the floor plan has no walkable area inside " +
+                        std::to_string(hi.x() - lo.x()) + " m x " + std::to_string(hi.y() - lo.y()) +
+                        " m (its outline is covered by its other polygons); expected an outline "
+                        "with floor outside the shops");
     if (have_radio_plan_) wall_cache_ = WallLossCache(&radio_plan_, lo, hi, o_.wall_grid_m);
   }
 
@@ -287,7 +297,10 @@ class PfEstimator : public Estimator {
       ++dropped_;
       return;
     }
+    const bool starts = !started_;
     if (!begin_observation(f.t, &f)) return;
+    // A uniform start drew its headings from this fix already (draw_start).
+    if (starts && started_ && start_heading_from(&f)) return;
     const PoseFixLikelihood l(f);
     weigh([&](size_t i) {
       return l(particles_.x[i] - late_dx_, particles_.y[i] - late_dy_,
@@ -472,6 +485,11 @@ class PfEstimator : public Estimator {
     }
     const Eigen::Matrix2d L = Eigen::LLT<Eigen::Matrix2d>(spread).matrixL();
     const bool uniform = o_.init == "uniform";
+    // Uniform where the fix says nothing, its heading where it gives one (pdr's compass yaw
+    // at a walk's start): the draw is then the start's posterior, and the fix is not weighed.
+    const bool fix_heading = uniform && start_heading_from(fix);
+    const double heading_sigma =
+        fix_heading ? 1.0 / std::sqrt(planar_block(fix->information)(2, 2)) : 0.0;
     for_chunks([&](size_t b, size_t e, std::mt19937_64& rng) {
       std::normal_distribution<double> n(0.0, 1.0);
       std::uniform_real_distribution<double> heading(-M_PI, M_PI);
@@ -480,7 +498,8 @@ class PfEstimator : public Estimator {
           const Eigen::Vector2d p = access_.sample(rng);
           particles_.x[i] = p.x();
           particles_.y[i] = p.y();
-          particles_.theta[i] = heading(rng);
+          particles_.theta[i] =
+              fix_heading ? wrap_angle(f.theta + heading_sigma * n(rng)) : heading(rng);
         } else {
           const Eigen::Vector2d d = L * Eigen::Vector2d(n(rng), n(rng));
           particles_.x[i] = f.x + d.x();
@@ -490,6 +509,14 @@ class PfEstimator : public Estimator {
         particles_.log_w[i] = 0.0;
       }
     });
+  }
+
+  // A fix that gives a heading and no position: a uniform start takes its heading from it.
+  bool start_heading_from(const PoseFix* fix) const {
+    if (!fix || o_.init != "uniform") return false;
+    const Eigen::Matrix3d info = planar_block(fix->information);
+    return info(2, 2) > 0 && info.topLeftCorner<2, 2>().norm() == 0 &&
+           info.block<2, 1>(0, 2).norm() == 0;
   }
 
   void propagate_to(double t) {

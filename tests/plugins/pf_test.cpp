@@ -6,6 +6,7 @@
 #include "wisp/pose_residual.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -14,6 +15,7 @@
 
 #include "datasets_support.hpp"
 #include "wisp/estimator.hpp"
+#include "wisp/walkable_area.hpp"
 
 namespace wisp::test {
 namespace {
@@ -133,6 +135,76 @@ TEST(PfConfig, AFloorPlanWithNoWalkableAreaIsAConfigErrorNamingTheFile) {
   const std::string plan = dir.write("flat.yaml", "walls:\n  - {points: [[0, 0], [10, 0]]}\n");
   try {
     make_pf("floor_plan: {file: " + plan + "}\n");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(plan), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no walkable area"), std::string::npos) << e.what();
+  }
+}
+
+// A 20 m x 10 m floor (longitude/latitude 0..2 x 0..1) whose outline is an L (the north-east
+// quarter is off the floor) with a 6 m x 4 m shop in its south-east.
+std::string l_shaped_mall(const TempDir& dir, bool shop_covers_all = false) {
+  dir.write("floor_info.json", R"({"map_info": {"height": 10, "width": 20}})");
+  const std::string shop = shop_covers_all ? "[[0, 0], [2, 0], [2, 1], [0, 1], [0, 0]]"
+                                           : "[[1.2, 0.1], [1.8, 0.1], [1.8, 0.5], [1.2, 0.5], [1.2, 0.1]]";
+  return dir.write("geojson_map.json",
+                   R"({"type": "FeatureCollection", "features": [
+    {"geometry": {"type": "Polygon", "coordinates": [[[0, 0], [2, 0], [2, 0.5], [1, 0.5], [1, 1], [0, 1], [0, 0]]]}},
+    {"geometry": {"type": "Polygon", "coordinates": [)" + shop + "]}}]}");
+}
+
+std::vector<std::array<double, 3>> cloud_at(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::array<double, 3>> out;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    double t, x, y, th;
+    char c;
+    ss >> t >> c >> x >> c >> y >> c >> th;
+    out.push_back({x, y, th});
+  }
+  return out;
+}
+
+TEST(PfStart, AUniformStartDrawsOnlyWhereAWalkerCanStandAndTakesAHeadingFixsHeading) {
+  TempDir dir;
+  const std::string plan = l_shaped_mall(dir);
+  auto pf = make_pf("particles: 4000\ninit: uniform\nfloor_plan: {file: " + plan +
+                    "}\ncloud_file: " + dir.file("cloud.csv") + "\ncloud_times_s: [0]\n");
+  // pdr's compass fix at a walk's start: a heading of 1 rad (sigma 0.1), no position.
+  PoseFix f;
+  f.t = 0;
+  f.pose = Pose3::from_pose2(Pose2(0, 0, 1.0));
+  f.information.setZero();
+  f.information(5, 5) = 100.0;
+  pf->add(f);
+  pf->update();
+  pf->finish();
+  const auto cloud = cloud_at(dir.file("cloud.csv"));
+  ASSERT_EQ(cloud.size(), 4000u);
+  const WalkableArea area = load_walkable_area(plan);
+  size_t walkable = 0, headed = 0, east_arm = 0;
+  for (const auto& p : cloud) {
+    walkable += area.contains({p[0], p[1]});
+    headed += std::abs(wrap_angle(p[2] - 1.0)) < 0.5;  // 5 sigma
+    east_arm += p[0] > 10;
+  }
+  EXPECT_EQ(walkable, cloud.size());
+  EXPECT_EQ(headed, cloud.size());
+  // Walkable: 150 m² of the 200 m² box, less the 24 m² shop (a 0.5 m lattice measures it),
+  // of which the east arm (x > 10) holds 50 - 24 = 26 m², about 21 % of the particles.
+  EXPECT_NEAR(pf->metrics().at("walkable_area_m2"), 126.0, 1.0);
+  EXPECT_NEAR(double(east_arm) / cloud.size(), 26.0 / 126.0, 0.03);
+}
+
+TEST(PfConfig, AGeojsonPlanWhoseShopsCoverTheOutlineIsAConfigErrorNamingTheFile) {
+  TempDir dir;
+  const std::string plan = l_shaped_mall(dir, true);
+  try {
+    make_pf("init: uniform\nfloor_plan: {file: " + plan + "}\n");
     FAIL() << "expected a ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find(plan), std::string::npos) << e.what();
