@@ -1,7 +1,8 @@
 # Survey-free WiFi SLAM on real walks (Lim 2009's setting): ILC site1 F2, the walks one after
 # another in file-name order (ILC's ids begin with their creation time), no radio map and no
 # ground truth given to anything but the scoring. The particle filter moves by the phone's PDR,
-# starts each walk uniformly over the floor's walkable area (ILC's geojson_map.json), learns
+# starts each walk uniformly over the floor's walkable area (ILC's geojson_map.json: the outline
+# less the shops) with the compass heading, learns
 # every AP per particle from its own path and carries the maps from walk to walk.
 # Experimental: it does not converge yet (plugins/pf/README.md, "Not yet").
 #
@@ -23,6 +24,9 @@ sensors:
   - type: pdr
     inputs: [imu, wifi]
     cut_streams: [wifi]
+    # The compass yaw once a walk (its per-walk error measured in plugins/pdr/README.md): the
+    # uniform start draws its headings from it.
+    absolute_heading: {sigma_rad: 0.15}
   # Forwards each scan's readings (>= -75 dBm) as Rssi; nothing is mapped here.
   - type: wifi_rssi
     inputs: [wifi]

@@ -7,6 +7,7 @@
 // would have no direction to learn from.
 #include <Eigen/Core>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,12 +26,13 @@ class LearnedAps {
   /// Queues one reading of an AP not on the known map, for the scan being weighed.
   void queue(const std::string& ap_id, double rssi_dbm, double sigma_db);
   bool queued() const { return !queue_.empty(); }
-  /// Serial part of a scan: readings of APs not started yet join their buffers (at `mean`,
-  /// the filter's mean position, asked for only then) and may start them. True when some
+  /// Serial part of a scan: readings of APs not started yet join their buffers (at
+  /// `mean_of()`, the filter's mean position, asked for only then; none while the filter is
+  /// not localised, and the reading is unplaced) and may start them. True when some
   /// queued readings are of started APs, to be weighed.
   template <typename MeanOf>
   bool prepare(const MeanOf& mean_of) {
-    std::optional<Eigen::Vector2d> mean;
+    std::optional<std::optional<Eigen::Vector2d>> mean;
     std::vector<Reading> ready;
     for (const Reading& r : queue_) {
       if (starts_[r.ap]) {
@@ -38,7 +40,11 @@ class LearnedAps {
         continue;
       }
       if (!mean) mean = mean_of();
-      wait(r, *mean);
+      if (!*mean) {
+        ++unplaced_;
+        continue;
+      }
+      wait(r, **mean);
     }
     queue_ = std::move(ready);
     return !queue_.empty();
@@ -56,6 +62,8 @@ class LearnedAps {
   void clear_maps() { maps_.clear(); }
   bool empty() const { return maps_.empty(); }
   size_t count() const { return ids_.size(); }
+  /// Readings of APs not started yet that came while the filter was not localised (unused).
+  size_t unplaced() const { return unplaced_; }
   /// The APs particle i has learned.
   std::vector<LandmarkEstimate> of_particle(size_t i) const;
 
@@ -75,6 +83,7 @@ class LearnedAps {
   std::vector<std::vector<BufferedReading>> waiting_;    ///< until it trilaterates
   std::vector<ParticleMap> maps_;                        ///< by particle
   std::vector<Reading> queue_;
+  size_t unplaced_ = 0;
 };
 
 }  // namespace wisp::pf

@@ -172,6 +172,7 @@ class PfEstimator : public Estimator {
             {"ess_min", trajectory_.empty() ? 0.0 : ess_min_},
             {"map_landmarks", double(map_.size())},
             {"learned_aps", double(learned_.count())},
+            {"slam_readings_unplaced", double(learned_.unplaced())},
             {"floor_plan_walls", double(access_.wall_count())},
             {"walkable_area_m2", access_.bounded() ? access_.walkable_m2() : 0.0}};
   }
@@ -333,8 +334,13 @@ class PfEstimator : public Estimator {
   // Each particle weighs the scan's unknown APs by its own map and updates it.
   void weigh_learned() {
     if (!learned_.queued()) return;
-    const bool ready = learned_.prepare(
-        [&] { return weighted_mean(particles_, particles_.weights()).head<2>().eval(); });
+    // A new AP is placed from the filter's mean positions: only where they mean something
+    // (the cloud within convergence_radius_m), not the centre of a cloud spread over the floor.
+    const bool ready = learned_.prepare([&]() -> std::optional<Eigen::Vector2d> {
+      const PoseSummary s = summarise(particles_, particles_.weights(), o_.radius_mass);
+      if (!(s.radius <= o_.convergence_radius_m)) return std::nullopt;
+      return s.mean.head<2>().eval();
+    });
     if (ready) {
       learned_.resize(particles_.size());
       weigh([&](size_t i) {

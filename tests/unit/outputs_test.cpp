@@ -265,6 +265,19 @@ TEST(OutputMetrics, AteOfKnownOffsetWithoutAlignment) {
   EXPECT_EQ(m["samples"], 240);
 }
 
+TEST(OutputMetrics, TheEarlierAndTheLaterHalfOfThePosesHaveTheirOwnMeanError) {
+  ScratchDir dir;
+  RunRecord r = make_record(Alignment::kNone);
+  // The later half 3 m further off: kOffset + 3 there.
+  const size_t n = r.estimate.size();
+  for (size_t i = n / 2; i < n; ++i) r.estimate[i].pose.t.x() += 3.0;
+  write_outputs(r, dir.str());
+  const json m = metrics_of(dir);
+  EXPECT_NEAR(m["ate_first_half_mean_m"].get<double>(), kOffset, 1e-9);
+  EXPECT_NEAR(m["ate_second_half_mean_m"].get<double>(), kOffset + 3.0, 1e-9);
+  EXPECT_NEAR(m["ate_mean_m"].get<double>(), kOffset + 1.5, 1e-9);
+}
+
 TEST(OutputMetrics, Se3AlignmentRemovesTheOffset) {
   ScratchDir dir;
   write_outputs(make_record(Alignment::kSE3), dir.str());
@@ -283,7 +296,7 @@ TEST(OutputMetrics, NullAteWithoutGroundTruth) {
   EXPECT_FALSE(summary.has_ate);
   const json m = metrics_of(dir);
   for (const char* key : {"ate_rmse_m", "ate_mean_m", "ate_median_m", "ate_std_m", "ate_min_m",
-                          "ate_max_m"})
+                          "ate_max_m", "ate_first_half_mean_m", "ate_second_half_mean_m"})
     EXPECT_TRUE(m[key].is_null()) << key;
   EXPECT_EQ(m["matched_poses"], 0);
   EXPECT_TRUE(m["rpe"]["rmse_m"].is_null());

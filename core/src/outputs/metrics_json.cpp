@@ -1,6 +1,8 @@
 #include "outputs/metrics_json.hpp"
 
+#include <algorithm>
 #include <set>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -34,6 +36,18 @@ void put_ate(json& doc, const RunRecord& record, const RunEvaluation& e) {
   doc["ate_alignment"] = to_string(record.ate_options.alignment);
   doc["ate_scale"] = e.has_ate ? json(e.ate.alignment.scale) : json(nullptr);
   doc["matched_poses"] = e.has_ate ? e.ate.stats.count : 0;
+  // The mean error of the earlier and the later half of the matched poses in time: a filter
+  // that learns as it goes (a survey-free map) is judged on the second.
+  double first = 0, second = 0;
+  const size_t n = e.ate.errors.size(), half = n / 2;
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return e.ate.times[a] < e.ate.times[b]; });
+  for (size_t k = 0; k < n; ++k) (k < half ? first : second) += e.ate.errors[order[k]];
+  const bool halves = e.has_ate && half > 0;
+  doc["ate_first_half_mean_m"] = halves ? json(first / double(half)) : json(nullptr);
+  doc["ate_second_half_mean_m"] = halves ? json(second / double(n - half)) : json(nullptr);
   if (!e.has_ate) doc["ate_note"] = e.ate_note;
 }
 
