@@ -550,8 +550,14 @@ std::string to_yaml(const ConfigNode& node) {
 // Config
 
 Config::Config(std::shared_ptr<const ConfigNode> root, const ConfigNode* node, std::string path,
-               uint64_t seed)
-    : root_(std::move(root)), node_(node), path_(std::move(path)), seed_(seed) {}
+               uint64_t seed, std::shared_ptr<const Logger> logger)
+    : root_(std::move(root)), node_(node), path_(std::move(path)), seed_(seed),
+      logger_(std::move(logger)) {}
+
+const Logger& Config::log() const {
+  static const Logger fallback;
+  return logger_ ? *logger_ : fallback;
+}
 
 namespace {
 
@@ -689,7 +695,7 @@ std::vector<std::string> Config::get_strings(const std::string& key) const {
 Config Config::child(const std::string& key) const {
   const ConfigNode& node = require_node(key);
   if (!node.is_map() && !node.is_null()) fail(key, "expected a map, found " + describe(node));
-  return Config(root_, &node, key_path(path_, key), seed_);
+  return Config(root_, &node, key_path(path_, key), seed_, logger_);
 }
 
 std::vector<Config> Config::items(const std::string& key) const {
@@ -698,7 +704,7 @@ std::vector<Config> Config::items(const std::string& key) const {
   std::vector<Config> result;
   const std::string base = key_path(path_, key);
   for (size_t i = 0; i < node.items.size(); ++i) {
-    result.emplace_back(root_, &node.items[i], base + "[" + std::to_string(i) + "]", seed_);
+    result.emplace_back(root_, &node.items[i], base + "[" + std::to_string(i) + "]", seed_, logger_);
   }
   return result;
 }

@@ -72,7 +72,11 @@ class PluginLoader {
   /// Creates an instance of `plugin` with `config`.
   template <typename T>
   PluginHandle<T> create(const FoundPlugin& plugin, const Config& config) const {
-    std::unique_ptr<Plugin> object = plugin.descriptor->create(config);
+    // A plugin made outside a run (a tool, a test) still logs under its own name.
+    std::unique_ptr<Plugin> object = plugin.descriptor->create(
+        config.has_logger() ? config
+                            : config.with_logger(std::make_shared<const Logger>(
+                                  stderr_log_sink(), plugin.descriptor->name, LogLevel::kWarning)));
     // The kind was checked against the descriptor; the object's kind() is checked too, so a
     // descriptor that lies cannot make us cast to the wrong class.
     if (!object || object->kind() != plugin.descriptor->kind)

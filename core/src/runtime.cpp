@@ -46,6 +46,10 @@ Schema run_schema() {
   s.add("run.max_samples", ValueType::kInt, "0", "samples",
         "Stop after this many samples (0: all).")
       .range(0, 9.2e18);
+  s.add("run.log_level", ValueType::kEnum, "warning", "",
+        "Messages the plugins' loggers show on standard error: debug, info, warning, error or "
+        "off (each level shows itself and those above it).")
+      .one_of({"debug", "info", "warning", "error", "off"});
   s.add("plugin_path", ValueType::kStringList, "[]", "",
         "Extra folders searched first for plugins, relative to this file.");
   s.require("sources", ValueType::kList, "",
@@ -153,6 +157,7 @@ struct Run::Impl {
   RunRecord record;
   std::string output_dir;
   size_t max_samples = 0;
+  LogLevel log_level = LogLevel::kWarning;
   std::set<std::string> groundtruth_streams;  // streams whose poses the ATE compares against
 
   // Declared after the loader: destroyed before it (each handle also keeps its library).
@@ -207,7 +212,8 @@ struct Run::Impl {
     const uint64_t seed = derive_seed(record.seed, instance);
     record.plugins.push_back(
         {instance, plugin.descriptor->name, plugin.descriptor->version, kind, plugin.file});
-    return loader.create<T>(plugin, Config(root, &section, path, seed));
+    auto logger = std::make_shared<const Logger>(stderr_log_sink(), instance, log_level);
+    return loader.create<T>(plugin, Config(root, &section, path, seed, std::move(logger)));
   }
 
   // `enabled: false` leaves a sensor out (e.g. a compare variant without WiFi).
@@ -228,6 +234,7 @@ struct Run::Impl {
     record.name = run.has("run.name") ? run.get_string("run.name") : stem_of(options.config_path);
     record.seed = static_cast<uint64_t>(run.get_int("run.seed"));
     max_samples = static_cast<size_t>(run.get_int("run.max_samples"));
+    log_level = parse_log_level(run.get_string("run.log_level"));
     output_dir = choose_output_folder(
         !options.output_dir.empty()
             ? options.output_dir

@@ -6,7 +6,6 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 
 #include "pdr_options.hpp"
 #include "wisp/sensor.hpp"
@@ -18,7 +17,7 @@ class PdrSensor : public Sensor {
   static Schema schema() { return pdr_schema(); }
 
   explicit PdrSensor(const Config& c)
-      : o_(read_pdr_options(c)), detector_(o_.step), heading_(o_.heading) {}
+      : log_(c.log()), o_(read_pdr_options(c)), detector_(o_.step), heading_(o_.heading) {}
 
   bool accepts(const Sample& s) const override {
     return s.as<ImuSample>() != nullptr ||
@@ -35,10 +34,10 @@ class PdrSensor : public Sensor {
 
   void finish(const Estimator&, SensorOutput&) override {
     if (cuts_without_imu_ > 0)
-      std::cerr << "warning: pdr: " << cuts_without_imu_ << " samples of " << cut_names()
-                << " had no IMU sample within max_gap_s before them (the first at t="
-                << first_cut_without_imu_
-                << " s): no motion is emitted there (walks without IMU lines?)\n";
+      log_.logf(LogLevel::kWarning,
+                "%zu samples of %s had no IMU sample within max_gap_s before them (the first at "
+                "t=%.6g s): no motion is emitted there (walks without IMU lines?)",
+                size_t(cuts_without_imu_), cut_names().c_str(), double(first_cut_without_imu_));
   }
 
   Metrics metrics() const override {
@@ -164,6 +163,7 @@ class PdrSensor : public Sensor {
         {m.t_to, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(info).eigenvalues().minCoeff()});
   }
 
+  Logger log_;
   PdrOptions o_;
   StepDetector detector_;
   HeadingFilter heading_;

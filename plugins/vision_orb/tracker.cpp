@@ -25,7 +25,7 @@ const char* to_string(TrackState s) {
   return "?";
 }
 
-Tracker::Tracker(const TrackerOptions& o) : o_(o), orb_(o.orb) {}
+Tracker::Tracker(const TrackerOptions& o, Logger log) : o_(o), orb_(o.orb), log_(std::move(log)) {}
 
 Eigen::Isometry3d Tracker::predict() const { return orthonormalised(last_.T_wc * velocity_); }
 
@@ -196,7 +196,7 @@ bool Tracker::track_last_frame(Frame& f) {
     if (n < 20) continue;
     const PoseResult pr = optimise_pose(f, scales, o_.pose);
     const double ratio = double(pr.inliers) / n;
-    if (std::getenv("WISP_VISION_DEBUG")) std::fprintf(stderr, "  last[%d]: n=%d inliers=%d\n", attempt, n, pr.inliers);
+    log_.logf(LogLevel::kDebug, "  last[%d]: n=%d inliers=%d", attempt, n, pr.inliers);
     if (pr.inliers < 30) continue;
     if (ratio >= min_ratio) return true;
     if (ratio > best_ratio) best_ratio = ratio, best = f;
@@ -256,7 +256,7 @@ int Tracker::track_local_map(Frame& f, PoseResult& pose) {
   local_opts.ratio = 0.8;
   const int nl = search_by_projection(f, c, scales, local_opts, 1.0);
   pose = optimise_pose(f, scales, o_.pose);
-  if (std::getenv("WISP_VISION_DEBUG")) std::fprintf(stderr, "  local: cands=%zu new=%d inliers=%d\n", c.size(), nl, pose.inliers);
+  log_.logf(LogLevel::kDebug, "  local: cands=%zu new=%d inliers=%d", c.size(), nl, pose.inliers);
   int inliers = 0;
   for (size_t i = 0; i < f.size(); ++i) {
     if (!f.matched[i]) continue;
@@ -309,9 +309,9 @@ void Tracker::insert_keyframe(Frame& f) {
   if (o_.local_ba && kf > 0) {
     const Eigen::Isometry3d before = map_.keyframes[kf].frame.T_wc;
     const LocalBaResult b = local_bundle_adjustment(map_, kf, scales, o_.ba);
-    if (std::getenv("WISP_VISION_DEBUG")) {
+    if (log_.enabled(LogLevel::kDebug)) {
       const Eigen::AngleAxisd d(before.linear().transpose() * map_.keyframes[kf].frame.T_wc.linear());
-      std::fprintf(stderr, "  ba: kf=%d free=%d fixed=%d points=%d obs=%d removed=%d moved %.3f deg axis [%.2f %.2f %.2f] %.4f m\n", kf, b.keyframes,
+      log_.logf(LogLevel::kDebug, "  ba: kf=%d free=%d fixed=%d points=%d obs=%d removed=%d moved %.3f deg axis [%.2f %.2f %.2f] %.4f m", kf, b.keyframes,
                    b.fixed, b.points, b.observations, b.removed, d.angle() * 57.2958, d.axis().x(), d.axis().y(), d.axis().z(),
                    (before.translation() - map_.keyframes[kf].frame.T_wc.translation()).norm());
     }

@@ -4,6 +4,7 @@
 // share points with this frame and their covisible neighbours) and optimise again. Falls back
 // to PnP-RANSAC against the reference keyframe, relocalises against recent keyframes when
 // lost, inserts keyframes when tracking weakens and runs local bundle adjustment in-line.
+#include "wisp/log.hpp"
 #include <cstdint>
 #include <deque>
 #include <string>
@@ -66,7 +67,8 @@ struct TrackResult {
 
 class Tracker {
  public:
-  explicit Tracker(const TrackerOptions& o);
+  /// `log`: debug lines of each frame's matching and bundle adjustment.
+  explicit Tracker(const TrackerOptions& o, Logger log = Logger());
   /// Tracks one frame (grey 8-bit image, depth CV_32F metres already validated). When the
   /// tracker re-initialises at this frame, the new segment starts at `reinit_pose` if given
   /// (the caller's best knowledge, e.g. the fused estimate), else at the motion prediction.
@@ -99,6 +101,7 @@ class Tracker {
 
   TrackerOptions o_;
   OrbExtractor orb_;
+  Logger log_;
   Map map_;
   Frame last_;
   bool has_last_ = false;

@@ -225,7 +225,7 @@ class VisionOrbSensor : public Sensor {
     return s;
   }
 
-  explicit VisionOrbSensor(const Config& c) : opts_(options(c)), tracker_(opts_) {
+  explicit VisionOrbSensor(const Config& c) : log_(c.log()), opts_(options(c)), tracker_(opts_, log_) {
     T_bc_ = body_from_camera(c);
     if (c.get_bool("loop.enabled")) {
       vocabulary_ = std::make_unique<Vocabulary>(
@@ -301,8 +301,8 @@ class VisionOrbSensor : public Sensor {
     }
     ++states_[static_cast<int>(r.state)];
     last_state_ = r.state;
-    if (std::getenv("WISP_VISION_DEBUG"))
-      std::fprintf(stderr, "t=%.3f state=%s last=%d inl=%d kf=%d eig=%.3g orb=%.1f trk=%.1f map=%.1f rot=%.3f deg\n",
+    if (log_.enabled(LogLevel::kDebug))
+      log_.logf(LogLevel::kDebug, "t=%.3f state=%s last=%d inl=%d kf=%d eig=%.3g orb=%.1f trk=%.1f map=%.1f rot=%.3f deg",
                    s.t,
                    to_string(r.state), r.matches_last, r.inliers, r.keyframe, r.pose.min_eigenvalue,
                    r.timing.orb_ms, r.timing.track_ms, r.timing.mapping_ms,
@@ -324,7 +324,7 @@ class VisionOrbSensor : public Sensor {
     if (icp_enabled_ && problem.empty()) prev_depth_ = depth;
     if (depth_carried && last_t_) {
       const Eigen::Isometry3d d_c = icp ? icp->motion : last_delta_c_;
-      if (std::getenv("WISP_VISION_DEBUG")) print_depth_motion(s.t, d_c, icp ? &*icp : nullptr);
+      if (log_.enabled(LogLevel::kDebug)) log_depth_motion(s.t, d_c, icp ? &*icp : nullptr);
       if (emit_frames_) out.measurements.push_back(lost_relative(*last_t_, s.t, d_c, icp ? &*icp : nullptr));
       last_delta_c_ = d_c;
       last_T_ = last_T_ * d_c;
@@ -515,10 +515,10 @@ class VisionOrbSensor : public Sensor {
   }
 
   // One debug line per depth-carried frame: its body motion against the true step length.
-  void print_depth_motion(double t, const Eigen::Isometry3d& d_c, const DepthIcpResult* icp) const {
+  void log_depth_motion(double t, const Eigen::Isometry3d& d_c, const DepthIcpResult* icp) const {
     const Eigen::Isometry3d d_b = T_bc_ * d_c * T_bc_.inverse();
     const auto a = truth_at(*last_t_), b = truth_at(t);
-    std::fprintf(stderr, "icp t=%.3f ok=%d pts=%d eig=%.3g body dx=%.4f dy=%.4f dyaw=%.3f deg | truth step %.4f\n",
+    log_.logf(LogLevel::kDebug, "icp t=%.3f ok=%d pts=%d eig=%.3g body dx=%.4f dy=%.4f dyaw=%.3f deg | truth step %.4f",
                  t, icp != nullptr, icp ? icp->points : 0, icp ? icp->min_eigenvalue : 0.0,
                  d_b.translation().x(), d_b.translation().y(),
                  std::atan2(d_b.rotation()(1, 0), d_b.rotation()(0, 0)) * 57.2958,
@@ -582,8 +582,7 @@ class VisionOrbSensor : public Sensor {
     for (const LoopResult& l : found) {
       ++loops_verified_;
       const KeyFrame& a = map.keyframes[l.match_kf];
-      if (std::getenv("WISP_VISION_DEBUG"))
-        std::fprintf(stderr, "  loop: %.2f (segment %d) -> %.2f (segment %d)\n", a.frame.t, a.segment, q.frame.t, q.segment);
+      log_.logf(LogLevel::kDebug, "  loop: %.2f (segment %d) -> %.2f (segment %d)", a.frame.t, a.segment, q.frame.t, q.segment);
       Matrix6d cov = cov_scale_ * l.covariance;
       for (int i = 0; i < 3; ++i) cov(i, i) += min_var_m_, cov(i + 3, i + 3) += min_var_rad_;
       const auto [delta, delta_cov] = to_body(l.T_match_query, cov);
@@ -697,6 +696,7 @@ class VisionOrbSensor : public Sensor {
     return c;
   }
 
+  Logger log_;
   TrackerOptions opts_;
   Tracker tracker_;
   bool emit_frames_ = true, emit_keyframes_ = false;

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <iostream>
 #include <memory>
 #include <random>
 
@@ -238,7 +237,8 @@ class WifiRssiSensor : public Sensor {
 
   // `model` is built once: its floor plan file is read once for mapper and tracker.
   WifiRssiSensor(const Config& c, const wifi::RssiModelOptions& model)
-      : filter_(filter_options(c)),
+      : log_(c.log()),
+        filter_(filter_options(c)),
         mapper_(mapper_options(c, model)),
         tracker_(tracker_options(c, model)),
         radio_(radio_options(c)),
@@ -888,11 +888,11 @@ class WifiRssiSensor : public Sensor {
 
   void warn(const std::string& what) {
     if (strict_) throw DataError("wifi_rssi: " + what);
-    if (++warnings_printed_ <= 5) std::cerr << "warning: wifi_rssi: " << what << "\n";
-    if (warnings_printed_ == 5)
-      std::cerr << "warning: wifi_rssi: further warnings are only counted in metrics.json\n";
+    if (++warnings_printed_ <= 5) log_.warning(what);
+    if (warnings_printed_ == 5) log_.warning("further warnings are only counted in metrics.json");
   }
 
+  Logger log_;
   wifi::ScanFilter filter_;
   wifi::ApMapper mapper_;
   wifi::Tracker tracker_;

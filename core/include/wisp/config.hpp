@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "wisp/log.hpp"
+
 namespace wisp {
 
 /// Where a configuration value was written. Lines and columns are 1-based; 0 means unknown.
@@ -142,7 +144,7 @@ class Config {
   Config() = default;
   /// `root` keeps the tree alive; `node` is the section within it; `path` its key path.
   Config(std::shared_ptr<const ConfigNode> root, const ConfigNode* node, std::string path,
-         uint64_t seed);
+         uint64_t seed, std::shared_ptr<const Logger> logger = nullptr);
 
   bool has(const std::string& key) const;
   bool get_bool(const std::string& key) const;
@@ -167,6 +169,14 @@ class Config {
   /// Seed of this plugin instance: derived from run.seed and the instance name, so adding a
   /// plugin does not change the random draws of another.
   uint64_t seed() const { return seed_; }
+  /// The plugin instance's logger (the run's sink and `run.log_level`, the instance's name as
+  /// its source); outside a run, warnings to standard error.
+  const Logger& log() const;
+  bool has_logger() const { return logger_ != nullptr; }
+  /// This section with another logger.
+  Config with_logger(std::shared_ptr<const Logger> logger) const {
+    return Config(root_, node_, path_, seed_, std::move(logger));
+  }
   const ConfigNode* node() const { return node_; }
 
   /// Throws ConfigError "<file:line:col>: <path>.<key>: <message>".
@@ -180,6 +190,7 @@ class Config {
   const ConfigNode* node_ = nullptr;
   std::string path_;
   uint64_t seed_ = 0;
+  std::shared_ptr<const Logger> logger_;
 };
 
 /// The seed of an instance: a hash of the run seed and the instance name (splitmix64 of FNV-1a).
