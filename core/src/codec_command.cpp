@@ -1,5 +1,6 @@
 // `wisp codec`: see codec_command.hpp.
 #include "codec_command.hpp"
+#include "outputs/json_text.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -346,7 +347,7 @@ int bench(CodecMaker& maker, const Options& o, const std::string& self, std::ost
   if (kept.is_array())
     for (auto& r : kept) results.push_back(r);
   if (o.json) {
-    out << results.dump(2) << "\n";
+    out << json_text(results) << "\n";
     return kExitOk;
   }
   char line[256];

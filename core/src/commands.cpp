@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "outputs/json_text.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -164,7 +165,7 @@ int plugins_command(const std::vector<std::string>& args, std::ostream& out, std
     j["errors"] = errors;
     // File names are bytes, not always UTF-8 (the descriptor's strings are checked to be):
     // an ill-formed one is written as U+FFFD instead of failing the listing.
-    out << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    out << json_text(j) << "\n";
   } else {
     out << "search paths:\n";
     for (const auto& p : loader.search_paths()) out << "  " << p << "\n";

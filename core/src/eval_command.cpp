@@ -2,6 +2,8 @@
 // as an evo-like table or as JSON. Parsing is strict: an unknown flag, a repeated flag or a
 // value of the wrong kind is a usage error that says what was expected.
 #include "eval_command.hpp"
+#include "outputs/json_text.hpp"
+#include "outputs/atomic_file.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -678,10 +680,11 @@ void print_table(const EvalArgs& a, const Evaluation& e, std::ostream& out) {
 }
 
 void save_results(const std::string& path, const nlohmann::json& j) {
-  std::ofstream file(path);
-  file << j.dump(2) << "\n";
-  file.close();
-  if (!file) throw Error("cannot write --save_results file '" + path + "'", kExitFailure);
+  try {
+    write_file_atomically(path, json_text(j) + "\n");  // whole, or the previous file kept
+  } catch (const std::exception& e) {
+    throw Error("cannot write --save_results file '" + path + "': " + e.what(), kExitFailure);
+  }
 }
 
 }  // namespace
@@ -703,7 +706,7 @@ int run_eval_command(const std::vector<std::string>& args, std::ostream& out, st
                             a.relation.value_or(PoseRelation::kTransPart), a.alignment))
         err << "wrote " << f << "\n";
     if (a.json) {
-      out << result_json(a, e, false).dump(2) << "\n";
+      out << json_text(result_json(a, e, false)) << "\n";
     } else {
       print_table(a, e, out);
     }

@@ -1,4 +1,5 @@
 #include "provenance.hpp"
+#include "outputs/json_text.hpp"
 
 #include <openssl/evp.h>
 
@@ -74,7 +75,7 @@ std::string provenance_json(const RunRecord& record) {
   doc["git_commit"] = wisp_git_commit();
   doc["compiler"] = compiler();
   // Replace, not throw, on bytes that are not UTF-8 (a config in Latin-1, say).
-  return doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  return json_text(doc) + "\n";
 }
 
 }  // namespace wisp

@@ -3,6 +3,7 @@
 // objects of statistics) and a run's metrics.json (ate_rmse_m, ..., "rpe": {rmse_m, ...});
 // a folder stands for the metrics.json inside it (a run's output folder).
 #include "results_command.hpp"
+#include "outputs/json_text.hpp"
 
 #include <boost/filesystem.hpp>
 #include <fstream>
@@ -75,7 +76,7 @@ Row run_row(const std::string& file, const std::string& metric, const json& obje
 
 // A number as a user would type it: 1, 0.5, 1e-05.
 std::string shortest(const json& value) {
-  if (!value.is_number()) return value.is_string() ? value.get<std::string>() : value.dump();
+  if (!value.is_number()) return value.is_string() ? value.get<std::string>() : json_text(value, -1);
   std::ostringstream s;
   s << value.get<double>();
   return s.str();
@@ -158,7 +159,7 @@ void print_json(const std::vector<Row>& rows, std::ostream& out) {
     row["count"] = r.count ? json(static_cast<long long>(*r.count)) : json(nullptr);
     array.push_back(row);
   }
-  out << array.dump(2) << "\n";
+  out << json_text(array) << "\n";
 }
 
 }  // namespace

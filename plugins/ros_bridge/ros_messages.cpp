@@ -330,7 +330,9 @@ std::string wifi_to_json(const WifiScan& scan, double t) {
                         {"rssi_dbm", r.rssi_dbm},
                         {"frequency_mhz", r.frequency_mhz},
                         {"age_s", r.age_s}});
-  return nlohmann::json{{"t", t}, {"readings", readings}}.dump();
+  // An SSID is any 32 bytes: those that are not UTF-8 become U+FFFD rather than an exception.
+  return nlohmann::json{{"t", t}, {"readings", readings}}.dump(
+      -1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 void RgbdPairer::add_color(double t, Image image) { color_.emplace(t, std::move(image)); }

@@ -43,6 +43,24 @@ TEST(InputFaultsE2E, EvalOfATrajectoryWithAnOverlongLineNamesFileAndLine) {
   EXPECT_FALSE(has(r, "line 2")) << r.output;  // named once, as file:line
 }
 
+TEST(InputFaultsE2E, FileNamesThatAreNotUtf8StillGiveWholeJsonResults) {
+  TempDir dir;
+  // Latin-1 file names: 0xE9 alone is no UTF-8 character.
+  const std::string ref = dir.write("r\xe9f.txt", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n2 2 0 0 0 0 0 1\n");
+  const std::string saved = dir.file("r\xe9sultats.json");
+  const CliResult r = run_wisp("eval --ref " + ref + " --est " + ref + " --json --save_results " + saved);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(has(r, "\"rmse\"")) << r.output;
+  std::ifstream in(saved);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"rmse\""), std::string::npos) << text;
+  EXPECT_EQ(text.back(), '\n');  // written whole
+  // `wisp results` names each file in its JSON: U+FFFD for the byte.
+  const CliResult table = run_wisp("results " + saved + " --json");
+  EXPECT_EQ(table.exit_code, 0) << table.output;
+  EXPECT_TRUE(has(table, "r\xef\xbf\xbd" "sultats.json")) << table.output;
+}
+
 TEST(InputFaultsE2E, CodecDecodeOfDevZeroIsRefused) {
   TempDir dir;
   const CliResult r = run_wisp("codec decode --codec rvl /dev/zero " + dir.file("out.raw"));

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "compare/compare.hpp"
+#include "outputs/json_text.hpp"
 #include "compare/compare_results.hpp"
 #include "outputs/atomic_file.hpp"
 #include "outputs/report_document.hpp"
@@ -112,7 +113,7 @@ bool write_compare_report(const CompareSpec& spec) {
     }
     j["variants"].push_back(jv);
   }
-  write_file_atomically((fs::path(spec.output_dir) / "compare.json").string(), j.dump(2) + "\n");
+  write_file_atomically((fs::path(spec.output_dir) / "compare.json").string(), json_text(j) + "\n");
 
   // compare.md / compare.html: the paper's layout, mean ± std over seeds, and the ratio to the
   // first variant.

@@ -1,4 +1,5 @@
 #include "compare/compare_results.hpp"
+#include "outputs/json_text.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -85,7 +86,7 @@ void write_compare_spec(const CompareSpec& spec) {
   for (const auto& v : spec.variants)
     j["variants"].push_back({{"name", v.name}, {"overrides", v.overrides}});
   fs::create_directories(spec.output_dir);
-  write_file_atomically((fs::path(spec.output_dir) / kSpecFile).string(), j.dump(2) + "\n");
+  write_file_atomically((fs::path(spec.output_dir) / kSpecFile).string(), json_text(j) + "\n");
 }
 
 CompareSpec read_compare_spec(const std::string& dir) {

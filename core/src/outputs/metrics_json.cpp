@@ -1,4 +1,5 @@
 #include "outputs/metrics_json.hpp"
+#include "outputs/json_text.hpp"
 
 #include <algorithm>
 #include <set>
@@ -167,7 +168,7 @@ std::string metrics_json(const RunRecord& record, const RunEvaluation& evaluatio
   doc["sensors"] = sensors_json(record, evaluation);
   put_plugins(doc, record, evaluation);
   put_timing(doc, record, evaluation);
-  return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+  return json_text(doc) + "\n";
 }
 
 }  // namespace wisp
