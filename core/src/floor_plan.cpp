@@ -35,6 +35,76 @@ FloorPlan::FloorPlan(std::vector<WallSegment> walls, double default_loss_db)
     lo_ = lo_.cwiseMin(w.a).cwiseMin(w.b);
     hi_ = hi_.cwiseMax(w.a).cwiseMax(w.b);
   }
+  constexpr size_t kIndexFrom = 64;
+  if (walls_.size() < kIndexFrom) return;
+  // About one wall a cell on average (a speed choice: the crossings found are the same).
+  const Eigen::Vector2d extent = (hi_ - lo_).cwiseMax(1e-3);
+  cell_m_ = std::max(std::sqrt(extent.prod() / double(walls_.size())), 1e-3 * extent.maxCoeff());
+  nx_ = std::max(1, int(std::ceil(extent.x() / cell_m_)));
+  ny_ = std::max(1, int(std::ceil(extent.y() / cell_m_)));
+  cells_.resize(size_t(nx_) * size_t(ny_));
+  const double pad = 1e-9 * extent.maxCoeff();  // a wall on a cell's edge joins both cells
+  for (size_t w = 0; w < walls_.size(); ++w) {
+    const Eigen::Vector2d a = walls_[w].a.cwiseMin(walls_[w].b).array() - pad;
+    const Eigen::Vector2d b = walls_[w].a.cwiseMax(walls_[w].b).array() + pad;
+    const int x0 = std::clamp(int(std::floor((a.x() - lo_.x()) / cell_m_)), 0, nx_ - 1);
+    const int x1 = std::clamp(int(std::floor((b.x() - lo_.x()) / cell_m_)), 0, nx_ - 1);
+    const int y0 = std::clamp(int(std::floor((a.y() - lo_.y()) / cell_m_)), 0, ny_ - 1);
+    const int y1 = std::clamp(int(std::floor((b.y() - lo_.y()) / cell_m_)), 0, ny_ - 1);
+    for (int iy = y0; iy <= y1; ++iy)
+      for (int ix = x0; ix <= x1; ++ix) cells_[size_t(iy) * nx_ + ix].push_back(int(w));
+  }
+}
+
+void FloorPlan::candidate_walls(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                std::vector<int>* out) const {
+  out->clear();
+  if (cells_.empty()) {
+    for (size_t w = 0; w < walls_.size(); ++w) out->push_back(int(w));
+    return;
+  }
+  // The part of a-b inside the box (a wall lies nowhere else), a + t (b - a) for t in [t0, t1].
+  const Eigen::Vector2d d = b - a;
+  double t0 = 0, t1 = 1;
+  for (int k = 0; k < 2; ++k) {
+    if (d[k] == 0) {
+      if (a[k] < lo_[k] || a[k] > hi_[k]) return;
+      continue;
+    }
+    double u = (lo_[k] - a[k]) / d[k], v = (hi_[k] - a[k]) / d[k];
+    if (u > v) std::swap(u, v);
+    t0 = std::max(t0, u);
+    t1 = std::min(t1, v);
+  }
+  if (t0 > t1) return;
+  // The cells the segment passes, in order (Amanatides and Woo's traversal).
+  const Eigen::Vector2d p = a + t0 * d;
+  int cell[2] = {std::clamp(int(std::floor((p.x() - lo_.x()) / cell_m_)), 0, nx_ - 1),
+                 std::clamp(int(std::floor((p.y() - lo_.y()) / cell_m_)), 0, ny_ - 1)};
+  const int last[2] = {nx_ - 1, ny_ - 1};
+  int step[2];
+  double t_next[2], t_delta[2];
+  for (int k = 0; k < 2; ++k) {
+    step[k] = d[k] > 0 ? 1 : -1;
+    if (d[k] == 0) {
+      t_next[k] = t_delta[k] = INFINITY;
+      continue;
+    }
+    const double edge = lo_[k] + (cell[k] + (d[k] > 0 ? 1 : 0)) * cell_m_;
+    t_next[k] = (edge - a[k]) / d[k];
+    t_delta[k] = cell_m_ / std::abs(d[k]);
+  }
+  for (;;) {
+    const auto& in = cells_[size_t(cell[1]) * nx_ + cell[0]];
+    out->insert(out->end(), in.begin(), in.end());
+    const int k = t_next[0] < t_next[1] ? 0 : 1;
+    if (!(t_next[k] <= t1)) break;
+    cell[k] += step[k];
+    if (cell[k] < 0 || cell[k] > last[k]) break;
+    t_next[k] += t_delta[k];
+  }
+  std::sort(out->begin(), out->end());
+  out->erase(std::unique(out->begin(), out->end()), out->end());
 }
 
 double FloorPlan::loss_db(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* count) const {
@@ -44,7 +114,11 @@ double FloorPlan::loss_db(const Eigen::Vector2d& a, const Eigen::Vector2d& b, in
   const Eigen::Vector2d slo = a.cwiseMin(b), shi = a.cwiseMax(b);
   const bool outside = (shi.array() < lo_.array()).any() || (slo.array() > hi_.array()).any();
   if (!outside) {
-    for (const WallSegment& w : walls_) {
+    // In the walls' own order, so the sum is the same bit for bit as over every wall.
+    thread_local std::vector<int> candidates;
+    candidate_walls(a, b, &candidates);
+    for (int i : candidates) {
+      const WallSegment& w = walls_[size_t(i)];
       if (!segments_cross(a, b, w.a, w.b)) continue;
       ++n;
       loss += w.loss_db >= 0 ? w.loss_db : default_loss_db_;

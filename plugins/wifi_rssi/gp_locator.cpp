@@ -85,6 +85,16 @@ GpLocator::GpLocator(const GpRadioMap& map, const ApMapper& mapper, GpLocatorOpt
   }
 }
 
+double GpLocator::mean_beyond_table(const Table& t, int i, int j) const {
+  const Eigen::Vector2d c = centre(i, j);
+  if (!map_.has_walls()) return map_.path_loss_at(*t.fit, c);
+  if (t.wall_loss_db.empty())
+    t.wall_loss_db.assign(static_cast<size_t>(cells_x_) * cells_y_, std::numeric_limits<float>::quiet_NaN());
+  float& loss = t.wall_loss_db[static_cast<size_t>(i) * cells_y_ + j];
+  if (std::isnan(loss)) loss = static_cast<float>(map_.wall_loss_db(*t.fit, c));
+  return map_.cone_at(*t.fit, c) - loss;
+}
+
 ScanLikelihood GpLocator::likelihood(const std::vector<UsableReading>& scan) const {
   ScanLikelihood out;
   out.cell_m = options_.grid_m;
@@ -145,7 +155,7 @@ ScanLikelihood GpLocator::likelihood(const std::vector<UsableReading>& scan) con
           }
           if (j >= j1) break;
         }
-        const double e = r - map_.path_loss_at(*t.fit, centre(i, j));
+        const double e = r - mean_beyond_table(t, i, j);
         ll[j - j0] -= 0.5 * e * e * t.prior_inv_variance + t.prior_half_log_variance;
       }
     }

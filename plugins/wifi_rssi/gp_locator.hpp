@@ -73,6 +73,8 @@ class GpLocator {
   GpLocator(const GpRadioMap& map, const ApMapper& mapper, GpLocatorOptions options,
             const std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& floor_box);
 
+  /// Not safe to call from two threads at once (it fills the tables' wall-loss caches): one
+  /// locator a thread.
   ScanLikelihood likelihood(const std::vector<UsableReading>& scan) const;
   GpFix locate(const std::vector<UsableReading>& scan, double temperature) const {
     return posterior_fix(likelihood(scan), temperature, options_);
@@ -90,8 +92,14 @@ class GpLocator {
     std::vector<float> mean, inv_variance, half_log_variance;
     double prior_inv_variance = 0, prior_half_log_variance = 0;
     const ApEstimate* fit = nullptr;  ///< the mean function beyond the table
+    /// With a floor plan: the walls' loss from the AP to each grid cell (i * cells_y + j),
+    /// filled as scans first need it (NaN until then); a wall loss through a mall's thousand
+    /// walls costs far more than the rest of a cell's likelihood.
+    mutable std::vector<float> wall_loss_db;
   };
   Eigen::Vector2d centre(int i, int j) const;
+  /// The AP's mean function (path-loss fit less the walls) at a cell outside its table.
+  double mean_beyond_table(const Table& t, int i, int j) const;
 
   const GpRadioMap& map_;
   GpLocatorOptions options_;

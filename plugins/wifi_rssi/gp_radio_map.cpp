@@ -93,11 +93,14 @@ double GpRadioMap::negative_log_likelihood(const std::vector<const Cells*>& aps,
   return total;
 }
 
-double GpRadioMap::path_loss_at(const ApEstimate& ap, const Eigen::Vector2d& receiver) const {
+double GpRadioMap::cone_at(const ApEstimate& ap, const Eigen::Vector2d& receiver) const {
   const double d2 = (receiver - ap.position).squaredNorm() + model_.height_m * model_.height_m +
                     model_.min_distance_m * model_.min_distance_m;
-  return path_loss_dbm(ap.p0_dbm, ap.eta, std::sqrt(d2), model_.d0_m) -
-         model_.wall_loss_db(ap.position, receiver);
+  return path_loss_dbm(ap.p0_dbm, ap.eta, std::sqrt(d2), model_.d0_m);
+}
+
+double GpRadioMap::path_loss_at(const ApEstimate& ap, const Eigen::Vector2d& receiver) const {
+  return cone_at(ap, receiver) - model_.wall_loss_db(ap.position, receiver);
 }
 
 GpRadioMap::GpRadioMap(const ApMapper& mapper, const RssiModelOptions& model,

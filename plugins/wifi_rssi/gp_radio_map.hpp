@@ -73,6 +73,12 @@ class GpRadioMap {
   double prior_variance_db2() const;
   /// The GP's mean function: the AP's path-loss fit (less the walls between) at `receiver`.
   double path_loss_at(const ApEstimate& ap, const Eigen::Vector2d& receiver) const;
+  /// The same before the walls' losses; path_loss_at = this − wall_loss_db.
+  double cone_at(const ApEstimate& ap, const Eigen::Vector2d& receiver) const;
+  double wall_loss_db(const ApEstimate& ap, const Eigen::Vector2d& receiver) const {
+    return model_.wall_loss_db(ap.position, receiver);
+  }
+  bool has_walls() const { return model_.floor_plan != nullptr; }
   const ApEstimate& fit(const std::string& ap) const { return aps_.at(ap).fit; }
   bool knows(const std::string& ap) const { return aps_.count(ap) > 0; }
   /// Whether the AP has readings enough for a GP (min_cells).

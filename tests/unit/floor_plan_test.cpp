@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
+#include <cmath>
 
 #include "wisp/error.hpp"
 #include "wisp/floor_plan.hpp"
@@ -44,6 +46,44 @@ TEST(FloorPlan, CountsEachWallCrossedOnceAndSumsItsLoss) {
   EXPECT_DOUBLE_EQ(plan.loss_db({20, -3}, {30, 40}, &n), 0.0);
   EXPECT_EQ(n, 0);
   fs::remove(p);
+}
+
+// The plan's grid index finds exactly the crossings a test of every wall finds, and sums
+// their losses in the same order (the same double, bit for bit).
+TEST(FloorPlan, TheWallIndexFindsEveryCrossingATestOfEveryWallFinds) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> x(0, 200), y(0, 120), len(0.5, 30), ang(-M_PI, M_PI);
+  std::uniform_int_distribution<int> loss(-1, 12);
+  std::vector<WallSegment> walls;
+  for (int k = 0; k < 1500; ++k) {
+    const Eigen::Vector2d a(x(rng), y(rng));
+    const double l = len(rng), t = ang(rng);
+    // Some walls axis-aligned on the 10 m lines, where they lie on grid cells' edges.
+    const Eigen::Vector2d b = k % 5 == 0 ? Eigen::Vector2d(std::round(a.x() / 10) * 10, a.y() + l)
+                                         : Eigen::Vector2d(a + l * Eigen::Vector2d(std::cos(t), std::sin(t)));
+    walls.push_back({k % 5 == 0 ? Eigen::Vector2d(b.x(), a.y()) : a, b, double(loss(rng))});
+  }
+  const FloorPlan plan(walls, 3.0);
+  std::uniform_real_distribution<double> far_x(-50, 250), far_y(-50, 170);
+  int crossings = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Eigen::Vector2d a(far_x(rng), far_y(rng)), b(far_x(rng), far_y(rng));
+    if (k % 7 == 0) b.x() = a.x();  // vertical
+    if (k % 11 == 0) b.y() = a.y(); // horizontal
+    double loss_all = 0;
+    int n_all = 0;
+    for (const WallSegment& w : plan.walls())
+      if (segments_cross(a, b, w.a, w.b)) {
+        ++n_all;
+        loss_all += w.loss_db >= 0 ? w.loss_db : 3.0;
+      }
+    int n = -1;
+    const double l = plan.loss_db(a, b, &n);
+    ASSERT_EQ(n, n_all) << a.transpose() << " -> " << b.transpose();
+    ASSERT_EQ(l, loss_all) << a.transpose() << " -> " << b.transpose();
+    crossings += n;
+  }
+  EXPECT_GT(crossings, 20000);  // the segments do cross walls
 }
 
 TEST(FloorPlan, MalformedFilesNameTheFileAndLine) {
