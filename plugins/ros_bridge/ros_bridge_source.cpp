@@ -26,6 +26,7 @@
 #include "release_order.hpp"
 #include "ros_node.hpp"
 #include "wisp/error.hpp"
+#include "wisp/live_stages.hpp"
 #include "wisp/source.hpp"
 
 namespace wisp::ros1 {
@@ -154,39 +155,29 @@ class RosBridgeSource : public Source {
     if (!color_topic_.empty()) {
       input_subs_[color_in_] = subs_.size();
       if (color_raw_)
-        subs_.push_back(nh_->subscribe<sensor_msgs::Image>(
-            color_topic_, queue_size_, [this](const sensor_msgs::ImageConstPtr& m) {
-              guarded(color_topic_, [&] {
-                on_image(false, to_seconds(m->header.stamp),
-                         from_image_msg(*m, unit_, color_where_));
-              });
-            }, ros::VoidConstPtr(), hints));
+        subs_.push_back(subscribe_image<sensor_msgs::Image>(
+            color_topic_, hints, [this](const sensor_msgs::ImageConstPtr& m) {
+              on_image(false, to_seconds(m->header.stamp), from_image_msg(*m, unit_, color_where_));
+            }));
       else
-        subs_.push_back(nh_->subscribe<sensor_msgs::CompressedImage>(
-            color_topic_, queue_size_, [this](const sensor_msgs::CompressedImageConstPtr& m) {
-              guarded(color_topic_, [&] {
-                on_image(false, to_seconds(m->header.stamp),
-                         from_compressed_msg(m, color_format_, unit_, color_where_));
-              });
-            }, ros::VoidConstPtr(), hints));
+        subs_.push_back(subscribe_image<sensor_msgs::CompressedImage>(
+            color_topic_, hints, [this](const sensor_msgs::CompressedImageConstPtr& m) {
+              on_image(false, to_seconds(m->header.stamp),
+                       from_compressed_msg(m, color_format_, unit_, color_where_));
+            }));
     }
     if (!depth_topic_.empty()) {
       if (depth_raw_)
-        subs_.push_back(nh_->subscribe<sensor_msgs::Image>(
-            depth_topic_, queue_size_, [this](const sensor_msgs::ImageConstPtr& m) {
-              guarded(depth_topic_, [&] {
-                on_image(true, to_seconds(m->header.stamp),
-                         from_image_msg(*m, unit_, depth_where_));
-              });
-            }, ros::VoidConstPtr(), hints));
+        subs_.push_back(subscribe_image<sensor_msgs::Image>(
+            depth_topic_, hints, [this](const sensor_msgs::ImageConstPtr& m) {
+              on_image(true, to_seconds(m->header.stamp), from_image_msg(*m, unit_, depth_where_));
+            }));
       else
-        subs_.push_back(nh_->subscribe<sensor_msgs::CompressedImage>(
-            depth_topic_, queue_size_, [this](const sensor_msgs::CompressedImageConstPtr& m) {
-              guarded(depth_topic_, [&] {
-                on_image(true, to_seconds(m->header.stamp),
-                         from_compressed_msg(m, color_format_, unit_, depth_where_));
-              });
-            }, ros::VoidConstPtr(), hints));
+        subs_.push_back(subscribe_image<sensor_msgs::CompressedImage>(
+            depth_topic_, hints, [this](const sensor_msgs::CompressedImageConstPtr& m) {
+              on_image(true, to_seconds(m->header.stamp),
+                       from_compressed_msg(m, color_format_, unit_, depth_where_));
+            }));
     }
     for (size_t i = 0; i < pose_topics_.size(); ++i) {
       const std::string s = pose_topics_[i].first, t = pose_topics_[i].second;
@@ -242,6 +233,7 @@ class RosBridgeSource : public Source {
       if (!ready_.empty()) {
         Sample s = std::move(ready_.front());
         ready_.pop_front();
+        if (s.as<RgbdFrame>()) live_stages::mark(s.t, live_stages::kHanded, live_stages::wall_now());
         return s;
       }
       if (finished_) return std::nullopt;
@@ -303,6 +295,22 @@ class RosBridgeSource : public Source {
     last_message_ = Clock::now();
   }
 
+  // An image subscription whose callback gets the message event: it carries when roscpp read
+  // the message off the socket, the end of the link in a live run's latency breakdown.
+  template <typename M, typename F>
+  ros::Subscriber subscribe_image(const std::string& topic, const ros::TransportHints& hints,
+                                  F convert) {
+    using Event = ros::MessageEvent<M const>;
+    ros::SubscribeOptions ops;
+    ops.initByFullCallbackType<const Event&>(topic, queue_size_, [this, topic, convert](const Event& ev) {
+      const auto& m = ev.getConstMessage();
+      live_stages::mark(to_seconds(m->header.stamp), live_stages::kReceived, ev.getReceiptTime().toSec());
+      guarded(topic, [&] { convert(m); });
+    });
+    ops.transport_hints = hints;
+    return nh_->subscribe(ops);
+  }
+
   // Runs one callback's conversion; a message that cannot be read is lost, not fatal.
   template <typename F>
   void guarded(const std::string& topic, F&& f) {
@@ -335,6 +343,7 @@ class RosBridgeSource : public Source {
     f.intrinsics = intr_;
     if (f.color.width > 0) f.intrinsics.width = f.color.width, f.intrinsics.height = f.color.height;
     ++frames_in_;
+    live_stages::mark(p.t, live_stages::kPaired, live_stages::wall_now());
     hold({p.t, rgbd_stream_, std::move(f)});
   }
 
@@ -363,7 +372,10 @@ class RosBridgeSource : public Source {
       lag_.sum += lag;
       lag_.max = std::max(lag_.max, lag);
       ++lag_.n;
-      if (s.as<RgbdFrame>()) ++frames_;
+      if (s.as<RgbdFrame>()) {
+        ++frames_;
+        live_stages::mark(t, live_stages::kReleased, live_stages::wall_now());
+      }
       if (s.as<GroundTruthSample>()) ++poses_;
       if (s.as<WifiScan>()) ++wifi_scans_;
       ready_.push_back(std::move(s));

@@ -7,15 +7,20 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <chrono>
+#include <cstdio>
 #include <memory>
+#include <thread>
 
 #include "frame_poses.hpp"
 #include "ros_messages.hpp"
 #include "master_watchdog.hpp"
 #include "ros_node.hpp"
+#include "wisp/live_stages.hpp"
 #include "wisp/sensor.hpp"
 
 namespace wisp::ros1 {
@@ -32,6 +37,17 @@ class RosPublisher : public Sensor {
     s.add("pose_topic", ValueType::kString, "/wisp/pose", "",
           "PoseStamped of each sample's pose, stamped with the sample's time, as soon as the "
           "sample is processed: every tracked frame's, not only the keyframes the graph keeps.");
+    s.add("stages_topic", ValueType::kString, "", "",
+          "std_msgs/String JSON a frame, right after its pose: the wall-clock stamps of its way "
+          "through the server (read off the socket, paired, released by the ordering, handed "
+          "to the run, estimate updated, pose published) and the tracker's tracking and "
+          "in-line mapping ms, for measuring capture -> pose latency (bench_ros_pose_latency). "
+          "Empty: off, and nothing is recorded.");
+    s.add("wait_subscribers_s", ValueType::kDouble, "0", "s",
+          "start() waits up to this long for a subscriber to pose_topic (and stages_topic when "
+          "set), so a run that starts at once (a bag) loses no pose to a listener still "
+          "connecting; 0: no wait.")
+        .range(0, 1e6);
     s.add("tracked_sensor", ValueType::kString, "", "",
           "The sensor instance whose RelativePoses carry the pose from one frame to the next "
           "between the estimator's own poses (empty: the first that emits one).");
@@ -58,6 +74,8 @@ class RosPublisher : public Sensor {
         base_frame_(c.get_string("base_frame")),
         tf_(c.get_bool("tf")),
         path_every_(static_cast<size_t>(c.get_int("path_every"))),
+        stages_topic_(c.get_string("stages_topic")),
+        wait_subscribers_s_(c.get_double("wait_subscribers_s")),
         frames_(c.get_string("tracked_sensor")) {}
 
   void start() override {
@@ -67,10 +85,22 @@ class RosPublisher : public Sensor {
     path_pub_ = nh_->advertise<nav_msgs::Path>(path_topic_, 2, true);
     map_pub_ = nh_->advertise<visualization_msgs::MarkerArray>(map_topic_, 2, true);
     if (tf_) tf_pub_ = nh_->advertise<tf2_msgs::TFMessage>("/tf", 100);
+    if (!stages_topic_.empty()) {
+      stages_pub_ = nh_->advertise<std_msgs::String>(stages_topic_, 100);
+      live_stages::set_enabled(true);
+    }
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(wait_subscribers_s_));
+    while (std::chrono::steady_clock::now() < deadline &&
+           (pose_pub_.getNumSubscribers() == 0 ||
+            (!stages_topic_.empty() && stages_pub_.getNumSubscribers() == 0)))
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     watchdog_ = std::make_unique<MasterWatchdog>();
   }
 
   void stop() override {
+    if (!stages_topic_.empty()) live_stages::set_enabled(false);
     if (watchdog_) reregistrations_ = watchdog_->reregistrations();
     watchdog_.reset();
     nh_.reset();
@@ -85,7 +115,11 @@ class RosPublisher : public Sensor {
   // The sample's own pose: the estimator's at its time, or between the graph's keyframes the
   // last pose composed with the tracker's motion for this frame (frame_poses.hpp).
   void after_update(const Sample& sample, const Estimator& estimator) override {
-    if (const auto p = frames_.at(sample.t, estimator)) publish_pose(*p);
+    const double updated = live_stages::wall_now();
+    const auto p = frames_.at(sample.t, estimator);
+    const bool posed = p && p->t != last_t_;
+    if (p) publish_pose(*p);
+    if (!stages_topic_.empty() && sample.as<RgbdFrame>()) publish_stages(sample.t, posed, updated);
     if (++samples_ % path_every_ == 0) publish_path_and_map(estimator);
   }
 
@@ -95,6 +129,7 @@ class RosPublisher : public Sensor {
   Metrics metrics() const override {
     return {{"poses_published", static_cast<double>(poses_)},
             {"paths_published", static_cast<double>(paths_)},
+            {"stages_published", static_cast<double>(stages_published_)},
             {"master_reregistrations",
              static_cast<double>(watchdog_ ? watchdog_->reregistrations() : reregistrations_)}};
   }
@@ -130,6 +165,22 @@ class RosPublisher : public Sensor {
     tf.transform.translation.z = p.pose.t.z();
     tf.transform.rotation = pose_msg_.pose.orientation;
     tf_pub_.publish(tf_msg_);
+  }
+
+  // One frame's stages as JSON; a debug topic for the latency bench, so a string is fine.
+  void publish_stages(double t, bool posed, double updated) {
+    const auto st = live_stages::take(t).value_or(live_stages::Stamps{});
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "{\"t\": %.9f, \"pose\": %s, \"received\": %.6f, \"paired\": %.6f, "
+                  "\"released\": %.6f, \"handed\": %.6f, \"tracking_ms\": %.3f, "
+                  "\"mapping_ms\": %.3f, \"updated\": %.6f, \"published\": %.6f}",
+                  t, posed ? "true" : "false", st[live_stages::kReceived], st[live_stages::kPaired],
+                  st[live_stages::kReleased], st[live_stages::kHanded], st[live_stages::kTrackingMs],
+                  st[live_stages::kMappingMs], updated, live_stages::wall_now());
+    stages_msg_.data = text;
+    stages_pub_.publish(stages_msg_);
+    ++stages_published_;
   }
 
   void publish_path_and_map(const Estimator& estimator) {
@@ -169,8 +220,12 @@ class RosPublisher : public Sensor {
   std::string pose_topic_, path_topic_, map_topic_, map_frame_, base_frame_;
   bool tf_;
   size_t path_every_;
+  std::string stages_topic_;
+  double wait_subscribers_s_;
   std::unique_ptr<ros::NodeHandle> nh_;
-  ros::Publisher pose_pub_, path_pub_, map_pub_, tf_pub_;
+  ros::Publisher pose_pub_, path_pub_, map_pub_, tf_pub_, stages_pub_;
+  std_msgs::String stages_msg_;
+  size_t stages_published_ = 0;
   std::unique_ptr<MasterWatchdog> watchdog_;  // a ros_bridge in the same run has one too: harmless
   size_t reregistrations_ = 0;
   size_t samples_ = 0, poses_ = 0, paths_ = 0;

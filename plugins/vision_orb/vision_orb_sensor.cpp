@@ -18,6 +18,7 @@
 #include "self_test.hpp"
 #include "tracker.hpp"
 #include "wifi_fingerprint.hpp"
+#include "wisp/live_stages.hpp"
 #include "wisp/sensor.hpp"
 
 namespace wisp::vision {
@@ -298,6 +299,9 @@ class VisionOrbSensor : public Sensor {
       track_ms_.push_back(r.timing.track_ms);
       total_ms_.push_back(r.timing.orb_ms + r.timing.track_ms + r.timing.mapping_ms);
       if (r.keyframe) mapping_ms_.push_back(r.timing.mapping_ms);
+      // A live run's latency breakdown (nothing is recorded unless a publisher asks).
+      live_stages::mark(s.t, live_stages::kTrackingMs, r.timing.orb_ms + r.timing.track_ms);
+      live_stages::mark(s.t, live_stages::kMappingMs, r.timing.mapping_ms);
     }
     ++states_[static_cast<int>(r.state)];
     last_state_ = r.state;
@@ -332,7 +336,11 @@ class VisionOrbSensor : public Sensor {
       return;
     }
     if (emit_frames_ && last_t_) out.measurements.push_back(relative(*last_t_, last_T_, s.t, r, lost));
-    if (loops_ && r.keyframe && !lost) close_loops(estimator, out);
+    if (loops_ && r.keyframe && !lost) {
+      close_loops(estimator, out);
+      // Loop detection runs in line too: the frame's pose waited for it as for the local BA.
+      live_stages::mark(s.t, live_stages::kMappingMs, r.timing.mapping_ms + loops_->last_stats().ms);
+    }
     if (emit_keyframes_ && r.keyframe) {
       if (kf_t_) out.measurements.push_back(relative(*kf_t_, kf_T_, s.t, r, r.reinitialised));
       kf_t_ = s.t;
