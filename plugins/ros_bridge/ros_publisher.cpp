@@ -119,7 +119,9 @@ class RosPublisher : public Sensor {
     const auto p = frames_.at(sample.t, estimator);
     const bool posed = p && p->t != last_t_;
     if (p) publish_pose(*p);
-    if (!stages_topic_.empty() && sample.as<RgbdFrame>()) publish_stages(sample.t, posed, updated);
+    // When publish() returned: roscpp may have sent the pose, and the listener got it, before.
+    if (!stages_topic_.empty() && sample.as<RgbdFrame>())
+      publish_stages(sample.t, posed, updated, live_stages::wall_now());
     if (++samples_ % path_every_ == 0) publish_path_and_map(estimator);
   }
 
@@ -168,16 +170,17 @@ class RosPublisher : public Sensor {
   }
 
   // One frame's stages as JSON; a debug topic for the latency bench, so a string is fine.
-  void publish_stages(double t, bool posed, double updated) {
+  void publish_stages(double t, bool posed, double updated, double published) {
     const auto st = live_stages::take(t).value_or(live_stages::Stamps{});
     char text[512];
     std::snprintf(text, sizeof text,
                   "{\"t\": %.9f, \"pose\": %s, \"received\": %.6f, \"paired\": %.6f, "
                   "\"released\": %.6f, \"handed\": %.6f, \"tracking_ms\": %.3f, "
-                  "\"mapping_ms\": %.3f, \"updated\": %.6f, \"published\": %.6f}",
+                  "\"mapping_ms\": %.3f, \"keyframe\": %s, \"updated\": %.6f, \"published\": %.6f}",
                   t, posed ? "true" : "false", st[live_stages::kReceived], st[live_stages::kPaired],
                   st[live_stages::kReleased], st[live_stages::kHanded], st[live_stages::kTrackingMs],
-                  st[live_stages::kMappingMs], updated, live_stages::wall_now());
+                  st[live_stages::kMappingMs], st[live_stages::kKeyframe] > 0 ? "true" : "false",
+                  updated, published);
     stages_msg_.data = text;
     stages_pub_.publish(stages_msg_);
     ++stages_published_;

@@ -302,6 +302,7 @@ class VisionOrbSensor : public Sensor {
       // A live run's latency breakdown (nothing is recorded unless a publisher asks).
       live_stages::mark(s.t, live_stages::kTrackingMs, r.timing.orb_ms + r.timing.track_ms);
       live_stages::mark(s.t, live_stages::kMappingMs, r.timing.mapping_ms);
+      live_stages::mark(s.t, live_stages::kKeyframe, r.keyframe ? 1 : 0);
     }
     ++states_[static_cast<int>(r.state)];
     last_state_ = r.state;

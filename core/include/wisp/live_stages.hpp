@@ -19,6 +19,7 @@ enum Stage : int {
   kHanded,        ///< wall s: the source handed it to the run
   kTrackingMs,    ///< ms: the tracker's work on it (features, pose)
   kMappingMs,     ///< ms: mapping done in line before its pose was known (local BA)
+  kKeyframe,      ///< 1 when the tracker made the frame a keyframe
   kCount
 };
 
