@@ -10,11 +10,14 @@
 #include <std_msgs/String.h>
 
 #include <algorithm>
+#include <chrono>
 #include <map>
+#include <thread>
 
 #include "bag_io.hpp"
 #include "ros_messages.hpp"
 #include "wisp/error.hpp"
+#include "wisp/live_stages.hpp"
 #include "wisp/source.hpp"
 
 namespace wisp::ros1 {
@@ -55,6 +58,12 @@ class RosbagSource : public PrecomputedSource {
     s.add("wifi.topic", ValueType::kString, "\"\"", "",
           "WiFi scans: std_msgs/String holding the JSON of README.md. Empty: none.");
     s.add("wifi.stream", ValueType::kString, "wifi", "", "Name of the WifiScan stream.");
+    s.add("speed", ValueType::kDouble, "0", "",
+          "0: samples go as fast as the run takes them. X > 0: a sample is handed out no earlier "
+          "than its time after the first sample's, divided by X, as a robot's stream would "
+          "arrive (1: real rate); with ros_publisher's stages_topic, each frame's stages count "
+          "from when it was due. The results do not depend on it.")
+        .range(0, 1e6);
     return s;
   }
 
@@ -63,7 +72,8 @@ class RosbagSource : public PrecomputedSource {
         header_time_(c.get_string("time") == "header"),
         rgbd_stream_(c.get_string("rgbd.stream")),
         wifi_stream_(c.get_string("wifi.stream")),
-        pairer_(c.get_double("rgbd.max_dt_s")) {
+        pairer_(c.get_double("rgbd.max_dt_s")),
+        speed_(c.get_double("speed")) {
     const std::string color_topic = c.get_string("rgbd.color_topic");
     const std::string depth_topic = c.get_string("rgbd.depth_topic");
     const std::string wifi_topic = c.get_string("wifi.topic");
@@ -191,6 +201,31 @@ class RosbagSource : public PrecomputedSource {
     return s;
   }
 
+  // At `speed`, a sample waits until it is due. A frame's stages start when it was due (its
+  // capture, in a replay) and it reaches the run when handed out: late when the run is behind.
+  std::optional<Sample> next() override {
+    std::optional<Sample> s = PrecomputedSource::next();
+    if (!s || speed_ <= 0) return s;
+    const auto now = std::chrono::steady_clock::now();
+    if (!played_) {
+      played_ = true;
+      play_start_ = now;
+      first_t_ = s->t;
+    }
+    const auto due = play_start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                       std::chrono::duration<double>((s->t - first_t_) / speed_));
+    if (due > now) std::this_thread::sleep_until(due);
+    if (s->as<RgbdFrame>() && live_stages::enabled()) {
+      const double handed = live_stages::wall_now();
+      const double due_wall =
+          handed - std::max(0.0, std::chrono::duration<double>(std::chrono::steady_clock::now() - due).count());
+      for (const auto stage : {live_stages::kReceived, live_stages::kPaired, live_stages::kReleased})
+        live_stages::mark(s->t, stage, due_wall);
+      live_stages::mark(s->t, live_stages::kHanded, handed);
+    }
+    return s;
+  }
+
   Metrics metrics() const override {
     return {{"frames", static_cast<double>(frames_)},
             {"unpaired_images", static_cast<double>(pairer_.dropped())},
@@ -217,6 +252,10 @@ class RosbagSource : public PrecomputedSource {
   RgbdPairer pairer_;
   bool has_rgbd_ = false, has_wifi_ = false;
   size_t frames_ = 0, poses_ = 0, wifi_scans_ = 0;
+  double speed_;
+  bool played_ = false;
+  std::chrono::steady_clock::time_point play_start_;
+  double first_t_ = 0;
 };
 
 }  // namespace wisp::ros1
