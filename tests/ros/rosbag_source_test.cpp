@@ -202,6 +202,42 @@ TEST(RosbagSource, PlaysWhatWispStreamOfflineRecords) {
   EXPECT_GE(bag["poses"].get<double>(), 30) << bag.dump();
 }
 
+// speed: 1 hands each sample out when it is due (the latency bench replays a stream so); the
+// estimate must not depend on it.
+TEST(RosbagSource, AtRealRateTakesAsLongAsTheBagAndEstimatesTheSame) {
+  TempDir dir;
+  const std::string robot = dir.write(
+      "robot.yaml",
+      "sources:\n  - type: sim\n    robot: {max_duration_s: 1.99}\n    range: {enabled: false}\n"
+      "    camera: {enabled: true, rate_hz: 15, width: 320, height: 240}\n"
+      "estimator: {type: graph}\n");
+  const CliResult s = run_wisp("stream " + robot + " --offline --bag " + dir.file("sim.bag"));
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  auto play = [&](const std::string& speed) {
+    const std::string config = dir.write(
+        "play" + speed + ".yaml",
+        "sources:\n  - type: rosbag\n    path: sim.bag\n    speed: " + speed + "\n"
+        "    rgbd: {color_topic: /wisp/color, depth_topic: /wisp/depth, color_format: rgb}\n"
+        "codecs: [{type: codec_rvl}, {type: codec_png, name: jpeg, format: jpeg}]\n"
+        "sensors: [{type: vision_orb, inputs: [rgbd]}]\n"
+        "estimator: {type: graph, pose: se3}\noutputs: {plots: false}\n");
+    const CliResult r = run_wisp("run " + config + " --quiet --output " + dir.file("out" + speed));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(read_file(dir.file("out" + speed + "/metrics.json")));
+  };
+  const auto fast = play("0"), real = play("1");
+  EXPECT_EQ(real["sources"]["rosbag"]["frames"].get<double>(), 30);
+  // 30 frames at 15 Hz span 29/15 s: at real rate the run cannot end sooner.
+  EXPECT_GE(real["runtime_s"].get<double>(), 29.0 / 15) << real.dump();
+  std::cout << "runtime " << fast["runtime_s"] << " s as fast as it goes, " << real["runtime_s"]
+            << " s at real rate\n";
+  const std::string trajectory = read_file(dir.file("out0/trajectory.tum"));
+  EXPECT_FALSE(trajectory.empty());
+  EXPECT_EQ(read_file(dir.file("out1/trajectory.tum")), trajectory);
+  for (const char* key : {"keyframes", "map_points", "state.ok", "state.lost"})
+    EXPECT_EQ(fast["sensors"]["vision_orb"][key], real["sensors"]["vision_orb"][key]) << key;
+}
+
 TEST(WispStream, OfflineNeedsABagAndBadFlagsAreUsageErrors) {
   EXPECT_EQ(run_wisp("stream config/sim_corridor.yaml --offline").exit_code, 2);
   EXPECT_EQ(run_wisp("stream config/sim_corridor.yaml --depth lz4").exit_code, 2);
