@@ -13,14 +13,11 @@
 namespace wisp::vision {
 namespace {
 
-struct PoseBlock {
-  double t[3];
-  double q[4];  // x y z w
-};
-
-LocalBaResult adjust(Map& map, std::set<int> free_kfs, const std::set<int>& points_in,
-                     const std::vector<double>& scales, const LocalBaOptions& o) {
-  LocalBaResult res;
+LocalBaJob prepare(const Map& map, std::set<int> free_kfs, const std::set<int>& points_in,
+                   const std::vector<double>& scales, const LocalBaOptions& o) {
+  LocalBaJob job;
+  job.options = o;
+  job.points_in = points_in;
   std::set<int> fixed_kfs;
   for (int p : points_in)
     for (const auto& ob : map.points[p].obs)
@@ -31,17 +28,34 @@ LocalBaResult adjust(Map& map, std::set<int> free_kfs, const std::set<int>& poin
     fixed_kfs.insert(*free_kfs.begin());
     free_kfs.erase(free_kfs.begin());
   }
-  std::map<int, PoseBlock> poses;
   for (const std::set<int>* s : std::initializer_list<const std::set<int>*>{&free_kfs, &fixed_kfs})
     for (int k : *s) {
       const Eigen::Isometry3d& T = map.keyframes[k].frame.T_wc;
       const Eigen::Quaterniond q(T.linear());
-      poses[k] = {{T.translation().x(), T.translation().y(), T.translation().z()},
-                  {q.x(), q.y(), q.z(), q.w()}};
+      job.poses[k] = {{T.translation().x(), T.translation().y(), T.translation().z()},
+                      {q.x(), q.y(), q.z(), q.w()}};
     }
-  std::map<int, Eigen::Vector3d> pts;
-  for (int p : points_in) pts[p] = map.points[p].pos;
+  for (int p : points_in) job.points[p] = map.points[p].pos;
+  for (const auto& [pid, x] : job.points) {
+    for (const auto& [k, kp_i] : map.points[pid].obs) {
+      if (!job.poses.count(k)) continue;
+      const Frame& f = map.keyframes[k].frame;
+      const cv::KeyPoint& kp = f.keypoints[kp_i];
+      job.observations.push_back({pid, k, PinholeModel{f.k.fx, f.k.fy, f.k.cx, f.k.cy}, kp.pt.x,
+                                  kp.pt.y, f.depth[kp_i] > 0 ? f.depth[kp_i] : 0.0,
+                                  scales[kp.octave]});
+    }
+  }
+  job.free_kfs = std::move(free_kfs);
+  job.fixed_kfs = std::move(fixed_kfs);
+  return job;
+}
 
+}  // namespace
+
+void solve(LocalBaJob& job) {
+  const LocalBaOptions& o = job.options;
+  LocalBaResult& res = job.result;
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -50,46 +64,40 @@ LocalBaResult adjust(Map& map, std::set<int> free_kfs, const std::set<int>& poin
   ceres::HuberLoss huber2(std::sqrt(o.chi2_mono)), huber3(std::sqrt(o.chi2_rgbd));
   struct Obs {
     ceres::ResidualBlockId id;
-    int point, kf, n;
+    int n;
   };
   std::vector<Obs> obs;
-  for (auto& [pid, x] : pts) {
-    for (const auto& [k, kp_i] : map.points[pid].obs) {
-      auto it = poses.find(k);
-      if (it == poses.end()) continue;
-      const Frame& f = map.keyframes[k].frame;
-      const cv::KeyPoint& kp = f.keypoints[kp_i];
-      const PinholeModel K{f.k.fx, f.k.fy, f.k.cx, f.k.cy};
-      const double sigma = scales[kp.octave];
-      ceres::CostFunction* cost;
-      int n;
-      if (f.depth[kp_i] > 0) {
-        cost = new ceres::AutoDiffCostFunction<RgbdReprojectionResidual, 3, 3, 4, 3>(
-            new RgbdReprojectionResidual(K, kp.pt.x, kp.pt.y, f.depth[kp_i], o.bf, sigma));
-        n = 3;
-      } else {
-        cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 3, 4, 3>(
-            new ReprojectionResidual(K, kp.pt.x, kp.pt.y, sigma));
-        n = 2;
-      }
-      PoseBlock& b = it->second;
-      const auto id = problem.AddResidualBlock(cost, n == 3 ? &huber3 : &huber2, b.t, b.q, x.data());
-      obs.push_back({id, pid, k, n});
+  for (const LocalBaJob::Observation& ob : job.observations) {
+    ceres::CostFunction* cost;
+    int n;
+    if (ob.depth > 0) {
+      cost = new ceres::AutoDiffCostFunction<RgbdReprojectionResidual, 3, 3, 4, 3>(
+          new RgbdReprojectionResidual(ob.k, ob.u, ob.v, ob.depth, o.bf, ob.sigma));
+      n = 3;
+    } else {
+      cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 3, 4, 3>(
+          new ReprojectionResidual(ob.k, ob.u, ob.v, ob.sigma));
+      n = 2;
     }
+    LocalBaJob::PoseBlock& b = job.poses.at(ob.kf);
+    const auto id = problem.AddResidualBlock(cost, n == 3 ? &huber3 : &huber2, b.t, b.q,
+                                             job.points.at(ob.point).data());
+    obs.push_back({id, n});
   }
-  for (auto& [k, b] : poses) {
+  for (auto& [k, b] : job.poses) {
     if (!problem.HasParameterBlock(b.q)) continue;
     problem.SetManifold(b.q, &manifold);
-    if (fixed_kfs.count(k)) {
+    if (job.fixed_kfs.count(k)) {
       problem.SetParameterBlockConstant(b.t);
       problem.SetParameterBlockConstant(b.q);
     }
   }
-  res.keyframes = static_cast<int>(free_kfs.size());
-  res.fixed = static_cast<int>(fixed_kfs.size());
-  res.points = static_cast<int>(pts.size());
+  res.keyframes = static_cast<int>(job.free_kfs.size());
+  res.fixed = static_cast<int>(job.fixed_kfs.size());
+  res.points = static_cast<int>(job.points.size());
   res.observations = static_cast<int>(obs.size());
-  if (obs.empty()) return res;
+  job.remove.assign(obs.size(), 0);
+  if (obs.empty()) return;
 
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::SPARSE_SCHUR;
@@ -115,27 +123,31 @@ LocalBaResult adjust(Map& map, std::set<int> free_kfs, const std::set<int>& poin
     }
   }
   ceres::Solve(so, &problem, &summary);
+  for (size_t i = 0; i < obs.size(); ++i)
+    job.remove[i] = out[i] || chi2_of(obs[i]) > (obs[i].n == 3 ? o.chi2_rgbd : o.chi2_mono);
+}
 
-  for (int k : free_kfs) {
-    const PoseBlock& b = poses[k];
+LocalBaResult apply(Map& map, const LocalBaJob& job, const std::vector<double>& scales) {
+  LocalBaResult res = job.result;
+  if (job.observations.empty()) return res;  // nothing was solved
+  for (int k : job.free_kfs) {
+    const LocalBaJob::PoseBlock& b = job.poses.at(k);
     Eigen::Isometry3d& T = map.keyframes[k].frame.T_wc;
     T.linear() = Eigen::Quaterniond(b.q[3], b.q[0], b.q[1], b.q[2]).normalized().toRotationMatrix();
     T.translation() = Eigen::Vector3d(b.t[0], b.t[1], b.t[2]);
   }
-  for (auto& [pid, x] : pts) map.points[pid].pos = x;
-  for (size_t i = 0; i < obs.size(); ++i) {
-    if (!out[i] && chi2_of(obs[i]) <= (obs[i].n == 3 ? o.chi2_rgbd : o.chi2_mono)) continue;
-    map.erase_observation(obs[i].point, obs[i].kf);
+  for (const auto& [pid, x] : job.points) map.points[pid].pos = x;
+  for (size_t i = 0; i < job.observations.size(); ++i) {
+    if (!job.remove[i]) continue;
+    map.erase_observation(job.observations[i].point, job.observations[i].kf);
     ++res.removed;
   }
-  for (int p : points_in) map.update_point(p, scales);
+  for (int p : job.points_in) map.update_point(p, scales);
   return res;
 }
 
-}  // namespace
-
-LocalBaResult local_bundle_adjustment(Map& map, int kf, const std::vector<double>& scales,
-                                      const LocalBaOptions& o) {
+LocalBaJob prepare_local_ba(const Map& map, int kf, const std::vector<double>& scales,
+                            const LocalBaOptions& o) {
   std::set<int> kfs{kf};
   for (int k : map.best_covisible(kf, o.window - 1)) kfs.insert(k);
   std::set<int> points;
@@ -144,7 +156,16 @@ LocalBaResult local_bundle_adjustment(Map& map, int kf, const std::vector<double
       if (p >= 0 && !map.points[p].bad) points.insert(p);
   // The first keyframe anchors the gauge whenever it takes part.
   if (kfs.size() > 1) kfs.erase(0);
-  return adjust(map, kfs, points, scales, o);
+  LocalBaJob job = prepare(map, kfs, points, scales, o);
+  job.kf = kf;
+  return job;
+}
+
+LocalBaResult local_bundle_adjustment(Map& map, int kf, const std::vector<double>& scales,
+                                      const LocalBaOptions& o) {
+  LocalBaJob job = prepare_local_ba(map, kf, scales, o);
+  solve(job);
+  return apply(map, job, scales);
 }
 
 LocalBaResult full_bundle_adjustment(Map& map, int fixed_kf, const std::vector<double>& scales,
@@ -154,7 +175,9 @@ LocalBaResult full_bundle_adjustment(Map& map, int fixed_kf, const std::vector<d
     if (!k.bad && k.id != fixed_kf) kfs.insert(k.id);
   for (size_t p = 0; p < map.points.size(); ++p)
     if (!map.points[p].bad) points.insert(static_cast<int>(p));
-  return adjust(map, kfs, points, scales, o);
+  LocalBaJob job = prepare(map, kfs, points, scales, o);
+  solve(job);
+  return apply(map, job, scales);
 }
 
 }  // namespace wisp::vision

@@ -64,6 +64,7 @@ TrackResult Tracker::track(double t, const cv::Mat& gray, const cv::Mat& depth_m
   f.build(t, gray, depth_m, orb_, o_.depth);
   r.timing.orb_ms = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
+  take_background_ba(false);  // this frame tracks against the adjusted map when it is there
   ++frame_id_;
   const std::vector<double>& scales = orb_.scales();
 
@@ -291,7 +292,19 @@ bool Tracker::need_keyframe(const Frame& f, int inliers) const {
   return (inliers < ratio * ref_points || close) && inliers > o_.weak_inliers;
 }
 
+void Tracker::take_background_ba(bool wait) {
+  if (!background_ba_.valid()) return;
+  if (!wait && background_ba_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  if (wait && background_ba_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) ++ba_waited;
+  const LocalBaJob job = background_ba_.get();
+  const LocalBaResult b = apply(map_, job, orb_.scales());
+  ++ba_runs;
+  ba_removed += b.removed;
+  map_.update_covisibility(job.kf);
+}
+
 void Tracker::insert_keyframe(Frame& f) {
+  take_background_ba(true);  // one solve in flight at a time, applied in keyframe order
   const std::vector<double>& scales = orb_.scales();
   const int kf = map_.add_keyframe(f);
   KeyFrame& k = map_.keyframes[kf];
@@ -306,7 +319,13 @@ void Tracker::insert_keyframe(Frame& f) {
     if (p >= 0) map_.update_point(p, scales);
   map_.update_covisibility(kf);
   cull_points();
-  if (o_.local_ba && kf > 0) {
+  if (o_.local_ba && kf > 0 && o_.background_ba) {
+    // The frame goes on from the keyframe as it is; the map takes the solve when it is done.
+    background_ba_ = std::async(std::launch::async, [job = prepare_local_ba(map_, kf, scales, o_.ba)]() mutable {
+      solve(job);
+      return std::move(job);
+    });
+  } else if (o_.local_ba && kf > 0) {
     const Eigen::Isometry3d before = map_.keyframes[kf].frame.T_wc;
     const LocalBaResult b = local_bundle_adjustment(map_, kf, scales, o_.ba);
     if (std::getenv("WISP_VISION_DEBUG")) {

@@ -8,6 +8,8 @@
 #include <deque>
 #include <string>
 
+#include <future>
+
 #include "local_ba.hpp"
 #include "map.hpp"
 #include "matcher.hpp"
@@ -28,6 +30,10 @@ struct TrackerOptions {
   PnpOptions pnp;
   LocalBaOptions ba;
   bool local_ba = true;
+  /// The local BA on a thread of its own while tracking goes on (ORB-SLAM's local mapping):
+  /// a keyframe's pose no longer waits for it, and the tracker takes the adjusted map at the
+  /// first frame after the solve ended. Off: joined at each keyframe, deterministic.
+  bool background_ba = false;
   int min_init_points = 100;   ///< keypoints with depth needed to start the map
   int ok_inliers = 50;         ///< tracking is ok at or above this many inliers
   int weak_inliers = 15;       ///< ... weak at or above this, lost below
@@ -84,9 +90,12 @@ class Tracker {
   const Eigen::Isometry3d& velocity() const { return velocity_; }
 
   const Map& map() const { return map_; }
+  const TrackerOptions& options() const { return o_; }
   const OrbExtractor& extractor() const { return orb_; }
   // Counters for metrics.
   int pnp_fallbacks = 0, relocalisations = 0, reinitialisations = 0, culled_points = 0, ba_runs = 0, ba_removed = 0;
+  /// Background BA: keyframes whose solve the next keyframe had to wait for.
+  int ba_waited = 0;
 
  private:
   bool track_last_frame(Frame& f);
@@ -94,6 +103,8 @@ class Tracker {
   bool need_keyframe(const Frame& f, int inliers) const;
   void insert_keyframe(Frame& f);
   void cull_points();
+  // Background BA: writes a finished solve into the map (`wait`: waits for it first).
+  void take_background_ba(bool wait);
   Eigen::Isometry3d predict() const;
   void become_lost();
 
@@ -109,6 +120,7 @@ class Tracker {
   int frame_id_ = 0, last_kf_frame_ = 0;
   int lost_frames_ = 0, segment_ = 0;
   std::vector<int> recent_points_;
+  std::future<LocalBaJob> background_ba_;  // at most one solve in flight
 };
 
 }  // namespace wisp::vision

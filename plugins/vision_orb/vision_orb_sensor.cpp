@@ -116,8 +116,11 @@ class VisionOrbSensor : public Sensor {
           "A point seen by fewer keyframes two keyframes after its birth is culled.").range(1, 100);
     s.add("ba.enabled", ValueType::kBool, "true", "", "Local bundle adjustment at each keyframe.");
     s.add("ba.mode", ValueType::kEnum, "inline", "",
-          "inline: in the tracking call, deterministic (the only mode so far; no threads).")
-        .one_of({"inline"});
+          "inline: joined at each keyframe, in the tracking call: deterministic, for runs on "
+          "files. background: on a thread of its own while tracking goes on (a keyframe's pose "
+          "does not wait for it; the tracker takes the adjusted map once solved), for live "
+          "runs: results vary with timing.")
+        .one_of({"inline", "background"});
     s.add("ba.window", ValueType::kInt, "10", "keyframes",
           "Keyframes optimised: the newest and its best covisible ones.").range(2, 1000);
     s.add("ba.iterations", ValueType::kInt, "5", "", "Iterations of each of the two passes.").range(1, 1000);
@@ -420,6 +423,7 @@ class VisionOrbSensor : public Sensor {
     m["reinitialisations"] = tracker_.reinitialisations;
     m["ba_runs"] = tracker_.ba_runs;
     m["ba_removed_observations"] = tracker_.ba_removed;
+    if (tracker_.options().background_ba) m["ba_waited"] = tracker_.ba_waited;
     m["time.orb_ms_median"] = median_of(orb_ms_);
     m["time.track_ms_median"] = median_of(track_ms_);
     m["time.frame_ms_median"] = median_of(total_ms_);
@@ -467,6 +471,7 @@ class VisionOrbSensor : public Sensor {
     o.cull_found_ratio = c.get_double("map.cull_found_ratio");
     o.cull_min_observations = static_cast<int>(c.get_int("map.cull_min_observations"));
     o.local_ba = c.get_bool("ba.enabled");
+    o.background_ba = c.get_string("ba.mode") == "background";
     o.ba.window = static_cast<int>(c.get_int("ba.window"));
     o.ba.iterations = static_cast<int>(c.get_int("ba.iterations"));
     o.pnp.min_inliers = static_cast<int>(c.get_int("pnp.min_inliers"));

@@ -135,6 +135,33 @@ TEST(VisionOrb, All600FramesOf7ScenesWithinTheAteBoundAndNoLostFrame) {
   EXPECT_EQ(m["sensors"]["vision_orb"]["state.lost"].get<double>(), 0);
 }
 
+// Local BA joined at each keyframe (ba.mode inline: the default, what runs on files use) keeps
+// a run byte-identical run to run; on a thread of its own (background, for live runs, where a
+// keyframe's pose must not wait for it) the tracker still follows every frame within the bound.
+TEST(VisionOrb, JoinedBaIsByteIdenticalRunToRunAndBackgroundBaTracksAsWell) {
+  WISP_REQUIRE_DATA(dir, "rgbd/7scenes");
+  test::TempDir out;
+  auto run = [&](const std::string& name, const std::string& mode) {
+    const auto r = test::run_wisp("run config/vision_7scenes.yaml --quiet --set sources.0.last=199 "
+                                  "--set sensors.0.ba.mode=" + mode + " --output " + out.file(name));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(test::read_file(out.file(name + "/metrics.json")));
+  };
+  const auto first = run("inline1", "inline");
+  run("inline2", "inline");
+  const std::string trajectory = test::read_file(out.file("inline1/trajectory.tum"));
+  ASSERT_FALSE(trajectory.empty());
+  EXPECT_EQ(test::read_file(out.file("inline2/trajectory.tum")), trajectory);
+  const auto background = run("background", "background");
+  const auto& v = background["sensors"]["vision_orb"];
+  EXPECT_EQ(background["matched_poses"].get<int>(), 200);
+  EXPECT_EQ(v["state.lost"].get<double>(), 0) << v.dump();
+  // Every keyframe after the first was adjusted (the last one's solve may still be running
+  // when the frames end).
+  EXPECT_GE(v["ba_runs"].get<double>(), v["keyframes"].get<double>() - 2) << v.dump();
+  EXPECT_LT(background["ate_rmse_m"].get<double>(), 0.05) << "inline: " << first["ate_rmse_m"];
+}
+
 // The simulator's corridor: the end of the south leg facing the east wall (brick tiles, 1.2 m
 // away), the 90-degree turn in place at 0.5 rad/s, then the first 10 s up the east leg. Before
 // the tracker kept its poses on SO(3), the rotation's skew grew 2.4x a frame between keyframes,
