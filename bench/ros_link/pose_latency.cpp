@@ -25,7 +25,7 @@
 //
 //   ./build-ros/bench/ros_link/bench_ros_pose_latency [--frames N] [--fps F]
 //       [--codecs rvl+jpeg,png+jpeg,raw] [--sim] [--estimator sliding_window|batch]
-//       [--json FILE] [--keep DIR] [--record-bags DIR | --play-bags DIR]
+//       [--ba inline|background] [--json FILE] [--keep DIR] [--record-bags DIR | --play-bags DIR]
 #include <arpa/inet.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <netinet/in.h>
@@ -219,6 +219,8 @@ const std::vector<std::string> kStages = {"link",     "queue",   "reorder", "rea
                                           "tracking", "mapping", "other",   "publish"};
 
 // `bag` empty: live, from the robot over ros_bridge; else that bag, played at real rate.
+std::string ba_mode = "inline";  // vision_orb's local BA: joined at each keyframe, or background
+
 std::string server_config(const LinkCodec& codec, const std::string& camera, const std::string& prefix,
                           const std::string& estimator, const std::string& bag) {
   const bool raw = codec.depth == "raw";
@@ -249,7 +251,7 @@ std::string server_config(const LinkCodec& codec, const std::string& camera, con
     << "  - {type: codec_png}\n"
     << "  - {type: codec_png, name: jpeg, format: jpeg}\n"
     << "sensors:\n"
-    << "  - {type: vision_orb, inputs: [rgbd]}\n"
+    << "  - {type: vision_orb, inputs: [rgbd], ba: {mode: " << ba_mode << "}}\n"
     << "  - {type: ros_publisher, node_name: bench_pose_latency_server, tf: false, "
     << "pose_topic: " << prefix << "/pose, path_topic: " << prefix << "/path, map_topic: "
     << prefix << "/aps, stages_topic: " << prefix << "/pose_stages, wait_subscribers_s: 30}\n"
@@ -509,7 +511,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> wanted = {"rvl+jpeg", "png+jpeg", "raw"};
   const char* usage =
       "usage: bench_ros_pose_latency [--frames N] [--fps F] [--codecs rvl+jpeg,png+jpeg,raw] "
-      "[--sim] [--estimator sliding_window|batch] [--json FILE] [--keep DIR] "
+      "[--sim] [--estimator sliding_window|batch] [--ba inline|background] [--json FILE] [--keep DIR] "
       "[--record-bags DIR | --play-bags DIR]\n";
   for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
@@ -520,6 +522,7 @@ int main(int argc, char** argv) {
     else if (f == "--json" && has_value) json_file = argv[++i];
     else if (f == "--keep" && has_value) keep = argv[++i];
     else if (f == "--estimator" && has_value) estimator = argv[++i];
+    else if (f == "--ba" && has_value) ba_mode = argv[++i];
     else if (f == "--record-bags" && has_value) record_bags = argv[++i];
     else if (f == "--play-bags" && has_value) play_bags = argv[++i];
     else if (f == "--codecs" && has_value) {
@@ -539,6 +542,10 @@ int main(int argc, char** argv) {
       return 2;
     }
     codecs.push_back(*it);
+  }
+  if (ba_mode != "inline" && ba_mode != "background") {
+    std::cerr << "bench_ros_pose_latency: --ba is inline or background\n";
+    return 2;
   }
   if (estimator != "sliding_window" && estimator != "batch") {
     std::cerr << "bench_ros_pose_latency: --estimator is sliding_window or batch\n";
@@ -616,10 +623,11 @@ int main(int argc, char** argv) {
   if (play_bags.empty())
     std::cout << "capture -> pose over ROS on loopback: " << corpus.frames.size() << " "
               << corpus.name << " 640x480 offered at " << fps << " fps; server: ros_bridge -> "
-              << "vision_orb -> ros_publisher, graph " << estimator << "\n";
+              << "vision_orb (local BA " << ba_mode << ") -> ros_publisher, graph " << estimator << "\n";
   else
     std::cout << "due -> pose offline: the bags of " << play_bags << " (" << corpus.name
-              << ") played at real rate; server: rosbag -> vision_orb -> ros_publisher, graph "
+              << ") played at real rate; server: rosbag -> vision_orb (local BA " << ba_mode
+              << ") -> ros_publisher, graph "
               << estimator << " (a frame counts from when it was due: no link, no ordering)\n";
   std::cout << "  codec       sent  tracked  dropped  poses   capture->pose ms: median    p95    p99    max\n";
   json doc = json::object();
