@@ -671,7 +671,7 @@ int main(int argc, char** argv) {
       std::cout << std::setw(15) << (r.stages.count(name) ? cell(r.stages.at(name)) : "-");
     std::cout << "\n";
   }
-  std::cout << "\n  keyframes (local BA in line) against the other frames, ms median / p99\n";
+  std::cout << "\n  keyframes against the other frames, ms median / p99 (local BA " << ba_mode << ")\n";
   std::cout << "  codec     keyframes  mapping at a keyframe  capture->pose keyframes  others\n";
   for (const LinkCodec& c : codecs) {
     const Result& r = results[c.name];
