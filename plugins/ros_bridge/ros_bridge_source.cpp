@@ -241,9 +241,7 @@ class RosBridgeSource : public Source {
         finish_input();
         continue;
       }
-      // One callback at a time, then the release: behind a backlog (the run was busy) the
-      // oldest frame goes as soon as it is whole, not after every queued message is converted.
-      queue_.callOne(ros::WallDuration(0.02));
+      queue_.callAvailable(ros::WallDuration(0.02));
       const auto now = Clock::now();
       const bool idle = any_message_ && idle_timeout_s_ > 0 &&
                         seconds(now - last_message_) > idle_timeout_s_;
