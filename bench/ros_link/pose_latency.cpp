@@ -219,10 +219,15 @@ const std::vector<std::string> kStages = {"link",     "queue",   "reorder", "rea
                                           "tracking", "mapping", "other",   "publish"};
 
 // `bag` empty: live, from the robot over ros_bridge; else that bag, played at real rate.
-std::string ba_mode = "inline";  // vision_orb's local BA: joined at each keyframe, or background
+// What the server runs: the graph's mode and vision_orb's local BA (joined at each keyframe,
+// or background).
+struct ServerChoices {
+  std::string estimator = "sliding_window";
+  std::string ba_mode = "inline";
+};
 
 std::string server_config(const LinkCodec& codec, const std::string& camera, const std::string& prefix,
-                          const std::string& estimator, const std::string& bag) {
+                          const ServerChoices& choices, const std::string& bag) {
   const bool raw = codec.depth == "raw";
   std::ostringstream y;
   y << "run: {name: pose_latency, seed: 1}\n"
@@ -251,11 +256,11 @@ std::string server_config(const LinkCodec& codec, const std::string& camera, con
     << "  - {type: codec_png}\n"
     << "  - {type: codec_png, name: jpeg, format: jpeg}\n"
     << "sensors:\n"
-    << "  - {type: vision_orb, inputs: [rgbd], ba: {mode: " << ba_mode << "}}\n"
+    << "  - {type: vision_orb, inputs: [rgbd], ba: {mode: " << choices.ba_mode << "}}\n"
     << "  - {type: ros_publisher, node_name: bench_pose_latency_server, tf: false, "
     << "pose_topic: " << prefix << "/pose, path_topic: " << prefix << "/path, map_topic: "
     << prefix << "/aps, stages_topic: " << prefix << "/pose_stages, wait_subscribers_s: 30}\n"
-    << "estimator: {type: graph, pose: se3, mode: " << estimator << "}\n"
+    << "estimator: {type: graph, pose: se3, mode: " << choices.estimator << "}\n"
     << "outputs: {plots: false}\n";
   return y.str();
 }
@@ -376,12 +381,12 @@ void count_tracked(const json& metrics, Result& res) {
 // Live: this process streams the frames to a ros_bridge server. With `bag`, what was sent is
 // also written there afterwards (record time = capture stamp), for --play-bags.
 Result run_live(ros::NodeHandle& nh, PluginLoader& loader, const LinkCodec& codec,
-                const Corpus& corpus, double fps, const std::string& estimator,
+                const Corpus& corpus, double fps, const ServerChoices& choices,
                 const fs::path& dir, const std::string& bag) {
   Result res;
   const std::string prefix = "/bench/" + codec.topic;
   Server server;
-  server.start(nh, prefix, server_config(codec, corpus.camera, prefix, estimator, ""), dir);
+  server.start(nh, prefix, server_config(codec, corpus.camera, prefix, choices, ""), dir);
   const bool raw = codec.depth == "raw";
   ros::Publisher color_pub = raw ? nh.advertise<sensor_msgs::Image>(prefix + "/color", 100)
                                  : nh.advertise<sensor_msgs::CompressedImage>(prefix + "/color", 100);
@@ -469,7 +474,7 @@ Result run_live(ros::NodeHandle& nh, PluginLoader& loader, const LinkCodec& code
 
 // Offline: the bag a live run recorded, played at real rate through the rosbag source.
 Result run_bag(ros::NodeHandle& nh, const LinkCodec& codec, const std::string& camera,
-               const std::string& estimator, const fs::path& dir, const std::string& bag) {
+               const ServerChoices& choices, const fs::path& dir, const std::string& bag) {
   Result res;
   const std::string prefix = "/bench/" + codec.topic;
   std::vector<double> stamps;
@@ -481,7 +486,7 @@ Result run_bag(ros::NodeHandle& nh, const LinkCodec& codec, const std::string& c
   }
   res.sent = stamps.size();
   Server server;
-  server.start(nh, prefix, server_config(codec, camera, prefix, estimator, bag), dir);
+  server.start(nh, prefix, server_config(codec, camera, prefix, choices, bag), dir);
   json metrics;
   if (!server.finish(res, metrics)) return res;
   count_tracked(metrics, res);
@@ -507,7 +512,8 @@ int main(int argc, char** argv) {
   size_t frames = 300;
   double fps = 30;
   bool sim = false;
-  std::string json_file, keep, estimator = "sliding_window", record_bags, play_bags;
+  std::string json_file, keep, record_bags, play_bags;
+  ServerChoices choices;
   std::vector<std::string> wanted = {"rvl+jpeg", "png+jpeg", "raw"};
   const char* usage =
       "usage: bench_ros_pose_latency [--frames N] [--fps F] [--codecs rvl+jpeg,png+jpeg,raw] "
@@ -521,8 +527,8 @@ int main(int argc, char** argv) {
     else if (f == "--fps" && has_value) fps = std::stod(argv[++i]);
     else if (f == "--json" && has_value) json_file = argv[++i];
     else if (f == "--keep" && has_value) keep = argv[++i];
-    else if (f == "--estimator" && has_value) estimator = argv[++i];
-    else if (f == "--ba" && has_value) ba_mode = argv[++i];
+    else if (f == "--estimator" && has_value) choices.estimator = argv[++i];
+    else if (f == "--ba" && has_value) choices.ba_mode = argv[++i];
     else if (f == "--record-bags" && has_value) record_bags = argv[++i];
     else if (f == "--play-bags" && has_value) play_bags = argv[++i];
     else if (f == "--codecs" && has_value) {
@@ -543,11 +549,11 @@ int main(int argc, char** argv) {
     }
     codecs.push_back(*it);
   }
-  if (ba_mode != "inline" && ba_mode != "background") {
+  if (choices.ba_mode != "inline" && choices.ba_mode != "background") {
     std::cerr << "bench_ros_pose_latency: --ba is inline or background\n";
     return 2;
   }
-  if (estimator != "sliding_window" && estimator != "batch") {
+  if (choices.estimator != "sliding_window" && choices.estimator != "batch") {
     std::cerr << "bench_ros_pose_latency: --estimator is sliding_window or batch\n";
     return 2;
   }
@@ -605,12 +611,12 @@ int main(int argc, char** argv) {
       if (!fs::exists(bag)) {
         results[c.name].why = "no bag " + bag.string() + " (record it with --record-bags)";
       } else {
-        results[c.name] = run_bag(nh, c, corpus.camera, estimator, home / c.topic, bag.string());
+        results[c.name] = run_bag(nh, c, corpus.camera, choices, home / c.topic, bag.string());
       }
     } else {
       const std::string bag =
           record_bags.empty() ? "" : (fs::path(record_bags) / (c.topic + ".bag")).string();
-      results[c.name] = run_live(nh, loader, c, corpus, fps, estimator, home / c.topic, bag);
+      results[c.name] = run_live(nh, loader, c, corpus, fps, choices, home / c.topic, bag);
     }
     if (!results[c.name].ok) std::cout << c.name << ": " << results[c.name].why << "\n";
   }
@@ -623,12 +629,13 @@ int main(int argc, char** argv) {
   if (play_bags.empty())
     std::cout << "capture -> pose over ROS on loopback: " << corpus.frames.size() << " "
               << corpus.name << " 640x480 offered at " << fps << " fps; server: ros_bridge -> "
-              << "vision_orb (local BA " << ba_mode << ") -> ros_publisher, graph " << estimator << "\n";
+              << "vision_orb (local BA " << choices.ba_mode << ") -> ros_publisher, graph "
+              << choices.estimator << "\n";
   else
     std::cout << "due -> pose offline: the bags of " << play_bags << " (" << corpus.name
-              << ") played at real rate; server: rosbag -> vision_orb (local BA " << ba_mode
+              << ") played at real rate; server: rosbag -> vision_orb (local BA " << choices.ba_mode
               << ") -> ros_publisher, graph "
-              << estimator << " (a frame counts from when it was due: no link, no ordering)\n";
+              << choices.estimator << " (a frame counts from when it was due: no link, no ordering)\n";
   std::cout << "  codec       sent  tracked  dropped  poses   capture->pose ms: median    p95    p99    max\n";
   json doc = json::object();
   for (const LinkCodec& c : codecs) {
@@ -671,7 +678,8 @@ int main(int argc, char** argv) {
       std::cout << std::setw(15) << (r.stages.count(name) ? cell(r.stages.at(name)) : "-");
     std::cout << "\n";
   }
-  std::cout << "\n  keyframes against the other frames, ms median / p99 (local BA " << ba_mode << ")\n";
+  std::cout << "\n  keyframes against the other frames, ms median / p99 (local BA " << choices.ba_mode
+            << ")\n";
   std::cout << "  codec     keyframes  mapping at a keyframe  capture->pose keyframes  others\n";
   for (const LinkCodec& c : codecs) {
     const Result& r = results[c.name];
