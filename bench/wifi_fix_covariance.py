@@ -12,9 +12,8 @@ runs them).
     /usr/bin/python3 bench/wifi_fix_covariance.py [--wisp build/wisp] [--floor DIR]... [--no-walls]
                                                   [--gp-walls]
 
-The GP on the walled cone is left out unless --gp-walls: its locator recomputes the walls
-between each AP and each grid cell outside the AP's table for every scan, which on the ILC
-geojson plans (thousands of wall segments) takes minutes a scan.
+The GP on the walled cone is left out unless --gp-walls (it adds about a third to the run
+time: the GP tables and the per-cell wall losses are computed through the floor plan).
 """
 import argparse
 import math
