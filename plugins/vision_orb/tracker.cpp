@@ -33,12 +33,23 @@ Eigen::Isometry3d Tracker::predict() const { return orthonormalised(last_.T_wc *
 // translation and rotation angle divided by their count (first order, as for a short window).
 void Tracker::become_lost() {
   if (state_ == TrackState::kLost || recent_.size() < 2) return;
+  velocity_ = mean_motion();
+}
+
+std::optional<Eigen::Isometry3d> Tracker::lost_guess() const {
+  if (state_ == TrackState::kLost || state_ == TrackState::kNoMap || recent_.size() < 2)
+    return std::nullopt;
+  return mean_motion();
+}
+
+Eigen::Isometry3d Tracker::mean_motion() const {
   const Eigen::Isometry3d span = recent_.front().inverse() * recent_.back();
   const double n = static_cast<double>(recent_.size() - 1);
   const Eigen::AngleAxisd aa(span.rotation());
-  velocity_ = Eigen::Isometry3d::Identity();
-  velocity_.linear() = Eigen::AngleAxisd(aa.angle() / n, aa.axis()).toRotationMatrix();
-  velocity_.translation() = span.translation() / n;
+  Eigen::Isometry3d v = Eigen::Isometry3d::Identity();
+  v.linear() = Eigen::AngleAxisd(aa.angle() / n, aa.axis()).toRotationMatrix();
+  v.translation() = span.translation() / n;
+  return v;
 }
 
 TrackResult Tracker::skip(double t) {

@@ -6,6 +6,7 @@
 // lost, inserts keyframes when tracking weakens and runs local bundle adjustment in-line.
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <string>
 
 #include "local_ba.hpp"
@@ -82,6 +83,9 @@ class Tracker {
   /// The constant-velocity motion per frame (camera frame, last⁻¹ · current): the last
   /// frame's while tracking, the mean of the last tracked frames' once lost.
   const Eigen::Isometry3d& velocity() const { return velocity_; }
+  /// The guess the next frame would get if it were lost (the mean motion of the last tracked
+  /// frames); none while lost or before two tracked frames.
+  std::optional<Eigen::Isometry3d> lost_guess() const;
 
   const Map& map() const { return map_; }
   const OrbExtractor& extractor() const { return orb_; }
@@ -96,6 +100,7 @@ class Tracker {
   void cull_points();
   Eigen::Isometry3d predict() const;
   void become_lost();
+  Eigen::Isometry3d mean_motion() const;
 
   TrackerOptions o_;
   OrbExtractor orb_;

@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "depth_icp.hpp"
+#include "guess_error.hpp"
 #include "loop_detector.hpp"
 #include "self_test.hpp"
 #include "tracker.hpp"
@@ -161,6 +162,13 @@ class VisionOrbSensor : public Sensor {
           "velocity the guess carries forward drifts as a random walk, so a long lost stretch "
           "constrains little and the other sensors place it); constant: every lost frame the same.")
         .one_of({"random_walk", "constant"});
+    s.add("covariance.lost_from_tracking", ValueType::kBool, "false", "",
+          "The lost frames' variances are estimated from the tracked frames instead of "
+          "covariance.lost_sigma_* and lost_growth: how far the constant-velocity guess, "
+          "carried 1, 2, 4 ... 64 frames ahead from each tracked frame, is from where tracking "
+          "put the frame (robust spread per axis), fitted by c + a k + b k^2 over k frames; the "
+          "k-th lost frame gets its increment (guess_error.hpp). lost_sigma_* and lost_growth "
+          "stay in use until lost.velocity_frames frames were tracked.");
     s.add("icp.enabled", ValueType::kBool, "false", "",
           "Depth fallback: a frame the ORB tracker loses is aligned to the previous one by "
           "point-to-plane ICP on the depth images (depth_icp.hpp), pulled toward the "
@@ -255,6 +263,8 @@ class VisionOrbSensor : public Sensor {
     lost_var_m_ = std::pow(c.get_double("covariance.lost_sigma_m"), 2);
     lost_var_rad_ = std::pow(c.get_double("covariance.lost_sigma_rad"), 2);
     lost_growth_ = c.get_string("covariance.lost_growth") == "random_walk";
+    lost_from_tracking_ = c.get_bool("covariance.lost_from_tracking");
+    guess_error_ = GuessError(static_cast<size_t>(c.get_int("lost.velocity_frames")));
     icp_enabled_ = c.get_bool("icp.enabled");
     icp_.stride = static_cast<int>(c.get_int("icp.stride"));
     icp_.iterations = static_cast<int>(c.get_int("icp.iterations"));
@@ -290,10 +300,17 @@ class VisionOrbSensor : public Sensor {
       ++bad_frames_;
       last_problem_ = problem;
       r = tracker_.skip(s.t);
+      guess_error_.add_break();
     } else {
       std::optional<Eigen::Isometry3d> anchor;
       if (tracker_.reinit_due()) anchor = reanchor(estimator, s.t);
+      const std::optional<Eigen::Isometry3d> guess = tracker_.lost_guess();
       r = tracker_.track(s.t, gray, depth, intrinsics(f), anchor ? &*anchor : nullptr);
+      // The tracked frames say how far the guess carries (guess_error.hpp).
+      if (!r.reinitialised && (r.state == TrackState::kOk || r.state == TrackState::kWeak))
+        guess_error_.add_tracked(r.T_wc, lost_run_ == 0 && last_t_ ? guess : std::nullopt);
+      else
+        guess_error_.add_break();
       orb_ms_.push_back(r.timing.orb_ms);
       track_ms_.push_back(r.timing.track_ms);
       total_ms_.push_back(r.timing.orb_ms + r.timing.track_ms + r.timing.mapping_ms);
@@ -314,8 +331,13 @@ class VisionOrbSensor : public Sensor {
     const bool lost = r.state == TrackState::kLost || r.reinitialised;
     lost_run_ = lost ? lost_run_ + 1 : 0;
     if (!lost) last_good_ = std::pair{s.t, r.T_wc};
-    // The first lost frame: the guess is the tracker's mean motion of its last frames.
-    if (lost_run_ == 1) last_delta_c_ = tracker_.velocity();
+    // The first lost frame: the guess is the tracker's mean motion of its last frames, its
+    // spread what the tracked frames so far say it is.
+    if (lost_run_ == 1) {
+      last_delta_c_ = tracker_.velocity();
+      lost_growth_estimated_ = lost_from_tracking_ && guess_error_.ready();
+      if (lost_growth_estimated_) guess_growth_ = guess_error_.growth();
+    }
     // With the depth fallback a lost frame's motion is ICP's (or the guess when ICP fails),
     // chained from the last frame's pose, instead of the tracker's constant-velocity pose.
     const bool depth_carried = icp_enabled_ && r.state == TrackState::kLost && !r.reinitialised;
@@ -325,13 +347,19 @@ class VisionOrbSensor : public Sensor {
     if (depth_carried && last_t_) {
       const Eigen::Isometry3d d_c = icp ? icp->motion : last_delta_c_;
       if (std::getenv("WISP_VISION_DEBUG")) print_depth_motion(s.t, d_c, icp ? &*icp : nullptr);
-      if (emit_frames_) out.measurements.push_back(lost_relative(*last_t_, s.t, d_c, icp ? &*icp : nullptr));
+      if (emit_frames_) {
+        out.measurements.push_back(lost_relative(*last_t_, s.t, d_c, icp ? &*icp : nullptr));
+        debug_motion(std::get<RelativePose>(out.measurements.back()), icp ? "icp" : "guess");
+      }
       last_delta_c_ = d_c;
       last_T_ = last_T_ * d_c;
       last_t_ = s.t;
       return;
     }
-    if (emit_frames_ && last_t_) out.measurements.push_back(relative(*last_t_, last_T_, s.t, r, lost));
+    if (emit_frames_ && last_t_) {
+      out.measurements.push_back(relative(*last_t_, last_T_, s.t, r, lost));
+      debug_motion(std::get<RelativePose>(out.measurements.back()), lost ? "guess" : "orb");
+    }
     if (loops_ && r.keyframe && !lost) close_loops(estimator, out);
     if (emit_keyframes_ && r.keyframe) {
       if (kf_t_) out.measurements.push_back(relative(*kf_t_, kf_T_, s.t, r, r.reinitialised));
@@ -391,6 +419,20 @@ class VisionOrbSensor : public Sensor {
       if (!wifi_stream_.empty()) m["loop.rejected_fingerprint"] = loops_rejected_fingerprint_;
     }
     m["frames"] = frames_;
+    if (lost_from_tracking_ && guess_error_.ready()) {
+      // How far the guess is off after 1 and 64 frames (largest translation / rotation axis).
+      const GuessGrowth g = guess_error_.growth();
+      const auto sigma = [&](int k, int from) {
+        double v = 0;
+        for (int c = from; c < from + 3; ++c) v = std::max(v, g.c(c) + g.a(c) * k + g.b(c) * k * k);
+        return std::sqrt(v);
+      };
+      m["lost.guess_sigma_1_m"] = sigma(1, 0);
+      m["lost.guess_sigma_1_rad"] = sigma(1, 3);
+      m["lost.guess_sigma_64_m"] = sigma(64, 0);
+      m["lost.guess_sigma_64_rad"] = sigma(64, 3);
+      m["lost.guess_samples"] = static_cast<double>(guess_error_.samples());
+    }
     if (icp_enabled_) {
       m["icp.frames"] = icp_frames_;
       m["icp.failed"] = icp_failed_;
@@ -512,6 +554,17 @@ class VisionOrbSensor : public Sensor {
     if (icp) cov = (icp_scale_ * icp->information + cov.inverse()).inverse();
     std::tie(m.delta, m.covariance) = to_body(d_c, cov);
     return m;
+  }
+
+  // WISP_VISION_DEBUG_MOTION=1: one line per emitted frame motion, its planar part and
+  // covariance (body x, y, yaw), for scoring against the truth offline.
+  static void debug_motion(const RelativePose& m, const char* kind) {
+    if (!std::getenv("WISP_VISION_DEBUG_MOTION")) return;
+    const Pose2 d = m.delta.to_pose2();
+    const Matrix6d& c = m.covariance;
+    std::fprintf(stderr, "motion %s %.6f %.6f %.9g %.9g %.9g %.6g %.6g %.6g %.6g %.6g %.6g\n", kind,
+                 m.t_from, m.t_to, d.x, d.y, d.theta, c(0, 0), c(0, 1), c(1, 1), c(0, 5), c(1, 5),
+                 c(5, 5));
   }
 
   // One debug line per depth-carried frame: its body motion against the true step length.
@@ -687,6 +740,8 @@ class VisionOrbSensor : public Sensor {
   Matrix6d covariance(const PoseResult& p, bool lost) const {
     Matrix6d c = Matrix6d::Zero();
     if (lost) {
+      if (lost_growth_estimated_)
+        return guess_growth_.frame_variance(std::max(1, lost_run_)).cwiseMax(1e-12).asDiagonal();
       const double k = lost_growth_ ? std::max(1, lost_run_) : 1;
       Vector6d d;
       d << lost_var_m_, lost_var_m_, lost_var_m_, lost_var_rad_, lost_var_rad_, lost_var_rad_;
@@ -702,6 +757,10 @@ class VisionOrbSensor : public Sensor {
   bool emit_frames_ = true, emit_keyframes_ = false;
   double cov_scale_ = 1, min_var_m_ = 0, min_var_rad_ = 0, lost_var_m_ = 1, lost_var_rad_ = 1;
   bool lost_growth_ = true;
+  bool lost_from_tracking_ = false;
+  GuessError guess_error_;
+  bool lost_growth_estimated_ = false;  ///< the current lost stretch's variances are estimated
+  GuessGrowth guess_growth_;
   bool icp_enabled_ = false;
   DepthIcpOptions icp_;
   double icp_scale_ = 0.01;
