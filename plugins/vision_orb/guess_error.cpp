@@ -55,7 +55,7 @@ void GuessError::add_tracked(const Eigen::Isometry3d& T_wc,
 
 void GuessError::add_break() { broken_ = true; }
 
-std::vector<std::pair<int, Vector6d>> GuessError::spread() const {
+std::vector<std::pair<int, Vector6d>> GuessError::spread(bool robust) const {
   std::vector<std::pair<int, Vector6d>> out;
   std::vector<int> horizons;
   for (int h = 1; h <= max_horizon_; h *= 2) horizons.push_back(h);
@@ -82,7 +82,12 @@ std::vector<std::pair<int, Vector6d>> GuessError::spread() const {
     Vector6d v;
     std::vector<double> sq(err[k].size());
     for (int c = 0; c < 6; ++c) {
-      for (size_t i = 0; i < sq.size(); ++i) sq[i] = err[k][i](c) * err[k][i](c);
+      double sum = 0;
+      for (size_t i = 0; i < sq.size(); ++i) sum += sq[i] = err[k][i](c) * err[k][i](c);
+      if (!robust) {
+        v(c) = sum / static_cast<double>(sq.size());
+        continue;
+      }
       const auto mid = sq.begin() + static_cast<std::ptrdiff_t>(sq.size() / 2);
       std::nth_element(sq.begin(), mid, sq.end());
       v(c) = *mid / kChi2MedianOneDof;
@@ -92,10 +97,10 @@ std::vector<std::pair<int, Vector6d>> GuessError::spread() const {
   return out;
 }
 
-GuessGrowth GuessError::growth() const {
+GuessGrowth GuessError::growth(bool robust) const {
   GuessGrowth g;
   if (!ready()) return g;
-  const auto s = spread();
+  const auto s = spread(robust);
   if (s.empty()) return g;
   for (int c = 0; c < 6; ++c) {
     std::vector<std::pair<int, double>> v;

@@ -10,9 +10,12 @@
 // frame in a row then gets the increment V(k) - V(k-1), so a stretch of k lost frames sums
 // to V(k) (c + a + b for the first).
 //
-// Robust: the median squared error over χ²(1)'s median, so the windows where the robot starts
-// or stops a turn (the guess lags there) do not set the scale of the others; the estimator's
-// robust loss on relative poses is what absorbs those.
+// Two spreads: the robust one (the median squared error over χ²(1)'s median) is the guess's
+// error while the robot keeps its motion (the windows where it starts or stops a turn do not
+// set it); the mean one (the mean squared error) is its error on average, those windows
+// included. A lost frame whose motion nothing confirms (no depth fallback, or one that saw
+// the motion change) needs the mean one: a robot that starts to move while the guess says it
+// is at rest is off by a whole step a frame.
 #include <cstddef>
 #include <optional>
 #include <vector>
@@ -44,10 +47,11 @@ class GuessError {
   /// Enough tracked frames with a guess one frame ahead.
   bool ready() const { return guesses_ >= min_samples_; }
   size_t samples() const { return guesses_; }
-  /// The robust V(h) per axis at h = 1, 2, 4, ..., max_horizon (those with min_samples).
-  std::vector<std::pair<int, Vector6d>> spread() const;
-  /// The fitted growth; zero before ready().
-  GuessGrowth growth() const;
+  /// V(h) per axis at h = 1, 2, 4, ..., max_horizon (those with min_samples): the robust
+  /// spread or the mean squared error.
+  std::vector<std::pair<int, Vector6d>> spread(bool robust) const;
+  /// The fitted growth of either; zero before ready().
+  GuessGrowth growth(bool robust) const;
 
  private:
   struct Entry {

@@ -11,10 +11,12 @@
 #include <memory>
 #include <optional>
 #include <tuple>
+#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
 #include "depth_icp.hpp"
 #include "guess_error.hpp"
+#include "lost_stretch_score.hpp"
 #include "loop_detector.hpp"
 #include "self_test.hpp"
 #include "tracker.hpp"
@@ -166,9 +168,12 @@ class VisionOrbSensor : public Sensor {
           "The lost frames' variances are estimated from the tracked frames instead of "
           "covariance.lost_sigma_* and lost_growth: how far the constant-velocity guess, "
           "carried 1, 2, 4 ... 64 frames ahead from each tracked frame, is from where tracking "
-          "put the frame (robust spread per axis), fitted by c + a k + b k^2 over k frames; the "
-          "k-th lost frame gets its increment (guess_error.hpp). lost_sigma_* and lost_growth "
-          "stay in use until lost.velocity_frames frames were tracked.");
+          "put the frame, per axis, fitted by c + a k + b k^2 over k frames; the k-th lost frame "
+          "gets its increment (guess_error.hpp). The robust spread (median) while the depth "
+          "fallback sees every frame of the stretch keep the guess's motion (chi2 99 %), the "
+          "mean squared error once a frame is carried by the guess alone or ICP sees the "
+          "motion change. lost_sigma_* and lost_growth stay in use until lost.velocity_frames "
+          "frames were tracked.");
     s.add("icp.enabled", ValueType::kBool, "false", "",
           "Depth fallback: a frame the ORB tracker loses is aligned to the previous one by "
           "point-to-plane ICP on the depth images (depth_icp.hpp), pulled toward the "
@@ -285,6 +290,7 @@ class VisionOrbSensor : public Sensor {
   void process(const Sample& s, const Estimator& estimator, SensorOutput& out) override {
     if (const auto* gt = s.as<GroundTruthSample>()) {
       truth_.emplace_back(s.t, gt->pose.t.head<2>());
+      truth_pose_.emplace_back(s.t, gt->pose.to_pose2());
       return;
     }
     if (const auto* scan = s.as<WifiScan>()) {
@@ -330,19 +336,26 @@ class VisionOrbSensor : public Sensor {
     // A re-initialised segment's first frame measured no motion: the lost covariance.
     const bool lost = r.state == TrackState::kLost || r.reinitialised;
     lost_run_ = lost ? lost_run_ + 1 : 0;
+    if (!lost) lost_score_.end();
     if (!lost) last_good_ = std::pair{s.t, r.T_wc};
     // The first lost frame: the guess is the tracker's mean motion of its last frames, its
     // spread what the tracked frames so far say it is.
     if (lost_run_ == 1) {
       last_delta_c_ = tracker_.velocity();
       lost_growth_estimated_ = lost_from_tracking_ && guess_error_.ready();
-      if (lost_growth_estimated_) guess_growth_ = guess_error_.growth();
+      if (lost_growth_estimated_) {
+        guess_growth_ = guess_error_.growth(true);
+        guess_growth_mean_ = guess_error_.growth(false);
+      }
+      guess_confirmed_ = true;
     }
     // With the depth fallback a lost frame's motion is ICP's (or the guess when ICP fails),
     // chained from the last frame's pose, instead of the tracker's constant-velocity pose.
     const bool depth_carried = icp_enabled_ && r.state == TrackState::kLost && !r.reinitialised;
     std::optional<DepthIcpResult> icp;
     if (depth_carried && last_t_ && !prev_depth_.empty()) icp = depth_motion(depth, intrinsics(f));
+    if (lost && guess_confirmed_) guess_confirmed_ = icp && motion_kept(*icp);
+    if (lost && lost_growth_estimated_) ++(guess_confirmed_ ? lost_kept_ : lost_unconfirmed_);
     if (icp_enabled_ && problem.empty()) prev_depth_ = depth;
     if (depth_carried && last_t_) {
       const Eigen::Isometry3d d_c = icp ? icp->motion : last_delta_c_;
@@ -350,6 +363,7 @@ class VisionOrbSensor : public Sensor {
       if (emit_frames_) {
         out.measurements.push_back(lost_relative(*last_t_, s.t, d_c, icp ? &*icp : nullptr));
         debug_motion(std::get<RelativePose>(out.measurements.back()), icp ? "icp" : "guess");
+        score_lost(std::get<RelativePose>(out.measurements.back()));
       }
       last_delta_c_ = d_c;
       last_T_ = last_T_ * d_c;
@@ -359,6 +373,7 @@ class VisionOrbSensor : public Sensor {
     if (emit_frames_ && last_t_) {
       out.measurements.push_back(relative(*last_t_, last_T_, s.t, r, lost));
       debug_motion(std::get<RelativePose>(out.measurements.back()), lost ? "guess" : "orb");
+      if (lost) score_lost(std::get<RelativePose>(out.measurements.back()));
     }
     if (loops_ && r.keyframe && !lost) close_loops(estimator, out);
     if (emit_keyframes_ && r.keyframe) {
@@ -414,6 +429,20 @@ class VisionOrbSensor : public Sensor {
           else false_min = false_min < 0 ? db : std::min(false_min, db);
         }
         if (true_max >= 0) m["loop.fingerprint_db_true_max"] = true_max;
+        // Lost stretches of at least lost.velocity_frames frames against the truth.
+        const auto scored = lost_score_.score(
+            [&](double t) -> std::optional<Pose2> {
+              const auto* e = nearest_in_time(truth_pose_, t, 0.1, [](const auto& x) { return x.first; });
+              if (!e) return std::nullopt;
+              return e->second;
+            },
+            opts_.lost_velocity_frames);
+        if (!scored.nees.empty()) {
+          m["lost.stretches_scored"] = static_cast<double>(scored.nees.size());
+          m["lost.stretch_nees_min"] = *std::min_element(scored.nees.begin(), scored.nees.end());
+          m["lost.stretch_nees_max"] = *std::max_element(scored.nees.begin(), scored.nees.end());
+          m["lost.stretch_error_max_m"] = *std::max_element(scored.errors_m.begin(), scored.errors_m.end());
+        }
         if (false_min >= 0) m["loop.fingerprint_db_false_min"] = false_min;
       }
       if (!wifi_stream_.empty()) m["loop.rejected_fingerprint"] = loops_rejected_fingerprint_;
@@ -421,16 +450,20 @@ class VisionOrbSensor : public Sensor {
     m["frames"] = frames_;
     if (lost_from_tracking_ && guess_error_.ready()) {
       // How far the guess is off after 1 and 64 frames (largest translation / rotation axis).
-      const GuessGrowth g = guess_error_.growth();
-      const auto sigma = [&](int k, int from) {
+      const GuessGrowth g = guess_error_.growth(true), mean = guess_error_.growth(false);
+      const auto sigma = [](const GuessGrowth& g, int k, int from) {
         double v = 0;
         for (int c = from; c < from + 3; ++c) v = std::max(v, g.c(c) + g.a(c) * k + g.b(c) * k * k);
         return std::sqrt(v);
       };
-      m["lost.guess_sigma_1_m"] = sigma(1, 0);
-      m["lost.guess_sigma_1_rad"] = sigma(1, 3);
-      m["lost.guess_sigma_64_m"] = sigma(64, 0);
-      m["lost.guess_sigma_64_rad"] = sigma(64, 3);
+      m["lost.guess_sigma_1_m"] = sigma(g, 1, 0);
+      m["lost.guess_sigma_1_rad"] = sigma(g, 1, 3);
+      m["lost.guess_sigma_64_m"] = sigma(g, 64, 0);
+      m["lost.guess_sigma_64_rad"] = sigma(g, 64, 3);
+      m["lost.guess_mean_sigma_1_m"] = sigma(mean, 1, 0);
+      m["lost.guess_mean_sigma_64_m"] = sigma(mean, 64, 0);
+      m["lost.motion_kept_frames"] = lost_kept_;
+      m["lost.motion_unconfirmed_frames"] = lost_unconfirmed_;
       m["lost.guess_samples"] = static_cast<double>(guess_error_.samples());
     }
     if (icp_enabled_) {
@@ -556,6 +589,16 @@ class VisionOrbSensor : public Sensor {
     return m;
   }
 
+  // A lost frame's motion into the stretch's consistency score (scoring only).
+  void score_lost(const RelativePose& m) {
+    if (truth_stream_.empty()) return;
+    const int i[3] = {0, 1, 5};  // x, y, yaw of [t, rotation vector]
+    Eigen::Matrix3d c;
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) c(r, k) = m.covariance(i[r], i[k]);
+    lost_score_.add(m.t_from, m.t_to, m.delta.to_pose2(), c);
+  }
+
   // WISP_VISION_DEBUG_MOTION=1: one line per emitted frame motion, its planar part and
   // covariance (body x, y, yaw), for scoring against the truth offline.
   static void debug_motion(const RelativePose& m, const char* kind) {
@@ -576,6 +619,32 @@ class VisionOrbSensor : public Sensor {
                  d_b.translation().x(), d_b.translation().y(),
                  std::atan2(d_b.rotation()(1, 0), d_b.rotation()(0, 0)) * 57.2958,
                  a && b ? (*b - *a).norm() : -1.0);
+  }
+
+  // Whether the depth fallback saw the robot keep its motion: the frame's motion against the
+  // guess, in the directions the geometry constrains, within χ² 99 % of the guess's robust
+  // spread and ICP's own. Else the guess's axis the geometry leaves free is no better known
+  // than on average (a turn ended, the robot sets off): the mean spread from here on.
+  bool motion_kept(const DepthIcpResult& icp) const {
+    if (!lost_growth_estimated_) return true;
+    const Eigen::Isometry3d d = last_delta_c_.inverse() * icp.motion;
+    const Eigen::AngleAxisd aa(d.rotation());
+    Vector6d nu;
+    nu << d.translation(), aa.angle() * aa.axis();
+    const Vector6d guess_var = guess_growth_.frame_variance(std::max(1, lost_run_));
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(icp_scale_ * icp.information);
+    double d2 = 0;
+    int dof = 0;
+    for (int i = 0; i < 6; ++i) {
+      const double lambda = es.eigenvalues()(i);
+      if (!(lambda > 0)) continue;
+      const Vector6d v = es.eigenvectors().col(i);
+      const double e = v.dot(nu), var = v.dot(guess_var.asDiagonal() * v) + 1 / lambda;
+      d2 += e * e / var;
+      ++dof;
+    }
+    static constexpr double kChi2_99[] = {0, 6.635, 9.210, 11.345, 13.277, 15.086, 16.812};
+    return dof == 0 || d2 <= kChi2_99[dof];
   }
 
   std::optional<DepthIcpResult> depth_motion(const cv::Mat& depth, const CameraIntrinsics& k) {
@@ -741,7 +810,8 @@ class VisionOrbSensor : public Sensor {
     Matrix6d c = Matrix6d::Zero();
     if (lost) {
       if (lost_growth_estimated_)
-        return guess_growth_.frame_variance(std::max(1, lost_run_)).cwiseMax(1e-12).asDiagonal();
+        return (guess_confirmed_ ? guess_growth_ : guess_growth_mean_)
+            .frame_variance(std::max(1, lost_run_)).cwiseMax(1e-12).asDiagonal();
       const double k = lost_growth_ ? std::max(1, lost_run_) : 1;
       Vector6d d;
       d << lost_var_m_, lost_var_m_, lost_var_m_, lost_var_rad_, lost_var_rad_, lost_var_rad_;
@@ -760,7 +830,9 @@ class VisionOrbSensor : public Sensor {
   bool lost_from_tracking_ = false;
   GuessError guess_error_;
   bool lost_growth_estimated_ = false;  ///< the current lost stretch's variances are estimated
-  GuessGrowth guess_growth_;
+  GuessGrowth guess_growth_, guess_growth_mean_;  ///< robust and mean spreads of the guess
+  bool guess_confirmed_ = true;  ///< every frame of this lost stretch kept the guess's motion
+  double lost_kept_ = 0, lost_unconfirmed_ = 0;
   bool icp_enabled_ = false;
   DepthIcpOptions icp_;
   double icp_scale_ = 0.01;
@@ -780,6 +852,8 @@ class VisionOrbSensor : public Sensor {
   std::string truth_stream_;
   double true_radius_m_ = 2;
   std::vector<std::pair<double, Eigen::Vector2d>> truth_;   ///< scoring only
+  std::vector<std::pair<double, Pose2>> truth_pose_;         ///< scoring only
+  LostStretchScore lost_score_;                             ///< scoring only
   std::vector<std::tuple<double, double, bool>> loop_log_;  ///< (t_a, t_b, accepted)
   std::string wifi_stream_;
   double fingerprint_max_db_ = 20, fingerprint_floor_dbm_ = -95;

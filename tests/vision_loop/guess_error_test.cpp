@@ -63,7 +63,7 @@ Drive drive(double pose_sigma, int frames, int max_k, uint64_t seed) {
     while (recent.size() > 31) recent.pop_front();
   }
   EXPECT_TRUE(e.ready());
-  const GuessGrowth g = e.growth();
+  const GuessGrowth g = e.growth(true);
   Drive d;
   d.sigma_1_m = std::sqrt(g.frame_variance(1)(2));
   // Lost after frame i: the guess from the 31 tracked poses up to it, carried k frames, against
@@ -114,7 +114,7 @@ TEST(GuessError, NoEstimateBeforeEnoughTrackedFrames) {
   GuessError e(30);
   for (int i = 0; i < 30; ++i) e.add_tracked(Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity());
   EXPECT_FALSE(e.ready());  // the first frame has no predecessor to carry the guess from
-  EXPECT_EQ(e.growth().frame_variance(1), Vector6d::Zero());
+  EXPECT_EQ(e.growth(true).frame_variance(1), Vector6d::Zero());
   e.add_break();
   e.add_tracked(Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity());
   EXPECT_FALSE(e.ready());  // a lost frame in between: no guess carried across it
