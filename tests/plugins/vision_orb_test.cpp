@@ -146,7 +146,8 @@ TEST(VisionOrb, All600FramesOf7ScenesWithinTheAteBoundAndNoLostFrame) {
 std::string corner_drive(test::TempDir& out, const std::string& world, double seconds,
                          const std::string& vision_keys = "",
                          const std::string& waypoints =
-                             "[[30, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8], [5.2, 5.2]]") {
+                             "[[30, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8], [5.2, 5.2]]",
+                         const std::string& inputs = "[rgbd]") {
   const std::string src = WISP_SOURCE_DIR;
   return out.write("drive.yaml",
       "include: " + src + "/config/sim_corridor.yaml\n"
@@ -162,7 +163,7 @@ std::string corner_drive(test::TempDir& out, const std::string& world, double se
       "    camera: {enabled: true, rate_hz: 15, width: 640, height: 480}\n"
       "sensors:\n"
       "  - type: vision_orb\n"
-      "    inputs: [rgbd]\n"
+      "    inputs: " + inputs + "\n"
       "    camera: {optical_forward: true, body_from_camera: [0, 0, 1.0, 0, 0, 0]}\n" +
       vision_keys +
       "estimator: {type: graph, pose: se2, solve_every: 0,\n"
@@ -276,6 +277,61 @@ TEST(VisionOrb, DepthFallbackCarriesTheFeaturelessLegThroughBothTurns) {
   std::printf("featureless leg: ORB only ATE %.3f m, heading %.2f deg, %g lost; with ICP ATE %.3f m, "
               "heading %.2f deg\n", orb.ate_m, orb.heading_error_deg, orb.lost, icp.ate_m,
               icp.heading_error_deg);
+}
+
+// How consistent the motion vision sends for a lost stretch is with its covariance: the
+// sensor scores each stretch against the truth (lost.stretch_nees_*, 3 degrees of freedom:
+// about 3 when right; its 1 % and 99 % quantiles are 0.115 and 11.34).
+nlohmann::json lost_stretch_metrics(const std::string& world, double seconds, const std::string& waypoints,
+                                    const std::string& covariance) {
+  test::TempDir out;
+  const std::string cfg = corner_drive(out, world, seconds,
+      "    covariance: " + covariance + "\n"
+      "    depth: {bf: 150}\n"
+      "    icp: {enabled: true}\n"
+      "    loop: {enabled: true, truth_stream: groundtruth}\n",
+      waypoints, "[rgbd, groundtruth]");
+  const auto r = test::run_wisp("run " + cfg + " --quiet --output " + out.file("run"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return nlohmann::json::parse(test::read_file(out.file("run/metrics.json")))["sensors"]["vision_orb"];
+}
+
+// The dark north stretch (worlds/corridor_dark.yaml, x 30 -> 10 m, 33 s): the depth fallback
+// carries the walls, the corridor's axis is the guess's, and the robot keeps its speed.
+// Measured: NEES 0.0052 with the hand-set sigma, 2.45 estimated; the stretch 0.099 m off.
+TEST(VisionOrb, ADarkStretchsCovarianceIsItsError) {
+  const std::string path = "[[36.8, 15.8], [5.2, 15.8]]";
+  const auto hand = lost_stretch_metrics("corridor_dark.yaml", 50, path, "{lost_sigma_m: 0.03, lost_sigma_rad: 0.02}");
+  const auto est = lost_stretch_metrics("corridor_dark.yaml", 50, path, "{lost_from_tracking: true}");
+  ASSERT_TRUE(hand.contains("lost.stretch_nees_min"));
+  ASSERT_TRUE(est.contains("lost.stretch_nees_min"));
+  std::printf("dark stretch: NEES %.3g with the hand-set sigma, %.3g estimated (3 if right); error %.3f m\n",
+              hand["lost.stretch_nees_max"].get<double>(), est["lost.stretch_nees_max"].get<double>(),
+              est["lost.stretch_error_max_m"].get<double>());
+  // 0.03 m a frame growing as a random walk says metres over 500 frames where the error is
+  // centimetres: any other sensor (WiFi) would place the stretch.
+  EXPECT_LT(hand["lost.stretch_nees_max"].get<double>(), 0.115);
+  EXPECT_GT(est["lost.stretch_nees_min"].get<double>(), 0.115);
+  EXPECT_LT(est["lost.stretch_nees_max"].get<double>(), 11.34);
+  EXPECT_LT(est["lost.stretch_error_max_m"].get<double>(), 0.3);
+}
+
+// The featureless east leg: the robot turns in place while lost and sets off up the leg with
+// the guess at rest (the corridor's axis unobservable): the covariance must say so, not the
+// spread of a robot that keeps its motion. Disabled because it fails, as measured: NEES 4184
+// and 8.2 m off (hand-set lost_sigma 0.03 m: NEES 1.9, 8.9 m off). After the turn ICP's own
+// information along the axis is no longer cut as degenerate and states millimetres a frame
+// where it finds 2-3 mm and the robot moves 40 mm, and the mean spread of this short drive's
+// 82 tracked (straight) frames is small. Enable once ICP's information is estimated from data.
+TEST(VisionOrb, DISABLED_AFeaturelessLegsCovarianceIsNotOverconfident) {
+  const auto est = lost_stretch_metrics("corridor_featureless.yaml", 45,
+      "[[30, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8], [5.2, 5.2]]", "{lost_from_tracking: true}");
+  ASSERT_TRUE(est.contains("lost.stretch_nees_max"));
+  std::printf("featureless leg: NEES %.3g (3 if right), error %.3f m, %g of %g lost frames confirmed\n",
+              est["lost.stretch_nees_max"].get<double>(), est["lost.stretch_error_max_m"].get<double>(),
+              est.value("lost.motion_kept_frames", 0.0), est["state.lost"].get<double>());
+  EXPECT_LT(est["lost.stretch_nees_max"].get<double>(), 11.34);
+  EXPECT_GT(est.value("lost.motion_unconfirmed_frames", 0.0), 0);
 }
 
 }  // namespace
