@@ -11,6 +11,11 @@ to the truth as the ATE does).
                                         [--scenarios corridor,dark,...] [--odometry] [--reuse]
                                         [--executor local|slurm|print] [--compare-arg ARG]...
 
+--weights prints the table of the fixes' weight instead: vision with its depth fallback (no
+WiFi), paper-mode fusion with the fixes weighed by their own self-calibrated covariance
+(fusion.fix_information_scale 1, tracking.information_scale 1, tracking.self_calibrate) and
+paper-mode fusion with the hand-set weights (0.003 on 0.1).
+
 --odometry prints the second table instead: the same scenarios with wheel odometry added
 (the sensor config/challenges/common.yaml declares, off in the main table) to vision (ORB with
 its depth fallback, no WiFi), to paper-mode fusion and to tightly coupled fusion.
@@ -36,6 +41,14 @@ ODOMETRY_VARIANTS = (
     "{name: paper_odometry, set: [sensors.2.enabled=true]}, "
     "{name: tight_odometry, set: [fusion.mode=tight, sensors.1.emit_rssi=true, "
     "estimator.path_loss.estimate=true, sensors.2.enabled=true]}]")
+# The --weights table: the fixes weighed by their own covariance against the hand-set weights.
+WEIGHT_VARIANTS = (
+    "variants=["
+    "{name: vision_depth, set: [sensors.1.enabled=false, fusion.mode=all, \"sensors.0.loop.wifi_stream=''\"]}, "
+    "{name: paper_self_calibrated, set: [fusion.fix_information_scale=1, sensors.1.tracking.information_scale=1, "
+    "sensors.1.tracking.self_calibrate=true]}, "
+    "{name: paper_hand_set, set: [fusion.fix_information_scale=0.003, sensors.1.tracking.information_scale=0.1, "
+    "sensors.1.tracking.self_calibrate=false]}]")
 # Not the EKF: it takes every RelativePose as its motion step, so vision's and the wheels'
 # would both move it (the graph places each between its own two poses).
 
@@ -70,6 +83,8 @@ def main():
     ap.add_argument("--scenarios", default=",".join(SCENARIOS))
     ap.add_argument("--set", action="append", default=[], help="extra key=value for every run")
     ap.add_argument("--odometry", action="store_true", help="the second table: with wheel odometry")
+    ap.add_argument("--weights", action="store_true",
+                    help="the fixes' own covariance against the hand-set weights")
     ap.add_argument("--reuse", action="store_true")
     ap.add_argument("--executor", default="local", choices=["local", "slurm", "print"])
     ap.add_argument("--compare-arg", action="append", default=[],
@@ -77,6 +92,8 @@ def main():
     a = ap.parse_args()
     if a.odometry and a.out == "out/challenges":
         a.out = "out/challenges_odometry"
+    if a.weights and a.out == "out/challenges":
+        a.out = "out/challenges_weights"
     rows = []
     for name in a.scenarios.split(","):
         out = os.path.join(a.out, name)
@@ -88,6 +105,8 @@ def main():
                 cmd += ["--set", "set=[" + ", ".join(a.set) + "]"]
             if a.odometry:
                 cmd += ["--set", ODOMETRY_VARIANTS]
+            if a.weights:
+                cmd += ["--set", WEIGHT_VARIANTS]
             cmd += ["--executor", a.executor] + a.compare_arg
             print("$", " ".join(cmd), file=sys.stderr, flush=True)
             subprocess.run(cmd, check=True)
@@ -99,7 +118,7 @@ def main():
             tot = {k: sum(l.get(k, 0) for l in loops) for k in loops[0]} if loops else {}
             rows.append((name, v["name"], v["mean"]["ate_rmse_m"], v["mean"]["ate_max_m"],
                          len(v["runs"]), tot))
-            if v["name"] in ("paper", "paper_odometry"):
+            if v["name"] in ("paper", "paper_odometry", "paper_self_calibrated"):
                 fixes = [wifi_only(os.path.join(out, v["name"], f"seed_{r['seed']}")) for r in v["runs"]]
                 fixes = [f for f in fixes if f]
                 if fixes:
