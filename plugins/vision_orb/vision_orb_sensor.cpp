@@ -312,10 +312,11 @@ class VisionOrbSensor : public Sensor {
       if (tracker_.reinit_due()) anchor = reanchor(estimator, s.t);
       const std::optional<Eigen::Isometry3d> guess = tracker_.lost_guess();
       r = tracker_.track(s.t, gray, depth, intrinsics(f), anchor ? &*anchor : nullptr);
-      // The tracked frames say how far the guess carries (guess_error.hpp).
-      if (!r.reinitialised && (r.state == TrackState::kOk || r.state == TrackState::kWeak))
+      // The tracked frames say how far the guess carries (guess_error.hpp); kept only when used.
+      const bool tracked = !r.reinitialised && (r.state == TrackState::kOk || r.state == TrackState::kWeak);
+      if (lost_from_tracking_ && tracked)
         guess_error_.add_tracked(r.T_wc, lost_run_ == 0 && last_t_ ? guess : std::nullopt);
-      else
+      else if (lost_from_tracking_)
         guess_error_.add_break();
       orb_ms_.push_back(r.timing.orb_ms);
       track_ms_.push_back(r.timing.track_ms);
