@@ -7,6 +7,7 @@
 #include "wisp/log.hpp"
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <string>
 
 #include <future>
@@ -90,6 +91,9 @@ class Tracker {
   /// The constant-velocity motion per frame (camera frame, last⁻¹ · current): the last
   /// frame's while tracking, the mean of the last tracked frames' once lost.
   const Eigen::Isometry3d& velocity() const { return velocity_; }
+  /// The guess the next frame would get if it were lost (the mean motion of the last tracked
+  /// frames); none while lost or before two tracked frames.
+  std::optional<Eigen::Isometry3d> lost_guess() const;
 
   const Map& map() const { return map_; }
   const TrackerOptions& options() const { return o_; }
@@ -109,6 +113,7 @@ class Tracker {
   void take_background_ba(bool wait);
   Eigen::Isometry3d predict() const;
   void become_lost();
+  Eigen::Isometry3d mean_motion() const;
 
   TrackerOptions o_;
   OrbExtractor orb_;
