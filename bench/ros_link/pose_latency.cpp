@@ -54,7 +54,10 @@
 #include <sstream>
 #include <thread>
 
+#include "link_bench_support.hpp"
 #include "loader.hpp"
+#include "outputs/atomic_file.hpp"
+#include "outputs/json_text.hpp"
 #include "pair_encoder.hpp"
 #include "ros_messages.hpp"
 #include "wisp/codec.hpp"
@@ -64,6 +67,9 @@
 namespace {
 
 using namespace wisp;
+using wisp::bench::free_port;
+using wisp::bench::make_codec;
+using wisp::bench::pct;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
@@ -76,36 +82,13 @@ struct LinkCodec {
 const std::vector<LinkCodec> kCodecs = {
     {"rvl+jpeg", "rvl_jpeg", "rvl"}, {"png+jpeg", "png_jpeg", "png"}, {"raw", "raw", "raw"}};
 
-PluginHandle<Codec> make_codec(PluginLoader& loader, const std::string& name, const std::string& yaml) {
-  auto root = std::make_shared<ConfigNode>(parse_config_string(yaml, "bench"));
-  const FoundPlugin& p = loader.find(name, PluginKind::kCodec);
-  p.descriptor->schema().validate(*root, name);
-  return loader.create<Codec>(p, Config(root, root.get(), name, 0));
-}
 
-double pct(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
-}
 
 json summary(const std::vector<double>& v) {
   return {{"median", pct(v, 0.5)}, {"p95", pct(v, 0.95)}, {"p99", pct(v, 0.99)},
           {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
 }
 
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  const int port = ntohs(a.sin_port);
-  ::close(fd);
-  return port;
-}
 
 pid_t spawn(const std::string& command) {
   const pid_t pid = ::fork();
@@ -495,16 +478,6 @@ Result run_bag(ros::NodeHandle& nh, const LinkCodec& codec, const std::string& c
   return res;
 }
 
-void write_atomically(const std::string& file, const std::string& text) {
-  const std::string tmp = file + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  fs::rename(tmp, file);
-}
 
 }  // namespace
 
@@ -694,7 +667,7 @@ int main(int argc, char** argv) {
     for (const auto& [ms, line] : results[c.name].slowest)
       std::cout << "  " << std::left << std::setw(8) << c.name << std::right << std::fixed
                 << std::setprecision(1) << std::setw(7) << ms << ":" << line << "\n";
-  if (!json_file.empty()) write_atomically(json_file, doc.dump(2) + "\n");
+  if (!json_file.empty()) write_file_atomically(json_file, json_text(doc) + "\n");
   if (keep.empty()) fs::remove_all(home);
   for (const LinkCodec& c : codecs)
     if (!results[c.name].ok) return 1;

@@ -36,6 +36,7 @@
 #include <sstream>
 #include <thread>
 
+#include "link_bench_support.hpp"
 #include "loader.hpp"
 #include "pair_encoder.hpp"
 #include "ros_messages.hpp"
@@ -45,6 +46,9 @@
 namespace {
 
 using namespace wisp;
+using wisp::bench::free_port;
+using wisp::bench::make_codec;
+using wisp::bench::pct;
 using Clock = std::chrono::steady_clock;
 
 struct Mode {
@@ -58,35 +62,12 @@ const std::vector<Mode> kModes = {{"raw", "raw (16-bit + RGB8)", "", ""},
                                   {"png9", "PNG 9 + JPEG", "jpeg", "png9"},
                                   {"rvl", "RVL + JPEG", "jpeg", "rvl"}};
 
-PluginHandle<Codec> codec(PluginLoader& loader, const std::string& name, const std::string& yaml) {
-  auto root = std::make_shared<ConfigNode>(parse_config_string(yaml, "bench"));
-  const FoundPlugin& p = loader.find(name, PluginKind::kCodec);
-  p.descriptor->schema().validate(*root, name);
-  return loader.create<Codec>(p, Config(root, root.get(), name, 0));
-}
 
 double wall_now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-double pct(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
-}
 
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  const int port = ntohs(a.sin_port);
-  ::close(fd);
-  return port;
-}
 
 // ---- the receiving node (child process): decodes, measures, writes one line a mode ----------
 
@@ -107,9 +88,9 @@ int receiver(int out_fd) {
   ros::init(remap, "bench_ros_link_server", ros::init_options::NoSigintHandler);
   ros::NodeHandle nh;
   PluginLoader loader({WISP_BUILD_PLUGIN_DIR});
-  auto rvl = codec(loader, "codec_rvl", "framing: ros");
-  auto png = codec(loader, "codec_png", "format: png");
-  auto jpeg = codec(loader, "codec_png", "format: jpeg");
+  auto rvl = make_codec(loader, "codec_rvl", "framing: ros");
+  auto png = make_codec(loader, "codec_png", "format: png");
+  auto jpeg = make_codec(loader, "codec_png", "format: jpeg");
   std::mutex mu;
   std::map<std::string, Received> got;
   bool done = false;
@@ -267,8 +248,8 @@ int main(int argc, char** argv) {
   std::string corpus_name = "7-Scenes frames";
   const std::filesystem::path seven = std::filesystem::path(WISP_DATA_DIR) / "rgbd" / "7scenes";
   if (!sim_corpus && std::filesystem::exists(seven / "frame-000000.depth.png")) {
-    auto png = codec(loader, "codec_png", "format: png");
-    auto jpg = codec(loader, "codec_png", "format: jpeg");
+    auto png = make_codec(loader, "codec_png", "format: png");
+    auto jpg = make_codec(loader, "codec_png", "format: jpeg");
     auto load = [&](const Codec& c, const std::filesystem::path& file, PixelFormat f) {
       std::ifstream in(file, std::ios::binary);
       Image enc;
@@ -315,10 +296,10 @@ int main(int argc, char** argv) {
   ros::M_string remap;
   ros::init(remap, "bench_ros_link_robot", ros::init_options::NoSigintHandler);
   ros::NodeHandle nh;
-  auto jpeg = codec(loader, "codec_png", "format: jpeg\nquality: 90");
-  auto png1 = codec(loader, "codec_png", "format: png\nlevel: 1");
-  auto png9 = codec(loader, "codec_png", "format: png\nlevel: 9");
-  auto rvl = codec(loader, "codec_rvl", "framing: ros");
+  auto jpeg = make_codec(loader, "codec_png", "format: jpeg\nquality: 90");
+  auto png1 = make_codec(loader, "codec_png", "format: png\nlevel: 1");
+  auto png9 = make_codec(loader, "codec_png", "format: png\nlevel: 9");
+  auto rvl = make_codec(loader, "codec_rvl", "framing: ros");
 
   struct Sent {
     size_t frames = 0, bytes = 0;
