@@ -35,8 +35,6 @@ FloorPlan::FloorPlan(std::vector<WallSegment> walls, double default_loss_db)
     lo_ = lo_.cwiseMin(w.a).cwiseMin(w.b);
     hi_ = hi_.cwiseMax(w.a).cwiseMax(w.b);
   }
-  constexpr size_t kIndexFrom = 64;
-  if (walls_.size() < kIndexFrom) return;
   // About one wall a cell on average (a speed choice: the crossings found are the same).
   const Eigen::Vector2d extent = (hi_ - lo_).cwiseMax(1e-3);
   cell_m_ = std::max(std::sqrt(extent.prod() / double(walls_.size())), 1e-3 * extent.maxCoeff());
@@ -105,6 +103,16 @@ void FloorPlan::candidate_walls(const Eigen::Vector2d& a, const Eigen::Vector2d&
   }
   std::sort(out->begin(), out->end());
   out->erase(std::unique(out->begin(), out->end()), out->end());
+}
+
+bool FloorPlan::crosses_any(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+  const Eigen::Vector2d slo = a.cwiseMin(b), shi = a.cwiseMax(b);
+  if ((shi.array() < lo_.array()).any() || (slo.array() > hi_.array()).any()) return false;
+  thread_local std::vector<int> candidates;
+  candidate_walls(a, b, &candidates);
+  for (int i : candidates)
+    if (segments_cross(a, b, walls_[size_t(i)].a, walls_[size_t(i)].b)) return true;
+  return false;
 }
 
 double FloorPlan::loss_db(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* count) const {

@@ -1,7 +1,7 @@
 #pragma once
 // The floor plan as an accessibility map: where a walker can be (a box, the building's
-// extent) and the walls a step must not cross. Walls are indexed in a uniform grid so a step
-// tests only the walls near it.
+// extent) and the walls a step must not cross (FloorPlan's wall index finds the walls near a
+// step).
 #include <Eigen/Core>
 #include <random>
 #include <vector>
@@ -17,16 +17,16 @@ class Accessibility {
   Accessibility() = default;
   /// Walls, and the box [lo, hi] a walker stays in; `cell_m` is the grid's cell size.
   Accessibility(std::vector<WallSegment> walls, const Eigen::Vector2d& lo,
-                const Eigen::Vector2d& hi, double cell_m = 2.0);
+                const Eigen::Vector2d& hi);
   /// The same, starts drawn only where `area` is walkable (e.g. a mall's corridors, not its
   /// shops): `walkable_m2` is then the area's size, measured on a 0.5 m lattice of the box.
   Accessibility(std::vector<WallSegment> walls, const Eigen::Vector2d& lo,
-                const Eigen::Vector2d& hi, WalkableArea area, double cell_m = 2.0);
+                const Eigen::Vector2d& hi, WalkableArea area);
 
   bool bounded() const { return bounded_; }
   const Eigen::Vector2d& lo() const { return lo_; }
   const Eigen::Vector2d& hi() const { return hi_; }
-  size_t wall_count() const { return walls_.size(); }
+  size_t wall_count() const { return walls_.walls().size(); }
   bool inside(double x, double y) const {
     return !bounded_ || (x >= lo_.x() && x <= hi_.x() && y >= lo_.y() && y <= hi_.y());
   }
@@ -39,14 +39,9 @@ class Accessibility {
   double walkable_m2() const { return walkable_m2_; }
 
  private:
-  size_t cell_of(double x, double y) const;
-
   bool bounded_ = false;
   Eigen::Vector2d lo_ = Eigen::Vector2d::Zero(), hi_ = Eigen::Vector2d::Zero();
-  std::vector<WallSegment> walls_;
-  double cell_m_ = 2.0;
-  int nx_ = 0, ny_ = 0;
-  std::vector<std::vector<int>> cells_;  ///< wall indices whose box overlaps each cell
+  FloorPlan walls_;
   WalkableArea area_;
   double walkable_m2_ = 0;
   std::vector<Eigen::Vector2d> walkable_lattice_;  ///< walkable lattice points, for sample()

@@ -32,19 +32,19 @@ class LearnedAps {
   /// queued readings are of started APs, to be weighed.
   template <typename MeanOf>
   bool prepare(const MeanOf& mean_of) {
-    std::optional<std::optional<Eigen::Vector2d>> mean;
+    bool asked = false;
+    std::optional<Eigen::Vector2d> mean;
     std::vector<Reading> ready;
     for (const Reading& r : queue_) {
       if (starts_[r.ap]) {
         ready.push_back(r);
         continue;
       }
-      if (!mean) mean = mean_of();
-      if (!*mean) {
+      if (!asked) mean = mean_of(), asked = true;
+      if (mean)
+        wait(r, *mean);
+      else
         ++unplaced_;
-        continue;
-      }
-      wait(r, **mean);
     }
     queue_ = std::move(ready);
     return !queue_.empty();
