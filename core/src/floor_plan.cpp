@@ -35,6 +35,10 @@ FloorPlan::FloorPlan(std::vector<WallSegment> walls, double default_loss_db)
     lo_ = lo_.cwiseMin(w.a).cwiseMin(w.b);
     hi_ = hi_.cwiseMax(w.a).cwiseMax(w.b);
   }
+  // Below this many walls testing every one is faster than walking the grid (bench_pf_speed's
+  // rows with radio walls, on its 40-wall plan).
+  constexpr size_t kIndexFrom = 64;
+  if (walls_.size() < kIndexFrom) return;
   // About one wall a cell on average (a speed choice: the crossings found are the same).
   const Eigen::Vector2d extent = (hi_ - lo_).cwiseMax(1e-3);
   cell_m_ = std::max(std::sqrt(extent.prod() / double(walls_.size())), 1e-3 * extent.maxCoeff());

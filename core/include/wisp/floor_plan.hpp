@@ -32,7 +32,7 @@ class FloorPlan {
   /// True when the segment a-b crosses any wall (as loss_db's count > 0, stopping at the first).
   bool crosses_any(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
   /// Indices of the walls the segment a-b may cross (those in the grid cells it passes), in
-  /// ascending order.
+  /// ascending order; every wall when the plan is small enough not to be indexed.
   void candidate_walls(const Eigen::Vector2d& a, const Eigen::Vector2d& b, std::vector<int>* out) const;
   bool empty() const { return walls_.empty(); }
   /// Corners of the box around every wall (zero for an empty plan).
@@ -44,7 +44,8 @@ class FloorPlan {
   Eigen::Vector2d lo_ = Eigen::Vector2d::Zero(), hi_ = Eigen::Vector2d::Zero();  // walls' box
   double default_loss_db_ = 0;
   // A uniform grid over the box: each cell lists the walls whose box touches it, so a segment
-  // tests only the walls along it (a mall's thousand walls, a few dozen on a line).
+  // tests only the walls along it (a mall's thousand walls, a few dozen on a line). Empty for
+  // small plans, where testing every wall is faster.
   double cell_m_ = 0;
   int nx_ = 0, ny_ = 0;
   std::vector<std::vector<int>> cells_;
