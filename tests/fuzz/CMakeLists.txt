@@ -44,7 +44,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 set(_core ${PROJECT_SOURCE_DIR}/core/src)
 add_executable(fuzz_config_loader fuzz_config_loader.cpp ${_core}/config.cpp ${_core}/limits.cpp
-               ${_core}/error.cpp)
+               ${_core}/error.cpp ${_core}/log.cpp)
 target_link_libraries(fuzz_config_loader PRIVATE yaml-cpp)
 add_executable(fuzz_text_readers fuzz_text_readers.cpp ${_core}/text_reader.cpp
                ${_core}/trajectory_io.cpp ${_core}/limits.cpp ${_core}/error.cpp)
