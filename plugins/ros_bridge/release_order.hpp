@@ -6,6 +6,9 @@
 // hold everything back, so the wait has a deadline: a sample also goes once the newest message
 // heard is `deadline_s` (message time) newer than it. With every input flowing a sample waits
 // only for the slowest input's next message; a silent one costs at most the deadline.
+// An input whose samples may go out of order anyway (WiFi scans) is waited for but does not
+// set the deadline's clock: one scan stamped far ahead (a phone's clock) would otherwise let
+// every held frame go at once, and a frame still on its way would then come late.
 //
 // Header-only and free of ROS so it can be tested with fake streams and a fake clock.
 #include <algorithm>
@@ -24,16 +27,20 @@ class ReleaseOrder {
       : deadline_(deadline_s),
         last_(inputs, -std::numeric_limits<double>::infinity()),
         waiting_(inputs, std::numeric_limits<double>::infinity()),
-        active_(inputs, true) {}
+        active_(inputs, true),
+        paces_(inputs, true) {}
 
   /// Whether input `i` can deliver at all (a topic with a publisher); an inactive one is not
   /// waited for.
   void active(size_t i, bool on) { active_[i] = on; }
 
+  /// Whether input `i`'s stamps advance the deadline's clock (default: yes).
+  void paces(size_t i, bool on) { paces_[i] = on; }
+
   /// Input `i` delivered a message stamped `t`.
   void heard(size_t i, double t) {
     last_[i] = std::max(last_[i], t);
-    newest_ = std::max(newest_, t);
+    if (paces_[i]) newest_ = std::max(newest_, t);
   }
   /// Input `i` still holds something stamped `t` that may become a sample later (a colour
   /// image waiting for its depth); nullopt: nothing.
@@ -49,13 +56,14 @@ class ReleaseOrder {
     }
     return std::max(newest_ - deadline_, all);
   }
+  /// The newest stamp of the inputs that pace the deadline.
   double newest() const { return newest_; }
 
  private:
   double deadline_;
   double newest_ = -std::numeric_limits<double>::infinity();
   std::vector<double> last_, waiting_;
-  std::vector<bool> active_;
+  std::vector<bool> active_, paces_;
 };
 
 /// Samples held until ReleaseOrder lets them go, released oldest first (ties in arrival order).

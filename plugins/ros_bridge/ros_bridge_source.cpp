@@ -58,8 +58,8 @@ class RosBridgeSource : public Source {
     s.add("reorder_s", ValueType::kDouble, "0.5", "s",
           "Deadline of the time ordering, in message time: a sample is released as soon as "
           "every input with a publisher (colour, each pose topic, WiFi) has delivered something "
-          "as new, or once the newest message is this much newer (a silent or slow input holds "
-          "the others at most this long). A sample older than one already released is late: "
+          "as new, or once the newest colour or pose message is this much newer (a silent or slow "
+          "input holds the others at most this long; a WiFi stamp does not set this clock). A sample older than one already released is late: "
           "a WiFi scan is handed on (the estimators take it out of order), a frame or pose "
           "dropped; both counted (metrics `late_wifi_passed`, `late_samples`).")
         .range(0, 60);
@@ -132,6 +132,7 @@ class RosBridgeSource : public Source {
     for (size_t i = 0; i < pose_topics_.size(); ++i) pose_in_.push_back(inputs++);
     if (!wifi_topic_.empty()) wifi_in_ = inputs++;
     order_ = ReleaseOrder(inputs, reorder_s_);
+    if (!wifi_topic_.empty()) order_.paces(wifi_in_, false);
     input_subs_.assign(inputs, std::nullopt);
   }
 

@@ -25,9 +25,10 @@ struct Outcome {
 
 /// Feeds `arrivals` in order, releasing after each as the bridge does; the rest at the end.
 Outcome play(const std::vector<Message>& arrivals, size_t inputs, double deadline,
-             const std::vector<bool>& active = {}) {
+             const std::vector<bool>& active = {}, const std::vector<bool>& paces = {}) {
   ReleaseOrder order(inputs, deadline);
   for (size_t i = 0; i < active.size(); ++i) order.active(i, active[i]);
+  for (size_t i = 0; i < paces.size(); ++i) order.paces(i, paces[i]);
   HeldSamples<double> held;
   Outcome o;
   auto out = [&](double t, double) {
@@ -122,6 +123,26 @@ TEST(ReleaseOrder, TopicsArrivingInterleavedWithJitterStayInTimeOrder) {
   EXPECT_TRUE(std::is_sorted(o.released.begin(), o.released.end()));
   EXPECT_EQ(o.late, 0u);
   EXPECT_EQ(o.released.size(), arrivals.size());
+}
+
+TEST(ReleaseOrder, AScanStampedFarAheadDoesNotLetFramesOvertakeEachOther) {
+  // Colour at 15 Hz arriving 20 ms after the poses (25 Hz) of the same time; one WiFi scan
+  // early in the run stamped 1000 s ahead, from an input that does not pace the deadline.
+  std::vector<std::pair<double, Message>> timed;
+  for (const Message& m : streams({15, 25}, 10))
+    timed.push_back({m.t + (m.input == 0 ? 0.02 : 0), m});
+  timed.push_back({1.0, {2, 1000.0}});
+  std::stable_sort(timed.begin(), timed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Message> arrivals;
+  for (const auto& [arrive, m] : timed) arrivals.push_back(m);
+  const Outcome o = play(arrivals, 3, 0.5, {}, {true, true, false});
+  EXPECT_EQ(o.late, 0u);
+  EXPECT_TRUE(std::is_sorted(o.released.begin(), o.released.end()));
+  EXPECT_EQ(o.released.size(), arrivals.size());
+  EXPECT_EQ(o.released.back(), 1000.0);  // the scan waits for the others, to the end
+  // Had the scan paced the deadline, the poses would have gone at once and colour come late.
+  EXPECT_GT(play(arrivals, 3, 0.5).late, 0u);
 }
 
 TEST(ReleaseOrder, AColourImageWaitingForItsDepthHoldsLaterSamples) {
