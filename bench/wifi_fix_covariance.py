@@ -3,7 +3,8 @@
 held out (the others map; config/wifi_ilc.yaml, `--set sources.0.path=...`): the error of NN,
 WKNN and each model's fix (RMSE, mean, median, p90, max): the log-distance cone, the cone with
 the floor plan's walls (the floor's geojson_map.json), the GP radio map (model.kind gp, the
-config's), and the GP on the walled cone. For the fixes that carry a covariance, the fraction
+config's), and the GP on the walled cone (its wall loss estimated from the mapping readings,
+model.estimate_wall_loss). For the fixes that carry a covariance, the fraction
 of errors inside their 95 % ellipse (squared Mahalanobis distance <= 5.991) and the median of
 that distance (1.39 for a right covariance), as given and with `tracking.calibrate` (estimated
 by cross-validation over the mapping walks; the GP rows are always calibrated, as the config

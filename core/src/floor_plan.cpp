@@ -119,9 +119,10 @@ bool FloorPlan::crosses_any(const Eigen::Vector2d& a, const Eigen::Vector2d& b) 
   return false;
 }
 
-double FloorPlan::loss_db(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* count) const {
+double FloorPlan::loss_db(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* count,
+                          int* default_count) const {
   double loss = 0;
-  int n = 0;
+  int n = 0, n_default = 0;
   // A segment wholly beside the plan's box crosses nothing: skip the walls.
   const Eigen::Vector2d slo = a.cwiseMin(b), shi = a.cwiseMax(b);
   const bool outside = (shi.array() < lo_.array()).any() || (slo.array() > hi_.array()).any();
@@ -133,10 +134,12 @@ double FloorPlan::loss_db(const Eigen::Vector2d& a, const Eigen::Vector2d& b, in
       const WallSegment& w = walls_[size_t(i)];
       if (!segments_cross(a, b, w.a, w.b)) continue;
       ++n;
+      n_default += w.loss_db >= 0 ? 0 : 1;
       loss += w.loss_db >= 0 ? w.loss_db : default_loss_db_;
     }
   }
   if (count) *count = n;
+  if (default_count) *default_count = n_default;
   return loss;
 }
 

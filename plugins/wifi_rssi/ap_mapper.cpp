@@ -28,6 +28,11 @@ void ApMapper::mark_unsolved() {
     if (!aps_.count(id)) track.dirty = true;
 }
 
+void ApMapper::set_model(const RssiModelOptions& model) {
+  options_.model = model;
+  for (auto& [id, track] : tracks_) track.dirty = !track.readings.empty();
+}
+
 void ApMapper::restore(const ApEstimate& ap) {
   aps_[ap.id] = ap;
   tracks_[ap.id].solved_with = static_cast<size_t>(std::max(0, ap.observations));

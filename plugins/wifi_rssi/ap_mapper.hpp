@@ -53,6 +53,9 @@ class ApMapper {
   /// Re-solves the candidate APs with enough new readings (all with new readings when
   /// `force`); returns how many were solved.
   size_t update(bool force = false);
+  /// Changes the measurement model (e.g. the floor plan's wall loss) and marks every AP with
+  /// readings for solving again: the next update(true) maps as if from the start.
+  void set_model(const RssiModelOptions& model);
   /// Adds a previously mapped AP (e.g. loaded from aps.csv). If readings of it arrive later,
   /// its estimate is the warm start of the re-solve.
   void restore(const ApEstimate& ap);

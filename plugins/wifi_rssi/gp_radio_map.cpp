@@ -94,9 +94,7 @@ double GpRadioMap::negative_log_likelihood(const std::vector<const Cells*>& aps,
 }
 
 double GpRadioMap::cone_at(const ApEstimate& ap, const Eigen::Vector2d& receiver) const {
-  const double d2 = (receiver - ap.position).squaredNorm() + model_.height_m * model_.height_m +
-                    model_.min_distance_m * model_.min_distance_m;
-  return path_loss_dbm(ap.p0_dbm, ap.eta, std::sqrt(d2), model_.d0_m);
+  return model_.cone_dbm(ap.p0_dbm, ap.eta, ap.position, receiver);
 }
 
 double GpRadioMap::path_loss_at(const ApEstimate& ap, const Eigen::Vector2d& receiver) const {

@@ -2,6 +2,7 @@
 // The measurement model shared by mapping and tracking: core's RssiResidual<2> with one side
 // of it held constant, the robust loss both use and, given a floor plan, the losses of the
 // walls between AP and receiver (multi-wall model).
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -25,6 +26,14 @@ struct RssiModelOptions {
   /// Summed loss of the walls between AP and receiver, dB (0 without a floor plan).
   double wall_loss_db(const Eigen::Vector2d& ap, const Eigen::Vector2d& receiver) const {
     return floor_plan ? floor_plan->loss_db(ap, receiver) : 0.0;
+  }
+  /// The log-distance prediction before the walls, with RssiResidual's distance
+  /// sqrt(|Δ|² + height² + d_min²).
+  double cone_dbm(double p0_dbm, double eta, const Eigen::Vector2d& ap,
+                  const Eigen::Vector2d& receiver) const {
+    const double d2 =
+        (receiver - ap).squaredNorm() + height_m * height_m + min_distance_m * min_distance_m;
+    return path_loss_dbm(p0_dbm, eta, std::sqrt(d2), d0_m);
   }
 };
 

@@ -23,6 +23,7 @@
 #include "radio_map.hpp"
 #include "scan_filter.hpp"
 #include "tracker.hpp"
+#include "wall_loss_estimate.hpp"
 #include "wisp/error.hpp"
 #include "wisp/evaluation.hpp"
 #include "wisp/sensor.hpp"
@@ -114,8 +115,15 @@ class WifiRssiSensor : public Sensor {
                "is one): mapping and tracking subtract the losses of the walls between AP and "
                "receiver (multi-wall model). The raw Rssi sent to a tight estimator do not.");
     s.add("model.wall_loss_db", ValueType::kDouble, "3", "dB",
-          "Loss of one crossing of a floor-plan wall that gives none of its own.")
+          "Loss of one crossing of a floor-plan wall that gives none of its own (with "
+          "model.estimate_wall_loss, the start of the estimate and the value kept when the "
+          "readings cannot give one).")
         .range(0, 100);
+    s.add("model.estimate_wall_loss", ValueType::kBool, "true", "",
+          "With a floor plan, estimate that loss from the mapping readings each time a "
+          "mapping walk ends: the within-AP slope of the fits' residuals on the wall "
+          "crossings (Huber-weighted), re-mapped and estimated again, twice (metrics "
+          "model.wall_loss_db, model.wall_loss_se_db).");
     s.add("mapping.p0_prior_dbm", ValueType::kDouble, "-40", "dBm", "Prior mean of P(d0).")
         .range(-200, 50);
     s.add("mapping.p0_prior_sigma_db", ValueType::kDouble, "10", "dB", "Prior sigma of P(d0).")
@@ -254,6 +262,7 @@ class WifiRssiSensor : public Sensor {
       online_calibration_ = wifi::OnlineFixCalibration(o);
     }
     at_last_seen_ = c.get_bool("mapping.at_last_seen");
+    estimate_wall_loss_ = c.get_bool("model.estimate_wall_loss");
     track_max_age_ = c.get_double("tracking.max_age_s");
     gp_ = c.get_string("model.kind") == "gp";
     gp_opts_ = wifi::gp_binding().read(c);
@@ -359,6 +368,7 @@ class WifiRssiSensor : public Sensor {
       // Leaving a mapping walk: the tracked walk gets the fully solved map.
       if (map_stale_) {
         mapper_.update(/*force=*/true);
+        if (estimate_wall_loss_) fit_wall_loss();
         gp_stale_ = true;
         if (calibrate_) calibrate();
       }
@@ -404,6 +414,13 @@ class WifiRssiSensor : public Sensor {
     m["scans"] = static_cast<double>(scans_);
     m["mapping_scans"] = static_cast<double>(mapping_scans_);
     m["tracking_scans"] = static_cast<double>(tracking_scans_);
+    if (mapper_opts_.model.floor_plan) {
+      m["model.wall_loss_db"] = mapper_opts_.model.floor_plan->default_loss_db();
+      if (wall_loss_.ok) {
+        m["model.wall_loss_se_db"] = wall_loss_.standard_error_db;
+        m["model.wall_loss_readings"] = static_cast<double>(wall_loss_.readings);
+      }
+    }
     m["aps"] = static_cast<double>(mapper_.aps().size());
     m["aps_heard"] = static_cast<double>(mapper_.heard());
     m["mapping_readings"] = static_cast<double>(mapper_.readings());
@@ -604,6 +621,15 @@ class WifiRssiSensor : public Sensor {
       calibration_scans_.push_back(
           {t, pose, recent_of(strong), fingerprint_of(usable), std::move(mapped)});
     if (mapping_scans_ % update_every_ == 0) mapper_.update();
+  }
+
+  // The floor plan's default wall loss from the mapping readings, the map re-solved at it.
+  void fit_wall_loss() {
+    const wifi::WallLossEstimate e = wifi::fit_wall_loss(mapper_, mapper_opts_.model);
+    if (!e.ok) return;
+    wall_loss_ = e;
+    tracker_opts_.model.floor_plan = mapper_opts_.model.floor_plan;
+    tracker_ = wifi::Tracker(tracker_opts_);
   }
 
   void calibrate() {
@@ -896,6 +922,8 @@ class WifiRssiSensor : public Sensor {
   wifi::ScanFilter filter_;
   wifi::ApMapper mapper_;
   wifi::Tracker tracker_;
+  bool estimate_wall_loss_ = true;
+  wifi::WallLossEstimate wall_loss_;
   wifi::RadioMap radio_;
   std::mt19937_64 rng_;
 

@@ -260,6 +260,55 @@ TEST_F(WifiRssiTest, AFloorPlanModelsTheWallsTheReadingsCrossed) {
   fs::remove(plan);
 }
 
+TEST_F(WifiRssiTest, AWallLossTheFloorPlanDoesNotGiveIsEstimatedFromTheMappingReadings) {
+  // The same offices, their partitions without a loss of their own; the readings lose 5 dB
+  // at each, the sensor starts from 0 dB.
+  const fs::path plan = temp_dir("plan").string() + ".yaml";
+  std::ofstream(plan) << "walls:\n"
+                         "  - {points: [[10, 0], [10, 30]]}\n"
+                         "  - {points: [[20, 0], [20, 30]]}\n"
+                         "  - {points: [[30, 0], [30, 30]]}\n"
+                         "  - {points: [[0, 15], [40, 15]]}\n";
+  const FloorPlan truth = load_floor_plan(plan.string(), 5.0);
+  struct Outcome {
+    Metrics metrics;
+    double ap_rmse = 0, eta_error_max = 0;
+  };
+  auto run = [&](bool estimate) {
+    World w(5, &truth);
+    const fs::path dir = temp_dir("estmap");
+    auto s = make("rssi_threshold_dbm: -90\nsave_map: " + dir.string() +
+                  "\nmodel: {floor_plan: " + plan.string() + ", wall_loss_db: 0, " +
+                  "estimate_wall_loss: " + (estimate ? "true" : "false") + "}");
+    feed(*s, w, 100);
+    Outcome o{s->metrics()};
+    const auto aps = read_aps((dir / "aps.csv").string());
+    for (const auto& ap : w.aps) {
+      const Row& r = aps.at(ap.bssid);
+      o.ap_rmse += (Eigen::Vector2d(r.x, r.y) - ap.p).squaredNorm() / w.aps.size();
+      o.eta_error_max = std::max(o.eta_error_max, std::abs(r.eta - ap.eta));
+    }
+    o.ap_rmse = std::sqrt(o.ap_rmse);
+    fs::remove_all(dir);
+    return o;
+  };
+  const Outcome estimated = run(true), fixed = run(false);
+  // Readings under -95 dBm go unheard, so behind several walls only the strongest remain and
+  // the estimate falls short of the truth (measured 3.8 dB for 5).
+  EXPECT_NEAR(estimated.metrics.at("model.wall_loss_db"), 5.0, 1.5);
+  EXPECT_GT(estimated.metrics.at("model.wall_loss_readings"), 100);
+  EXPECT_LT(estimated.metrics.at("model.wall_loss_se_db"), 0.5);
+  EXPECT_EQ(fixed.metrics.at("model.wall_loss_db"), 0.0);
+  EXPECT_EQ(fixed.metrics.count("model.wall_loss_se_db"), 0u);
+  // The map solved at the estimate is the better one: η no longer bends to the walls.
+  EXPECT_LT(estimated.ap_rmse, fixed.ap_rmse);
+  EXPECT_LT(estimated.eta_error_max, fixed.eta_error_max);
+  std::cout << "estimated " << estimated.metrics.at("model.wall_loss_db") << " dB: APs "
+            << estimated.ap_rmse << " m RMSE, worst eta off by " << estimated.eta_error_max
+            << "; at 0 dB " << fixed.ap_rmse << " m, " << fixed.eta_error_max << "\n";
+  fs::remove(plan);
+}
+
 TEST_F(WifiRssiTest, AMalformedFloorPlanIsAConfigErrorNamingItsLine) {
   const fs::path plan = temp_dir("badplan").string() + ".yaml";
   std::ofstream(plan) << "walls:\n  - {points: [[0, 0], [1, 2, 3]]}\n";

@@ -45,6 +45,15 @@ TEST(FloorPlan, CountsEachWallCrossedOnceAndSumsItsLoss) {
   EXPECT_EQ(n, 0);
   EXPECT_DOUBLE_EQ(plan.loss_db({20, -3}, {30, 40}, &n), 0.0);
   EXPECT_EQ(n, 0);
+  // Of the two crossings from outside, only the partition loses the default; another default
+  // changes its share and leaves the envelope's 8 dB.
+  int defaults = -1;
+  plan.loss_db({-5, 5}, {8, 5}, &n, &defaults);
+  EXPECT_EQ(defaults, 1);
+  const FloorPlan heavier = plan.with_default_loss_db(5.0);
+  EXPECT_DOUBLE_EQ(heavier.default_loss_db(), 5.0);
+  EXPECT_DOUBLE_EQ(heavier.loss_db({-5, 5}, {8, 5}), 13.0);
+  EXPECT_DOUBLE_EQ(plan.loss_db({-5, 5}, {8, 5}), 11.0);
   fs::remove(p);
 }
 

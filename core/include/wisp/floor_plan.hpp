@@ -26,8 +26,18 @@ class FloorPlan {
  public:
   FloorPlan() = default;
   FloorPlan(std::vector<WallSegment> walls, double default_loss_db);
-  /// Summed loss of the walls the segment a-b crosses, dB; `count` gets how many.
-  double loss_db(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* count = nullptr) const;
+  /// Summed loss of the walls the segment a-b crosses, dB; `count` gets how many, and
+  /// `default_count` how many of them lose the plan's default (they give no loss of their own).
+  double loss_db(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* count = nullptr,
+                 int* default_count = nullptr) const;
+  /// Loss of one crossing of a wall without its own loss.
+  double default_loss_db() const { return default_loss_db_; }
+  /// The same plan (walls, index) with another default loss.
+  FloorPlan with_default_loss_db(double loss_db) const {
+    FloorPlan p = *this;
+    p.default_loss_db_ = loss_db;
+    return p;
+  }
   const std::vector<WallSegment>& walls() const { return walls_; }
   /// True when the segment a-b crosses any wall (as loss_db's count > 0, stopping at the first).
   bool crosses_any(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
