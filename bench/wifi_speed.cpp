@@ -71,9 +71,17 @@ const char* model_key(const benchmark::State& state) {
   return state.range(0) ? "model: {kind: gp}\n" : "";
 }
 
+// Tracking is timed on a GP whose hyperparameters are given: choosing them (64 candidate
+// triples over every AP's cells) belongs to mapping, which the mapping bench times, and would
+// make each repetition's survey take minutes.
+const char* fixed_hyperparameters(const benchmark::State& state) {
+  return state.range(0) ? "gp: {length_m: [8], signal_sigma_db: [5], noise_sigma_db: [5]}\n" : "";
+}
+
 void BM_TrackOneScanOf100Aps(benchmark::State& state) {
   World w(100, 60);
-  Harness h(std::string("rssi_threshold_dbm: -200\nfingerprint: {enabled: false}\n") + model_key(state));
+  Harness h(std::string("rssi_threshold_dbm: -200\nfingerprint: {enabled: false}\n") +
+            model_key(state) + fixed_hyperparameters(state));
   double t = 0;
   for (int i = 0; i < 400; ++i) {  // survey: every AP well mapped
     const auto p = w.random_point();
