@@ -159,6 +159,22 @@ std::map<std::string, Row> read_aps(const std::string& file) {
   return out;
 }
 
+// How far a saved map (aps.csv in `dir`) is from the world's APs.
+struct MapQuality {
+  double ap_rmse = 0, eta_error_max = 0;
+};
+MapQuality map_quality(const World& w, const fs::path& dir) {
+  MapQuality q;
+  const auto aps = read_aps((dir / "aps.csv").string());
+  for (const auto& ap : w.aps) {
+    const Row& r = aps.at(ap.bssid);
+    q.ap_rmse += (Eigen::Vector2d(r.x, r.y) - ap.p).squaredNorm() / w.aps.size();
+    q.eta_error_max = std::max(q.eta_error_max, std::abs(r.eta - ap.eta));
+  }
+  q.ap_rmse = std::sqrt(q.ap_rmse);
+  return q;
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream ss;
@@ -229,22 +245,15 @@ TEST_F(WifiRssiTest, AFloorPlanModelsTheWallsTheReadingsCrossed) {
                          "  - {points: [[30, 0], [30, 30]], loss_db: 5}\n"
                          "  - {points: [[0, 15], [40, 15]], loss_db: 5}\n";
   const FloorPlan walls = load_floor_plan(plan.string(), 3.0);
-  struct Outcome {
-    double tracking_rmse, ap_rmse, eta_error_max;
+  struct Outcome : MapQuality {
+    double tracking_rmse;
   };
   auto run = [&](const std::string& model) {
     World w(5, &walls);  // the same readings for both runs
     const fs::path dir = temp_dir("planmap");
     auto s = make("rssi_threshold_dbm: -90\nsave_map: " + dir.string() + "\n" + model);
     feed(*s, w, 100);
-    Outcome o{s->metrics().at("tracking_rmse_m"), 0, 0};
-    const auto aps = read_aps((dir / "aps.csv").string());
-    for (const auto& ap : w.aps) {
-      const Row& r = aps.at(ap.bssid);
-      o.ap_rmse += (Eigen::Vector2d(r.x, r.y) - ap.p).squaredNorm() / w.aps.size();
-      o.eta_error_max = std::max(o.eta_error_max, std::abs(r.eta - ap.eta));
-    }
-    o.ap_rmse = std::sqrt(o.ap_rmse);
+    const Outcome o{map_quality(w, dir), s->metrics().at("tracking_rmse_m")};
     fs::remove_all(dir);
     return o;
   };
@@ -270,9 +279,8 @@ TEST_F(WifiRssiTest, AWallLossTheFloorPlanDoesNotGiveIsEstimatedFromTheMappingRe
                          "  - {points: [[30, 0], [30, 30]]}\n"
                          "  - {points: [[0, 15], [40, 15]]}\n";
   const FloorPlan truth = load_floor_plan(plan.string(), 5.0);
-  struct Outcome {
+  struct Outcome : MapQuality {
     Metrics metrics;
-    double ap_rmse = 0, eta_error_max = 0;
   };
   auto run = [&](bool estimate) {
     World w(5, &truth);
@@ -281,14 +289,7 @@ TEST_F(WifiRssiTest, AWallLossTheFloorPlanDoesNotGiveIsEstimatedFromTheMappingRe
                   "\nmodel: {floor_plan: " + plan.string() + ", wall_loss_db: 0, " +
                   "estimate_wall_loss: " + (estimate ? "true" : "false") + "}");
     feed(*s, w, 100);
-    Outcome o{s->metrics()};
-    const auto aps = read_aps((dir / "aps.csv").string());
-    for (const auto& ap : w.aps) {
-      const Row& r = aps.at(ap.bssid);
-      o.ap_rmse += (Eigen::Vector2d(r.x, r.y) - ap.p).squaredNorm() / w.aps.size();
-      o.eta_error_max = std::max(o.eta_error_max, std::abs(r.eta - ap.eta));
-    }
-    o.ap_rmse = std::sqrt(o.ap_rmse);
+    const Outcome o{map_quality(w, dir), s->metrics()};
     fs::remove_all(dir);
     return o;
   };
