@@ -626,13 +626,25 @@ double Config::get_double(const std::string& key) const {
 }
 
 std::string Config::get_string(const std::string& key) const {
-  const ConfigNode& node = require_node(key);
-  if (!node.is_scalar()) fail(key, "expected a string, found " + describe(node));
-  return node.scalar;
+  size_t expanded = 0;
+  return string_at(key, 0, &expanded);
 }
 
 std::string Config::get_path(const std::string& key) const {
-  const std::string text = get_string(key);
+  size_t expanded = 0;
+  return path_at(key, 0, &expanded);
+}
+
+std::string Config::string_at(const std::string& key, int depth, size_t* expanded) const {
+  const ConfigNode& node = require_node(key);
+  if (!node.is_scalar()) fail(key, "expected a string, found " + describe(node));
+  return expand_references(key, node.scalar, false, depth, expanded);
+}
+
+std::string Config::path_at(const std::string& key, int depth, size_t* expanded) const {
+  const ConfigNode& node = require_node(key);
+  if (!node.is_scalar()) fail(key, "expected a string, found " + describe(node));
+  const std::string text = expand_references(key, node.scalar, true, depth, expanded);
   if (text.empty()) return text;  // an unset path stays unset
   fs::path path(text);
   if (path.is_relative()) {
@@ -643,6 +655,52 @@ std::string Config::get_path(const std::string& key) const {
     if (from_file) path = fs::path(file).parent_path() / path;
   }
   return fs::absolute(path).lexically_normal().string();
+}
+
+// `${a.b}` is replaced by key a.b of the whole config (as a path when `as_paths`: absolute,
+// resolved where a.b was written); references may nest a few deep, never in a cycle.
+std::string Config::expand_references(const std::string& key, const std::string& text,
+                                      bool as_paths, int depth, size_t* expanded) const {
+  constexpr int kMaxDepth = 8;
+  // References to empty values grow nothing, so the length limit alone would not stop
+  // 1,000 of them a line, 8 lines deep.
+  constexpr size_t kMaxExpansions = 10000;
+  if (text.find('$') == std::string::npos) return text;
+  std::string out;
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text.compare(i, 3, "$${") == 0) {
+      out += "${";
+      i += 2;
+      continue;
+    }
+    if (text.compare(i, 2, "${") != 0) {
+      out += text[i];
+      continue;
+    }
+    const size_t close = text.find('}', i + 2);
+    if (close == std::string::npos)
+      fail(key, "unterminated reference in '" + text + "': expected ${key} (a literal: $${)");
+    const std::string ref = text.substr(i + 2, close - i - 2);
+    if (ref.empty()) fail(key, "empty reference ${} in '" + text + "'");
+    if (depth >= kMaxDepth)
+      fail(key, "${" + ref + "}: references nest deeper than " + std::to_string(kMaxDepth) +
+                    " (a key that refers to itself?)");
+    if (++*expanded > kMaxExpansions)
+      fail(key, "expands more than " + std::to_string(kMaxExpansions) + " ${...} references");
+    const Config top(root_, root_.get(), "", seed_);
+    const ConfigNode* target = top.lookup(ref);
+    if (target == nullptr || target->is_null())
+      fail(key, "${" + ref + "}: no such key (a reference names a key from the top of the "
+                "config, e.g. ${sources.0.path})");
+    if (!target->is_scalar())
+      fail(key, "${" + ref + "}: expected a string or number there, found " + describe(*target));
+    out += as_paths ? top.path_at(ref, depth + 1, expanded) : top.string_at(ref, depth + 1, expanded);
+    if (out.size() > kMaxExpandedValueBytes)
+      fail(key, "its references expand to more than " + std::to_string(kMaxExpandedValueBytes) +
+                    " bytes");
+    i = close;
+  }
+  return out;
 }
 
 std::vector<double> Config::get_doubles(const std::string& key) const {

@@ -1,12 +1,14 @@
 // libFuzzer: config loading as `wisp run` does it: a main YAML file including two others,
 // then --set overrides and a dump. Input: up to four parts split at NUL bytes (main.yaml,
-// a.yaml, b.yaml, then one --set assignment a line). Only ConfigError may escape the loader.
+// a.yaml, b.yaml, then one --set assignment a line), and each top-level scalar read as a
+// string and a path (expanding `${...}` references). Only ConfigError may escape.
 #include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,6 +48,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       start = end + 1;
     }
     (void)wisp::to_yaml(root);
+    // Each top-level scalar read as a string and as a path, as plugins do: `${...}`
+    // references are expanded then.
+    auto shared = std::make_shared<const wisp::ConfigNode>(root);
+    const wisp::Config top(shared, shared.get(), "", 1);
+    if (shared->is_map())
+      for (const auto& [key, node] : shared->entries) {
+        if (!node.is_scalar()) continue;
+        try {
+          (void)top.get_string(key);
+          (void)top.get_path(key);
+        } catch (const wisp::ConfigError&) {
+        }
+      }
   } catch (const wisp::ConfigError&) {
   }
   return 0;

@@ -21,6 +21,7 @@ namespace wisp {
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -572,6 +573,71 @@ TEST_F(ConfigFiles, GetPathResolvesAgainstTheDeclaringFile) {
   EXPECT_EQ(config.get_path("abs"), "/tmp/abs");
   EXPECT_EQ(config.get_path("cli"),
             (fs::current_path() / "here/file.txt").lexically_normal().string());
+}
+
+TEST_F(ConfigFiles, APathThatRefersToAnotherFollowsItWhereverItWasSet) {
+  write("conf/base.yaml",
+        "sources:\n  - {type: ilc, path: ../data/F4/path_data_files}\n"
+        "plan: ${sources.0.path}/../geojson_map.json\n"
+        "label: run on ${sources.0.type} at $${literal}\n");
+  const std::string top = write("top.yaml", "include: conf/base.yaml\n");
+  {
+    const Config config = view(load_config_file(top));
+    EXPECT_EQ(config.get_path("plan"),
+              fs::absolute(dir_ / "data/F4/geojson_map.json").lexically_normal().string());
+    EXPECT_EQ(config.get_string("label"), "run on ilc at ${literal}");
+  }
+  // --set of the referenced path (relative to the current directory) carries the plan along.
+  ConfigNode root = load_config_file(top);
+  apply_override(root, "sources.0.path=other/F2/path_data_files");
+  const Config moved = view(root);
+  EXPECT_EQ(moved.get_path("plan"),
+            (fs::current_path() / "other/F2/geojson_map.json").lexically_normal().string());
+  // A plugin's section sees the same document.
+  EXPECT_EQ(moved.items("sources")[0].get_path("path"),
+            (fs::current_path() / "other/F2/path_data_files").lexically_normal().string());
+}
+
+TEST_F(ConfigFiles, ABrokenReferenceNamesTheKeyTheFileAndWhatWasExpected) {
+  const std::string top = write("refs.yaml",
+                                "missing: ${nowhere.key}\n"
+                                "open: ${sources\n"
+                                "self: ${self}\n"
+                                "list: ${items}\n"
+                                "items: [1, 2]\n"
+                                "b0: xxxxxxxxxxxxxxxx\n"
+                                "b1: ${b0}${b0}${b0}${b0}${b0}${b0}${b0}${b0}\n"
+                                "b2: ${b1}${b1}${b1}${b1}${b1}${b1}${b1}${b1}\n"
+                                "b3: ${b2}${b2}${b2}${b2}${b2}${b2}${b2}${b2}\n"
+                                "b4: ${b3}${b3}${b3}${b3}${b3}${b3}${b3}${b3}\n"
+                                "b5: ${b4}${b4}${b4}${b4}${b4}${b4}${b4}${b4}\n"
+                                "e0: ''\n" + [] {
+                                  std::string lines;
+                                  for (int level = 1; level <= 4; ++level) {
+                                    lines += "e" + std::to_string(level) + ": ";
+                                    for (int k = 0; k < 100; ++k)
+                                      lines += "${e" + std::to_string(level - 1) + "}";
+                                    lines += "\n";
+                                  }
+                                  return lines;
+                                }());
+  const Config config = view(load_config_file(top));
+  EXPECT_THAT(config_error([&] { config.get_path("missing"); }),
+              AllOf(HasSubstr("refs.yaml:1"), HasSubstr("${nowhere.key}: no such key")));
+  EXPECT_THAT(config_error([&] { config.get_string("open"); }),
+              AllOf(HasSubstr("refs.yaml:2"), HasSubstr("unterminated reference")));
+  EXPECT_THAT(config_error([&] { config.get_string("self"); }),
+              HasSubstr("references nest deeper than 8"));
+  EXPECT_THAT(config_error([&] { config.get_string("list"); }),
+              HasSubstr("${items}: expected a string or number there, found a list of 2 items"));
+  // 16 bytes copied 8 times a level, five levels: half a gigabyte, refused at the limit.
+  EXPECT_EQ(config.get_string("b4").size(), 16u * 8 * 8 * 8 * 8);
+  EXPECT_THAT(config_error([&] { config.get_string("b5"); }),
+              AllOf(HasSubstr("refs.yaml:11"), HasSubstr("expand to more than 65536 bytes")));
+  // 100 empty references a line, four lines deep: 10^8 expansions, stopped at 10^4.
+  EXPECT_EQ(config.get_string("e1"), "");
+  EXPECT_THAT(config_error([&] { config.get_string("e4"); }),
+              HasSubstr("expands more than 10000 ${...} references"));
 }
 
 // ------------------------------------------------------------------------------------------------

@@ -150,9 +150,13 @@ class Config {
   bool get_bool(const std::string& key) const;
   int64_t get_int(const std::string& key) const;
   double get_double(const std::string& key) const;
+  /// A string. `${other.key}` in it stands for the string value of that key, named from the
+  /// top of the config (`${sources.0.path}`); `$${` is a literal `${`.
   std::string get_string(const std::string& key) const;
   /// A path made absolute: relative to the folder of the file that declared it (a --set value
-  /// is relative to the current directory).
+  /// is relative to the current directory). A `${other.key}` in it stands for that key's
+  /// value as a path (absolute, resolved where that key was written), so
+  /// `${sources.0.path}/../geojson_map.json` follows a `--set sources.0.path=...`.
   std::string get_path(const std::string& key) const;
   std::vector<double> get_doubles(const std::string& key) const;
   std::vector<int64_t> get_ints(const std::string& key) const;
@@ -185,6 +189,12 @@ class Config {
  private:
   const ConfigNode* lookup(const std::string& key) const;
   const ConfigNode& require_node(const std::string& key) const;
+  // get_string / get_path with the depth of `${...}` references that led here and the count
+  // of references the top-level read has expanded so far.
+  std::string string_at(const std::string& key, int depth, size_t* expanded) const;
+  std::string path_at(const std::string& key, int depth, size_t* expanded) const;
+  std::string expand_references(const std::string& key, const std::string& text, bool as_paths,
+                                int depth, size_t* expanded) const;
 
   std::shared_ptr<const ConfigNode> root_;
   const ConfigNode* node_ = nullptr;

@@ -27,6 +27,9 @@ constexpr size_t kMaxLineBytes = 1u << 20;
 constexpr size_t kMaxConfigNodes = 1000000;
 /// Deepest nesting of lists and maps in a config.
 constexpr size_t kMaxConfigDepth = 64;
+/// Longest value a config string may grow to once its `${key}` references are expanded (each
+/// may refer to others, so a few short lines could otherwise spell gigabytes).
+constexpr size_t kMaxExpandedValueBytes = 64u << 10;
 /// Longest chain of config files including one another.
 constexpr size_t kMaxIncludeDepth = 16;
 
