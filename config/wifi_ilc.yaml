@@ -2,7 +2,8 @@
 # ground-truth poses of the mapping walks (Algorithm 1), then each scan of the held-out walks
 # is located on the radio map alone: each AP's path-loss fit plus a Gaussian process over its
 # readings' residuals (model.kind gp, plugins/wifi_rssi/README.md), a scan scored as one
-# joint likelihood over the mapped area, its covariance calibrated on the survey. The graph estimator turns each fix into a
+# joint likelihood over the mapped area and held to the floor's walkable area, its covariance
+# calibrated on the survey. The graph estimator turns each fix into a
 # pose (no odometry), so ate_rmse_m is the tracking error, in the floor's frame (no
 # alignment). The NN / WKNN fingerprint baselines on the same split are in
 # sensors.wifi_rssi.baselines.* of metrics.json.
@@ -34,6 +35,10 @@ sensors:
     # phone held ~1.5 m below ceiling APs: model.min_distance_m 3
     mapping: {position_prior_sigma_m: 10}  # an AP heard along one corridor stays near it
     model: {kind: gp, min_distance_m: 3}
+    # A fix stays on the floor's walkable area: the geojson plan beside the walks (its outline
+    # less its shops), found from sources.0.path so that another floor brings its own.
+    gp:
+      walkable_area: ${sources.0.path}/../geojson_map.json
     tracking: {calibrate: true}
 
 estimator:

@@ -38,7 +38,7 @@ GpLocator::GpLocator(const GpRadioMap& map, const ApMapper& mapper, GpLocatorOpt
   cells_y_ = std::max(1, static_cast<int>(std::ceil((hi_.y() - lo_.y()) / g)));
 
   if (options_.walked_radius_m > 0) {
-    walked_.assign(static_cast<size_t>(cells_x_) * cells_y_, 0);
+    allowed_.assign(static_cast<size_t>(cells_x_) * cells_y_, 0);
     const int reach = static_cast<int>(std::ceil(options_.walked_radius_m / g));
     const double r2 = options_.walked_radius_m * options_.walked_radius_m;
     for (const auto& [id, ap] : mapper.aps())
@@ -48,7 +48,22 @@ GpLocator::GpLocator(const GpRadioMap& map, const ApMapper& mapper, GpLocatorOpt
         for (int i = std::max(0, ci - reach); i <= std::min(cells_x_ - 1, ci + reach); ++i)
           for (int j = std::max(0, cj - reach); j <= std::min(cells_y_ - 1, cj + reach); ++j)
             if ((centre(i, j) - Eigen::Vector2d(rd.x, rd.y)).squaredNorm() <= r2)
-              walked_[static_cast<size_t>(i) * cells_y_ + j] = 1;
+              allowed_[static_cast<size_t>(i) * cells_y_ + j] = 1;
+      }
+  }
+  if (options_.walkable && options_.walkable->bounded()) {
+    // A corridor narrower than a cell may miss its centre: any of 3 x 3 points will do.
+    if (allowed_.empty()) allowed_.assign(static_cast<size_t>(cells_x_) * cells_y_, 1);
+    for (int i = 0; i < cells_x_; ++i)
+      for (int j = 0; j < cells_y_; ++j) {
+        char& a = allowed_[static_cast<size_t>(i) * cells_y_ + j];
+        if (!a) continue;
+        bool walkable = false;
+        for (int u = 0; u < 3 && !walkable; ++u)
+          for (int v = 0; v < 3 && !walkable; ++v)
+            walkable = options_.walkable->contains(
+                lo_ + g * Eigen::Vector2d(i + (2 * u + 1) / 6.0, j + (2 * v + 1) / 6.0));
+        a = walkable ? 1 : 0;
       }
   }
 
@@ -160,12 +175,12 @@ ScanLikelihood GpLocator::likelihood(const std::vector<UsableReading>& scan) con
       }
     }
   }
-  if (!walked_.empty()) {  // keep only the cells a walker can be in
+  if (!allowed_.empty()) {  // keep only the cells a walker can be in
     size_t kept = 0;
     for (int i = i0; i < i1; ++i)
       for (int j = j0; j < j1; ++j) {
         const size_t k = static_cast<size_t>(i - i0) * nj + (j - j0);
-        if (!walked_[static_cast<size_t>(i) * cells_y_ + j]) continue;
+        if (!allowed_[static_cast<size_t>(i) * cells_y_ + j]) continue;
         out.cells[kept] = out.cells[k];
         out.log_likelihood[kept] = out.log_likelihood[k];
         ++kept;

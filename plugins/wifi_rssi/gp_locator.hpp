@@ -10,6 +10,7 @@
 // posterior's spread is then what the errors are. τ is estimated from the survey
 // (fix_calibration.hpp); 1 treats the readings as independent.
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include <Eigen/Core>
 
 #include "gp_radio_map.hpp"
+#include "wisp/walkable_area.hpp"
 #include "scan_filter.hpp"
 
 namespace wisp::wifi {
@@ -36,6 +38,10 @@ struct GpLocatorOptions {
   /// carry no posterior weight (the survey walked the corridors; the shops and voids between
   /// them are not where a fix belongs). 0: every cell of the mapped area.
   double walked_radius_m = 0.0;
+  /// Where a walker can stand, from the building's plan (ILC's geojson: its outline less its
+  /// shops): a cell none of whose 3 × 3 sample points is walkable carries no posterior weight.
+  /// Null: everywhere.
+  std::shared_ptr<const WalkableArea> walkable;
   /// Fewer readings of mapped APs: no fix.
   int min_aps = 3;
   /// τ, the summed log-likelihood's divisor.
@@ -106,7 +112,9 @@ class GpLocator {
   Eigen::Vector2d lo_, hi_;
   int cells_x_ = 0, cells_y_ = 0;
   std::map<std::string, Table> tables_;
-  std::vector<char> walked_;  ///< per cell (i * cells_y + j): within walked_radius_m of a reading
+  /// Per cell (i * cells_y + j): a walker can be there (within walked_radius_m of a reading,
+  /// on the walkable area); empty: every cell.
+  std::vector<char> allowed_;
 };
 
 }  // namespace wisp::wifi

@@ -27,6 +27,7 @@
 #include "wisp/error.hpp"
 #include "wisp/evaluation.hpp"
 #include "wisp/sensor.hpp"
+#include "wisp/walkable_area.hpp"
 
 namespace wisp {
 namespace {
@@ -114,6 +115,10 @@ class WifiRssiSensor : public Sensor {
                "YAML file with a walls: list (points, closed, loss_db; a simulator world file "
                "is one): mapping and tracking subtract the losses of the walls between AP and "
                "receiver (multi-wall model). The raw Rssi sent to a tight estimator do not.");
+    s.optional("gp.walkable_area", ValueType::kPath, "",
+               "Floor plan whose walkable area holds a GP fix (ILC's geojson_map.json: its "
+               "outline less its shops; a YAML wall plan is everywhere): grid cells with no "
+               "walkable point carry no posterior weight.");
     s.add("model.wall_loss_db", ValueType::kDouble, "3", "dB",
           "Loss of one crossing of a floor-plan wall that gives none of its own (with "
           "model.estimate_wall_loss, the start of the estimate and the value kept when the "
@@ -269,6 +274,9 @@ class WifiRssiSensor : public Sensor {
     for (const char* key : {"gp.length_m", "gp.signal_sigma_db", "gp.noise_sigma_db"})
       if (c.get_doubles(key).empty()) c.fail(key, "expected at least one candidate value");
     gp_opts_.locator.min_aps = static_cast<int>(c.get_int("tracking.min_aps"));
+    if (c.has("gp.walkable_area"))
+      gp_opts_.locator.walkable =
+          std::make_shared<const WalkableArea>(load_walkable_area(c.get_path("gp.walkable_area")));
     temperature_ = gp_opts_.locator.temperature;
     if (gp_ && c.get_string("pose_source") == "estimator")
       c.fail("model.kind", "gp needs a fixed map: pose_source groundtruth (the survey) or "

@@ -26,8 +26,8 @@ TEST(WifiIlcE2E, TracksHeldOutWalksWithinTheWknnBar) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto m = nlohmann::json::parse(read_file(out.file("metrics.json")));
   const auto& s = m.at("sensors").at("wifi_rssi");
-  // Measured: 97 held-out scans, all fixed; tracking 14.15 m RMSE (= ate_rmse_m), WKNN
-  // 17.92 m, NN 19.12 m. The issue's bar is tracking <= 1.3x WKNN; the goal, below it.
+  // The issue's bar is tracking <= 1.3x WKNN; the goal, below it, on RMSE and median
+  // (measured figures: plugins/wifi_rssi/README.md).
   EXPECT_EQ(s.at("tracking_scans").get<double>(), 97);
   EXPECT_GE(s.at("fixes").get<double>(), 95);
   const double ate = m.at("ate_rmse_m").get<double>();
@@ -37,6 +37,7 @@ TEST(WifiIlcE2E, TracksHeldOutWalksWithinTheWknnBar) {
   EXPECT_LT(trk, 16.0);
   EXPECT_LT(trk, wknn);
   EXPECT_LE(trk, 1.3 * wknn);
+  EXPECT_LE(s.at("tracking_median_m").get<double>(), s.at("baselines.wknn_median_m").get<double>());
   EXPECT_GT(wknn, 10.0);  // held-out walks are far from any fingerprint (data README)
   EXPECT_GT(s.at("baselines.nn_rmse_m").get<double>(), 10.0);
   EXPECT_GT(s.at("aps").get<double>(), 1000);
@@ -70,9 +71,10 @@ TEST(WifiIlcE2E, MapSavedByOneRunTracksTheSameInTheNext) {
               mb.at("sensors").at("wifi_rssi").at("baselines.wknn_rmse_m").get<double>(), 1e-9);
 }
 
-// Issue 18's bar on the dense floor: the GP radio map's online fixes beat WKNN's RMSE with
-// the same survey, every fifth walk held out, and their calibrated 95 % ellipses hold at
-// least 85 % of the errors; no fix lies off the mapped area.
+// Issue 18's bar on the dense floor: the GP radio map's online fixes, held to the floor's
+// walkable area, beat WKNN's RMSE and median with the same survey, every fifth walk held out,
+// and their calibrated 95 % ellipses hold at least 85 % of the errors; no fix lies off the
+// mapped area.
 TEST(WifiIlcE2E, GpFixesBeatWknnOnTheDenseFloorWithEllipsesThatHoldTheErrors) {
   const std::string floor = std::string(WISP_DATA_DIR) + "/wifi/ilc-site1-F2/path_data_files";
   if (!fs::exists(floor)) GTEST_SKIP() << "no " << floor << " (shared data)";
@@ -89,6 +91,7 @@ TEST(WifiIlcE2E, GpFixesBeatWknnOnTheDenseFloorWithEllipsesThatHoldTheErrors) {
   const double wknn = s.at("baselines.wknn_rmse_m").get<double>();
   EXPECT_GE(s.at("tracking_count").get<double>(), 230);
   EXPECT_LT(gp, 0.85 * wknn) << "GP " << gp << " m, WKNN " << wknn << " m";
+  EXPECT_LE(s.at("tracking_median_m").get<double>(), s.at("baselines.wknn_median_m").get<double>());
   EXPECT_LT(s.at("tracking_max_m").get<double>(), s.at("baselines.wknn_max_m").get<double>());
   // The fraction of errors inside each fix's own 95 % ellipse, from the estimates file.
   std::istringstream lines(read_file(estimates));

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "ap_mapper.hpp"
 #include "gp_locator.hpp"
 #include "gp_radio_map.hpp"
+#include "wisp/walkable_area.hpp"
 
 namespace wisp::wifi {
 namespace {
@@ -185,6 +187,34 @@ TEST(GpLocator, AScanTwoPlacesExplainIsMultiModalWithACovarianceSpanningBoth) {
   EXPECT_NEAR(fix.position.x(), 0.0, 2.0);            // between the two
   EXPECT_GT(std::sqrt(fix.covariance(0, 0)), 6.0);    // and says so
   EXPECT_NEAR(std::abs(fix.best_cell.x()), 8.0, 1.5);
+}
+
+PolygonRings rectangle(double x0, double y0, double x1, double y1) {
+  PolygonRings r;
+  r.rings = {{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}};
+  r.lo = {x0, y0};
+  r.hi = {x1, y1};
+  return r;
+}
+
+TEST(GpLocator, AWalkableAreaLeavesTheModeInsideAShopOut) {
+  // The two places of the scan above, (8, 0) and (-8, 0); the west one is inside a shop.
+  const Floor f = make_floor({{0, -15}, {0, 0}, {0, 15}});
+  const GpRadioMap map(f.mapper, plain_model(), small_gp());
+  GpLocatorOptions o;
+  o.grid_m = 1.0;
+  o.walkable = std::make_shared<const WalkableArea>(
+      std::vector<PolygonRings>{rectangle(-40, -40, 40, 40)},
+      std::vector<PolygonRings>{rectangle(-40, -40, -2, 40)});
+  const GpLocator loc(map, f.mapper, o, std::nullopt);
+  const GpFix fix = loc.locate(f.scan_at({8, 0}), 1.0);
+  ASSERT_TRUE(fix.ok);
+  EXPECT_FALSE(fix.multimodal);
+  EXPECT_LT((fix.position - Eigen::Vector2d(8, 0)).norm(), 1.5);
+  EXPECT_LT(std::sqrt(fix.covariance(0, 0)), 3.0);
+  // Every cell left in the likelihood has a walkable point (a cell of 1 m by the shop's wall
+  // at x = -2 may keep its east part).
+  for (const auto& c : loc.likelihood(f.scan_at({8, 0})).cells) EXPECT_GT(c.x(), -2.5);
 }
 
 TEST(GpLocator, ATemperatureWidensTheCovarianceAndKeepsThePoint) {
