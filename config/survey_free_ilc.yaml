@@ -41,7 +41,9 @@ estimator:
   type: pf
   particles: 4000
   init: uniform
-  floor_plan: {file: ../../shared/data/wifi/ilc-site1-F2/geojson_map.json}
+  # The plan beside the walks, so that another floor (--set sources.0.path=) brings its own.
+  floor_plan:
+    file: ${sources.0.path}/../geojson_map.json
   radio: {walls: false}
   slam: {enabled: true, p0_prior_dbm: -45, p0_prior_sigma_db: 8}
   path_loss: {eta: 2.2, min_distance_m: 3}
