@@ -11,6 +11,7 @@
 #include <limits>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <queue>
@@ -443,9 +444,9 @@ struct Run::Impl {
       record.estimator_eigenvalues.emplace_back(measurement_time(out.measurements.back()), ev);
   }
 
-  void execute(std::ostream& log) {
-    using Clock = std::chrono::steady_clock;
-    const auto t_start = Clock::now();
+  // The progress line: the samples the sources say they hold (when all of them say), and
+  // the sensors' own status on a terminal.
+  std::unique_ptr<Progress> make_progress(std::ostream& log) {
     std::optional<size_t> total;
     size_t known = 0;
     bool all_known = true;
@@ -456,10 +457,10 @@ struct Run::Impl {
     if (all_known) total = known;
     if (max_samples > 0) total = total ? std::min(*total, max_samples) : max_samples;
     const bool tty = ::isatty(STDERR_FILENO) == 1 && &log == &std::cerr;
-    Progress progress(log, options.quiet, tty, total);
+    auto progress = std::make_unique<Progress>(log, options.quiet, tty, total);
     if (tty) {
-      progress.set_width(terminal_columns());
-      progress.set_sensor_status([&] {
+      progress->set_width(terminal_columns());
+      progress->set_sensor_status([this] {
         std::string all;
         for (const auto& slot : sensors) {
           const std::string st = slot.sensor->status();
@@ -469,66 +470,82 @@ struct Run::Impl {
         return all;
       });
     }
+    return progress;
+  }
 
-    std::priority_queue<Pending, std::vector<Pending>, std::greater<>> queue;
-    std::vector<std::optional<Sample>> head(sources.size());
-    std::vector<double> last_t(sources.size(), -std::numeric_limits<double>::infinity());
-    uint64_t seq = 0;
-    auto pull = [&](size_t i) {
-      head[i] = sources[i].source->next();
-      if (!head[i]) return;
-      if (!std::isfinite(head[i]->t))
-        throw DataError("source '" + sources[i].instance + "' yielded a sample with time " +
-                        std::to_string(head[i]->t) + " on stream '" + head[i]->stream + "'");
-      if (head[i]->t < last_t[i]) {
+  // The sources' samples merged into one stream by time (ties: the source listed first, then
+  // the order they came in). Each source holds one sample at the head of the queue.
+  class SampleMerge {
+   public:
+    SampleMerge(std::vector<SourceSlot>& sources, RunRecord& record)
+        : sources_(sources),
+          record_(record),
+          head_(sources.size()),
+          last_t_(sources.size(), -std::numeric_limits<double>::infinity()) {
+      for (size_t i = 0; i < sources_.size(); ++i) pull(i);
+      // A source with nothing to give would produce an empty run that looks like a success.
+      for (size_t i = 0; i < sources_.size(); ++i)
+        if (!head_[i])
+          throw DataError("no samples from source '" + sources_[i].instance + "', " +
+                          sources_[i].origin +
+                          ": expected at least one (does its data file hold only a header?)");
+    }
+    bool empty() const { return queue_.empty(); }
+    /// Takes the earliest sample; its source gives its next one at pull(source).
+    Sample pop(size_t* source) {
+      const Pending p = queue_.top();
+      queue_.pop();
+      *source = p.source;
+      return std::move(*head_[p.source]);
+    }
+    void pull(size_t i) {
+      head_[i] = sources_[i].source->next();
+      if (!head_[i]) return;
+      if (!std::isfinite(head_[i]->t))
+        throw DataError("source '" + sources_[i].instance + "' yielded a sample with time " +
+                        std::to_string(head_[i]->t) + " on stream '" + head_[i]->stream + "'");
+      if (head_[i]->t < last_t_[i]) {
         // A live source may hand on a measurement that arrived late (a WiFi scan after the
         // frames around it): it goes to the sensors now and the estimator places it by its
         // time (the graph) or says what it does (EKF, PF). From a file it is a broken input.
-        if (!sources[i].source->live())
-          throw DataError("source '" + sources[i].instance + "' yielded t=" +
-                          std::to_string(head[i]->t) + " after t=" + std::to_string(last_t[i]) +
+        if (!sources_[i].source->live())
+          throw DataError("source '" + sources_[i].instance + "' yielded t=" +
+                          std::to_string(head_[i]->t) + " after t=" + std::to_string(last_t_[i]) +
                           ": samples of a source must be in time order");
-        ++record.late_samples;
+        ++record_.late_samples;
       }
-      last_t[i] = std::max(last_t[i], head[i]->t);
-      queue.push({head[i]->t, i, seq++});
-    };
-    for (size_t i = 0; i < sources.size(); ++i) pull(i);
-    // A source with nothing to give would produce an empty run that looks like a success.
-    for (size_t i = 0; i < sources.size(); ++i)
-      if (!head[i])
-        throw DataError("no samples from source '" + sources[i].instance + "', " +
-                        sources[i].origin +
-                        ": expected at least one (does its data file hold only a header?)");
-
-    std::vector<SensorSlot*> saw;  // the sensors of the current sample, reused step to step
-    while (!queue.empty() && (max_samples == 0 || record.samples < max_samples)) {
-      const Pending p = queue.top();
-      queue.pop();
-      Sample sample = std::move(*head[p.source]);
-      const auto t0 = Clock::now();
-      if (!decode_or_drop(sample, sources[p.source], log)) {
-        pull(p.source);
-        continue;
-      }
-      if (const auto* gt = sample.as<GroundTruthSample>())
-        if (groundtruth_streams.count(sample.stream))
-          record.groundtruth.push_back({sample.t, gt->pose});
-      SensorOutput out;
-      saw.clear();
-      dispatch(sample, out, saw);
-      feed(out);
-      for (SensorSlot* slot : saw) slot->sensor->after_update(sample, *estimator);
-      if (!out.measurements.empty())
-        if (auto pose = estimator->latest_pose())
-          if (record.online.empty() || pose->t > record.online.back().t)
-            record.online.push_back(*pose);
-      record.step_ms.push_back(
-          std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-      ++record.samples;
-      progress.update(record.samples, sample.t);
-      pull(p.source);
+      last_t_[i] = std::max(last_t_[i], head_[i]->t);
+      queue_.push({head_[i]->t, i, seq_++});
     }
+
+   private:
+    std::vector<SourceSlot>& sources_;
+    RunRecord& record_;
+    std::priority_queue<Pending, std::vector<Pending>, std::greater<>> queue_;
+    std::vector<std::optional<Sample>> head_;
+    std::vector<double> last_t_;
+    uint64_t seq_ = 0;
+  };
+
+  // One decoded sample through the sensors and into the estimator, and what the record keeps
+  // of it. `saw` is scratch space reused from step to step.
+  void step(const Sample& sample, std::vector<SensorSlot*>& saw) {
+    if (const auto* gt = sample.as<GroundTruthSample>())
+      if (groundtruth_streams.count(sample.stream))
+        record.groundtruth.push_back({sample.t, gt->pose});
+    SensorOutput out;
+    saw.clear();
+    dispatch(sample, out, saw);
+    feed(out);
+    for (SensorSlot* slot : saw) slot->sensor->after_update(sample, *estimator);
+    if (!out.measurements.empty())
+      if (auto pose = estimator->latest_pose())
+        if (record.online.empty() || pose->t > record.online.back().t)
+          record.online.push_back(*pose);
+  }
+
+  // The sensors' last measurements, then the estimator's final solve.
+  void finish_plugins() {
     SensorOutput out;
     for (auto& slot : sensors) {
       const size_t before = out.measurements.size();
@@ -537,8 +554,10 @@ struct Run::Impl {
     }
     feed(out);
     estimator->finish();
-    progress.finish();
+  }
 
+  // What the run produced, into the record: trajectory, landmarks, each plugin's metrics.
+  void collect_results() {
     record.estimate = estimator->trajectory();
     record.landmarks = estimator->landmarks();
     for (auto& slot : sensors) {
@@ -564,6 +583,31 @@ struct Run::Impl {
       record.fusion_primary = fusion->primary();
       record.fusion_threshold = fusion->threshold();
     }
+  }
+
+  // Merge, step each sample, finish, record.
+  void execute(std::ostream& log) {
+    using Clock = std::chrono::steady_clock;
+    const auto t_start = Clock::now();
+    const std::unique_ptr<Progress> progress = make_progress(log);
+    SampleMerge merge(sources, record);
+    std::vector<SensorSlot*> saw;
+    while (!merge.empty() && (max_samples == 0 || record.samples < max_samples)) {
+      size_t from = 0;
+      Sample sample = merge.pop(&from);
+      const auto t0 = Clock::now();
+      if (decode_or_drop(sample, sources[from], log)) {
+        step(sample, saw);
+        record.step_ms.push_back(
+            std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        ++record.samples;
+        progress->update(record.samples, sample.t);
+      }
+      merge.pull(from);
+    }
+    finish_plugins();
+    progress->finish();
+    collect_results();
     record.runtime_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   }
 
