@@ -14,6 +14,8 @@ cmake -S "$src/tests/out_of_tree" -B "$tmp/build" -DCMAKE_BUILD_TYPE=Release \
 cmake --build "$tmp/build" > "$tmp/build.log" || { cat "$tmp/build.log"; exit 1; }
 test -f "$tmp/build/wisp_plugin_dead_reckoning.so"
 test -f "$tmp/build/wisp_plugin_wall_distance.so"
+test -f "$tmp/build/wisp_plugin_wheel_ticks_source.so"
+test -f "$tmp/build/wisp_plugin_wheel_ticks_odometry.so"
 
 cat > "$tmp/run.yaml" <<YAML
 plugin_path: [$tmp/build]
@@ -67,4 +69,26 @@ YAML
 done
 grep -q '"factors.model.wall_distance"' "$tmp/wall_graph_yes/metrics.json"
 grep -q '"updates.wall_distance.applied"' "$tmp/wall_ekf_yes/metrics.json"
-echo "out-of-tree plugins built, found and run; their measurement type used by graph and EKF"
+
+# A sample type core does not know (wheel_ticks.hpp), agreed on by an out-of-tree source and
+# sensor: the counts of a noise-free circle become arcs, whose chain is the circle again.
+for estimator in dead_reckoning graph; do
+  cat > "$tmp/ticks_$estimator.yaml" <<YAML
+plugin_path: [$tmp/build]
+run: {name: ticks, seed: 1}
+sources:
+  - {type: wheel_ticks_source, radius_m: 5, laps: 1}
+sensors:
+  - {type: wheel_ticks_odometry, inputs: [ticks]}
+estimator: {type: $estimator}
+evaluation: {align: none}
+YAML
+  "$tmp/prefix/bin/wisp" run "$tmp/ticks_$estimator.yaml" --quiet --output "$tmp/ticks_$estimator"
+  ticks_ate=$(ate "$tmp/ticks_$estimator/metrics.json")
+  echo "$estimator on wheel ticks: ATE $ticks_ate m over a 31 m circle"
+  python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < 1e-3 else 1)" "$ticks_ate" ||
+    { echo "the wheel ticks did not reach $estimator as arcs"; exit 1; }
+done
+steps=$(python3 -c "import json,sys; print(int(json.load(open(sys.argv[1]))['sensors']['wheel_ticks_odometry']['steps']))" "$tmp/ticks_graph/metrics.json")
+[ "$steps" = 628 ] || { echo "expected 628 odometry steps (20 Hz over 31.4 s), found $steps"; exit 1; }
+echo "out-of-tree plugins built, found and run; their measurement type used by graph and EKF, their sample type passed from source to sensor"

@@ -1,6 +1,7 @@
 #pragma once
 // Samples: what sources yield, raw sensor data with a timestamp and a stream name. The runtime
 // merges all sources by time and hands each sample to the sensors that listen to its stream.
+#include <memory>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -75,8 +76,20 @@ struct GroundTruthSample {
   Pose3 pose;
 };
 
-using SamplePayload =
-    std::variant<OdometrySample, RangeScan, WifiScan, RgbdFrame, GroundTruthSample, ImuSample>;
+/// A payload of a type core does not know, agreed on by a plugin source and a plugin sensor
+/// (a barometer, wheel ticks, UWB frames): `type` names it, `data` holds the value. Make one
+/// with make_plugin_payload and read it with plugin_payload<T>, which checks the name. The
+/// name is the whole contract between the two plugins (typeid is not reliable across shared
+/// libraries): make it unique, e.g. prefixed by the plugin's name, and keep one struct layout
+/// per name. The value is shared, never changed once made: a sample may go to several sensors.
+struct PluginPayload {
+  std::string type;
+  std::shared_ptr<const void> data;
+};
+
+// The last alternative is PluginPayload so that the built-in ones keep their indices.
+using SamplePayload = std::variant<OdometrySample, RangeScan, WifiScan, RgbdFrame,
+                                   GroundTruthSample, ImuSample, PluginPayload>;
 
 struct Sample {
   double t = 0;        ///< seconds, on the common clock of the run
@@ -86,6 +99,20 @@ struct Sample {
   template <typename T>
   const T* as() const { return std::get_if<T>(&payload); }
 };
+
+template <typename T>
+PluginPayload make_plugin_payload(std::string type, T value) {
+  return {std::move(type), std::make_shared<const T>(std::move(value))};
+}
+
+/// The value of `sample` when it holds a PluginPayload named `type`; nullptr for any other
+/// payload or name.
+template <typename T>
+const T* plugin_payload(const Sample& sample, const std::string& type) {
+  const auto* p = sample.as<PluginPayload>();
+  if (p == nullptr || p->type != type || p->data == nullptr) return nullptr;
+  return static_cast<const T*>(p->data.get());
+}
 
 /// What a source declares about each stream it will yield.
 struct StreamInfo {
