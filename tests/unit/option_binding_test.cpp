@@ -2,6 +2,8 @@
 // reading of a validated section.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "wisp/error.hpp"
 #include "wisp/option_binding.hpp"
 
@@ -65,6 +67,67 @@ TEST(OptionBinding, AValueOutOfItsRangeIsAConfigErrorNamingTheKey) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("noise.sigma_m"), std::string::npos) << e.what();
   }
+}
+
+struct Part {
+  double gain = 2;
+};
+
+struct Other {
+  double offset = -40;
+  double max_age_s = 1e9;
+  std::string stream = "wifi";
+  std::optional<std::string> map_file;
+  std::optional<std::vector<double>> anchor;
+  Part part;
+};
+
+const OptionBinding<Other>& other_binding() {
+  static const auto part = OptionBinding<Part>().number(
+      "part.gain", "", 0, 10, "Gain.", [](Part& p) -> double& { return p.gain; });
+  static const auto b = OptionBinding<Other>()
+      .number("offset", "dB", "No range.", [](Other& o) -> double& { return o.offset; })
+      .number("max_age_s", "s", 0, 1e12, "Large.", [](Other& o) -> double& { return o.max_age_s; })
+      .text("stream", "Any name.", [](Other& o) -> std::string& { return o.stream; })
+      .structured("items", ValueType::kList, "[]", "m", "Read by the plugin.")
+      .optional_path("map.file", "A file.",
+                     [](Other& o) -> std::optional<std::string>& { return o.map_file; })
+      .optional_numbers("anchor", "m", "[x, y].",
+                        [](Other& o) -> std::optional<std::vector<double>>& { return o.anchor; })
+      .part(part, [](Other& o) -> Part& { return o.part; });
+  return b;
+}
+
+TEST(OptionBinding, EveryKindKeepsItsPlaceTypeAndDefault) {
+  const Schema s = other_binding().schema();
+  ASSERT_EQ(s.keys().size(), 7u);
+  EXPECT_EQ(s.keys()[0].default_value, "-40");
+  EXPECT_FALSE(std::isfinite(s.keys()[0].min));
+  EXPECT_EQ(s.keys()[1].default_value, "1e9");
+  EXPECT_EQ(s.keys()[2].type, ValueType::kString);
+  EXPECT_EQ(s.keys()[2].default_value, "wifi");
+  EXPECT_EQ(s.keys()[3].key, "items");
+  EXPECT_EQ(s.keys()[3].default_value, "[]");
+  EXPECT_EQ(s.keys()[4].type, ValueType::kPath);
+  EXPECT_FALSE(s.keys()[4].has_default);
+  EXPECT_EQ(s.keys()[5].type, ValueType::kDoubleList);
+  EXPECT_FALSE(s.keys()[5].has_default);
+  EXPECT_EQ(s.keys()[6].key, "part.gain");
+  EXPECT_EQ(s.keys()[6].default_value, "2");
+}
+
+TEST(OptionBinding, OptionalKeysStayEmptyUnlessSet) {
+  const Schema s = other_binding().schema();
+  const Other unset = other_binding().read(config_of("stream: imu\n", s));
+  EXPECT_EQ(unset.stream, "imu");
+  EXPECT_FALSE(unset.map_file);
+  EXPECT_FALSE(unset.anchor);
+  EXPECT_EQ(unset.max_age_s, 1e9);
+  const Other set = other_binding().read(
+      config_of("map: {file: /data/aps.csv}\nanchor: [9, 0]\npart: {gain: 3}\n", s));
+  EXPECT_EQ(set.map_file, std::optional<std::string>("/data/aps.csv"));
+  EXPECT_EQ(set.anchor, (std::optional<std::vector<double>>(std::vector<double>{9, 0})));
+  EXPECT_EQ(set.part.gain, 3);
 }
 
 }  // namespace
