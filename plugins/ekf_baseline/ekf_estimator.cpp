@@ -9,6 +9,7 @@
 #include <map>
 
 #include "ekf_filter.hpp"
+#include "ekf_options.hpp"
 #include "rssi_prefilter.hpp"
 #include "wisp/error.hpp"
 #include "wisp/estimator.hpp"
@@ -48,96 +49,34 @@ double chi2_quantile(double probability, int dof) {
 
 class EkfEstimator : public Estimator {
  public:
-  static Schema schema() {
-    Schema s;
-    s.add("initial.sigma_xy_m", ValueType::kDouble, "0.001", "m",
-          "Standard deviation of the first pose's position (the start defines the frame).")
-        .range(1e-9, 1e6);
-    s.add("initial.sigma_theta_rad", ValueType::kDouble, "0.001", "rad",
-          "Standard deviation of the first pose's heading.")
-        .range(1e-9, 10);
-    s.add("process_noise.sigma_xy_m", ValueType::kDouble, "0.5", "m/sqrt(s)",
-          "Random-walk position noise per sqrt(second), used only while no odometry drives "
-          "the prediction (e.g. WiFi fixes alone).")
-        .range(0, 1e3);
-    s.add("process_noise.sigma_theta_rad", ValueType::kDouble, "0.1", "rad/sqrt(s)",
-          "Random-walk heading noise per sqrt(second) without odometry.")
-        .range(0, 10);
-    s.add("path_loss.p0_dbm", ValueType::kDouble, "-40", "dBm",
-          "P(d0) of every AP (the prior mean when path_loss.estimate is on).");
-    s.add("path_loss.eta", ValueType::kDouble, "2", "", "Path-loss exponent η.").range(0.1, 10);
-    s.add("path_loss.d0_m", ValueType::kDouble, "1", "m", "Reference distance d0.").range(1e-6, 1e3);
-    s.add("path_loss.min_distance_m", ValueType::kDouble, "0.5", "m",
-          "Distance floor of the RSSI model (as in the graph backend).")
-        .range(0, 1e3);
-    s.add("path_loss.estimate", ValueType::kBool, "false", "",
-          "Put each AP's P(d0) in the state (η stays global).");
-    s.add("path_loss.p0_prior_sigma", ValueType::kDouble, "5", "dB",
-          "Initial standard deviation of a per-AP P(d0).")
-        .range(1e-6, 100);
-    s.add("ap_height_m", ValueType::kDouble, "0", "m", "Height of the APs above the receiver.");
-    s.add("landmark.min_observations", ValueType::kInt, "5", "",
-          "Readings buffered before a new landmark is trilaterated.")
-        .range(3, 1e6);
-    s.add("landmark.min_baseline_m", ValueType::kDouble, "1", "m",
-          "Spread (bounding-box diagonal) of the reading positions before initialising.")
-        .range(0, 1e6);
-    s.add("landmark.min_spread_m", ValueType::kDouble, "1", "m",
-          "Spread of the reading positions across their main direction (no mirror images).")
-        .range(0, 1e6);
-    s.add("landmark.max_init_dop", ValueType::kDouble, "3", "",
-          "Largest dilution of precision accepted from trilateration.")
-        .range(0, 1e9);
-    s.add("gate_probability", ValueType::kDouble, "0.999", "",
-          "Mahalanobis gate: an update whose innovation is less likely than this under its "
-          "χ² distribution (dof = rows) is rejected and counted; 1 disables the gate.")
-        .range(0.5, 1);
-    s.add("prefilter.enabled", ValueType::kBool, "true", "",
-          "Clamp each RSSI reading to the range the odometry allows since the AP's previous "
-          "reading (seed paper).");
-    s.add("prefilter.slack_m", ValueType::kDouble, "1", "m",
-          "Allowance added to the distance driven, for the model's own error.")
-        .range(0, 1e6);
-    s.add("map.landmarks", ValueType::kList, "[]", "m",
-          "Known landmarks (localisation on a given map): a list of {id, position: [x, y], "
-          "p0_dbm (optional, APs)}; their readings update the robot from the start, never "
-          "buffered or trilaterated.");
-    s.optional("map.file", ValueType::kPath, "",
-               "Known landmarks from a CSV (id/ap_id/bssid, x, y[, p0_dbm]; wisp/landmark_map.hpp), "
-               "as map.landmarks; an entry's eta is not used (the EKF's η is global).");
-    s.add("map.sigma_m", ValueType::kDouble, "0", "m",
-          "Standard deviation of the known landmarks' positions: 0 holds them fixed (not in "
-          "the state); > 0 puts them in the state with this prior, uncorrelated with the robot.")
-        .range(0, 1e6);
-    return s;
-  }
+  static Schema schema() { return ekf_schema(); }
 
-  explicit EkfEstimator(const Config& c)
-      : sigma0_xy_(c.get_double("initial.sigma_xy_m")),
-        sigma0_th_(c.get_double("initial.sigma_theta_rad")),
-        q_xy_(c.get_double("process_noise.sigma_xy_m")),
-        q_th_(c.get_double("process_noise.sigma_theta_rad")),
-        estimate_p0_(c.get_bool("path_loss.estimate")),
-        p0_sigma_(c.get_double("path_loss.p0_prior_sigma")),
-        gate_p_(c.get_double("gate_probability")),
-        prefilter_on_(c.get_bool("prefilter.enabled")),
+  explicit EkfEstimator(const Config& c) : EkfEstimator(c, read_ekf_options(c)) {}
+
+  EkfEstimator(const Config& c, const EkfOptions& o)
+      : sigma0_xy_(o.initial_sigma_xy_m),
+        sigma0_th_(o.initial_sigma_theta_rad),
+        q_xy_(o.process_sigma_xy_m),
+        q_th_(o.process_sigma_theta_rad),
+        estimate_p0_(o.estimate_p0),
+        p0_sigma_(o.p0_prior_sigma_db),
+        gate_p_(o.gate_probability),
+        prefilter_on_(o.prefilter),
         prefilter_(PathLoss{}, 0) {
-    model_.p0_dbm = c.get_double("path_loss.p0_dbm");
-    model_.eta = c.get_double("path_loss.eta");
-    model_.d0_m = c.get_double("path_loss.d0_m");
-    min_distance_ = c.get_double("path_loss.min_distance_m");
-    height_ = c.get_double("ap_height_m");
+    model_ = o.path_loss;
+    min_distance_ = o.min_distance_m;
+    height_ = o.ap_height_m;
     init_.dim = 2;
-    init_.min_observations = static_cast<int>(c.get_int("landmark.min_observations"));
-    init_.min_baseline_m = c.get_double("landmark.min_baseline_m");
-    init_.min_spread_m = c.get_double("landmark.min_spread_m");
-    init_.max_dop = c.get_double("landmark.max_init_dop");
+    init_.min_observations = o.landmark_min_observations;
+    init_.min_baseline_m = o.landmark_min_baseline_m;
+    init_.min_spread_m = o.landmark_min_spread_m;
+    init_.max_dop = o.landmark_max_init_dop;
     init_.max_buffered = 0;
     init_.path_loss = model_;
     init_.min_distance_m = min_distance_;
     init_.height_m = height_;
-    prefilter_ = RssiPrefilter(model_, c.get_double("prefilter.slack_m"));
-    read_known_landmarks(c);
+    prefilter_ = RssiPrefilter(model_, o.prefilter_slack_m);
+    read_known_landmarks(c, o);
   }
 
   // A measurement older than the filter's time (a late WiFi scan of a live link) updates the
@@ -260,8 +199,8 @@ class EkfEstimator : public Estimator {
   };
 
   // map.landmarks: known landmarks, fixed (map.sigma_m 0) or in the state with that prior.
-  void read_known_landmarks(const Config& c) {
-    known_sigma_ = c.get_double("map.sigma_m");
+  void read_known_landmarks(const Config& c, const EkfOptions& o) {
+    known_sigma_ = o.map_sigma_m;
     for (const Config& item : c.items("map.landmarks")) {
       const ConfigNode* n = item.node();
       if (!n || !n->is_map())
@@ -284,8 +223,8 @@ class EkfEstimator : public Estimator {
       lm.position = Eigen::Vector2d(p[0], p[1]);
       lm.fixed = true;  // until start(): then in the state when map.sigma_m > 0
     }
-    if (!c.has("map.file")) return;
-    for (const LandmarkEstimate& k : read_landmark_map(c.get_path("map.file"))) {
+    if (!o.map_file) return;
+    for (const LandmarkEstimate& k : read_landmark_map(*o.map_file)) {
       if (landmarks_.count(k.id))
         c.fail("map.file", "landmark '" + k.id + "' is both in map.landmarks and in the file");
       Landmark& lm = landmarks_[k.id];
@@ -510,7 +449,7 @@ class EkfEstimator : public Estimator {
   bool prefilter_on_;
   RssiPrefilter prefilter_;
   PathLoss model_;
-  double min_distance_ = 0.5, height_ = 0;
+  double min_distance_, height_;
   LandmarkInitOptions init_;
   double known_sigma_ = 0;
 
