@@ -1,5 +1,6 @@
 wisp_add_plugin(wifi_rssi SOURCES wifi_rssi_sensor.cpp scan_filter.cpp ap_mapper.cpp tracker.cpp radio_map.cpp map_io.cpp
-                fix_calibration.cpp gp_radio_map.cpp gp_locator.cpp gp_options.cpp online_fix_calibration.cpp)
+                fix_calibration.cpp gp_radio_map.cpp gp_locator.cpp gp_options.cpp online_fix_calibration.cpp
+                wifi_rssi_options.cpp)
 
 # The radio map's pieces as a static library too, for tests/wifi_radio/ (the plugin itself is
 # reached only through the loader).

@@ -23,6 +23,7 @@
 #include "radio_map.hpp"
 #include "scan_filter.hpp"
 #include "tracker.hpp"
+#include "wifi_rssi_options.hpp"
 #include "wisp/error.hpp"
 #include "wisp/evaluation.hpp"
 #include "wisp/sensor.hpp"
@@ -41,267 +42,83 @@ struct Stamped {
 
 class WifiRssiSensor : public Sensor {
  public:
-  static Schema schema() {
-    Schema s;
-    s.add("pose_source", ValueType::kEnum, "groundtruth", "",
-          "Poses for mapping: `groundtruth` (the survey stream, scans at its poses are mapped, "
-          "the others tracked) or `estimator` (estimator pose_at(t); every scan is tracked, "
-          "then mapped).")
-        .one_of({"groundtruth", "estimator"});
-    s.add("survey_stream", ValueType::kString, "survey_pose", "",
-          "Stream of GroundTruthSample poses of the mapping walks (pose_source: groundtruth).");
-    s.add("truth_stream", ValueType::kString, "groundtruth", "",
-          "Stream of held-out ground truth, used ONLY to score errors into metrics, never to "
-          "estimate.");
-    s.add("survey_max_dt_s", ValueType::kDouble, "0.05", "s",
-          "A scan within this of the latest survey pose is a mapping scan.")
-        .range(0, 1e6);
-    s.add("survey_noise.drift_m_per_sqrt_m", ValueType::kDouble, "0", "m/sqrt(m)",
-          "Random-walk drift added to survey poses per axis, per sqrt metre travelled "
-          "(emulates visual odometry); seeded by the run seed.")
-        .range(0, 100);
-    s.add("survey_noise.sigma_m", ValueType::kDouble, "0", "m",
-          "White noise added to each survey pose per axis.")
-        .range(0, 100);
-    s.add("survey_noise.reset_gap_s", ValueType::kDouble, "8", "s",
-          "A gap this long between survey poses starts a new walk: the drift restarts at 0.")
-        .range(0, 1e9);
-    s.add("rssi_threshold_dbm", ValueType::kDouble, "-60", "dBm",
-          "β: readings below are not used for mapping or tracking. -120 (or lower) = none.")
-        .range(-1000, 0);
-    s.add("min_observations", ValueType::kInt, "3", "",
-          "α: readings (>= β) before an AP is mapped.")
-        .range(1, 1e9);
-    s.add("init", ValueType::kEnum, "mean", "",
-          "Initial AP position: `mean` of the poses it was heard from, or `rssi_weighted_mean`.")
-        .one_of({"mean", "rssi_weighted_mean"});
-    s.add("key_by_band", ValueType::kBool, "false", "",
-          "AP identity is BSSID@band (2.4/5/6 GHz) instead of the BSSID alone.");
-    s.add("allow_ssids", ValueType::kStringList, "[]", "", "Only these SSIDs (empty: all).");
-    s.add("deny_ssids", ValueType::kStringList, "[]", "", "These SSIDs are ignored.");
-    s.add("allow_bssids", ValueType::kStringList, "[]", "",
-          "Only these BSSIDs, lower-case (empty: all).");
-    s.add("deny_bssids", ValueType::kStringList, "[]", "", "These BSSIDs are ignored.");
-    s.add("max_age_s", ValueType::kDouble, "1e9", "s",
-          "Readings last seen longer ago than this before the scan are dropped (cached).")
-        .range(0, 1e12);
-    s.add("strict", ValueType::kBool, "false", "",
-          "Data anomalies (duplicate BSSID, RSSI outside [-120, 0] dBm, time going backwards) "
-          "are errors (exit 3) instead of counted warnings.");
-    s.add("model.kind", ValueType::kEnum, "log_distance", "",
-          "Radio map tracking locates scans on: `log_distance` (each AP's path-loss fit, LM "
-          "from a few starts, information J^T J) or `gp` (the fit plus a Gaussian process over "
-          "its readings' residuals, gp.*; a scan scored as one joint likelihood on a grid "
-          "over the mapped area, the fix its posterior mean and covariance). gp needs "
-          "pose_source groundtruth (or load_map).")
-        .one_of({"log_distance", "gp"});
-    wifi::gp_binding().add_to(s);
-    s.add("model.sigma_db", ValueType::kDouble, "6", "dB", "Shadowing sigma of one reading.")
-        .range(0.01, 100);
-    s.add("model.d0_m", ValueType::kDouble, "1", "m", "Reference distance of P(d0).")
-        .range(1e-3, 1e3);
-    s.add("model.min_distance_m", ValueType::kDouble, "1", "m",
-          "The model's distance never goes below this (no singularity at the AP).")
-        .range(1e-3, 1e3);
-    s.add("model.ap_height_m", ValueType::kDouble, "0", "m", "AP height above the receiver.")
-        .range(0, 1e3);
-    s.add("model.loss", ValueType::kEnum, "huber", "", "Robust loss on whitened residuals.")
-        .one_of({"none", "huber", "cauchy"});
-    s.add("model.loss_scale", ValueType::kDouble, "1.5", "sigma", "Scale of the robust loss.")
-        .range(1e-3, 1e3);
-    s.optional("model.floor_plan", ValueType::kPath, "",
-               "YAML file with a walls: list (points, closed, loss_db; a simulator world file "
-               "is one): mapping and tracking subtract the losses of the walls between AP and "
-               "receiver (multi-wall model). The raw Rssi sent to a tight estimator do not.");
-    s.add("model.wall_loss_db", ValueType::kDouble, "3", "dB",
-          "Loss of one crossing of a floor-plan wall that gives none of its own.")
-        .range(0, 100);
-    s.add("mapping.p0_prior_dbm", ValueType::kDouble, "-40", "dBm", "Prior mean of P(d0).")
-        .range(-200, 50);
-    s.add("mapping.p0_prior_sigma_db", ValueType::kDouble, "10", "dB", "Prior sigma of P(d0).")
-        .range(1e-3, 1e3);
-    s.add("mapping.eta_prior", ValueType::kDouble, "2", "", "Global η each AP is pulled to.")
-        .range(0.5, 6);
-    s.add("mapping.eta_prior_sigma", ValueType::kDouble, "0.5", "", "Sigma of the η prior.")
-        .range(1e-3, 1e3);
-    s.add("mapping.position_prior_sigma_m", ValueType::kDouble, "30", "m",
-          "Pull of an AP toward its initial mean (keeps APs heard along a line finite).")
-        .range(1e-3, 1e6);
-    s.add("mapping.max_iterations", ValueType::kInt, "25", "", "LM iterations per AP solve.")
-        .range(1, 1000);
-    s.add("mapping.resolve_growth", ValueType::kDouble, "0.1", "",
-          "A mapped AP is re-solved when its readings grew by this fraction since its last "
-          "solve (0: on every new reading); all are brought up to date at the end.")
-        .range(0, 1e6);
-    s.add("mapping.at_last_seen", ValueType::kBool, "false", "",
-          "A reading is mapped at the survey pose of the time its AP was last seen (the scan "
-          "time less the reading's age, interpolated between the walk's survey poses), not "
-          "at the scan's: a phone reports cached readings taken metres back. A cached copy "
-          "of a reading already mapped (same AP, same last-seen time) is not mapped again.");
-    s.add("tracking.max_age_s", ValueType::kDouble, "1e9", "s",
-          "Readings older than this at the scan are left out of its tracking (the walker "
-          "has moved on since); mapping and fingerprints keep them.")
-        .range(0, 1e12);
-    s.add("mapping.update_every", ValueType::kInt, "1", "scans",
-          "Re-solve the APs with new readings every this many mapping scans (and at the end).")
-        .range(1, 1e9);
-    s.add("tracking.min_aps", ValueType::kInt, "3", "",
-          "Fewer mapped APs in a scan: no fix (a health report of 0 instead).")
-        .range(3, 1e6);
-    s.add("tracking.max_iterations", ValueType::kInt, "30", "", "LM iterations per scan.")
-        .range(1, 1000);
-    s.add("tracking.init_strongest", ValueType::kInt, "4", "",
-          "Initial guess: power-weighted centroid of this many strongest mapped APs.")
-        .range(1, 1e6);
-    s.add("tracking.previous_max_age_s", ValueType::kDouble, "5", "s",
-          "The previous fix is also tried as a start when at most this old.")
-        .range(0, 1e9);
-    s.add("tracking.wknn_start", ValueType::kBool, "false", "",
-          "Hybrid: also start LM from the WKNN fingerprint estimate.");
-    s.add("tracking.min_eigenvalue", ValueType::kDouble, "0", "1/m^2",
-          "A fix whose smallest eigenvalue of JᵀJ is below this is degenerate: not emitted.")
-        .range(0, 1e12);
-    s.add("tracking.information_scale", ValueType::kDouble, "1", "",
-          "Scales the PoseFix information handed to the estimator.")
-        .range(0, 1e12);
-    s.add("tracking.fix", ValueType::kEnum, "model", "",
-          "What each tracked scan hands the estimator as a PoseFix: the `model` fix (LM on the "
-          "AP map, information JᵀJ), the `wknn` fingerprint estimate (covariance: the weighted "
-          "spread of its neighbours' positions plus tracking.wknn_sigma_floor_m), or `both`.")
-        .one_of({"model", "wknn", "both"});
-    s.add("tracking.calibrate", ValueType::kBool, "false", "",
-          "Estimate from the survey how far the fixes' covariances can be trusted (two-fold "
-          "cross-validation over the mapping walks: each fold located against the other's AP "
-          "map and fingerprints) and inflate the model's and the WKNN fix's covariance by the "
-          "median squared Mahalanobis distance over its value for a right covariance "
-          "(metrics tracking.covariance_inflation.*); pose_source groundtruth only.");
-    s.add("tracking.self_calibrate", ValueType::kBool, "false", "",
-          "pose_source estimator: weigh each model fix by how its predecessors agreed with the "
-          "estimator's own pose at their times (held by another sensor): information J^T J "
-          "over the median squared Mahalanobis innovation / 2 ln 2 and over the innovations' "
-          "integrated autocorrelation (consecutive fixes share one online map's errors). "
-          "No fix is emitted before tracking.self_calibrate_min_fixes innovations.");
-    s.add("tracking.self_calibrate_min_fixes", ValueType::kInt, "20", "",
-          "Innovations before tracking.self_calibrate trusts its estimate.")
-        .range(2, 1e9);
-    s.add("tracking.wknn_sigma_floor_m", ValueType::kDouble, "1", "m",
-          "Added in quadrature to the WKNN fix's spread: its neighbours may all sit in one "
-          "spot, the walker never exactly there.")
-        .range(0, 1e6);
-    s.add("emit_rssi", ValueType::kBool, "false", "",
-          "Also emit each tracked scan's raw Rssi measurements (tightly coupled estimators).");
-    s.add("rssi_every_scan", ValueType::kBool, "false", "",
-          "With emit_rssi: the raw Rssi of every tracked scan, also of one without a fix (for an "
-          "estimator with its own map, e.g. the particle filter on a known map).");
-    s.add("fingerprint.enabled", ValueType::kBool, "true", "",
-          "Record the radio map and score NN / WKNN on the tracked scans.");
-    s.add("fingerprint.rssi_threshold_dbm", ValueType::kDouble, "-120", "dBm",
-          "Readings below are left out of fingerprints.")
-        .range(-1000, 0);
-    s.add("fingerprint.max_age_s", ValueType::kDouble, "1e9", "s",
-          "Readings older than this at the scan are left out of fingerprints and their "
-          "queries (NN / WKNN compare scans as the phone reported them at one time).")
-        .range(0, 1e12);
-    s.add("fingerprint.strongest", ValueType::kInt, "10", "",
-          "APs of each scan compared: the strongest ones.")
-        .range(1, 1e6);
-    s.add("fingerprint.k", ValueType::kInt, "3", "", "Neighbours of WKNN.").range(1, 1e6);
-    s.add("fingerprint.weights", ValueType::kEnum, "inverse_distance", "", "WKNN weights.")
-        .one_of({"uniform", "inverse_distance", "inverse_square"});
-    s.add("fingerprint.missing_dbm", ValueType::kDouble, "-100", "dBm",
-          "Value of an AP that one scan has and the other not.")
-        .range(-1000, 0);
-    s.optional("save_map", ValueType::kPath, "",
-               "Folder to write aps.csv and radiomap.csv to at the end of the run.");
-    s.optional("load_map", ValueType::kPath, "",
-               "Folder to read aps.csv and radiomap.csv from before the first scan.");
-    s.optional("estimates_file", ValueType::kPath, "",
-               "CSV written at the end, one line per tracked scan: its fix, NN and WKNN "
-               "estimates, the WKNN neighbours (fingerprint times; weights) and the truth "
-               "nearest in time (scoring only), e.g. to score building and floor on "
-               "UJIIndoorLoc or to compare runs scan by scan.");
-    s.add("report_aps", ValueType::kInt, "10", "",
-          "When at most this many APs are mapped, each one's estimate goes into metrics as "
-          "ap.<id>.{x_m,y_m,p0_dbm,eta,sigma_db,observations}.")
-        .range(0, 1e6);
-    s.optional("truth_ap", ValueType::kDoubleList, "m",
-               "Known [x, y] of the (single) access point, e.g. herolab's [9, 0]: adds "
-               "ap.<id>.error_m for each reported AP and ap_error_mean_m.");
-    s.add("score_max_dt_s", ValueType::kDouble, "0.05", "s",
-          "A tracked scan is scored against truth at most this far in time.")
-        .range(0, 1e6);
-    return s;
-  }
+  static Schema schema() { return wifi::wifi_rssi_schema(); }
 
-  explicit WifiRssiSensor(const Config& c) : WifiRssiSensor(c, model_options(c)) {}
+  explicit WifiRssiSensor(const Config& c)
+      : WifiRssiSensor(c, wifi::read_wifi_rssi_options(c)) {}
+  WifiRssiSensor(const Config& c, const wifi::WifiRssiOptions& o)
+      : WifiRssiSensor(c, o, model_options(o)) {}
 
   // `model` is built once: its floor plan file is read once for mapper and tracker.
-  WifiRssiSensor(const Config& c, const wifi::RssiModelOptions& model)
+  WifiRssiSensor(const Config& c, const wifi::WifiRssiOptions& o,
+                 const wifi::RssiModelOptions& model)
       : log_(c.log()),
-        filter_(filter_options(c)),
-        mapper_(mapper_options(c, model)),
-        tracker_(tracker_options(c, model)),
-        radio_(radio_options(c)),
+        filter_(filter_options(o)),
+        mapper_(mapper_options(o, model)),
+        tracker_(tracker_options(o, model)),
+        radio_(o.fingerprint),
         rng_(c.seed()) {
-    calibrate_ = c.get_bool("tracking.calibrate");
-    self_calibrate_ = c.get_bool("tracking.self_calibrate");
-    if (self_calibrate_ && c.get_string("pose_source") != "estimator")
+    calibrate_ = o.calibrate;
+    self_calibrate_ = o.self_calibrate;
+    from_estimator_ = o.pose_source == "estimator";
+    if (self_calibrate_ && !from_estimator_)
       c.fail("tracking.self_calibrate", "needs pose_source estimator (with a survey, use "
                                         "tracking.calibrate)");
     {
-      wifi::OnlineFixCalibrationOptions o;
-      o.min_fixes = static_cast<size_t>(c.get_int("tracking.self_calibrate_min_fixes"));
-      online_calibration_ = wifi::OnlineFixCalibration(o);
+      wifi::OnlineFixCalibrationOptions calibration;
+      calibration.min_fixes = static_cast<size_t>(o.self_calibrate_min_fixes);
+      online_calibration_ = wifi::OnlineFixCalibration(calibration);
     }
-    at_last_seen_ = c.get_bool("mapping.at_last_seen");
-    track_max_age_ = c.get_double("tracking.max_age_s");
-    gp_ = c.get_string("model.kind") == "gp";
-    gp_opts_ = wifi::gp_binding().read(c);
-    for (const char* key : {"gp.length_m", "gp.signal_sigma_db", "gp.noise_sigma_db"})
-      if (c.get_doubles(key).empty()) c.fail(key, "expected at least one candidate value");
-    gp_opts_.locator.min_aps = static_cast<int>(c.get_int("tracking.min_aps"));
+    at_last_seen_ = o.map_at_last_seen;
+    track_max_age_ = o.tracking_max_age_s;
+    gp_ = o.model_kind == "gp";
+    gp_opts_ = o.gp;
+    const std::pair<const char*, const std::vector<double>*> candidates[] = {
+        {"gp.length_m", &gp_opts_.map.length_m},
+        {"gp.signal_sigma_db", &gp_opts_.map.signal_sigma_db},
+        {"gp.noise_sigma_db", &gp_opts_.map.noise_sigma_db}};
+    for (const auto& [key, values] : candidates)
+      if (values->empty()) c.fail(key, "expected at least one candidate value");
     temperature_ = gp_opts_.locator.temperature;
-    if (gp_ && c.get_string("pose_source") == "estimator")
+    if (gp_ && from_estimator_)
       c.fail("model.kind", "gp needs a fixed map: pose_source groundtruth (the survey) or "
                            "load_map, not pose_source estimator");
     if (model.floor_plan && !model.floor_plan->empty())
       floor_box_ = std::make_pair(model.floor_plan->lo(), model.floor_plan->hi());
-    mapper_opts_ = mapper_options(c, model);
-    tracker_opts_ = tracker_options(c, model);
-    radio_opts_ = radio_options(c);
-    from_estimator_ = c.get_string("pose_source") == "estimator";
-    survey_stream_ = c.get_string("survey_stream");
-    truth_stream_ = c.get_string("truth_stream");
-    survey_max_dt_ = c.get_double("survey_max_dt_s");
-    drift_ = c.get_double("survey_noise.drift_m_per_sqrt_m");
-    white_ = c.get_double("survey_noise.sigma_m");
-    reset_gap_ = c.get_double("survey_noise.reset_gap_s");
-    beta_ = c.get_double("rssi_threshold_dbm");
-    strict_ = c.get_bool("strict");
-    update_every_ = c.get_int("mapping.update_every");
-    wknn_start_ = c.get_bool("tracking.wknn_start");
-    min_eig_ = c.get_double("tracking.min_eigenvalue");
-    info_scale_ = c.get_double("tracking.information_scale");
-    const std::string fix_kind = c.get_string("tracking.fix");
-    model_fix_ = fix_kind != "wknn";
-    wknn_fix_ = fix_kind != "model";
-    wknn_floor_m_ = c.get_double("tracking.wknn_sigma_floor_m");
-    emit_rssi_ = c.get_bool("emit_rssi");
-    rssi_every_scan_ = c.get_bool("rssi_every_scan");
-    sigma_db_ = c.get_double("model.sigma_db");
-    fingerprints_ = c.get_bool("fingerprint.enabled");
-    fp_threshold_ = c.get_double("fingerprint.rssi_threshold_dbm");
-    fp_max_age_ = c.get_double("fingerprint.max_age_s");
-    score_dt_ = c.get_double("score_max_dt_s");
-    report_aps_ = static_cast<size_t>(c.get_int("report_aps"));
-    if (c.has("truth_ap")) {
-      const auto v = c.get_doubles("truth_ap");
+    mapper_opts_ = mapper_options(o, model);
+    tracker_opts_ = tracker_options(o, model);
+    radio_opts_ = o.fingerprint;
+    survey_stream_ = o.survey_stream;
+    truth_stream_ = o.truth_stream;
+    survey_max_dt_ = o.survey_max_dt_s;
+    drift_ = o.survey_drift_m_per_sqrt_m;
+    white_ = o.survey_sigma_m;
+    reset_gap_ = o.survey_reset_gap_s;
+    beta_ = o.rssi_threshold_dbm;
+    strict_ = o.strict;
+    update_every_ = o.update_every;
+    wknn_start_ = o.wknn_start;
+    min_eig_ = o.min_eigenvalue;
+    info_scale_ = o.information_scale;
+    model_fix_ = o.fix != "wknn";
+    wknn_fix_ = o.fix != "model";
+    wknn_floor_m_ = o.wknn_sigma_floor_m;
+    emit_rssi_ = o.emit_rssi;
+    rssi_every_scan_ = o.rssi_every_scan;
+    sigma_db_ = o.model.sigma_db;
+    fingerprints_ = o.fingerprints;
+    fp_threshold_ = o.fingerprint_rssi_threshold_dbm;
+    fp_max_age_ = o.fingerprint_max_age_s;
+    score_dt_ = o.score_max_dt_s;
+    report_aps_ = static_cast<size_t>(o.report_aps);
+    if (o.truth_ap) {
+      const std::vector<double>& v = *o.truth_ap;
       if (v.size() != 2) c.fail("truth_ap", "expected [x, y], found " + std::to_string(v.size()) + " numbers");
       truth_ap_ = Eigen::Vector2d(v[0], v[1]);
     }
-    if (c.has("save_map")) save_dir_ = c.get_path("save_map");
-    if (c.has("estimates_file")) estimates_file_ = c.get_path("estimates_file");
-    if (c.has("load_map")) load(c.get_path("load_map"));
+    if (o.save_map) save_dir_ = *o.save_map;
+    if (o.estimates_file) estimates_file_ = *o.estimates_file;
+    if (o.load_map) load(*o.load_map);
   }
 
  private:
@@ -484,59 +301,34 @@ class WifiRssiSensor : public Sensor {
   }
 
  private:
-  static wifi::ScanFilterOptions filter_options(const Config& c) {
-    wifi::ScanFilterOptions o;
-    o.key_by_band = c.get_bool("key_by_band");
-    o.allow_ssids = to_set(c.get_strings("allow_ssids"));
-    o.deny_ssids = to_set(c.get_strings("deny_ssids"));
-    o.allow_bssids = to_set(c.get_strings("allow_bssids"));
-    o.deny_bssids = to_set(c.get_strings("deny_bssids"));
-    o.max_age_s = c.get_double("max_age_s");
-    return o;
+  static wifi::ScanFilterOptions filter_options(const wifi::WifiRssiOptions& o) {
+    wifi::ScanFilterOptions f;
+    f.key_by_band = o.key_by_band;
+    f.allow_ssids = to_set(o.allow_ssids);
+    f.deny_ssids = to_set(o.deny_ssids);
+    f.allow_bssids = to_set(o.allow_bssids);
+    f.deny_bssids = to_set(o.deny_bssids);
+    f.max_age_s = o.max_age_s;
+    return f;
   }
-  static wifi::RssiModelOptions model_options(const Config& c) {
-    wifi::RssiModelOptions o;
-    o.sigma_db = c.get_double("model.sigma_db");
-    o.d0_m = c.get_double("model.d0_m");
-    o.min_distance_m = c.get_double("model.min_distance_m");
-    o.height_m = c.get_double("model.ap_height_m");
-    o.loss = c.get_string("model.loss");
-    o.loss_scale = c.get_double("model.loss_scale");
-    if (c.has("model.floor_plan"))
-      o.floor_plan = std::make_shared<const FloorPlan>(
-          load_floor_plan(c.get_path("model.floor_plan"), c.get_double("model.wall_loss_db")));
-    return o;
+  static wifi::RssiModelOptions model_options(const wifi::WifiRssiOptions& o) {
+    wifi::RssiModelOptions m = o.model;
+    if (o.floor_plan_file)
+      m.floor_plan =
+          std::make_shared<const FloorPlan>(load_floor_plan(*o.floor_plan_file, o.wall_loss_db));
+    return m;
   }
-  static wifi::ApMapperOptions mapper_options(const Config& c, const wifi::RssiModelOptions& model) {
-    wifi::ApMapperOptions o;
-    o.model = model;
-    o.min_observations = static_cast<int>(c.get_int("min_observations"));
-    o.rssi_weighted_init = c.get_string("init") == "rssi_weighted_mean";
-    o.p0_prior_dbm = c.get_double("mapping.p0_prior_dbm");
-    o.p0_prior_sigma_db = c.get_double("mapping.p0_prior_sigma_db");
-    o.eta_prior = c.get_double("mapping.eta_prior");
-    o.eta_prior_sigma = c.get_double("mapping.eta_prior_sigma");
-    o.position_prior_sigma_m = c.get_double("mapping.position_prior_sigma_m");
-    o.max_iterations = static_cast<int>(c.get_int("mapping.max_iterations"));
-    o.resolve_growth = c.get_double("mapping.resolve_growth");
-    return o;
+  static wifi::ApMapperOptions mapper_options(const wifi::WifiRssiOptions& o,
+                                              const wifi::RssiModelOptions& model) {
+    wifi::ApMapperOptions m = o.mapping;
+    m.model = model;
+    return m;
   }
-  static wifi::TrackerOptions tracker_options(const Config& c, const wifi::RssiModelOptions& model) {
-    wifi::TrackerOptions o;
-    o.model = model;
-    o.min_aps = static_cast<int>(c.get_int("tracking.min_aps"));
-    o.max_iterations = static_cast<int>(c.get_int("tracking.max_iterations"));
-    o.init_strongest = static_cast<int>(c.get_int("tracking.init_strongest"));
-    o.previous_max_age_s = c.get_double("tracking.previous_max_age_s");
-    return o;
-  }
-  static wifi::RadioMapOptions radio_options(const Config& c) {
-    wifi::RadioMapOptions o;
-    o.strongest = static_cast<int>(c.get_int("fingerprint.strongest"));
-    o.k = static_cast<int>(c.get_int("fingerprint.k"));
-    o.weights = c.get_string("fingerprint.weights");
-    o.missing_dbm = c.get_double("fingerprint.missing_dbm");
-    return o;
+  static wifi::TrackerOptions tracker_options(const wifi::WifiRssiOptions& o,
+                                              const wifi::RssiModelOptions& model) {
+    wifi::TrackerOptions t = o.tracking;
+    t.model = model;
+    return t;
   }
 
   // The survey pose at `t`, interpolated between the walk's survey poses; none before the
@@ -899,6 +691,7 @@ class WifiRssiSensor : public Sensor {
   wifi::RadioMap radio_;
   std::mt19937_64 rng_;
 
+  // Set from the options in the constructor (their defaults are WifiRssiOptions').
   bool from_estimator_ = false, strict_ = false, wknn_start_ = false, emit_rssi_ = false;
   bool model_fix_ = true, wknn_fix_ = false, rssi_every_scan_ = false, calibrate_ = false;
   wifi::ApMapperOptions mapper_opts_;
@@ -909,7 +702,7 @@ class WifiRssiSensor : public Sensor {
   bool gp_ = false, gp_stale_ = true, at_last_seen_ = false, self_calibrate_ = false;
   wifi::OnlineFixCalibration online_calibration_;
   size_t uncalibrated_ = 0;
-  double track_max_age_ = 1e9;
+  double track_max_age_ = 0;
   std::deque<Stamped> survey_history_;
   std::map<std::string, double> last_mapped_;  ///< AP -> last-seen time of its last mapped reading
   wifi::GpOptions gp_opts_;
@@ -921,8 +714,8 @@ class WifiRssiSensor : public Sensor {
   double gp_beta_ = -1e9;
   std::unique_ptr<wifi::GpRadioMap> gp_map_;
   std::unique_ptr<wifi::GpLocator> gp_locator_;
-  double wknn_floor_m_ = 1;
-  bool fingerprints_ = true, map_stale_ = false;
+  double wknn_floor_m_ = 0;
+  bool fingerprints_ = false, map_stale_ = false;
   std::string survey_stream_, truth_stream_, save_dir_, estimates_file_;
   struct EstimateRow {
     double t = 0;
@@ -931,11 +724,11 @@ class WifiRssiSensor : public Sensor {
     std::optional<Eigen::Matrix2d> fix_cov, wknn_cov;  ///< as handed to the estimator
   };
   std::vector<EstimateRow> estimate_rows_;
-  double survey_max_dt_ = 0, drift_ = 0, white_ = 0, reset_gap_ = 0, beta_ = -60;
-  double fp_max_age_ = 1e9;
-  double min_eig_ = 0, info_scale_ = 1, sigma_db_ = 6, fp_threshold_ = -120, score_dt_ = 0;
-  int64_t update_every_ = 1;
-  size_t report_aps_ = 10;
+  double survey_max_dt_ = 0, drift_ = 0, white_ = 0, reset_gap_ = 0, beta_ = 0;
+  double fp_max_age_ = 0;
+  double min_eig_ = 0, info_scale_ = 0, sigma_db_ = 0, fp_threshold_ = 0, score_dt_ = 0;
+  int64_t update_every_ = 0;
+  size_t report_aps_ = 0;
   std::optional<Eigen::Vector2d> truth_ap_;
 
   std::optional<Stamped> survey_, last_truth_;
