@@ -130,5 +130,53 @@ TEST(OptionBinding, OptionalKeysStayEmptyUnlessSet) {
   EXPECT_EQ(set.part.gain, 3);
 }
 
+struct Item {
+  std::string name;
+  std::string file;
+  double speed_mps = 1.0;
+  std::vector<double> color = {60, 70, 140};
+  std::optional<double> from_s;
+  std::optional<int64_t> seed;
+};
+
+const OptionBinding<Item>& item_binding() {
+  static const auto b = OptionBinding<Item>()
+      .text("name", "Required.", [](Item& i) -> std::string& { return i.name; })
+      .required()
+      .path("file", "A required path.", [](Item& i) -> std::string& { return i.file; })
+      .required()
+      .number("speed_mps", "m/s", 0.01, 10, "Written 1.0.",
+              [](Item& i) -> double& { return i.speed_mps; })
+      .written_as_decimal()
+      .numbers("color", "RGB", "Colour.", [](Item& i) -> std::vector<double>& { return i.color; })
+      .range(0, 255)
+      .optional_number("from_s", "s", "Start.",
+                       [](Item& i) -> std::optional<double>& { return i.from_s; })
+      .optional_integer("seed", "", "Seed.",
+                        [](Item& i) -> std::optional<int64_t>& { return i.seed; });
+  return b;
+}
+
+TEST(OptionBinding, ModifiersMarkTheLastKey) {
+  const Schema s = item_binding().schema();
+  ASSERT_EQ(s.keys().size(), 6u);
+  EXPECT_TRUE(s.keys()[0].required);
+  EXPECT_EQ(s.keys()[1].type, ValueType::kPath);
+  EXPECT_TRUE(s.keys()[1].required);
+  EXPECT_EQ(s.keys()[2].default_value, "1.0");
+  EXPECT_EQ(s.keys()[3].default_value, "[60, 70, 140]");
+  EXPECT_EQ(s.keys()[3].max, 255);
+  EXPECT_FALSE(s.keys()[4].has_default);
+  EXPECT_EQ(s.keys()[5].type, ValueType::kInt);
+  EXPECT_THROW(config_of("file: a.png\n", s), ConfigError);  // no name
+  EXPECT_THROW(config_of("name: x\nfile: a.png\ncolor: [0, 0, 300]\n", s), ConfigError);
+  const Item i = item_binding().read(config_of("name: x\nfile: /a.png\nseed: 4\n", s));
+  EXPECT_EQ(i.name, "x");
+  EXPECT_EQ(i.file, "/a.png");
+  EXPECT_EQ(i.speed_mps, 1.0);
+  EXPECT_FALSE(i.from_s);
+  EXPECT_EQ(i.seed, std::optional<int64_t>(4));
+}
+
 }  // namespace
 }  // namespace wisp

@@ -15,6 +15,7 @@
 //   }
 //   static Schema schema() { return binding().schema(); }
 //   explicit MyPlugin(const Config& c) : options_(binding().read(c)) {}
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <limits>
@@ -37,12 +38,9 @@ class OptionBinding {
   OptionBinding& number(std::string key, std::string unit, double lo, double hi, std::string doc,
                         double& (*field)(Options&)) {
     Options d;
-    const std::string def = format(field(d));
-    entries_.push_back({[=](Schema& s) {
-                          s.add(key, ValueType::kDouble, def, unit, doc).range(lo, hi);
-                        },
-                        [=](const Config& c, Options& o) { field(o) = c.get_double(key); }});
-    return *this;
+    KeySpec spec = with_default(key, ValueType::kDouble, format(field(d)), unit, doc);
+    spec.range(lo, hi);
+    return bind(std::move(spec), [=](const Config& c, Options& o) { field(o) = c.get_double(key); });
   }
   /// A double member with its unit and no range.
   OptionBinding& number(std::string key, std::string unit, std::string doc,
@@ -50,55 +48,73 @@ class OptionBinding {
     constexpr double kNone = std::numeric_limits<double>::infinity();
     return number(std::move(key), std::move(unit), -kNone, kNone, std::move(doc), field);
   }
+  /// A double the user may leave out (then the member stays empty, e.g. for a default the
+  /// plugin derives from other keys).
+  OptionBinding& optional_number(std::string key, std::string unit, double lo, double hi,
+                                 std::string doc, std::optional<double>& (*field)(Options&)) {
+    KeySpec spec = without_default(key, ValueType::kDouble, unit, doc);
+    spec.range(lo, hi);
+    return bind(std::move(spec), [=](const Config& c, Options& o) {
+      if (c.has(key)) field(o) = c.get_double(key);
+    });
+  }
+  OptionBinding& optional_number(std::string key, std::string unit, std::string doc,
+                                 std::optional<double>& (*field)(Options&)) {
+    constexpr double kNone = std::numeric_limits<double>::infinity();
+    return optional_number(std::move(key), std::move(unit), -kNone, kNone, std::move(doc), field);
+  }
   /// An integer member.
   OptionBinding& integer(std::string key, std::string unit, double lo, double hi, std::string doc,
                          int& (*field)(Options&)) {
     Options d;
-    const std::string def = std::to_string(field(d));
-    entries_.push_back({[=](Schema& s) {
-                          s.add(key, ValueType::kInt, def, unit, doc).range(lo, hi);
-                        },
-                        [=](const Config& c, Options& o) {
-                          field(o) = static_cast<int>(c.get_int(key));
-                        }});
-    return *this;
+    KeySpec spec = with_default(key, ValueType::kInt, std::to_string(field(d)), unit, doc);
+    spec.range(lo, hi);
+    return bind(std::move(spec), [=](const Config& c, Options& o) {
+      field(o) = static_cast<int>(c.get_int(key));
+    });
+  }
+  /// An integer the user may leave out (then the member stays empty).
+  OptionBinding& optional_integer(std::string key, std::string unit, std::string doc,
+                                  std::optional<int64_t>& (*field)(Options&)) {
+    return bind(without_default(key, ValueType::kInt, unit, doc),
+                [=](const Config& c, Options& o) {
+                  if (c.has(key)) field(o) = c.get_int(key);
+                });
   }
   /// A bool member.
   OptionBinding& flag(std::string key, std::string doc, bool& (*field)(Options&)) {
     Options d;
-    const std::string def = field(d) ? "true" : "false";
-    entries_.push_back({[=](Schema& s) { s.add(key, ValueType::kBool, def, "", doc); },
-                        [=](const Config& c, Options& o) { field(o) = c.get_bool(key); }});
-    return *this;
+    return bind(with_default(key, ValueType::kBool, field(d) ? "true" : "false", "", doc),
+                [=](const Config& c, Options& o) { field(o) = c.get_bool(key); });
   }
   /// A string member that must be one of `choices`.
   OptionBinding& choice(std::string key, std::vector<std::string> choices, std::string doc,
                         std::string& (*field)(Options&)) {
     Options d;
-    const std::string def = field(d);
-    entries_.push_back({[=](Schema& s) {
-                          s.add(key, ValueType::kEnum, def, "", doc).one_of(choices);
-                        },
-                        [=](const Config& c, Options& o) { field(o) = c.get_string(key); }});
-    return *this;
+    KeySpec spec = with_default(key, ValueType::kEnum, field(d), "", doc);
+    spec.one_of(std::move(choices));
+    return bind(std::move(spec), [=](const Config& c, Options& o) { field(o) = c.get_string(key); });
   }
   /// A string member with any value (e.g. a stream's name).
   OptionBinding& text(std::string key, std::string doc, std::string& (*field)(Options&)) {
     Options d;
-    const std::string def = field(d);
-    entries_.push_back({[=](Schema& s) { s.add(key, ValueType::kString, def, "", doc); },
-                        [=](const Config& c, Options& o) { field(o) = c.get_string(key); }});
-    return *this;
+    return bind(with_default(key, ValueType::kString, field(d), "", doc),
+                [=](const Config& c, Options& o) { field(o) = c.get_string(key); });
   }
-  /// A path the user may leave out (then the member stays empty); a relative one is resolved
-  /// against the folder of the file that set it.
+  /// A path member; a relative one is resolved against the folder of the file that set it.
+  /// Bound as required (the user must set it) or with the struct's default.
+  OptionBinding& path(std::string key, std::string doc, std::string& (*field)(Options&)) {
+    Options d;
+    return bind(with_default(key, ValueType::kPath, field(d), "", doc),
+                [=](const Config& c, Options& o) { field(o) = c.get_path(key); });
+  }
+  /// A path the user may leave out (then the member stays empty).
   OptionBinding& optional_path(std::string key, std::string doc,
                                std::optional<std::string>& (*field)(Options&)) {
-    entries_.push_back({[=](Schema& s) { s.optional(key, ValueType::kPath, "", doc); },
-                        [=](const Config& c, Options& o) {
-                          if (c.has(key)) field(o) = c.get_path(key);
-                        }});
-    return *this;
+    return bind(without_default(key, ValueType::kPath, "", doc),
+                [=](const Config& c, Options& o) {
+                  if (c.has(key)) field(o) = c.get_path(key);
+                });
   }
   /// A list-of-strings member (default: the struct's list).
   OptionBinding& strings(std::string key, std::string doc,
@@ -107,48 +123,49 @@ class OptionBinding {
     std::string def = "[";
     for (const auto& v : field(d)) def += (def.size() > 1 ? ", " : "") + v;
     def += "]";
-    entries_.push_back({[=](Schema& s) { s.add(key, ValueType::kStringList, def, "", doc); },
-                        [=](const Config& c, Options& o) { field(o) = c.get_strings(key); }});
-    return *this;
+    return bind(with_default(key, ValueType::kStringList, def, "", doc),
+                [=](const Config& c, Options& o) { field(o) = c.get_strings(key); });
   }
 
-  /// A list-of-numbers member with its unit and the inclusive range of each number.
+  /// A list-of-numbers member with its unit and the inclusive range of each number (checked
+  /// when read).
   OptionBinding& numbers(std::string key, std::string unit, double lo, double hi, std::string doc,
                          std::vector<double>& (*field)(Options&)) {
     Options d;
-    std::string def = "[";
-    for (double v : field(d)) def += (def.size() > 1 ? ", " : "") + format(v);
-    def += "]";
-    entries_.push_back({[=](Schema& s) { s.add(key, ValueType::kDoubleList, def, unit, doc); },
-                        [=](const Config& c, Options& o) {
-                          std::vector<double> v = c.get_doubles(key);
-                          for (double x : v)
-                            if (!(x >= lo && x <= hi))
-                              c.fail(key, "expected numbers in [" + format(lo) + ", " +
-                                              format(hi) + "], found " + format(x));
-                          field(o) = std::move(v);
-                        }});
-    return *this;
+    return bind(with_default(key, ValueType::kDoubleList, list_text(field(d)), unit, doc),
+                [=](const Config& c, Options& o) {
+                  std::vector<double> v = c.get_doubles(key);
+                  for (double x : v)
+                    if (!(x >= lo && x <= hi))
+                      c.fail(key, "expected numbers in [" + format(lo) + ", " + format(hi) +
+                                      "], found " + format(x));
+                  field(o) = std::move(v);
+                });
   }
-
+  /// A list-of-numbers member; its length and values are the plugin's to check.
+  OptionBinding& numbers(std::string key, std::string unit, std::string doc,
+                         std::vector<double>& (*field)(Options&)) {
+    Options d;
+    return bind(with_default(key, ValueType::kDoubleList, list_text(field(d)), unit, doc),
+                [=](const Config& c, Options& o) { field(o) = c.get_doubles(key); });
+  }
   /// A list of numbers the user may leave out (then the member stays empty); its length and
   /// values are the plugin's to check.
   OptionBinding& optional_numbers(std::string key, std::string unit, std::string doc,
                                   std::optional<std::vector<double>>& (*field)(Options&)) {
-    entries_.push_back({[=](Schema& s) { s.optional(key, ValueType::kDoubleList, unit, doc); },
-                        [=](const Config& c, Options& o) {
-                          if (c.has(key)) field(o) = c.get_doubles(key);
-                        }});
-    return *this;
+    return bind(without_default(key, ValueType::kDoubleList, unit, doc),
+                [=](const Config& c, Options& o) {
+                  if (c.has(key)) field(o) = c.get_doubles(key);
+                });
   }
 
   /// Every key of another binding, read into the member it binds (options a plugin shares
   /// with a part of itself, e.g. a model's own struct).
   template <typename Part>
-  OptionBinding& part(OptionBinding<Part> binding,
+  OptionBinding& part(const OptionBinding<Part>& binding,
                       typename OptionBinding<Part>::Bound& (*field)(Options&)) {
-    entries_.push_back({[=](Schema& s) { binding.add_to(s); },
-                        [=](const Config& c, Options& o) { field(o) = binding.read(c); }});
+    for (const auto& e : binding.entries_)
+      bind(e.spec, [read = e.read, field](const Config& c, Options& o) { read(c, field(o)); });
     return *this;
   }
 
@@ -156,8 +173,28 @@ class OptionBinding {
   /// Config::items): declared here so it keeps its place among the bound keys.
   OptionBinding& structured(std::string key, ValueType type, std::string default_yaml,
                             std::string unit, std::string doc) {
-    entries_.push_back({[=](Schema& s) { s.add(key, type, default_yaml, unit, doc); },
-                        [](const Config&, Options&) {}});
+    return bind(with_default(key, type, default_yaml, unit, doc), [](const Config&, Options&) {});
+  }
+
+  /// The last bound key must be set by the user (it has no default).
+  OptionBinding& required() {
+    KeySpec& spec = entries_.back().spec;
+    spec.required = true;
+    spec.has_default = false;
+    spec.default_value.clear();
+    return *this;
+  }
+  /// The last bound key's number (each number of its list) must lie in [lo, hi]; the schema
+  /// checks it with the others.
+  OptionBinding& range(double lo, double hi) {
+    entries_.back().spec.range(lo, hi);
+    return *this;
+  }
+  /// The last bound number's default is written with a decimal point (1.0, not 1), as that
+  /// key's documentation and the files written from a validated config have always shown it.
+  OptionBinding& written_as_decimal() {
+    std::string& text = entries_.back().spec.default_value;
+    if (text.find_first_of(".e") == std::string::npos) text += ".0";
     return *this;
   }
 
@@ -169,7 +206,15 @@ class OptionBinding {
   }
   /// Adds the bound keys to a schema that declares others too (e.g. required paths).
   void add_to(Schema& s) const {
-    for (const auto& e : entries_) e.declare(s);
+    for (const auto& e : entries_) {
+      const KeySpec& k = e.spec;
+      KeySpec& added = k.required      ? s.require(k.key, k.type, k.unit, k.doc)
+                       : k.has_default ? s.add(k.key, k.type, k.default_value, k.unit, k.doc)
+                                       : s.optional(k.key, k.type, k.unit, k.doc);
+      added.min = k.min;
+      added.max = k.max;
+      added.choices = k.choices;
+    }
   }
   /// The options of a validated section.
   Options read(const Config& c) const {
@@ -179,6 +224,35 @@ class OptionBinding {
   }
 
  private:
+  template <typename>
+  friend class OptionBinding;
+
+  using Reader = std::function<void(const Config&, Options&)>;
+  struct Entry {
+    KeySpec spec;  ///< what the schema declares
+    Reader read;
+  };
+
+  OptionBinding& bind(KeySpec spec, Reader read) {
+    entries_.push_back({std::move(spec), std::move(read)});
+    return *this;
+  }
+  static KeySpec without_default(const std::string& key, ValueType type, const std::string& unit,
+                                 const std::string& doc) {
+    KeySpec spec;
+    spec.key = key;
+    spec.type = type;
+    spec.unit = unit;
+    spec.doc = doc;
+    return spec;
+  }
+  static KeySpec with_default(const std::string& key, ValueType type, const std::string& text,
+                              const std::string& unit, const std::string& doc) {
+    KeySpec spec = without_default(key, type, unit, doc);
+    spec.default_value = text;
+    spec.has_default = true;
+    return spec;
+  }
   static std::string format(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.10g", v);
@@ -190,10 +264,12 @@ class OptionBinding {
       text = text.substr(0, text.size() - zeros) + "e" + std::to_string(zeros);
     return text;
   }
-  struct Entry {
-    std::function<void(Schema&)> declare;
-    std::function<void(const Config&, Options&)> read;
-  };
+  static std::string list_text(const std::vector<double>& values) {
+    std::string text = "[";
+    for (double v : values) text += (text.size() > 1 ? ", " : "") + format(v);
+    return text + "]";
+  }
+
   std::vector<Entry> entries_;
 };
 
