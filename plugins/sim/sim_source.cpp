@@ -15,6 +15,7 @@
 #include "odometry_model.hpp"
 #include "radio.hpp"
 #include "renderer.hpp"
+#include "sim_options.hpp"
 #include "trajectory.hpp"
 #include "wisp/error.hpp"
 #include "wisp/source.hpp"
@@ -24,189 +25,54 @@ namespace wisp::sim {
 
 class SimSource : public Source {
  public:
-  static Schema schema() {
-    Schema s;
-    s.add("world.waypoints", ValueType::kList, "[[0, 0], [20, 0], [20, 10], [0, 10]]", "m",
-          "Loop of [x, y] waypoints the robot visits in order, returning to the first.");
-    s.optional("world.file", ValueType::kPath, "",
-               "World YAML (walls, textures, lights, occluders, APs; see README.md). Without "
-               "it the world is an open plane with no walls and no APs.");
-    s.add("robot.speed_mps", ValueType::kDouble, "0.5", "m/s", "Forward speed.").range(0.01, 20);
-    s.add("robot.turn_rate_rps", ValueType::kDouble, "0.5", "rad/s", "Turn rate at waypoints.")
-        .range(0.01, 20);
-    s.add("robot.laps", ValueType::kInt, "2", "", "Laps of the loop.").range(1, 1000);
-    s.add("robot.max_duration_s", ValueType::kDouble, "0", "s",
-          "Stops the run after this much robot time (0: when the last lap ends).")
-        .range(0, 1e7);
-    s.add("odometry.rate_hz", ValueType::kDouble, "50", "Hz", "Wheel odometry rate.")
-        .range(1, 1000);
-    s.add("odometry.noise_trans", ValueType::kDouble, "0.02", "m/sqrt(m)",
-          "Distance error: standard deviation after 1 m driven (a random walk).")
-        .range(0, 1);
-    s.add("odometry.noise_rot", ValueType::kDouble, "0.02", "rad/sqrt(rad)",
-          "Heading error: standard deviation after turning 1 rad (a random walk).")
-        .range(0, 1);
-    s.add("odometry.noise_rot_per_m", ValueType::kDouble, "0.005", "rad/sqrt(m)",
-          "Heading error: standard deviation after 1 m driven (a random walk).")
-        .range(0, 1);
-    s.add("odometry.scale_bias", ValueType::kDouble, "0", "",
-          "Systematic distance error as a fraction (0.01: the wheels report 1% too far).")
-        .range(-0.5, 0.5);
-    s.add("odometry.yaw_bias_per_m", ValueType::kDouble, "0", "rad/m",
-          "Systematic heading drift per metre driven (unequal wheel radii).")
-        .range(-1, 1);
-    s.add("beacons.count", ValueType::kInt, "6", "",
-          "Number of beacons placed uniformly at random around the loop (ignored when "
-          "beacons.positions is set).")
-        .range(0, 10000);
-    s.add("beacons.margin_m", ValueType::kDouble, "3", "m",
-          "Random beacons lie in the loop's bounding box grown by this margin.")
-        .range(0, 1000);
-    s.add("beacons.positions", ValueType::kList, "[]", "m",
-          "Explicit beacon positions as [x, y]; ids are b0, b1, ...");
-    s.add("range.enabled", ValueType::kBool, "true", "", "Yield the `range` stream.");
-    s.add("range.rate_hz", ValueType::kDouble, "2", "Hz", "Rate of range scans.").range(0.01, 1000);
-    s.add("range.sigma_m", ValueType::kDouble, "0.1", "m", "Range noise standard deviation.")
-        .range(0, 100);
-    s.add("range.max_range_m", ValueType::kDouble, "30", "m", "Beacons further away are not heard.")
-        .range(0, 1e6);
-    s.add("range.dropout", ValueType::kDouble, "0", "", "Probability that a reading is lost.")
-        .range(0, 1);
-    s.add("groundtruth.rate_hz", ValueType::kDouble, "50", "Hz",
-          "Rate of ground-truth samples (at most the odometry rate; they are taken at odometry "
-          "times, so every pose of the estimate has a ground-truth match).")
-        .range(0.01, 1000);
-    s.add("groundtruth.at_frames", ValueType::kBool, "true", "",
-          "Also yield ground truth at every camera frame time.");
-    s.add("wifi.enabled", ValueType::kBool, "false", "", "Yield the `wifi` stream (WifiScan).");
-    s.add("wifi.rate_hz", ValueType::kDouble, "1", "Hz", "Scan rate.").range(0.01, 100);
-    s.add("wifi.latency_s", ValueType::kDouble, "0.3", "s",
-          "A scan is stamped this long after the position it measured (each reading's age_s).")
-        .range(0, 10);
-    s.add("wifi.scan_drop", ValueType::kDouble, "0.02", "", "Probability a whole scan is lost.")
-        .range(0, 1);
-    s.add("wifi.reading_drop", ValueType::kDouble, "0.05", "",
-          "Probability an audible AP is missing from a scan.")
-        .range(0, 1);
-    s.add("wifi.noise_sigma_db", ValueType::kDouble, "2", "dB", "White noise of one reading.")
-        .range(0, 50);
-    s.add("wifi.shadowing_sigma_db", ValueType::kDouble, "4", "dB",
-          "Std of each AP's spatially correlated shadowing field (0: off).")
-        .range(0, 50);
-    s.add("wifi.correlation_m", ValueType::kDouble, "3", "m",
-          "Correlation length of the shadowing field.")
-        .range(0.01, 1000);
-    s.add("wifi.wall_loss_db", ValueType::kDouble, "3", "dB",
-          "Attenuation per wall crossed (a wall's loss_db wins; 0: off).")
-        .range(0, 100);
-    s.add("wifi.floor_dbm", ValueType::kDouble, "-95", "dBm", "Weaker readings are not reported.")
-        .range(-200, 0);
-    s.add("wifi.antenna_height_m", ValueType::kDouble, "0.5", "m", "Receiver height.")
-        .range(0, 100);
-    s.add("camera.enabled", ValueType::kBool, "false", "", "Yield the `rgbd` stream (RgbdFrame).");
-    s.add("camera.rate_hz", ValueType::kDouble, "15", "Hz", "Frame rate.").range(0.01, 1000);
-    s.add("camera.width", ValueType::kInt, "640", "px", "Image width.").range(16, 8192);
-    s.add("camera.height", ValueType::kInt, "480", "px", "Image height.").range(16, 8192);
-    s.optional("camera.fx", ValueType::kDouble, "px", "Focal length (default 525·width/640).");
-    s.optional("camera.fy", ValueType::kDouble, "px", "Focal length (default = fx).");
-    s.optional("camera.cx", ValueType::kDouble, "px", "Principal point (default (width−1)/2).");
-    s.optional("camera.cy", ValueType::kDouble, "px", "Principal point (default (height−1)/2).");
-    s.add("camera.height_m", ValueType::kDouble, "1.0", "m",
-          "Optical centre above the floor (the camera looks along the robot's heading).")
-        .range(0.01, 100);
-    s.add("camera.min_range_m", ValueType::kDouble, "0.4", "m", "Depth holes nearer than this.")
-        .range(0, 100);
-    s.add("camera.max_range_m", ValueType::kDouble, "8", "m", "Depth holes further than this.")
-        .range(0.1, 60);
-    s.add("camera.noise_sigma", ValueType::kDouble, "2", "levels",
-          "Colour noise std, intensity levels of 255.")
-        .range(0, 100);
-    s.add("camera.depth_noise_a", ValueType::kDouble, "0.0012", "m",
-          "Depth noise σ(z) = a + b·(z − 0.4 m)²: the constant part.")
-        .range(0, 1);
-    s.add("camera.depth_noise_b", ValueType::kDouble, "0.0019", "1/m",
-          "Depth noise σ(z) = a + b·(z − 0.4 m)²: the growth with range.")
-        .range(0, 1);
-    s.add("camera.grazing_cos", ValueType::kDouble, "0.15", "",
-          "Depth holes where the cosine of the incidence angle is below this.")
-        .range(0, 1);
-    s.add("camera.ambient", ValueType::kDouble, "0.45", "",
-          "Share of the light that does not depend on the incidence angle.")
-        .range(0, 1);
-    s.add("camera.color_format", ValueType::kEnum, "rgb", "", "Byte order of the colour image.")
-        .one_of({"rgb", "bgr"});
-    s.add("camera.texels_per_m", ValueType::kDouble, "200", "1/m",
-          "Wall texture resolution.")
-        .range(10, 2000);
-    s.optional("export.dir", ValueType::kPath, "",
-               "Writes the samples to this folder as they are yielded (what `wisp simulate` "
-               "sets): TUM-style rgb/, depth/, rgb.txt, depth.txt, groundtruth.txt; "
-               "odometry.csv, wifi.csv, range.csv, aps.csv, world.yaml, world.svg, "
-               "contact_sheet.png.");
-    s.add("export.png_compression", ValueType::kInt, "1", "",
-          "zlib level of the exported PNGs (1 fast .. 9 small).")
-        .range(0, 9);
-    s.add("export.contact_frames", ValueType::kInt, "12", "",
-          "Frames shown in contact_sheet.png, evenly spaced in time.")
-        .range(0, 100);
-    s.add("stream_prefix", ValueType::kString, "", "",
-          "Prefix of the stream names (odom, range, groundtruth, wifi, rgbd), to run two "
-          "simulators.");
-    return s;
-  }
+  static Schema schema() { return sim_schema(); }
 
-  explicit SimSource(const Config& config) : rng_(config.seed()) {
-    WaypointPath path;
+  explicit SimSource(const Config& config) : SimSource(config, read_sim_options(config)) {}
+
+  SimSource(const Config& config, const SimOptions& o) : rng_(config.seed()) {
+    WaypointPath path = o.path;
     path.waypoints = read_points(config, "world.waypoints");
     if (path.waypoints.size() < 2)
       config.fail("world.waypoints", "expected at least 2 waypoints, found " +
                                          std::to_string(path.waypoints.size()));
-    path.speed_mps = config.get_double("robot.speed_mps");
-    path.turn_rate_rps = config.get_double("robot.turn_rate_rps");
-    path.laps = static_cast<int>(config.get_int("robot.laps"));
-    const std::string prefix = config.get_string("stream_prefix");
+    const std::string& prefix = o.stream_prefix;
     odom_stream_ = prefix + "odom";
     range_stream_ = prefix + "range";
     gt_stream_ = prefix + "groundtruth";
     wifi_stream_ = prefix + "wifi";
     rgbd_stream_ = prefix + "rgbd";
-    odom_rate_ = config.get_double("odometry.rate_hz");
-    range_rate_ = config.get_double("range.rate_hz");
-    gt_rate_ = config.get_double("groundtruth.rate_hz");
-    wifi_rate_ = config.get_double("wifi.rate_hz");
-    camera_rate_ = config.get_double("camera.rate_hz");
-    range_on_ = config.get_bool("range.enabled");
-    wifi_on_ = config.get_bool("wifi.enabled");
-    camera_on_ = config.get_bool("camera.enabled");
+    odom_rate_ = o.odometry_rate_hz;
+    range_rate_ = o.range_rate_hz;
+    gt_rate_ = o.groundtruth_rate_hz;
+    wifi_rate_ = o.wifi_rate_hz;
+    camera_rate_ = o.camera_rate_hz;
+    range_on_ = o.range;
+    wifi_on_ = o.wifi;
+    camera_on_ = o.camera;
 
     const uint64_t seed = config.seed();
     world_ = std::make_unique<World>(
-        config.has("world.file") ? load_world_file(config.get_path("world.file"),
-                                                   derive_seed(seed, "world"))
-                                 : empty_world(derive_seed(seed, "world")));
+        o.world_file ? load_world_file(*o.world_file, derive_seed(seed, "world"))
+                     : empty_world(derive_seed(seed, "world")));
     path_ = std::make_unique<PathModel>(path);
     end_t_ = path_->duration();
-    if (config.get_double("robot.max_duration_s") > 0)
-      end_t_ = std::min(end_t_, config.get_double("robot.max_duration_s"));
+    if (o.max_duration_s > 0) end_t_ = std::min(end_t_, o.max_duration_s);
 
-    place_beacons(config, path.waypoints);
+    place_beacons(config, o, path.waypoints);
     std::vector<Pose2> truth = sample_path(path, 1.0 / odom_rate_);
     const size_t ticks = static_cast<size_t>(std::floor(end_t_ * odom_rate_ + 1e-9)) + 1;
     if (truth.size() > ticks) truth.resize(ticks);
-    simulate_odometry(config, truth);
-    if (wifi_on_) simulate_wifi(config, seed);
-    if (camera_on_) schedule_camera(config, seed);
+    simulate_odometry(o, truth);
+    if (wifi_on_) simulate_wifi(o, seed);
+    if (camera_on_) schedule_camera(config, o, seed);
     std::stable_sort(light_.begin(), light_.end(),
                      [](const Sample& a, const Sample& b) { return a.t < b.t; });
 
-    if (config.has("export.dir")) {
-      ExportOptions e;
-      e.dir = config.get_path("export.dir");
-      e.png_compression = static_cast<int>(config.get_int("export.png_compression"));
-      e.contact_frames = static_cast<int>(config.get_int("export.contact_frames"));
+    if (o.export_dir) {
       std::vector<Eigen::Vector2d> beacons;
       for (const auto& b : beacons_) beacons.push_back(b.second);
-      exporter_ = std::make_unique<Exporter>(e, *world_, truth, beacons, frame_times_.size());
+      exporter_ =
+          std::make_unique<Exporter>(o.exports, *world_, truth, beacons, frame_times_.size());
     }
   }
 
@@ -314,7 +180,8 @@ class SimSource : public Source {
     return out;
   }
 
-  void place_beacons(const Config& config, const std::vector<Eigen::Vector2d>& waypoints) {
+  void place_beacons(const Config& config, const SimOptions& o,
+                     const std::vector<Eigen::Vector2d>& waypoints) {
     if (!range_on_) return;
     const auto explicit_positions = read_points(config, "beacons.positions");
     if (!explicit_positions.empty()) {
@@ -327,33 +194,26 @@ class SimSource : public Source {
       lo = lo.cwiseMin(w);
       hi = hi.cwiseMax(w);
     }
-    const double margin = config.get_double("beacons.margin_m");
+    const double margin = o.beacon_margin_m;
     lo.array() -= margin;
     hi.array() += margin;
     std::uniform_real_distribution<double> ux(lo.x(), hi.x()), uy(lo.y(), hi.y());
-    const int count = static_cast<int>(config.get_int("beacons.count"));
-    for (int i = 0; i < count; ++i) {
+    for (int i = 0; i < o.beacon_count; ++i) {
       const double x = ux(rng_);
       const double y = uy(rng_);
       beacons_.emplace_back("b" + std::to_string(i), Eigen::Vector2d(x, y));
     }
   }
 
-  void simulate_odometry(const Config& config, const std::vector<Pose2>& truth) {
-    OdometryNoise noise;
-    noise.noise_trans = config.get_double("odometry.noise_trans");
-    noise.noise_rot = config.get_double("odometry.noise_rot");
-    noise.noise_rot_per_m = config.get_double("odometry.noise_rot_per_m");
-    noise.scale_bias = config.get_double("odometry.scale_bias");
-    noise.yaw_bias_per_m = config.get_double("odometry.yaw_bias_per_m");
-    const double sigma_r = config.get_double("range.sigma_m");
-    const double max_range = config.get_double("range.max_range_m");
-    const double dropout = config.get_double("range.dropout");
+  void simulate_odometry(const SimOptions& o, const std::vector<Pose2>& truth) {
+    const double sigma_r = o.range_sigma_m;
+    const double max_range = o.range_max_m;
+    const double dropout = o.range_dropout;
     std::normal_distribution<double> gauss(0.0, 1.0);
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
 
     const double dt = 1.0 / odom_rate_;
-    OdometryModel odom(noise, truth.front());  // the odometry frame starts at the true start
+    OdometryModel odom(o.odometry, truth.front());  // the odometry frame starts at the true start
     long next_range = 0, next_gt = 0;
     for (size_t k = 0; k < truth.size(); ++k) {
       const double t = k * dt;
@@ -381,18 +241,11 @@ class SimSource : public Source {
     path_length_m_ = odom.distance_m();
   }
 
-  void simulate_wifi(const Config& config, uint64_t seed) {
-    RadioOptions o;
-    o.wall_loss_db = config.get_double("wifi.wall_loss_db");
-    o.shadowing_sigma_db = config.get_double("wifi.shadowing_sigma_db");
-    o.correlation_m = config.get_double("wifi.correlation_m");
-    o.noise_sigma_db = noise_sigma_db_ = config.get_double("wifi.noise_sigma_db");
-    o.floor_dbm = config.get_double("wifi.floor_dbm");
-    o.antenna_height_m = config.get_double("wifi.antenna_height_m");
-    o.reading_drop = config.get_double("wifi.reading_drop");
-    const double latency = config.get_double("wifi.latency_s");
-    const double scan_drop = config.get_double("wifi.scan_drop");
-    const RadioModel radio(*world_, o, derive_seed(seed, "radio"));
+  void simulate_wifi(const SimOptions& o, uint64_t seed) {
+    noise_sigma_db_ = o.radio.noise_sigma_db;
+    const double latency = o.wifi_latency_s;
+    const double scan_drop = o.wifi_scan_drop;
+    const RadioModel radio(*world_, o.radio, derive_seed(seed, "radio"));
     std::mt19937_64 rng(derive_seed(seed, "wifi"));
     std::uniform_real_distribution<double> u01(0.0, 1.0);
     for (long k = 0;; ++k) {
@@ -408,29 +261,12 @@ class SimSource : public Source {
     }
   }
 
-  void schedule_camera(const Config& config, uint64_t seed) {
-    CameraOptions o;
-    o.width = static_cast<int>(config.get_int("camera.width"));
-    o.height = static_cast<int>(config.get_int("camera.height"));
-    o.fx = config.has("camera.fx") ? config.get_double("camera.fx") : 525.0 * o.width / 640.0;
-    o.fy = config.has("camera.fy") ? config.get_double("camera.fy") : o.fx;
-    o.cx = config.has("camera.cx") ? config.get_double("camera.cx") : (o.width - 1) / 2.0;
-    o.cy = config.has("camera.cy") ? config.get_double("camera.cy") : (o.height - 1) / 2.0;
-    o.height_m = config.get_double("camera.height_m");
-    if (o.height_m >= world_->wall_height_m)
+  void schedule_camera(const Config& config, const SimOptions& o, uint64_t seed) {
+    if (o.camera_options.height_m >= world_->wall_height_m)
       config.fail("camera.height_m", "expected below the wall height (" +
                                          std::to_string(world_->wall_height_m) + " m)");
-    o.min_range_m = config.get_double("camera.min_range_m");
-    o.max_range_m = config.get_double("camera.max_range_m");
-    o.noise_sigma = config.get_double("camera.noise_sigma");
-    o.depth_noise_a = config.get_double("camera.depth_noise_a");
-    o.depth_noise_b = config.get_double("camera.depth_noise_b");
-    o.grazing_cos = config.get_double("camera.grazing_cos");
-    o.ambient = config.get_double("camera.ambient");
-    o.bgr = config.get_string("camera.color_format") == "bgr";
-    o.wall_px_per_m = config.get_double("camera.texels_per_m");
-    renderer_ = std::make_unique<Renderer>(*world_, o, derive_seed(seed, "camera"));
-    const bool gt_at_frames = config.get_bool("groundtruth.at_frames");
+    renderer_ = std::make_unique<Renderer>(*world_, o.camera_options, derive_seed(seed, "camera"));
+    const bool gt_at_frames = o.groundtruth_at_frames;
     size_t g = 0;
     for (long k = 0;; ++k) {
       const double t = k / camera_rate_;
@@ -473,8 +309,9 @@ class SimSource : public Source {
 
   std::mt19937_64 rng_;  // odometry, beacons and ranges: the 2-D simulator's draws
   std::string odom_stream_, range_stream_, gt_stream_, wifi_stream_, rgbd_stream_;
-  double odom_rate_ = 50, range_rate_ = 2, gt_rate_ = 10, wifi_rate_ = 1, camera_rate_ = 15;
-  bool range_on_ = true, wifi_on_ = false, camera_on_ = false;
+  // Set from the options in the constructor.
+  double odom_rate_ = 0, range_rate_ = 0, gt_rate_ = 0, wifi_rate_ = 0, camera_rate_ = 0;
+  bool range_on_ = false, wifi_on_ = false, camera_on_ = false;
   std::unique_ptr<World> world_;
   std::unique_ptr<PathModel> path_;
   std::unique_ptr<Renderer> renderer_;
