@@ -8,6 +8,7 @@
 #include <regex>
 #include <sstream>
 
+#include "ilc_options.hpp"
 #include "odometry_emulation.hpp"
 #include "path_file.hpp"
 #include "walk_selection.hpp"
@@ -57,103 +58,35 @@ bool read_floor_size(const std::string& path, double& width, double& height) {
 
 class IlcSource : public PrecomputedSource {
  public:
-  static Schema schema() {
-    Schema s;
-    s.require("path", ValueType::kPath, "",
-              "Folder of ILC path files (*.txt), one walk a file, e.g. "
-              "../shared/data/wifi/ilc-site2-F4/path_data_files.");
-    s.add("map_walks", ValueType::kStringList, "[]", "",
-          "Walks to map from (file names or 0-based indices in sorted file-name order), in run "
-          "order; empty: every walk not in test_walks.");
-    s.add("test_walks", ValueType::kStringList, "[]", "",
-          "Walks to evaluate on (names or indices); their poses go to `groundtruth`.");
-    s.add("test_every", ValueType::kInt, "0", "walks",
-          "Every n-th walk in sorted file-name order (indices 0, n, 2n, ...) is a test walk, "
-          "on any floor; 0: off. Not with test_walks.")
-        .range(0, 1e6);
-    s.add("leave_out", ValueType::kInt, "-1", "",
-          "Index of the single test walk, the rest map (leave-one-walk-out); -1: off. Not "
-          "with map_walks/test_walks.")
-        .range(-1, 1e6);
-    s.add("exclude", ValueType::kStringList, "[]", "", "Walks left out of the run entirely.");
-    s.add("walk_gap_s", ValueType::kDouble, "10", "s",
-          "Each walk after the first is shifted in time to start this long after the previous "
-          "one ends.")
-        .range(0, 1e6);
-    s.add("max_age_s", ValueType::kDouble, "5", "s",
-          "Readings whose AP was last seen longer than this before the scan are cached results "
-          "(about a third are older than 10 s) and are dropped; a large value keeps them all.")
-        .range(0, 1e12);
-    s.optional("floor_info", ValueType::kPath, "",
-               "floor_info.json of the floor, for floor_width_m/floor_height_m in metrics; "
-               "default: <path>/../floor_info.json when it exists.");
-    s.add("stream_prefix", ValueType::kString, "", "",
-          "Prefix of the stream names (wifi, survey_pose, groundtruth, odom, imu, waypoint), to "
-          "run two sources.");
-    s.add("imu", ValueType::kEnum, "all", "",
-          "Yield the `imu` stream (ImuSample: accelerometer, gyroscope, rotation vector merged "
-          "by time) from the IMU lines within each walk's waypoints' span: of `all` walks, of "
-          "the `test` walks only (the mapping walks' motion is their survey), or `none`.")
-        .one_of({"all", "test", "none"});
-    s.add("waypoint_stream", ValueType::kBool, "false", "",
-          "Also yield each test walk's waypoints, as written, on `waypoint` "
-          "(GroundTruthSample): the truth at the times it was recorded, for scoring there "
-          "(evaluation.groundtruth_streams: [waypoint]) instead of at the interpolated scans.");
-    s.add("odometry.enabled", ValueType::kBool, "false", "",
-          "Yield the `odom` stream: odometry EMULATED FROM THE GROUND TRUTH, at rate_hz and at "
-          "every scan. For experiments only: the phone's own motion is the `imu` stream "
-          "(plugins/pdr).");
-    s.add("odometry.rate_hz", ValueType::kDouble, "2", "Hz",
-          "Rate of the emulated odometry within a walk (plus one sample at each scan time).")
-        .range(0.01, 1000);
-    s.add("odometry.noise_trans", ValueType::kDouble, "0", "m/sqrt(m)",
-          "Distance error: standard deviation after 1 m walked (a random walk); 0 with the "
-          "other two: the odometry is the ground truth.")
-        .range(0, 10);
-    s.add("odometry.noise_rot", ValueType::kDouble, "0", "rad/sqrt(rad)",
-          "Heading error: standard deviation after turning 1 rad (a random walk).")
-        .range(0, 10);
-    s.add("odometry.noise_rot_per_m", ValueType::kDouble, "0", "rad/sqrt(m)",
-          "Heading error: standard deviation after 1 m walked (a random walk).")
-        .range(0, 10);
-    s.optional("reference_map", ValueType::kPath, "",
-               "An aps.csv (wifi_rssi save_map format) whose AP positions are reported as the "
-               "ground-truth landmarks, for an AP-map error: ILC publishes no AP positions, so "
-               "this is a reference (e.g. mapped from every walk's ground truth), not truth.");
-    return s;
-  }
+  static Schema schema() { return ilc_schema(); }
 
-  explicit IlcSource(const Config& config) {
-    const std::string folder = config.get_path("path");
-    const std::string prefix = config.get_string("stream_prefix");
+  explicit IlcSource(const Config& config) : IlcSource(config, read_ilc_options(config)) {}
+
+  IlcSource(const Config& config, const IlcOptions& o) {
+    const std::string& folder = o.path;
+    const std::string& prefix = o.stream_prefix;
     wifi_ = prefix + "wifi";
     survey_ = prefix + "survey_pose";
     gt_ = prefix + "groundtruth";
     odom_ = prefix + "odom";
     imu_ = prefix + "imu";
     waypoint_ = prefix + "waypoint";
-    imu_walks_ = config.get_string("imu");
-    waypoints_on_ = config.get_bool("waypoint_stream");
-    odom_on_ = config.get_bool("odometry.enabled");
-    odom_rate_ = config.get_double("odometry.rate_hz");
-    OdometryNoise noise;
-    noise.trans = config.get_double("odometry.noise_trans");
-    noise.rot = config.get_double("odometry.noise_rot");
-    noise.rot_per_m = config.get_double("odometry.noise_rot_per_m");
+    imu_walks_ = o.imu;
+    waypoints_on_ = o.waypoint_stream;
+    odom_on_ = o.odometry;
+    odom_rate_ = o.odometry_rate_hz;
     // Its own random stream, derived from the instance seed (itself from run.seed).
-    odometry_ = OdometryEmulator(noise, derive_seed(config.seed(), "odometry"));
-    if (config.has("reference_map")) read_reference_map(config.get_path("reference_map"));
+    odometry_ = OdometryEmulator(o.odometry_noise, derive_seed(config.seed(), "odometry"));
+    if (o.reference_map) read_reference_map(*o.reference_map);
     const std::vector<std::string> files = list_walks(folder);
-    const WalkSelection sel = select_walks(config, files);
-    PathFileOptions options;
-    options.max_age_s = config.get_double("max_age_s");
-    gap_s_ = config.get_double("walk_gap_s");
+    const WalkSelection sel = select_walks(config, o.walks, files);
+    gap_s_ = o.walk_gap_s;
     metrics_["walks_available"] = static_cast<double>(files.size());
-    for (size_t i : sel.map) add_walk(read(folder, files[i], options), i, false);
-    for (size_t i : sel.test) add_walk(read(folder, files[i], options), i, true);
+    for (size_t i : sel.map) add_walk(read(folder, files[i], o.path_file), i, false);
+    for (size_t i : sel.test) add_walk(read(folder, files[i], o.path_file), i, true);
     metrics_["walks_map"] = static_cast<double>(sel.map.size());
     metrics_["walks_test"] = static_cast<double>(sel.test.size());
-    read_floor_info(config, folder);
+    read_floor_info(o.floor_info, folder);
     finish_metrics();
   }
 
@@ -307,10 +240,10 @@ class IlcSource : public PrecomputedSource {
     metrics_["reference_aps"] = static_cast<double>(reference_.size());
   }
 
-  void read_floor_info(const Config& config, const std::string& folder) {
-    const bool given = config.has("floor_info");
-    const std::string path = given ? config.get_path("floor_info")
-                                   : (fs::path(folder).parent_path() / "floor_info.json").string();
+  void read_floor_info(const std::optional<std::string>& floor_info, const std::string& folder) {
+    const bool given = floor_info.has_value();
+    const std::string path =
+        given ? *floor_info : (fs::path(folder).parent_path() / "floor_info.json").string();
     if (given && !fs::exists(path)) throw DataError(path + ": cannot open floor_info file");
     double w = 0, h = 0;
     if (read_floor_size(path, w, h)) {

@@ -24,9 +24,10 @@ size_t resolve(const Config& config, const std::string& key, const std::string& 
 }
 
 std::vector<size_t> resolve_all(const Config& config, const std::string& key,
+                                const std::vector<std::string>& walks,
                                 const std::vector<std::string>& files) {
   std::vector<size_t> out;
-  for (const std::string& w : config.get_strings(key)) {
+  for (const std::string& w : walks) {
     const size_t i = resolve(config, key, w, files);
     if (std::find(out.begin(), out.end(), i) != out.end())
       config.fail(key, "walk '" + w + "' is listed twice");
@@ -37,17 +38,18 @@ std::vector<size_t> resolve_all(const Config& config, const std::string& key,
 
 }  // namespace
 
-WalkSelection select_walks(const Config& config, const std::vector<std::string>& files) {
+WalkSelection select_walks(const Config& config, const WalkKeys& keys,
+                           const std::vector<std::string>& files) {
   WalkSelection s;
-  const std::vector<size_t> excluded = resolve_all(config, "exclude", files);
-  s.map = resolve_all(config, "map_walks", files);
-  s.test = resolve_all(config, "test_walks", files);
-  const int64_t every = config.get_int("test_every");
+  const std::vector<size_t> excluded = resolve_all(config, "exclude", keys.exclude, files);
+  s.map = resolve_all(config, "map_walks", keys.map_walks, files);
+  s.test = resolve_all(config, "test_walks", keys.test_walks, files);
+  const int64_t every = keys.test_every;
   if (every > 0) {
     if (!s.test.empty()) config.fail("test_every", "set either test_every or test_walks, not both");
     for (size_t i = 0; i < files.size(); i += static_cast<size_t>(every)) s.test.push_back(i);
   }
-  const int64_t leave_out = config.get_int("leave_out");
+  const int64_t leave_out = keys.leave_out;
   if (leave_out >= 0) {
     if (!s.map.empty() || !s.test.empty())
       config.fail("leave_out", "set either leave_out or map_walks/test_walks/test_every, not both");
