@@ -178,5 +178,20 @@ TEST(OptionBinding, ModifiersMarkTheLastKey) {
   EXPECT_EQ(i.seed, std::optional<int64_t>(4));
 }
 
+struct Antennas {
+  std::vector<int64_t> ids = {1, 2, 3};
+};
+
+TEST(OptionBinding, AnIntegerListCarriesItsDefaultAndTheRangeOfEachElement) {
+  const auto b = OptionBinding<Antennas>()
+      .integers("ids", "", "Antennas.", [](Antennas& a) -> std::vector<int64_t>& { return a.ids; })
+      .range(1, 5);
+  const Schema s = b.schema();
+  EXPECT_EQ(s.keys()[0].type, ValueType::kIntList);
+  EXPECT_EQ(s.keys()[0].default_value, "[1, 2, 3]");
+  EXPECT_THROW(config_of("ids: [6]\n", s), ConfigError);
+  EXPECT_EQ(b.read(config_of("ids: [5, 4]\n", s)).ids, (std::vector<int64_t>{5, 4}));
+}
+
 }  // namespace
 }  // namespace wisp

@@ -127,6 +127,17 @@ class OptionBinding {
                 [=](const Config& c, Options& o) { field(o) = c.get_strings(key); });
   }
 
+  /// A list-of-integers member (its elements' range: range()).
+  OptionBinding& integers(std::string key, std::string unit, std::string doc,
+                          std::vector<int64_t>& (*field)(Options&)) {
+    Options d;
+    std::string def = "[";
+    for (int64_t v : field(d)) def += (def.size() > 1 ? ", " : "") + std::to_string(v);
+    def += "]";
+    return bind(with_default(key, ValueType::kIntList, def, unit, doc),
+                [=](const Config& c, Options& o) { field(o) = c.get_ints(key); });
+  }
+
   /// A list-of-numbers member with its unit and the inclusive range of each number (checked
   /// when read).
   OptionBinding& numbers(std::string key, std::string unit, double lo, double hi, std::string doc,
