@@ -1,1 +1,1 @@
-wisp_add_plugin(herolab SOURCES herolab_source.cpp datalog.cpp)
+wisp_add_plugin(herolab SOURCES herolab_source.cpp herolab_options.cpp datalog.cpp)

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "datalog.hpp"
+#include "herolab_options.hpp"
 #include "wisp/source.hpp"
 #include "wisp/wifi_scan_checks.hpp"
 
@@ -21,63 +22,29 @@ std::string antenna_id(int64_t antenna) { return "herolab:ant" + std::to_string(
 
 class HerolabSource : public PrecomputedSource {
  public:
-  static Schema schema() {
-    Schema s;
-    s.require("file", ValueType::kPath, "",
-              "A datalog, e.g. ../shared/data/wifi/herolab-robot/Dataset1.datalog.");
-    s.add("role", ValueType::kEnum, "both", "",
-          "Where the ground-truth pose of each scan goes: map (survey_pose), test "
-          "(groundtruth) or both.")
-        .one_of({"map", "test", "both"});
-    s.add("rssi", ValueType::kEnum, "raw", "",
-          "raw: the *_level_a columns (dBm). filtered: the *_level columns, a filtered signal "
-          "level 0-100 (not dBm), mapped to dBm by filtered_scale_db and filtered_offset_dbm; "
-          "level 0 is not heard.")
-        .one_of({"raw", "filtered"});
-    s.add("filtered_scale_db", ValueType::kDouble, "0.4225", "dB",
-          "dBm per level step (default: least-squares fit of raw on filtered over Datasets 1-7).")
-        .range(0, 10);
-    s.add("filtered_offset_dbm", ValueType::kDouble, "-70.55", "dBm",
-          "dBm of level 0 in the filtered mapping.")
-        .range(-200, 0);
-    s.add("antennas", ValueType::kIntList, "[1, 2, 3, 4, 5]", "",
-          "Antennas to yield: 1 upper left, 2 upper right, 3 lower left, 4 lower right, "
-          "5 centre.")
-        .range(1, 5);
-    s.add("odom.enabled", ValueType::kBool, "true", "", "Yield the `odom` stream.");
-    s.add("odom.noise_trans", ValueType::kDouble, "0", "m/sqrt(m)",
-          "Odometry distance error: standard deviation after 1 m driven (a random walk).")
-        .range(0, 1);
-    s.add("odom.noise_rot", ValueType::kDouble, "0", "rad/sqrt(rad)",
-          "Odometry heading error: standard deviation after turning 1 rad (a random walk).")
-        .range(0, 1);
-    s.add("odom.noise_rot_per_m", ValueType::kDouble, "0", "rad/sqrt(m)",
-          "Odometry heading error: standard deviation after 1 m driven (a random walk).")
-        .range(0, 1);
-    s.add("stream_prefix", ValueType::kString, "", "",
-          "Prefix of the stream names (wifi, survey_pose, groundtruth, odom).");
-    return s;
-  }
+  static Schema schema() { return herolab_schema(); }
 
-  explicit HerolabSource(const Config& config) : rng_(config.seed()) {
-    const std::string prefix = config.get_string("stream_prefix");
+  explicit HerolabSource(const Config& config)
+      : HerolabSource(config, read_herolab_options(config)) {}
+
+  HerolabSource(const Config& config, const HerolabOptions& o) : rng_(config.seed()) {
+    const std::string& prefix = o.stream_prefix;
     wifi_ = prefix + "wifi";
     survey_ = prefix + "survey_pose";
     gt_ = prefix + "groundtruth";
     odom_ = prefix + "odom";
-    antennas_ = config.get_ints("antennas");
+    antennas_ = o.antennas;
     if (antennas_.empty()) config.fail("antennas", "expected at least one antenna (1..5)");
-    const std::string role = config.get_string("role");
-    map_ = role != "test";
-    test_ = role != "map";
-    filtered_ = config.get_string("rssi") == "filtered";
-    scale_ = config.get_double("filtered_scale_db");
-    offset_ = config.get_double("filtered_offset_dbm");
-    odom_enabled_ = config.get_bool("odom.enabled");
-    noise_trans_ = config.get_double("odom.noise_trans");
-    noise_rot_ = config.get_double("odom.noise_rot");
-    noise_rot_m_ = config.get_double("odom.noise_rot_per_m");
-    build(read_datalog(config.get_path("file")));
+    map_ = o.role != "test";
+    test_ = o.role != "map";
+    filtered_ = o.rssi == "filtered";
+    scale_ = o.filtered_scale_db;
+    offset_ = o.filtered_offset_dbm;
+    odom_enabled_ = o.odom;
+    noise_trans_ = o.odom_noise_trans;
+    noise_rot_ = o.odom_noise_rot;
+    noise_rot_m_ = o.odom_noise_rot_per_m;
+    build(read_datalog(o.file));
   }
 
   std::vector<StreamInfo> streams() const override {
@@ -175,7 +142,8 @@ class HerolabSource : public PrecomputedSource {
 
   std::string wifi_, survey_, gt_, odom_;
   std::vector<int64_t> antennas_;
-  bool map_ = true, test_ = true, filtered_ = false, odom_enabled_ = true;
+  // Set from the options in the constructor.
+  bool map_ = false, test_ = false, filtered_ = false, odom_enabled_ = false;
   double scale_ = 0, offset_ = 0, noise_trans_ = 0, noise_rot_ = 0, noise_rot_m_ = 0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
