@@ -1,1 +1,1 @@
-wisp_add_plugin(ujiindoorloc SOURCES uji_source.cpp uji_file.cpp)
+wisp_add_plugin(ujiindoorloc SOURCES uji_source.cpp uji_options.cpp uji_file.cpp)

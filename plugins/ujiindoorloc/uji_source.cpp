@@ -5,59 +5,30 @@
 #include <map>
 
 #include "uji_file.hpp"
+#include "uji_options.hpp"
 #include "wisp/source.hpp"
 
 namespace wisp::uji {
 
 class UjiSource : public PrecomputedSource {
  public:
-  static Schema schema() {
-    Schema s;
-    s.require("file", ValueType::kPath, "",
-              "UJIIndoorLoc CSV, e.g. ../shared/data/wifi/ujiindoorloc/trainingData.csv.");
-    s.add("role", ValueType::kEnum, "map", "",
-          "What the rows of `file` are for: map (poses on survey_pose), test (on groundtruth) "
-          "or both (each row on both).")
-        .one_of({"map", "test", "both"});
-    s.optional("test_file", ValueType::kPath, "",
-               "A second CSV (e.g. validationData.csv) whose rows follow those of `file`, "
-               "always as test rows (poses on groundtruth).");
-    s.add("buildings", ValueType::kIntList, "[]", "",
-          "Keep only rows of these BUILDINGIDs (0, 1, 2); empty: all.")
-        .range(0, 1000);
-    s.add("floors", ValueType::kIntList, "[]", "", "Keep only rows of these FLOORs; empty: all.")
-        .range(-100, 1000);
-    s.add("period_s", ValueType::kDouble, "1", "s",
-          "Time between rows: row r (0-based over file, then test_file) is at r × period_s.")
-        .range(1e-6, 1e6);
-    s.add("floor_height_m", ValueType::kDouble, "4", "m",
-          "z of a pose is FLOOR × this, so floor errors show in 3-D and the floor is "
-          "round(z / floor_height_m); 0 puts every pose at z = 0.")
-        .range(0, 1000);
-    s.add("origin", ValueType::kDoubleList, "[0, 0]", "m",
-          "[x0, y0] subtracted from (LONGITUDE, LATITUDE) to make coordinates small.");
-    s.add("stream_prefix", ValueType::kString, "", "",
-          "Prefix of the stream names (wifi, survey_pose, groundtruth), to run two sources.");
-    return s;
-  }
+  static Schema schema() { return uji_schema(); }
 
-  explicit UjiSource(const Config& config) {
-    const std::string prefix = config.get_string("stream_prefix");
+  explicit UjiSource(const Config& config) : UjiSource(config, read_uji_options(config)) {}
+
+  UjiSource(const Config& config, const UjiOptions& o) {
+    const std::string& prefix = o.stream_prefix;
     wifi_ = prefix + "wifi";
     survey_ = prefix + "survey_pose";
     gt_ = prefix + "groundtruth";
-    RowFilter filter{config.get_ints("buildings"), config.get_ints("floors")};
-    period_s_ = config.get_double("period_s");
-    floor_height_m_ = config.get_double("floor_height_m");
-    const auto origin = config.get_doubles("origin");
-    if (origin.size() != 2) config.fail("origin", "expected [x0, y0], two numbers");
-    origin_ = Eigen::Vector2d(origin[0], origin[1]);
-    const std::string role = config.get_string("role");
-    size_t first_row = add_file(read_uji_file(config.get_path("file"), filter, counts_), 0,
-                                role != "test", role != "map");
-    if (config.has("test_file"))
-      add_file(read_uji_file(config.get_path("test_file"), filter, counts_), first_row, false,
-               true);
+    period_s_ = o.period_s;
+    floor_height_m_ = o.floor_height_m;
+    if (o.origin.size() != 2) config.fail("origin", "expected [x0, y0], two numbers");
+    origin_ = Eigen::Vector2d(o.origin[0], o.origin[1]);
+    size_t first_row = add_file(read_uji_file(o.file, o.filter, counts_), 0, o.role != "test",
+                                o.role != "map");
+    if (o.test_file)
+      add_file(read_uji_file(*o.test_file, o.filter, counts_), first_row, false, true);
     finish_metrics();
   }
 
@@ -123,7 +94,7 @@ class UjiSource : public PrecomputedSource {
   }
 
   std::string wifi_, survey_, gt_;
-  double period_s_ = 1, floor_height_m_ = 4;
+  double period_s_ = 0, floor_height_m_ = 0;  // set from the options
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   WifiScanCounts counts_;
   size_t rows_ = 0, scans_ = 0, readings_ = 0, filtered_ = 0, empty_ = 0, aps_ = 0;
