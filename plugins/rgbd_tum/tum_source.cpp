@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "tum_options.hpp"
 #include "wisp/opencv_images.hpp"
 #include "wisp/source.hpp"
 #include "wisp/text_reader.hpp"
@@ -130,69 +131,31 @@ constexpr Preset kPresets[] = {{"fr1", 517.3, 516.5, 318.6, 255.3},
 
 class TumSource : public Source {
  public:
-  static Schema schema() {
-    Schema s;
-    s.require("path", ValueType::kPath, "",
-              "Sequence folder with rgb.txt, depth.txt and groundtruth.txt (TUM RGB-D layout), "
-              "or a `wisp simulate --output` folder (then depth_scale: 1000, camera: ros).");
-    s.add("first", ValueType::kInt, "0", "frames",
-          "Index of the first associated frame read (0: the first).")
-        .range(0, 1e8);
-    s.add("last", ValueType::kInt, "-1", "frames",
-          "Index of the last associated frame read (inclusive); -1: the last.")
-        .range(-1, 1e8);
-    s.add("max_dt_s", ValueType::kDouble, "0.02", "s",
-          "Colour and depth images are paired when their timestamps differ by less than this "
-          "(closest pairs first, each image once: TUM's associate.py). Unpaired images are "
-          "skipped.")
-        .range(0, 10);
-    s.add("depth_scale", ValueType::kDouble, "5000", "units/m",
-          "Depth image units per metre (TUM: 5000; 1000 for millimetres, as `wisp simulate` "
-          "exports). Sets Image::depth_unit_m = 1/depth_scale. 0 means no depth.")
-        .range(1e-6, 1e9);
-    s.add("camera", ValueType::kEnum, "fr1", "",
-          "Intrinsics preset: fr1 (517.3, 516.5, 318.6, 255.3), fr2 (520.9, 521.0, 325.1, "
-          "249.7), fr3 (535.4, 539.2, 320.1, 247.6) — TUM's calibrated colour cameras — or ros "
-          "(525, 525, 319.5, 239.5: the ROS default, and wisp simulate's camera at 640x480). "
-          "fx, fy, cx, cy override single values.")
-        .one_of({"fr1", "fr2", "fr3", "ros"});
-    s.optional("fx", ValueType::kDouble, "px", "Focal length, instead of the preset's.")
-        .range(1e-6, 1e7);
-    s.optional("fy", ValueType::kDouble, "px", "Focal length, instead of the preset's.")
-        .range(1e-6, 1e7);
-    s.optional("cx", ValueType::kDouble, "px", "Principal point, instead of the preset's.");
-    s.optional("cy", ValueType::kDouble, "px", "Principal point, instead of the preset's.");
-    s.add("color_format", ValueType::kEnum, "bgr", "",
-          "Pixel order of the colour image yielded: bgr (kBgr8, OpenCV's) or rgb (kRgb8).")
-        .one_of({"bgr", "rgb"});
-    s.add("groundtruth", ValueType::kBool, "true", "",
-          "Read groundtruth.txt (then a missing file is an error) and yield the pose "
-          "interpolated at each frame time within its span on stream `groundtruth`.");
-    return s;
-  }
+  static Schema schema() { return tum_schema(); }
 
-  explicit TumSource(const Config& c)
-      : dir_(c.get_path("path")),
-        unit_m_(1.0 / c.get_double("depth_scale")),
-        rgb_(c.get_string("color_format") == "rgb"),
-        groundtruth_(c.get_bool("groundtruth")) {
+  explicit TumSource(const Config& c) : TumSource(read_tum_options(c)) {}
+
+  explicit TumSource(const TumOptions& o)
+      : dir_(o.path),
+        unit_m_(1.0 / o.depth_scale),
+        rgb_(o.color_format == "rgb"),
+        groundtruth_(o.groundtruth) {
     std::error_code ec;
     if (!fs::is_directory(dir_, ec))
       throw DataError(dir_ + ": expected a TUM RGB-D sequence folder, found " +
                        (fs::exists(dir_, ec) ? "a file" : "nothing"));
-    const std::string camera = c.get_string("camera");
     for (const Preset& p : kPresets)
-      if (camera == p.name) intr_.fx = p.fx, intr_.fy = p.fy, intr_.cx = p.cx, intr_.cy = p.cy;
-    if (c.has("fx")) intr_.fx = c.get_double("fx");
-    if (c.has("fy")) intr_.fy = c.get_double("fy");
-    if (c.has("cx")) intr_.cx = c.get_double("cx");
-    if (c.has("cy")) intr_.cy = c.get_double("cy");
+      if (o.camera == p.name) intr_.fx = p.fx, intr_.fy = p.fy, intr_.cx = p.cx, intr_.cy = p.cy;
+    if (o.fx) intr_.fx = *o.fx;
+    if (o.fy) intr_.fy = *o.fy;
+    if (o.cx) intr_.cx = *o.cx;
+    if (o.cy) intr_.cy = *o.cy;
 
     rgb_list_ = read_list(file("rgb.txt"));
     depth_list_ = read_list(file("depth.txt"));
-    auto pairs = associate(rgb_list_, depth_list_, c.get_double("max_dt_s"));
-    const int64_t first = c.get_int("first");
-    int64_t last = c.get_int("last");
+    auto pairs = associate(rgb_list_, depth_list_, o.max_dt_s);
+    const int64_t first = o.first;
+    int64_t last = o.last;
     const int64_t n = static_cast<int64_t>(pairs.size());
     if (last < 0 || last >= n) last = n - 1;
     if (first > last)
