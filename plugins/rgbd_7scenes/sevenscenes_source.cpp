@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "pose_file.hpp"
+#include "sevenscenes_options.hpp"
 #include "wisp/opencv_images.hpp"
 #include "wisp/source.hpp"
 #include "wisp/text_reader.hpp"
@@ -39,44 +40,23 @@ int64_t last_frame(const std::string& dir, int64_t first) {
 
 class SevenScenesSource : public Source {
  public:
-  static Schema schema() {
-    Schema s;
-    s.require("path", ValueType::kPath, "",
-              "Sequence folder with frame-NNNNNN.{color.jpg,depth.png,pose.txt} and "
-              "camera-intrinsics.txt, e.g. ../shared/data/rgbd/7scenes.");
-    s.add("first", ValueType::kInt, "0", "frames", "Index of the first frame read.").range(0, 1e7);
-    s.add("last", ValueType::kInt, "-1", "frames",
-          "Index of the last frame read (inclusive); -1: the last frame in the folder.")
-        .range(-1, 1e7);
-    s.add("rate_hz", ValueType::kDouble, "30", "Hz",
-          "Frame rate; frame i is yielded at t = i / rate_hz (the files have no timestamps).")
-        .range(1e-3, 1e4);
-    s.add("depth_scale", ValueType::kDouble, "1000", "units/m",
-          "Depth image units per metre (7-Scenes: millimetres). Sets Image::depth_unit_m = "
-          "1/depth_scale. Values 0 and 65535 are passed through unchanged: both mean no depth.")
-        .range(1e-6, 1e9);
-    s.add("color_format", ValueType::kEnum, "bgr", "",
-          "Pixel order of the colour image yielded: bgr (kBgr8, OpenCV's) or rgb (kRgb8).")
-        .one_of({"bgr", "rgb"});
-    s.add("groundtruth", ValueType::kBool, "true", "",
-          "Yield frame-N.pose.txt on stream `groundtruth` (a missing pose file is then an error).");
-    s.optional("intrinsics", ValueType::kDoubleList, "px",
-               "[fx, fy, cx, cy] instead of camera-intrinsics.txt (7-Scenes: 585, 585, 320, 240).");
-    return s;
-  }
+  static Schema schema() { return sevenscenes_schema(); }
 
   explicit SevenScenesSource(const Config& c)
-      : dir_(c.get_path("path")),
-        next_(c.get_int("first")),
-        rate_hz_(c.get_double("rate_hz")),
-        unit_m_(1.0 / c.get_double("depth_scale")),
-        rgb_(c.get_string("color_format") == "rgb"),
-        groundtruth_(c.get_bool("groundtruth")) {
+      : SevenScenesSource(c, read_sevenscenes_options(c)) {}
+
+  SevenScenesSource(const Config& c, const SevenScenesOptions& o)
+      : dir_(o.path),
+        next_(o.first),
+        rate_hz_(o.rate_hz),
+        unit_m_(1.0 / o.depth_scale),
+        rgb_(o.color_format == "rgb"),
+        groundtruth_(o.groundtruth) {
     std::error_code ec;
     if (!fs::is_directory(dir_, ec))
       throw DataError(dir_ + ": expected a 7-Scenes sequence folder, found " +
                        (fs::exists(dir_, ec) ? "a file" : "nothing"));
-    last_ = c.get_int("last");
+    last_ = o.last;
     if (last_ >= 0 && last_ < next_)  // the config contradicts itself, whatever the data
       c.fail("last", "expected at least first (" + std::to_string(next_) + "), found " +
                          std::to_string(last_));
@@ -84,8 +64,8 @@ class SevenScenesSource : public Source {
     if (last_ < next_)
       throw DataError(dir_ + ": no frames from index " + std::to_string(next_) +
                        " (expected frame-NNNNNN.color.jpg files)");
-    if (c.has("intrinsics")) {
-      const auto k = c.get_doubles("intrinsics");
+    if (o.intrinsics) {
+      const std::vector<double>& k = *o.intrinsics;
       if (k.size() != 4) c.fail("intrinsics", "expected [fx, fy, cx, cy], found " +
                                                   std::to_string(k.size()) + " numbers");
       intr_.fx = k[0], intr_.fy = k[1], intr_.cx = k[2], intr_.cy = k[3];
