@@ -1,1 +1,1 @@
-wisp_add_plugin(odometry SOURCES odometry_sensor.cpp)
+wisp_add_plugin(odometry SOURCES odometry_sensor.cpp odometry_options.cpp)
