@@ -1,1 +1,1 @@
-wisp_add_plugin(ranging SOURCES ranging_sensor.cpp)
+wisp_add_plugin(ranging SOURCES ranging_sensor.cpp ranging_options.cpp)

@@ -2,39 +2,30 @@
 // readings outside the trusted interval dropped.
 #include <cmath>
 
+#include "ranging_options.hpp"
 #include "wisp/sensor.hpp"
 
 namespace wisp {
 
 class RangingSensor : public Sensor {
  public:
-  static Schema schema() {
-    Schema s;
-    s.add("sigma_m", ValueType::kDouble, "0.1", "m", "Standard deviation of one range.")
-        .range(1e-6, 1e3);
-    s.add("min_range_m", ValueType::kDouble, "0", "m", "Shorter readings are dropped.")
-        .range(0, 1e6);
-    s.add("max_range_m", ValueType::kDouble, "1e9", "m", "Longer readings are dropped.")
-        .range(0, 1e12);
-    return s;
-  }
+  static Schema schema() { return ranging::ranging_schema(); }
 
-  explicit RangingSensor(const Config& c)
-      : sigma_(c.get_double("sigma_m")),
-        min_(c.get_double("min_range_m")),
-        max_(c.get_double("max_range_m")) {
-    if (min_ > max_) c.fail("min_range_m", "expected min_range_m <= max_range_m");
+  explicit RangingSensor(const Config& c) : options_(ranging::read_ranging_options(c)) {
+    if (options_.min_range_m > options_.max_range_m)
+      c.fail("min_range_m", "expected min_range_m <= max_range_m");
   }
 
   bool accepts(const Sample& s) const override { return s.as<RangeScan>() != nullptr; }
 
   void process(const Sample& s, const Estimator&, SensorOutput& out) override {
     for (const auto& r : s.as<RangeScan>()->readings) {
-      if (!std::isfinite(r.range_m) || r.range_m < min_ || r.range_m > max_) {
+      if (!std::isfinite(r.range_m) || r.range_m < options_.min_range_m ||
+          r.range_m > options_.max_range_m) {
         ++dropped_;
         continue;
       }
-      out.measurements.push_back(Range{s.t, r.target_id, r.range_m, sigma_});
+      out.measurements.push_back(Range{s.t, r.target_id, r.range_m, options_.sigma_m});
       ++emitted_;
     }
   }
@@ -44,7 +35,7 @@ class RangingSensor : public Sensor {
   }
 
  private:
-  double sigma_, min_, max_;
+  ranging::RangingOptions options_;
   size_t emitted_ = 0, dropped_ = 0;
 };
 
