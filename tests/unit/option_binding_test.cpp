@@ -182,6 +182,20 @@ struct Antennas {
   std::vector<int64_t> ids = {1, 2, 3};
 };
 
+struct Streams {
+  std::optional<std::string> truth;
+};
+
+TEST(OptionBinding, AnOptionalStringIsReadOnlyWhenSet) {
+  const auto b = OptionBinding<Streams>().optional_text(
+      "truth_stream", "Scoring only.", [](Streams& s) -> std::optional<std::string>& { return s.truth; });
+  const Schema s = b.schema();
+  EXPECT_EQ(s.keys()[0].type, ValueType::kString);
+  EXPECT_FALSE(s.keys()[0].has_default);
+  EXPECT_FALSE(b.read(config_of("{}\n", s)).truth);
+  EXPECT_EQ(b.read(config_of("truth_stream: gt\n", s)).truth, std::optional<std::string>("gt"));
+}
+
 TEST(OptionBinding, AnIntegerListCarriesItsDefaultAndTheRangeOfEachElement) {
   const auto b = OptionBinding<Antennas>()
       .integers("ids", "", "Antennas.", [](Antennas& a) -> std::vector<int64_t>& { return a.ids; })

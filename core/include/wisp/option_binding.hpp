@@ -101,6 +101,15 @@ class OptionBinding {
     return bind(with_default(key, ValueType::kString, field(d), "", doc),
                 [=](const Config& c, Options& o) { field(o) = c.get_string(key); });
   }
+  /// A string the user may leave out (then the member stays empty, e.g. a stream to read
+  /// only when named).
+  OptionBinding& optional_text(std::string key, std::string doc,
+                               std::optional<std::string>& (*field)(Options&)) {
+    return bind(without_default(key, ValueType::kString, "", doc),
+                [=](const Config& c, Options& o) {
+                  if (c.has(key)) field(o) = c.get_string(key);
+                });
+  }
   /// A path member; a relative one is resolved against the folder of the file that set it.
   /// Bound as required (the user must set it) or with the struct's default.
   OptionBinding& path(std::string key, std::string doc, std::string& (*field)(Options&)) {
