@@ -1,9 +1,8 @@
 // codec_png: PNG (lossless; 16-bit depth, 8-bit grey and colour) or JPEG (lossy; colour only).
-#include <zlib.h>
-
 #include <atomic>
 #include <memory>
 
+#include "codec_png_options.hpp"
 #include "jpeg_io.hpp"
 #include "png_io.hpp"
 #include "wisp/codec.hpp"
@@ -13,43 +12,12 @@ namespace wisp {
 
 class PngCodec : public Codec {
  public:
-  static Schema schema() {
-    Schema s;
-    s.add("format", ValueType::kEnum, "png", "",
-          "`png` (lossless, depth and colour; Image::encoding \"png\") or `jpeg` (lossy, colour "
-          "and grey only; encoding \"jpeg\"). Encoding depth with `jpeg` is a config error.")
-        .one_of({"png", "jpeg"});
-    s.add("level", ValueType::kInt, "1", "",
-          "PNG zlib compression level: 0 stores, 1 is fastest, 9 smallest and slowest.")
-        .range(0, 9);
-    s.add("strategy", ValueType::kEnum, "default", "",
-          "PNG zlib strategy: `rle` is OpenCV's default and faster on depth; `filtered` and "
-          "`huffman` are zlib's others.")
-        .one_of({"default", "rle", "filtered", "huffman"});
-    s.add("quality", ValueType::kInt, "90", "",
-          "JPEG quality (1 worst, 100 best); ignored by png.")
-        .range(1, 100);
-    s.add("invalid_value", ValueType::kInt, "0", "depth units",
-          "Depth value meaning \"no depth\" (usually 0; some exports use 65535), swapped with 0 "
-          "before coding and "
-          "back after (bit-exact). A non-zero value is written to the PNG's tEXt chunk "
-          "`wisp-invalid-value`, so decoding needs no configuration; other PNG readers see "
-          "the swapped values. png only.")
-        .range(0, 65535);
-    return s;
-  }
+  static Schema schema() { return png::png_codec_schema(); }
 
-  explicit PngCodec(const Config& c)
-      : config_(c),
-        jpeg_(c.get_string("format") == "jpeg"),
-        quality_(static_cast<int>(c.get_int("quality"))) {
-    options_.level = static_cast<int>(c.get_int("level"));
-    const std::string strategy = c.get_string("strategy");
-    options_.strategy = strategy == "rle"        ? Z_RLE
-                        : strategy == "filtered" ? Z_FILTERED
-                        : strategy == "huffman"  ? Z_HUFFMAN_ONLY
-                                                 : Z_DEFAULT_STRATEGY;
-    options_.invalid = static_cast<uint16_t>(c.get_int("invalid_value"));
+  explicit PngCodec(const Config& c) : PngCodec(c, png::read_png_codec_options(c)) {}
+
+  PngCodec(const Config& c, const png::PngCodecOptions& o)
+      : config_(c), jpeg_(o.format == "jpeg"), quality_(o.quality), options_(o.png) {
     if (jpeg_ && options_.invalid != 0)
       c.fail("invalid_value", "expected 0 with format: jpeg (jpeg is lossy and never codes "
                               "depth), found " + std::to_string(options_.invalid));
