@@ -5,6 +5,7 @@
 #include <mutex>
 #include <vector>
 
+#include "codec_zstd_options.hpp"
 #include "wisp/codec.hpp"
 #include "wisp/error.hpp"
 #include "zstd_stream.hpp"
@@ -46,33 +47,9 @@ class Pool {
 
 class ZstdCodec : public Codec {
  public:
-  static Schema schema() {
-    Schema s;
-    s.add("level", ValueType::kInt, "1", "",
-          "zstd level: negative levels are faster and larger, 1 is the speed/ratio sweet spot "
-          "on depth, up to 19 is smaller and much slower.")
-        .range(-7, 19);
-    s.add("predictor", ValueType::kEnum, "up", "",
-          "Residual each sample is coded as: `up` (minus the one above; decodes fastest, the "
-          "undo is one vector add a row), `left` (minus the left neighbour, a row's first "
-          "sample minus the one above; ~2% smaller on depth, slower to decode) or `none` (raw "
-          "samples, still split into byte planes).")
-        .one_of({"left", "up", "none"});
-    s.add("invalid_value", ValueType::kInt, "0", "depth units",
-          "Depth value meaning \"no depth\" (usually 0; some exports use 65535), swapped with 0 "
-          "before coding and back after (bit-exact; stored in the header). Depth only.")
-        .range(0, 65535);
-    return s;
-  }
+  static Schema schema() { return zstd_stream::zstd_codec_schema(); }
 
-  explicit ZstdCodec(const Config& c) {
-    params_.level = static_cast<int>(c.get_int("level"));
-    params_.invalid = static_cast<uint16_t>(c.get_int("invalid_value"));
-    const std::string p = c.get_string("predictor");
-    params_.predictor = p == "left" ? planes::Predictor::kLeft
-                        : p == "up" ? planes::Predictor::kUp
-                                    : planes::Predictor::kNone;
-  }
+  explicit ZstdCodec(const Config& c) : params_(zstd_stream::read_zstd_codec_options(c).params) {}
 
   std::string encoding() const override { return "zstd"; }
 
