@@ -3,6 +3,7 @@
 #include <cstring>
 #include <memory>
 
+#include "codec_rvl_options.hpp"
 #include "framing.hpp"
 #include "rvl.hpp"
 #include "wisp/codec.hpp"
@@ -12,33 +13,14 @@ namespace wisp {
 
 class RvlCodec : public Codec {
  public:
-  static Schema schema() {
-    Schema s;
-    s.add("framing", ValueType::kEnum, "wisp", "",
-          "Container encode() writes: `wisp` (header with size, depth unit and CRC-32) or `ros` "
-          "(bit-compatible with ROS compressed_depth_image_transport, format \"16UC1; "
-          "compressedDepth rvl\"). decode() reads both.")
-        .one_of({"wisp", "ros"});
-    s.add("invalid_value", ValueType::kInt, "0", "depth units",
-          "The value the sensor writes for missing depth (0 for Kinect-style sensors; some "
-          "exports use 65535). wisp framing only: in a frame holding more of it than zeros it "
-          "is swapped with 0 before coding so RVL's zero runs apply (a header flag records "
-          "whether it was), and swapped back after; the round trip stays bit-exact either way. "
-          "Must be 0 with `framing: ros` (ROS has no swap: its publisher zeroes depth beyond "
-          "depth_max instead).")
-        .range(0, 65535);
-    s.add("kernel", ValueType::kEnum, "auto", "",
-          "The implementation that codes: `auto` takes SSE4.1 when the CPU has it (checked at "
-          "run time), else the portable scalar code; `scalar` or `sse4.1` forces one (to test "
-          "or measure). All give the same bytes and pixels.")
-        .one_of({"auto", "scalar", "sse4.1"});
-    return s;
-  }
+  static Schema schema() { return rvl::rvl_codec_schema(); }
 
-  explicit RvlCodec(const Config& c)
-      : ros_(c.get_string("framing") == "ros"),
-        invalid_(static_cast<uint16_t>(c.get_int("invalid_value"))),
-        kernel_(kernel_of(c.get_string("kernel"))) {
+  explicit RvlCodec(const Config& c) : RvlCodec(c, rvl::read_rvl_codec_options(c)) {}
+
+  RvlCodec(const Config& c, const rvl::RvlCodecOptions& o)
+      : ros_(o.framing == "ros"),
+        invalid_(static_cast<uint16_t>(o.invalid_value)),
+        kernel_(kernel_of(o.kernel)) {
     if (ros_ && invalid_ != 0)
       c.fail("invalid_value", "expected 0 with framing: ros (ROS receivers decode RVL without "
                               "the swap), found " + std::to_string(invalid_));
