@@ -2,37 +2,26 @@
 // (t,bssid,rssi_dbm,freq_mhz[,ssid][,age_s]) and, optionally, a TUM ground-truth trajectory
 // that is interpolated at each scan time.
 #include "csv_log.hpp"
+#include "wifi_csv_options.hpp"
 #include "wisp/source.hpp"
 
 namespace wisp::wifi_csv {
 
 class WifiCsvSource : public PrecomputedSource {
  public:
-  static Schema schema() {
-    Schema s;
-    s.require("path", ValueType::kPath, "", "The CSV of WiFi readings (format in README.md).");
-    s.optional("groundtruth", ValueType::kPath, "",
-               "TUM trajectory (t tx ty tz qx qy qz qw) of the device, interpolated at each scan "
-               "time; scans outside its span are dropped. Without it only `wifi` is yielded.");
-    s.add("role", ValueType::kEnum, "both", "",
-          "Where the ground-truth pose of each scan goes: map (survey_pose), test "
-          "(groundtruth) or both.")
-        .one_of({"map", "test", "both"});
-    s.add("stream_prefix", ValueType::kString, "", "",
-          "Prefix of the stream names (wifi, survey_pose, groundtruth).");
-    return s;
-  }
+  static Schema schema() { return wifi_csv_schema(); }
 
-  explicit WifiCsvSource(const Config& config) {
-    const std::string prefix = config.get_string("stream_prefix");
+  explicit WifiCsvSource(const Config& config) : WifiCsvSource(read_wifi_csv_options(config)) {}
+
+  explicit WifiCsvSource(const WifiCsvOptions& o) {
+    const std::string& prefix = o.stream_prefix;
     wifi_ = prefix + "wifi";
     survey_ = prefix + "survey_pose";
     gt_ = prefix + "groundtruth";
-    const std::string role = config.get_string("role");
-    const bool map = role != "test", test = role != "map";
-    std::vector<TimedScan> scans = read_wifi_csv(config.get_path("path"), counts_, empty_);
-    const bool has_truth = config.has("groundtruth");
-    const Trajectory truth = has_truth ? read_tum(config.get_path("groundtruth")) : Trajectory{};
+    const bool map = o.role != "test", test = o.role != "map";
+    std::vector<TimedScan> scans = read_wifi_csv(o.path, counts_, empty_);
+    const bool has_truth = o.groundtruth.has_value();
+    const Trajectory truth = has_truth ? read_tum(*o.groundtruth) : Trajectory{};
     for (TimedScan& s : scans) {
       if (has_truth) {
         Pose3 pose;
