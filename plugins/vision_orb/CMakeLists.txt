@@ -2,6 +2,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d imgcodec
 wisp_add_plugin(vision_orb SOURCES vision_orb_sensor.cpp orb_extractor.cpp frame.cpp map.cpp
                 matcher.cpp pose_optimizer.cpp pnp.cpp local_ba.cpp tracker.cpp self_test.cpp
                 depth_icp.cpp guess_error.cpp lost_stretch_score.cpp wifi_fingerprint.cpp
+                vision_orb_options.cpp
                 LIBRARIES ${OpenCV_LIBS})
 target_include_directories(wisp_plugin_vision_orb PRIVATE ${OpenCV_INCLUDE_DIRS})
 

@@ -20,6 +20,7 @@
 #include "loop_detector.hpp"
 #include "self_test.hpp"
 #include "tracker.hpp"
+#include "vision_orb_options.hpp"
 #include "wifi_fingerprint.hpp"
 #include "wisp/live_stages.hpp"
 #include "wisp/sensor.hpp"
@@ -56,233 +57,44 @@ const typename C::value_type* nearest_in_time(const C& c, double t, double max_d
 
 class VisionOrbSensor : public Sensor {
  public:
-  static Schema schema() {
-    Schema s;
-    s.add("orb.features", ValueType::kInt, "1000", "", "ORB features per frame (all levels).").range(50, 20000);
-    s.add("orb.levels", ValueType::kInt, "8", "", "Pyramid levels.").range(1, 16);
-    s.add("orb.scale", ValueType::kDouble, "1.2", "", "Scale factor between levels.").range(1.01, 2);
-    s.add("orb.fast_threshold", ValueType::kInt, "20", "", "FAST threshold tried first in each cell.").range(1, 255);
-    s.add("orb.fast_min_threshold", ValueType::kInt, "7", "",
-          "FAST threshold retried in cells where the first finds no corner.").range(1, 255);
-    s.add("orb.cell_px", ValueType::kInt, "30", "px",
-          "Side of the distribution grid's cells (pixels of each level's image).").range(8, 200);
-    s.add("depth.min_m", ValueType::kDouble, "0.1", "m", "Nearer depths are invalid.").range(0, 100);
-    s.add("depth.max_m", ValueType::kDouble, "4", "m",
-          "Farther depths are invalid (depth 0 and 65535, the Kinect/7-Scenes no-depth values, "
-          "always are). Keypoints without valid depth are matched but create no points.")
-        .range(0, 1000);
-    s.add("depth.bf", ValueType::kDouble, "40", "px·m",
-          "Virtual stereo baseline × fx of the depth residual (u_R = u − bf/z); weighs depth "
-          "error like disparity error. Kinect-like: ~0.07 m × fx.")
-        .range(1e-3, 1e5);
-    s.add("depth.register", ValueType::kBool, "false", "",
-          "Warp depth into the colour camera with depth.intrinsics and depth.extrinsic "
-          "(for sensors whose depth is not registered to colour, e.g. 7-Scenes).");
-    s.add("depth.edge_radius_px", ValueType::kInt, "2", "px",
-          "A keypoint whose depth differs from a valid depth within this radius by more than "
-          "depth.edge_ratio × depth (a depth discontinuity) gets no depth; 0: off.")
-        .range(0, 20);
-    s.add("depth.edge_ratio", ValueType::kDouble, "0.05", "",
-          "Relative depth step within depth.edge_radius_px that marks a discontinuity.")
-        .range(0.001, 10);
-    s.optional("depth.intrinsics", ValueType::kDoubleList, "px",
-               "[fx, fy, cx, cy] of the depth camera (default: the colour intrinsics).");
-    s.add("depth.extrinsic", ValueType::kDoubleList, "[0, 0, 0, 0, 0, 0]", "m, rad",
-          "Depth-to-colour transform [tx, ty, tz, rx, ry, rz] (rotation vector).");
-    s.add("match.max_distance", ValueType::kInt, "100", "bits",
-          "Largest Hamming distance of a match (of 256).").range(1, 256);
-    s.add("match.ratio", ValueType::kDouble, "0.9", "",
-          "Ratio test of projection search: best < ratio × second best on the same level.").range(0.1, 1);
-    s.add("match.window_px", ValueType::kDouble, "15", "px",
-          "Search radius around a predicted projection (frame-to-frame; × level scale).").range(1, 500);
-    s.add("tracking.ok_inliers", ValueType::kInt, "50", "",
-          "Tracking state is ok with at least this many map-point inliers.").range(1, 10000);
-    s.add("tracking.weak_inliers", ValueType::kInt, "15", "",
-          "... weak with at least this many, lost below.").range(1, 10000);
-    s.add("tracking.min_inlier_ratio", ValueType::kDouble, "0.6", "",
-          "The first pose (frame to frame) is accepted when this share of its matches are "
-          "inliers; otherwise the retry without motion, and the attempt with the best share.")
-        .range(0, 1);
-    s.add("tracking.min_init_points", ValueType::kInt, "100", "",
-          "Keypoints with depth needed to start the map.").range(6, 100000);
-    s.add("keyframe.max_frames", ValueType::kInt, "30", "frames", "A keyframe at least this often.").range(1, 100000);
-    s.add("keyframe.min_frames", ValueType::kInt, "0", "frames", "No keyframe sooner than this after the last.").range(0, 100000);
-    s.add("keyframe.ref_ratio", ValueType::kDouble, "0.75", "",
-          "Keyframe when inliers drop below this share of the reference keyframe's points "
-          "(seen by ≥ 3 keyframes).").range(0, 1);
-    s.add("keyframe.close_depth_m", ValueType::kDouble, "3", "m",
-          "Points nearer than this count as close: a keyframe when < 100 close points are "
-          "tracked and > 70 could be created. Also the depth limit of temporary points.").range(0.1, 100);
-    s.add("map.cull_found_ratio", ValueType::kDouble, "0.25", "",
-          "A new point matched in fewer than this share of the frames it was predicted in is culled.").range(0, 1);
-    s.add("map.cull_min_observations", ValueType::kInt, "2", "keyframes",
-          "A point seen by fewer keyframes two keyframes after its birth is culled.").range(1, 100);
-    s.add("ba.enabled", ValueType::kBool, "true", "", "Local bundle adjustment at each keyframe.");
-    s.add("ba.mode", ValueType::kEnum, "inline", "",
-          "inline: joined at each keyframe, in the tracking call: deterministic, for runs on "
-          "files. background: on a thread of its own while tracking goes on (a keyframe's pose "
-          "does not wait for it; the tracker takes the adjusted map once solved), for live "
-          "runs: results vary with timing.")
-        .one_of({"inline", "background"});
-    s.add("ba.window", ValueType::kInt, "10", "keyframes",
-          "Keyframes optimised: the newest and its best covisible ones.").range(2, 1000);
-    s.add("ba.iterations", ValueType::kInt, "5", "", "Iterations of each of the two passes.").range(1, 1000);
-    s.add("pnp.min_inliers", ValueType::kInt, "15", "", "PnP-RANSAC inliers needed to accept a pose.").range(4, 10000);
-    s.add("pnp.iterations", ValueType::kInt, "200", "", "PnP-RANSAC iterations.").range(1, 100000);
-    s.add("pnp.threshold_px", ValueType::kDouble, "4", "px", "PnP-RANSAC reprojection threshold.").range(0.1, 100);
-    s.add("relocalise.keyframes", ValueType::kInt, "5", "keyframes",
-          "Recent keyframes tried (PnP-RANSAC) when tracking is lost.").range(1, 10000);
-    s.add("relocalise.reinit_after_frames", ValueType::kInt, "5", "frames",
-          "Lost this many frames in a row: start a new map segment at the next frame with "
-          "depth, placed where the estimator's fused trajectory says the camera is (or by "
-          "constant velocity without one); its first motion is sent with the lost covariance. "
-          "0: never, relocalise only.").range(0, 1000000);
-    s.add("lost.velocity_frames", ValueType::kInt, "30", "frames",
-          "A lost frame's constant-velocity guess is the mean motion of this many last tracked "
-          "frames (2 s at 15 fps). One frame's motion carries its pose noise into every frame of "
-          "the lost stretch: on the simulator 0.056 degrees of heading a frame, 12 degrees over "
-          "15 s blind; 8 frames 0.019, 15 frames 0.006, 30 frames 0.001.").range(1, 1000);
-    s.add("camera.body_from_camera", ValueType::kDoubleList, "[0, 0, 0, 0, 0, 0]", "m, rad",
-          "Camera pose on the robot [tx, ty, tz, rx, ry, rz] (rotation vector), applied after "
-          "camera.optical_forward. Motions are sent in the body frame.");
-    s.add("camera.optical_forward", ValueType::kBool, "false", "",
-          "The camera's optical frame (z forward, x right, y down) looks along the body's x "
-          "axis with its y axis down (a forward-looking robot camera, e.g. the simulator's). "
-          "false: the body frame is the camera frame (datasets whose ground truth is the camera).");
-    s.add("emit", ValueType::kEnum, "frames", "",
-          "frames: a RelativePose from each tracked frame to the next (the estimator's "
-          "trajectory has every frame); keyframes: keyframe to keyframe; both.")
-        .one_of({"frames", "keyframes", "both"});
-    s.add("covariance.scale", ValueType::kDouble, "1", "",
-          "Multiplies the inverse JᵀJ of the pose optimisation (pixel noise) into a covariance.").range(0, 1e12);
-    s.add("covariance.min_sigma_m", ValueType::kDouble, "0.002", "m",
-          "Floor of the translation standard deviation of one measurement.").range(1e-9, 100);
-    s.add("covariance.min_sigma_rad", ValueType::kDouble, "0.002", "rad",
-          "Floor of the rotation standard deviation of one measurement.").range(1e-9, 100);
-    s.add("covariance.lost_sigma_m", ValueType::kDouble, "1", "m",
-          "Translation standard deviation of a lost frame's constant-velocity guess.").range(1e-9, 1e6);
-    s.add("covariance.lost_sigma_rad", ValueType::kDouble, "1", "rad",
-          "Rotation standard deviation of a lost frame's guess.").range(1e-9, 1e6);
-    s.add("covariance.lost_growth", ValueType::kEnum, "random_walk", "",
-          "random_walk: the k-th lost frame in a row has k times the lost variances (the "
-          "velocity the guess carries forward drifts as a random walk, so a long lost stretch "
-          "constrains little and the other sensors place it); constant: every lost frame the same.")
-        .one_of({"random_walk", "constant"});
-    s.add("covariance.lost_from_tracking", ValueType::kBool, "false", "",
-          "The lost frames' variances are estimated from the tracked frames instead of "
-          "covariance.lost_sigma_* and lost_growth: how far the constant-velocity guess, "
-          "carried 1, 2, 4 ... 64 frames ahead from each tracked frame, is from where tracking "
-          "put the frame, per axis, fitted by c + a k + b k^2 over k frames; the k-th lost frame "
-          "gets its increment (guess_error.hpp). The robust spread (median) while the depth "
-          "fallback sees every frame of the stretch keep the guess's motion (chi2 99 %), the "
-          "mean squared error once a frame is carried by the guess alone or ICP sees the "
-          "motion change. lost_sigma_* and lost_growth stay in use until lost.velocity_frames "
-          "frames were tracked.");
-    s.add("icp.enabled", ValueType::kBool, "false", "",
-          "Depth fallback: a frame the ORB tracker loses is aligned to the previous one by "
-          "point-to-plane ICP on the depth images (depth_icp.hpp), pulled toward the "
-          "constant-velocity guess by the lost covariance; its motion goes out with the "
-          "information the geometry gives (a plain corridor leaves its axis to the guess). "
-          "The frame still reports the lost state and eigenvalue 0.");
-    s.add("icp.stride", ValueType::kInt, "4", "px", "Every stride-th pixel is an ICP point.").range(1, 64);
-    s.add("icp.iterations", ValueType::kInt, "12", "", "Gauss-Newton iterations.").range(1, 1000);
-    s.add("icp.max_depth_m", ValueType::kDouble, "6", "m", "Points further away are left out.").range(0.1, 100);
-    s.add("icp.max_distance_m", ValueType::kDouble, "0.15", "m",
-          "Associations further apart are rejected.").range(1e-4, 10);
-    s.add("icp.information_scale", ValueType::kDouble, "0.01", "",
-          "Multiplies the ICP information (per-pixel depth noise) before it goes out: "
-          "neighbouring residuals are correlated, so their JᵀJ is over-confident.").range(0, 1e6);
-    s.add("loop.enabled", ValueType::kBool, "false", "",
-          "Loop closure: place recognition of each new keyframe against the older ones (bag of "
-          "ORB words), geometric verification (PnP-RANSAC with depth), a LoopClosure "
-          "measurement for the estimator.");
-    s.optional("loop.vocabulary", ValueType::kPath, "",
-               "Vocabulary file (default: the shipped vocabulary/orb_vocabulary.bin next to the plugin).");
-    s.add("loop.min_inliers", ValueType::kInt, "80", "",
-          "PnP inliers a loop needs (true loops on the simulator: 40-700, 10th percentile 78; "
-          "pixel-identical doors: 40-73).").range(6, 100000);
-    s.add("loop.min_gap_s", ValueType::kDouble, "10", "s",
-          "Keyframes closer in time than this are never loop candidates.").range(0, 1e9);
-    s.add("loop.min_score_ratio", ValueType::kDouble, "0.5", "",
-          "A candidate's word score must reach this share of the query's best covisible one.").range(0, 10);
-    s.add("loop.wifi_gate", ValueType::kBool, "true", "",
-          "Reject a verified loop whose two keyframes' WiFi fixes (PoseFix of another sensor, "
-          "the nearest within loop.wifi_max_dt_s) disagree: the position difference left after "
-          "the loop's own offset has a squared Mahalanobis distance above loop.wifi_chi2 under "
-          "the sum of the two fixes' covariances. A keyframe without a fix is not gated (so "
-          "without WiFi the plugin is vision-only).");
-    s.add("loop.wifi_chi2", ValueType::kDouble, "9.21", "",
-          "Gate of loop.wifi_gate: 9.21 is the 99 % quantile of χ² with 2 degrees of freedom, "
-          "so a true loop is rejected 1 time in 100 when the fixes' covariances are right.").range(0, 1e12);
-    s.add("loop.wifi_max_dt_s", ValueType::kDouble, "1.5", "s",
-          "A keyframe's WiFi fix is the nearest in time within this.").range(0, 1e9);
-    s.optional("loop.wifi_stream", ValueType::kString, "",
-               "Stream of WiFi scans (add it to inputs) whose fingerprints also gate loops: a "
-               "verified loop is rejected when the scans nearest its two keyframes (within "
-               "loop.wifi_max_dt_s) differ by more than loop.fingerprint_max_db RMS over their "
-               "strongest APs. Position fixes cannot tell places ~15 m apart; their radio can.");
-    s.add("loop.fingerprint_max_db", ValueType::kDouble, "20", "dB",
-          "Gate of loop.wifi_stream. On the simulator's look-alike corridor (2 dB noise, 4 dB "
-          "shadowing, APs unheard counted at the floor) true loops differed by at most 16.6 dB, "
-          "the false ones (places 16 m apart) by at least 24.5 dB "
-          "(loop.fingerprint_db_true_max / _false_min in metrics).").range(0, 1e6);
-    s.add("loop.fingerprint_top_k", ValueType::kInt, "10", "APs",
-          "The strongest APs of each scan that are compared.").range(1, 100000);
-    s.add("loop.fingerprint_floor_dbm", ValueType::kDouble, "-95", "dBm",
-          "An AP one scan did not hear counts at this level (and no reading below it).").range(-200, 0);
-    s.optional("loop.truth_stream", ValueType::kString, "",
-               "Stream of held-out ground truth (add it to inputs), used ONLY to score loops "
-               "into metrics: a loop is true when its keyframes' true positions are within "
-               "loop.true_radius_m (loop.{accepted,rejected}_{true,false}).");
-    s.add("loop.true_radius_m", ValueType::kDouble, "2", "m", "See loop.truth_stream.").range(0, 1e9);
-    s.add("self_test", ValueType::kEnum, "none", "",
-          "Run a solver check on a synthetic scene at start and report it in metrics "
-          "(pose: motion-only BA and PnP-RANSAC; ba: bundle adjustment of a toy scene).")
-        .one_of({"none", "pose", "ba"});
-    return s;
-  }
+  static Schema schema() { return vision_orb_schema(); }
 
-  explicit VisionOrbSensor(const Config& c) : log_(c.log()), opts_(options(c)), tracker_(opts_, log_) {
-    T_bc_ = body_from_camera(c);
-    if (c.get_bool("loop.enabled")) {
-      vocabulary_ = std::make_unique<Vocabulary>(
-          load_default_vocabulary(c.has("loop.vocabulary") ? c.get_path("loop.vocabulary") : ""));
-      LoopDetectorOptions lo;
-      lo.min_inliers = static_cast<int>(c.get_int("loop.min_inliers"));
-      lo.min_gap_s = c.get_double("loop.min_gap_s");
-      lo.min_score_ratio = c.get_double("loop.min_score_ratio");
+  explicit VisionOrbSensor(const Config& c) : VisionOrbSensor(c, read_vision_orb_options(c)) {}
+
+  VisionOrbSensor(const Config& c, const VisionOrbOptions& o)
+      : log_(c.log()), opts_(tracker_options(c, o)), tracker_(opts_, log_) {
+    T_bc_ = body_from_camera(c, o);
+    if (o.loop) {
+      vocabulary_ = std::make_unique<Vocabulary>(load_default_vocabulary(o.vocabulary.value_or("")));
+      LoopDetectorOptions lo = o.loop_detector;
       lo.level_scales = tracker_.extractor().scales();
       lo.optimiser.bf = opts_.pose.bf;
       loops_ = std::make_unique<LoopDetector>(*vocabulary_, lo, c.seed());
-      wifi_gate_ = c.get_bool("loop.wifi_gate");
-      wifi_chi2_ = c.get_double("loop.wifi_chi2");
-      wifi_max_dt_ = c.get_double("loop.wifi_max_dt_s");
-      if (c.has("loop.wifi_stream")) wifi_stream_ = c.get_string("loop.wifi_stream");
-      fingerprint_max_db_ = c.get_double("loop.fingerprint_max_db");
-      fingerprint_top_k_ = static_cast<int>(c.get_int("loop.fingerprint_top_k"));
-      fingerprint_floor_dbm_ = c.get_double("loop.fingerprint_floor_dbm");
-      if (c.has("loop.truth_stream")) truth_stream_ = c.get_string("loop.truth_stream");
-      true_radius_m_ = c.get_double("loop.true_radius_m");
+      wifi_gate_ = o.wifi_gate;
+      wifi_chi2_ = o.wifi_chi2;
+      wifi_max_dt_ = o.wifi_max_dt_s;
+      if (o.wifi_stream) wifi_stream_ = *o.wifi_stream;
+      fingerprint_max_db_ = o.fingerprint_max_db;
+      fingerprint_top_k_ = o.fingerprint_top_k;
+      fingerprint_floor_dbm_ = o.fingerprint_floor_dbm;
+      if (o.truth_stream) truth_stream_ = *o.truth_stream;
+      true_radius_m_ = o.true_radius_m;
     }
-    emit_frames_ = c.get_string("emit") != "keyframes";
-    emit_keyframes_ = c.get_string("emit") != "frames";
-    cov_scale_ = c.get_double("covariance.scale");
-    min_var_m_ = std::pow(c.get_double("covariance.min_sigma_m"), 2);
-    min_var_rad_ = std::pow(c.get_double("covariance.min_sigma_rad"), 2);
-    lost_var_m_ = std::pow(c.get_double("covariance.lost_sigma_m"), 2);
-    lost_var_rad_ = std::pow(c.get_double("covariance.lost_sigma_rad"), 2);
-    lost_growth_ = c.get_string("covariance.lost_growth") == "random_walk";
-    lost_from_tracking_ = c.get_bool("covariance.lost_from_tracking");
-    guess_error_ = GuessError(static_cast<size_t>(c.get_int("lost.velocity_frames")));
-    icp_enabled_ = c.get_bool("icp.enabled");
-    icp_.stride = static_cast<int>(c.get_int("icp.stride"));
-    icp_.iterations = static_cast<int>(c.get_int("icp.iterations"));
-    icp_.max_depth_m = c.get_double("icp.max_depth_m");
-    icp_.max_distance_m = c.get_double("icp.max_distance_m");
-    icp_scale_ = c.get_double("icp.information_scale");
-    const std::string st = c.get_string("self_test");
-    if (st == "pose") self_test_ = self_test_pose(c.seed());
-    if (st == "ba") self_test_ = self_test_ba(c.seed());
+    emit_frames_ = o.emit != "keyframes";
+    emit_keyframes_ = o.emit != "frames";
+    cov_scale_ = o.covariance_scale;
+    min_var_m_ = std::pow(o.min_sigma_m, 2);
+    min_var_rad_ = std::pow(o.min_sigma_rad, 2);
+    lost_var_m_ = std::pow(o.lost_sigma_m, 2);
+    lost_var_rad_ = std::pow(o.lost_sigma_rad, 2);
+    lost_growth_ = o.lost_growth == "random_walk";
+    lost_from_tracking_ = o.lost_from_tracking;
+    guess_error_ = GuessError(static_cast<size_t>(o.tracker.lost_velocity_frames));
+    icp_enabled_ = o.icp;
+    icp_ = o.icp_options;
+    icp_scale_ = o.icp_information_scale;
+    if (o.self_test == "pose") self_test_ = self_test_pose(c.seed());
+    if (o.self_test == "ba") self_test_ = self_test_ba(c.seed());
   }
 
   bool accepts(const Sample& s) const override {
@@ -509,65 +321,30 @@ class VisionOrbSensor : public Sensor {
   }
 
  private:
-  static TrackerOptions options(const Config& c) {
-    TrackerOptions o;
-    o.orb.features = static_cast<int>(c.get_int("orb.features"));
-    o.orb.levels = static_cast<int>(c.get_int("orb.levels"));
-    o.orb.scale = c.get_double("orb.scale");
-    o.orb.fast_threshold = static_cast<int>(c.get_int("orb.fast_threshold"));
-    o.orb.fast_min_threshold = static_cast<int>(c.get_int("orb.fast_min_threshold"));
-    o.orb.cell_px = static_cast<int>(c.get_int("orb.cell_px"));
-    o.depth.min_m = c.get_double("depth.min_m");
-    o.depth.max_m = c.get_double("depth.max_m");
-    o.pose.bf = o.ba.bf = c.get_double("depth.bf");
-    o.depth.register_depth = c.get_bool("depth.register");
-    o.depth.edge_radius_px = static_cast<int>(c.get_int("depth.edge_radius_px"));
-    o.depth.edge_ratio = c.get_double("depth.edge_ratio");
-    if (c.has("depth.intrinsics")) {
-      const auto k = c.get_doubles("depth.intrinsics");
+  // The tracker's options with the depth camera's calibration, checked against `c`'s keys.
+  static TrackerOptions tracker_options(const Config& c, const VisionOrbOptions& vo) {
+    TrackerOptions o = vo.tracker;
+    if (vo.depth_intrinsics) {
+      const std::vector<double>& k = *vo.depth_intrinsics;
       if (k.size() != 4) c.fail("depth.intrinsics", "expected [fx, fy, cx, cy]");
       o.depth.depth_intrinsics = {k[0], k[1], k[2], k[3], 0, 0};
     }
-    const auto e = c.get_doubles("depth.extrinsic");
+    const std::vector<double>& e = vo.depth_extrinsic;
     if (e.size() != 6) c.fail("depth.extrinsic", "expected [tx, ty, tz, rx, ry, rz]");
     const Eigen::Vector3d rv(e[3], e[4], e[5]);
     o.depth.colour_from_depth.translation() = Eigen::Vector3d(e[0], e[1], e[2]);
     if (rv.norm() > 0) o.depth.colour_from_depth.linear() = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
-    o.matcher.max_distance = static_cast<int>(c.get_int("match.max_distance"));
-    o.matcher.ratio = c.get_double("match.ratio");
-    o.matcher.window_px = c.get_double("match.window_px");
-    o.ok_inliers = static_cast<int>(c.get_int("tracking.ok_inliers"));
-    o.weak_inliers = static_cast<int>(c.get_int("tracking.weak_inliers"));
-    o.min_inlier_ratio = c.get_double("tracking.min_inlier_ratio");
-    o.min_init_points = static_cast<int>(c.get_int("tracking.min_init_points"));
-    o.kf_max_frames = static_cast<int>(c.get_int("keyframe.max_frames"));
-    o.kf_min_frames = static_cast<int>(c.get_int("keyframe.min_frames"));
-    o.kf_ref_ratio = c.get_double("keyframe.ref_ratio");
-    o.close_depth_m = c.get_double("keyframe.close_depth_m");
-    o.cull_found_ratio = c.get_double("map.cull_found_ratio");
-    o.cull_min_observations = static_cast<int>(c.get_int("map.cull_min_observations"));
-    o.local_ba = c.get_bool("ba.enabled");
-    o.background_ba = c.get_string("ba.mode") == "background";
-    o.ba.window = static_cast<int>(c.get_int("ba.window"));
-    o.ba.iterations = static_cast<int>(c.get_int("ba.iterations"));
-    o.pnp.min_inliers = static_cast<int>(c.get_int("pnp.min_inliers"));
-    o.pnp.iterations = static_cast<int>(c.get_int("pnp.iterations"));
-    o.pnp.threshold_px = c.get_double("pnp.threshold_px");
-    o.relocalise_keyframes = static_cast<int>(c.get_int("relocalise.keyframes"));
-    o.reinit_after_lost = static_cast<int>(c.get_int("relocalise.reinit_after_frames"));
-    o.lost_velocity_frames = static_cast<int>(c.get_int("lost.velocity_frames"));
-    o.seed = c.seed();
     return o;
   }
 
-  static Eigen::Isometry3d body_from_camera(const Config& c) {
-    const auto e = c.get_doubles("camera.body_from_camera");
+  static Eigen::Isometry3d body_from_camera(const Config& c, const VisionOrbOptions& o) {
+    const std::vector<double>& e = o.body_from_camera;
     if (e.size() != 6) c.fail("camera.body_from_camera", "expected [tx, ty, tz, rx, ry, rz]");
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.translation() = Eigen::Vector3d(e[0], e[1], e[2]);
     const Eigen::Vector3d rv(e[3], e[4], e[5]);
     if (rv.norm() > 0) T.linear() = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
-    if (c.get_bool("camera.optical_forward")) {
+    if (o.optical_forward) {
       Eigen::Matrix3d R;  // columns: the camera's x (right), y (down), z (forward) in the body
       R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
       T.linear() = T.linear() * R;
@@ -658,8 +435,7 @@ class VisionOrbSensor : public Sensor {
       d2 += e * e / var;
       ++dof;
     }
-    static constexpr double kChi2_99[] = {0, 6.635, 9.210, 11.345, 13.277, 15.086, 16.812};
-    return dof == 0 || d2 <= kChi2_99[dof];
+    return dof == 0 || d2 <= kChi2Quantile99[dof];
   }
 
   std::optional<DepthIcpResult> depth_motion(const cv::Mat& depth, const CameraIntrinsics& k) {
@@ -839,9 +615,10 @@ class VisionOrbSensor : public Sensor {
   Logger log_;
   TrackerOptions opts_;
   Tracker tracker_;
-  bool emit_frames_ = true, emit_keyframes_ = false;
-  double cov_scale_ = 1, min_var_m_ = 0, min_var_rad_ = 0, lost_var_m_ = 1, lost_var_rad_ = 1;
-  bool lost_growth_ = true;
+  // The options' values, set in the constructor (their defaults are VisionOrbOptions').
+  bool emit_frames_ = false, emit_keyframes_ = false;
+  double cov_scale_ = 0, min_var_m_ = 0, min_var_rad_ = 0, lost_var_m_ = 0, lost_var_rad_ = 0;
+  bool lost_growth_ = false;
   bool lost_from_tracking_ = false;
   GuessError guess_error_;
   bool lost_growth_estimated_ = false;  ///< the current lost stretch's variances are estimated
@@ -850,7 +627,7 @@ class VisionOrbSensor : public Sensor {
   double lost_kept_ = 0, lost_unconfirmed_ = 0;
   bool icp_enabled_ = false;
   DepthIcpOptions icp_;
-  double icp_scale_ = 0.01;
+  double icp_scale_ = 0;
   cv::Mat prev_depth_;             ///< the last decoded depth (metres), for ICP
   int icp_frames_ = 0, icp_failed_ = 0;
   std::vector<double> icp_eigen_;  ///< smallest eigenvalue of each ICP motion's information
@@ -859,20 +636,20 @@ class VisionOrbSensor : public Sensor {
   Eigen::Isometry3d T_bc_ = Eigen::Isometry3d::Identity();  ///< camera pose in the body
   std::unique_ptr<Vocabulary> vocabulary_;
   std::unique_ptr<LoopDetector> loops_;
-  bool wifi_gate_ = true;
-  double wifi_chi2_ = 9.21, wifi_max_dt_ = 1.5;
+  bool wifi_gate_ = false;
+  double wifi_chi2_ = 0, wifi_max_dt_ = 0;
   std::deque<WifiFix> wifi_;  ///< every WiFi fix seen: the keyframes' WiFi poses by time
   size_t loops_verified_ = 0, loops_accepted_ = 0, loops_rejected_ = 0, loops_unchecked_ = 0;
   std::vector<double> loop_ms_;
   std::string truth_stream_;
-  double true_radius_m_ = 2;
+  double true_radius_m_ = 0;
   std::vector<std::pair<double, Eigen::Vector2d>> truth_;   ///< scoring only
   std::vector<std::pair<double, Pose2>> truth_pose_;         ///< scoring only
   LostStretchScore lost_score_;                             ///< scoring only
   std::vector<std::tuple<double, double, bool>> loop_log_;  ///< (t_a, t_b, accepted)
   std::string wifi_stream_;
-  double fingerprint_max_db_ = 20, fingerprint_floor_dbm_ = -95;
-  int fingerprint_top_k_ = 10;
+  double fingerprint_max_db_ = 0, fingerprint_floor_dbm_ = 0;
+  int fingerprint_top_k_ = 0;
   std::deque<std::pair<double, Fingerprint>> fingerprints_;  ///< every scan's, by time
   std::vector<std::tuple<double, double, double>> fingerprint_log_;  ///< (t_a, t_b, dB) per verified loop
   size_t loops_rejected_fingerprint_ = 0;
