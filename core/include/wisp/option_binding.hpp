@@ -40,13 +40,12 @@ class OptionBinding {
     Options d;
     KeySpec spec = with_default(key, ValueType::kDouble, format(field(d)), unit, doc);
     spec.range(lo, hi);
-    return bind(std::move(spec), [=](const Config& c, Options& o) { field(o) = c.get_double(key); });
+    return bind_value(std::move(spec), field, &Config::get_double);
   }
   /// A double member with its unit and no range.
   OptionBinding& number(std::string key, std::string unit, std::string doc,
                         double& (*field)(Options&)) {
-    constexpr double kNone = std::numeric_limits<double>::infinity();
-    return number(std::move(key), std::move(unit), -kNone, kNone, std::move(doc), field);
+    return number(std::move(key), std::move(unit), -kUnbounded, kUnbounded, std::move(doc), field);
   }
   /// A double the user may leave out (then the member stays empty, e.g. for a default the
   /// plugin derives from other keys).
@@ -54,14 +53,12 @@ class OptionBinding {
                                  std::string doc, std::optional<double>& (*field)(Options&)) {
     KeySpec spec = without_default(key, ValueType::kDouble, unit, doc);
     spec.range(lo, hi);
-    return bind(std::move(spec), [=](const Config& c, Options& o) {
-      if (c.has(key)) field(o) = c.get_double(key);
-    });
+    return bind_optional(std::move(spec), field, &Config::get_double);
   }
   OptionBinding& optional_number(std::string key, std::string unit, std::string doc,
                                  std::optional<double>& (*field)(Options&)) {
-    constexpr double kNone = std::numeric_limits<double>::infinity();
-    return optional_number(std::move(key), std::move(unit), -kNone, kNone, std::move(doc), field);
+    return optional_number(std::move(key), std::move(unit), -kUnbounded, kUnbounded,
+                           std::move(doc), field);
   }
   /// An integer member.
   OptionBinding& integer(std::string key, std::string unit, double lo, double hi, std::string doc,
@@ -69,23 +66,19 @@ class OptionBinding {
     Options d;
     KeySpec spec = with_default(key, ValueType::kInt, std::to_string(field(d)), unit, doc);
     spec.range(lo, hi);
-    return bind(std::move(spec), [=](const Config& c, Options& o) {
-      field(o) = static_cast<int>(c.get_int(key));
-    });
+    return bind_value(std::move(spec), field, &Config::get_int);
   }
   /// An integer the user may leave out (then the member stays empty).
   OptionBinding& optional_integer(std::string key, std::string unit, std::string doc,
                                   std::optional<int64_t>& (*field)(Options&)) {
-    return bind(without_default(key, ValueType::kInt, unit, doc),
-                [=](const Config& c, Options& o) {
-                  if (c.has(key)) field(o) = c.get_int(key);
-                });
+    return bind_optional(without_default(key, ValueType::kInt, unit, doc), field,
+                         &Config::get_int);
   }
   /// A bool member.
   OptionBinding& flag(std::string key, std::string doc, bool& (*field)(Options&)) {
     Options d;
-    return bind(with_default(key, ValueType::kBool, field(d) ? "true" : "false", "", doc),
-                [=](const Config& c, Options& o) { field(o) = c.get_bool(key); });
+    return bind_value(with_default(key, ValueType::kBool, field(d) ? "true" : "false", "", doc),
+                      field, &Config::get_bool);
   }
   /// A string member that must be one of `choices`.
   OptionBinding& choice(std::string key, std::vector<std::string> choices, std::string doc,
@@ -93,58 +86,50 @@ class OptionBinding {
     Options d;
     KeySpec spec = with_default(key, ValueType::kEnum, field(d), "", doc);
     spec.one_of(std::move(choices));
-    return bind(std::move(spec), [=](const Config& c, Options& o) { field(o) = c.get_string(key); });
+    return bind_value(std::move(spec), field, &Config::get_string);
   }
   /// A string member with any value (e.g. a stream's name).
   OptionBinding& text(std::string key, std::string doc, std::string& (*field)(Options&)) {
     Options d;
-    return bind(with_default(key, ValueType::kString, field(d), "", doc),
-                [=](const Config& c, Options& o) { field(o) = c.get_string(key); });
+    return bind_value(with_default(key, ValueType::kString, field(d), "", doc), field,
+                      &Config::get_string);
   }
   /// A string the user may leave out (then the member stays empty, e.g. a stream to read
   /// only when named).
   OptionBinding& optional_text(std::string key, std::string doc,
                                std::optional<std::string>& (*field)(Options&)) {
-    return bind(without_default(key, ValueType::kString, "", doc),
-                [=](const Config& c, Options& o) {
-                  if (c.has(key)) field(o) = c.get_string(key);
-                });
+    return bind_optional(without_default(key, ValueType::kString, "", doc), field,
+                         &Config::get_string);
   }
   /// A path member; a relative one is resolved against the folder of the file that set it.
   /// Bound as required (the user must set it) or with the struct's default.
   OptionBinding& path(std::string key, std::string doc, std::string& (*field)(Options&)) {
     Options d;
-    return bind(with_default(key, ValueType::kPath, field(d), "", doc),
-                [=](const Config& c, Options& o) { field(o) = c.get_path(key); });
+    return bind_value(with_default(key, ValueType::kPath, field(d), "", doc), field,
+                      &Config::get_path);
   }
   /// A path the user may leave out (then the member stays empty).
   OptionBinding& optional_path(std::string key, std::string doc,
                                std::optional<std::string>& (*field)(Options&)) {
-    return bind(without_default(key, ValueType::kPath, "", doc),
-                [=](const Config& c, Options& o) {
-                  if (c.has(key)) field(o) = c.get_path(key);
-                });
+    return bind_optional(without_default(key, ValueType::kPath, "", doc), field,
+                         &Config::get_path);
   }
   /// A list-of-strings member (default: the struct's list).
   OptionBinding& strings(std::string key, std::string doc,
                          std::vector<std::string>& (*field)(Options&)) {
     Options d;
-    std::string def = "[";
-    for (const auto& v : field(d)) def += (def.size() > 1 ? ", " : "") + v;
-    def += "]";
-    return bind(with_default(key, ValueType::kStringList, def, "", doc),
-                [=](const Config& c, Options& o) { field(o) = c.get_strings(key); });
+    const std::string def = list_text(field(d), [](const std::string& v) { return v; });
+    return bind_value(with_default(key, ValueType::kStringList, def, "", doc), field,
+                      &Config::get_strings);
   }
 
   /// A list-of-integers member (its elements' range: range()).
   OptionBinding& integers(std::string key, std::string unit, std::string doc,
                           std::vector<int64_t>& (*field)(Options&)) {
     Options d;
-    std::string def = "[";
-    for (int64_t v : field(d)) def += (def.size() > 1 ? ", " : "") + std::to_string(v);
-    def += "]";
-    return bind(with_default(key, ValueType::kIntList, def, unit, doc),
-                [=](const Config& c, Options& o) { field(o) = c.get_ints(key); });
+    const std::string def = list_text(field(d), [](int64_t v) { return std::to_string(v); });
+    return bind_value(with_default(key, ValueType::kIntList, def, unit, doc), field,
+                      &Config::get_ints);
   }
 
   /// A list-of-numbers member with its unit and the inclusive range of each number (checked
@@ -152,7 +137,7 @@ class OptionBinding {
   OptionBinding& numbers(std::string key, std::string unit, double lo, double hi, std::string doc,
                          std::vector<double>& (*field)(Options&)) {
     Options d;
-    return bind(with_default(key, ValueType::kDoubleList, list_text(field(d)), unit, doc),
+    return bind(with_default(key, ValueType::kDoubleList, list_text(field(d), format), unit, doc),
                 [=](const Config& c, Options& o) {
                   std::vector<double> v = c.get_doubles(key);
                   for (double x : v)
@@ -166,17 +151,16 @@ class OptionBinding {
   OptionBinding& numbers(std::string key, std::string unit, std::string doc,
                          std::vector<double>& (*field)(Options&)) {
     Options d;
-    return bind(with_default(key, ValueType::kDoubleList, list_text(field(d)), unit, doc),
-                [=](const Config& c, Options& o) { field(o) = c.get_doubles(key); });
+    return bind_value(
+        with_default(key, ValueType::kDoubleList, list_text(field(d), format), unit, doc), field,
+        &Config::get_doubles);
   }
   /// A list of numbers the user may leave out (then the member stays empty); its length and
   /// values are the plugin's to check.
   OptionBinding& optional_numbers(std::string key, std::string unit, std::string doc,
                                   std::optional<std::vector<double>>& (*field)(Options&)) {
-    return bind(without_default(key, ValueType::kDoubleList, unit, doc),
-                [=](const Config& c, Options& o) {
-                  if (c.has(key)) field(o) = c.get_doubles(key);
-                });
+    return bind_optional(without_default(key, ValueType::kDoubleList, unit, doc), field,
+                         &Config::get_doubles);
   }
 
   /// Every key of another binding, read into the member it binds (options a plugin shares
@@ -253,9 +237,30 @@ class OptionBinding {
     Reader read;
   };
 
+  static constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+
   OptionBinding& bind(KeySpec spec, Reader read) {
     entries_.push_back({std::move(spec), std::move(read)});
     return *this;
+  }
+  // A member read with `get` from the validated section, where its key always is (it has a
+  // default or is required).
+  template <typename Member, typename Value>
+  OptionBinding& bind_value(KeySpec spec, Member& (*field)(Options&),
+                            Value (Config::*get)(const std::string&) const) {
+    const std::string key = spec.key;
+    return bind(std::move(spec), [=](const Config& c, Options& o) {
+      field(o) = static_cast<Member>((c.*get)(key));
+    });
+  }
+  // An optional member, set only when the user set its key.
+  template <typename Member>
+  OptionBinding& bind_optional(KeySpec spec, std::optional<Member>& (*field)(Options&),
+                               Member (Config::*get)(const std::string&) const) {
+    const std::string key = spec.key;
+    return bind(std::move(spec), [=](const Config& c, Options& o) {
+      if (c.has(key)) field(o) = (c.*get)(key);
+    });
   }
   static KeySpec without_default(const std::string& key, ValueType type, const std::string& unit,
                                  const std::string& doc) {
@@ -284,9 +289,10 @@ class OptionBinding {
       text = text.substr(0, text.size() - zeros) + "e" + std::to_string(zeros);
     return text;
   }
-  static std::string list_text(const std::vector<double>& values) {
+  template <typename T, typename Text>
+  static std::string list_text(const std::vector<T>& values, Text text_of) {
     std::string text = "[";
-    for (double v : values) text += (text.size() > 1 ? ", " : "") + format(v);
+    for (const T& v : values) text += (text.size() > 1 ? ", " : "") + text_of(v);
     return text + "]";
   }
 
