@@ -59,10 +59,10 @@ class PfEstimator : public Estimator {
     if (o_.init == "uniform" && !access_.bounded())
       c.fail("init", "a uniform start needs the walkable area: set floor_plan.file or "
                      "floor_plan.bounds, or init: origin / first_fix");
-    if (c.has("map.file")) load_map(c.get_path("map.file"));
-    if (c.has("trace_file")) trace_path_ = c.get_path("trace_file");
-    if (c.has("cloud_file")) cloud_path_ = c.get_path("cloud_file");
-    cloud_times_ = c.get_doubles("cloud_times_s");
+    if (o_.map_file) load_map(*o_.map_file);
+    if (o_.trace_file) trace_path_ = *o_.trace_file;
+    if (o_.cloud_file) cloud_path_ = *o_.cloud_file;
+    cloud_times_ = o_.cloud_times_s;
     std::sort(cloud_times_.begin(), cloud_times_.end());
   }
 
@@ -193,8 +193,8 @@ class PfEstimator : public Estimator {
     bool have = false;
     std::string source;
     WalkableArea area;
-    if (c.has("floor_plan.file")) {
-      source = c.get_path("floor_plan.file");
+    if (o_.floor_plan_file) {
+      source = *o_.floor_plan_file;
       const FloorPlan plan = load_floor_plan(source, o_.wall_loss_db);
       area = load_walkable_area(source);
       radio_plan_ = plan;
@@ -204,8 +204,8 @@ class PfEstimator : public Estimator {
       hi = plan.hi();
       have = true;
     }
-    if (c.has("floor_plan.bounds")) {
-      const std::vector<double> b = c.get_doubles("floor_plan.bounds");
+    if (o_.floor_plan_bounds) {
+      const std::vector<double>& b = *o_.floor_plan_bounds;
       if (b.size() != 4 || !(b[2] > b[0]) || !(b[3] > b[1]))
         c.fail("floor_plan.bounds", "expected [x_min, y_min, x_max, y_max] with x_max > x_min "
                                     "and y_max > y_min");

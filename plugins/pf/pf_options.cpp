@@ -126,32 +126,39 @@ const OptionBinding<O>& binding() {
       .number("radio.wall_grid_m", "m", 0.01, 100,
               "A particle's wall loss is that of the centre of its cell of this size (computed "
               "once per AP and cell).",
-              [](O& o) -> double& { return o.wall_grid_m; });
+              [](O& o) -> double& { return o.wall_grid_m; })
+      .optional_path("floor_plan.file",
+                     "YAML with a walls: list (a simulator world file is one): a particle whose "
+                     "step crosses a wall, or leaves the walls' box, is killed; the box is where "
+                     "a uniform start draws.",
+                     [](O& o) -> std::optional<std::string>& { return o.floor_plan_file; })
+      .optional_numbers("floor_plan.bounds", "m",
+                        "[x_min, y_min, x_max, y_max] of the walkable box (default: the walls' "
+                        "box).",
+                        [](O& o) -> std::optional<std::vector<double>>& {
+                          return o.floor_plan_bounds;
+                        })
+      .optional_path("map.file",
+                     "Known landmarks (CSV with id/ap_id/bssid, x, y[, z, p0_dbm, eta]): APs for "
+                     "Rssi, beacons for Range (wisp/landmark_map.hpp).",
+                     [](O& o) -> std::optional<std::string>& { return o.map_file; })
+      .optional_path("trace_file",
+                     "CSV written at the end, one line per observation time: "
+                     "t_s,x_m,y_m,theta_rad,radius_m,ess,resampled.",
+                     [](O& o) -> std::optional<std::string>& { return o.trace_file; })
+      .optional_path("cloud_file",
+                     "CSV of the particle cloud at each of cloud_times_s: "
+                     "t_s,x_m,y_m,theta_rad,weight.",
+                     [](O& o) -> std::optional<std::string>& { return o.cloud_file; })
+      .numbers("cloud_times_s", "s",
+               "Times (of the run's clock) at whose first observation the cloud is written.",
+               [](O& o) -> std::vector<double>& { return o.cloud_times_s; });
   return b;
 }
 
 }  // namespace
 
-Schema pf_schema() {
-  Schema s = binding().schema();
-  s.optional("floor_plan.file", ValueType::kPath, "",
-             "YAML with a walls: list (a simulator world file is one): a particle whose step "
-             "crosses a wall, or leaves the walls' box, is killed; the box is where a uniform "
-             "start draws.");
-  s.optional("floor_plan.bounds", ValueType::kDoubleList, "m",
-             "[x_min, y_min, x_max, y_max] of the walkable box (default: the walls' box).");
-  s.optional("map.file", ValueType::kPath, "",
-             "Known landmarks (CSV with id/ap_id/bssid, x, y[, z, p0_dbm, eta]): APs for Rssi, "
-             "beacons for Range (wisp/landmark_map.hpp).");
-  s.optional("trace_file", ValueType::kPath, "",
-             "CSV written at the end, one line per observation time: "
-             "t_s,x_m,y_m,theta_rad,radius_m,ess,resampled.");
-  s.optional("cloud_file", ValueType::kPath, "",
-             "CSV of the particle cloud at each of cloud_times_s: t_s,x_m,y_m,theta_rad,weight.");
-  s.add("cloud_times_s", ValueType::kDoubleList, "[]", "s",
-        "Times (of the run's clock) at whose first observation the cloud is written.");
-  return s;
-}
+Schema pf_schema() { return binding().schema(); }
 
 PfOptions read_pf_options(const Config& c) {
   PfOptions o = binding().read(c);

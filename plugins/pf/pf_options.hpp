@@ -1,5 +1,6 @@
 #pragma once
 // Every key of the particle filter, declared once (wisp/option_binding.hpp).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,9 +51,15 @@ struct PfOptions {
   bool radio_walls = true;
   double wall_loss_db = 3.0;  ///< loss of a wall whose plan gives none
   double wall_grid_m = 0.5;   ///< cell of the cached wall losses
+  /// The walls (a floor plan or world file) and the walkable box, either or both.
+  std::optional<std::string> floor_plan_file;
+  std::optional<std::vector<double>> floor_plan_bounds;
+  std::optional<std::string> map_file;  ///< known landmarks
+  /// CSVs written at the end: the filter's trace, and its cloud at each of cloud_times_s.
+  std::optional<std::string> trace_file, cloud_file;
+  std::vector<double> cloud_times_s;
 };
 
-/// The bound keys; the plugin adds its optional paths (floor plan, map, trace) itself.
 Schema pf_schema();
 PfOptions read_pf_options(const Config& config);
 
