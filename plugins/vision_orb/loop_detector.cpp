@@ -166,10 +166,12 @@ std::vector<LoopResult> LoopDetector::detect(const KeyFrame& query, const Map& m
     std::vector<std::pair<std::set<int>, int>> now;
     for (const Group* g : kept) {
       int run = 0;
-      for (const auto& [members, len] : consistent_) {
+      for (const auto& group : consistent_) {
+        // Not a structured binding: C++17 lambdas cannot capture one (clang refuses).
+        const std::set<int>& members = group.first;
         const bool shares = std::any_of(g->members.begin(), g->members.end(),
                                         [&](int m) { return members.count(m) > 0; });
-        if (shares) run = std::max(run, len);
+        if (shares) run = std::max(run, group.second);
       }
       now.emplace_back(g->members, run + 1);
       if (run + 1 >= o_.covisibility_consistency) verify_list.push_back(g);
