@@ -630,7 +630,7 @@ TEST_F(ConfigFiles, ABrokenReferenceNamesTheKeyTheFileAndWhatWasExpected) {
               HasSubstr("references nest deeper than 8"));
   EXPECT_THAT(config_error([&] { config.get_string("list"); }),
               HasSubstr("${items}: expected a string or number there, found a list of 2 items"));
-  // 16 bytes copied 8 times a level, five levels: half a gigabyte, refused at the limit.
+  // 16 bytes copied 8 times a level, five levels: half a megabyte, refused at the limit.
   EXPECT_EQ(config.get_string("b4").size(), 16u * 8 * 8 * 8 * 8);
   EXPECT_THAT(config_error([&] { config.get_string("b5"); }),
               AllOf(HasSubstr("refs.yaml:11"), HasSubstr("expand to more than 65536 bytes")));
