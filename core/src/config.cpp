@@ -650,7 +650,7 @@ std::string Config::path_at(const std::string& key, int depth, size_t* expanded)
   if (path.is_relative()) {
     // Values from --set, defaults ("<default>") and unnamed text resolve against the current
     // directory; values from a file against that file's folder.
-    const std::string& file = lookup(key)->location.file;
+    const std::string& file = node.location.file;
     const bool from_file = !file.empty() && file.rfind(kSetPrefix, 0) != 0 && file[0] != '<';
     if (from_file) path = fs::path(file).parent_path() / path;
   }

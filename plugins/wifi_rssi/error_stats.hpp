@@ -9,6 +9,14 @@
 
 namespace wisp::wifi {
 
+/// The upper median of `v` (its element n/2 once sorted); 0 for none.
+inline double upper_median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
 /// Writes <prefix>_rmse_m, _mean_m, _median_m, _std_m, _min_m, _max_m and _count of `errors`
 /// (metres) into `m`; only the count when there are none.
 inline void put_error_stats(const std::string& prefix, std::vector<double> errors, Metrics& m) {

@@ -1,5 +1,7 @@
 #include "fix_calibration.hpp"
 
+#include "error_stats.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,11 +10,6 @@ namespace wisp::wifi {
 namespace {
 
 constexpr double kChi2MedianDof2 = 1.3862943611198906;  // 2 ln 2
-
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 }  // namespace
 
@@ -162,8 +159,8 @@ FixInflation calibrate_fix_covariances(const std::vector<CalibrationScan>& scans
   FixInflation f;
   f.model_fixes = model_d2.size();
   f.wknn_fixes = wknn_d2.size();
-  if (!model_d2.empty()) f.model = std::max(1.0, median(model_d2) / kChi2MedianDof2);
-  if (!wknn_d2.empty()) f.wknn = std::max(1.0, median(wknn_d2) / kChi2MedianDof2);
+  if (!model_d2.empty()) f.model = std::max(1.0, upper_median(model_d2) / kChi2MedianDof2);
+  if (!wknn_d2.empty()) f.wknn = std::max(1.0, upper_median(wknn_d2) / kChi2MedianDof2);
   return f;
 }
 

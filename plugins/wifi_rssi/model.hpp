@@ -27,13 +27,15 @@ struct RssiModelOptions {
   double wall_loss_db(const Eigen::Vector2d& ap, const Eigen::Vector2d& receiver) const {
     return floor_plan ? floor_plan->loss_db(ap, receiver) : 0.0;
   }
-  /// The log-distance prediction before the walls, with RssiResidual's distance
-  /// sqrt(|Δ|² + height² + d_min²).
+  /// RssiResidual's distance sqrt(|Δ|² + height² + d_min²).
+  double distance_m(const Eigen::Vector2d& ap, const Eigen::Vector2d& receiver) const {
+    return std::sqrt((receiver - ap).squaredNorm() + height_m * height_m +
+                     min_distance_m * min_distance_m);
+  }
+  /// The log-distance prediction before the walls.
   double cone_dbm(double p0_dbm, double eta, const Eigen::Vector2d& ap,
                   const Eigen::Vector2d& receiver) const {
-    const double d2 =
-        (receiver - ap).squaredNorm() + height_m * height_m + min_distance_m * min_distance_m;
-    return path_loss_dbm(p0_dbm, eta, std::sqrt(d2), d0_m);
+    return path_loss_dbm(p0_dbm, eta, distance_m(ap, receiver), d0_m);
   }
 };
 

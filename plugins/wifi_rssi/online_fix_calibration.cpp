@@ -1,5 +1,7 @@
 #include "online_fix_calibration.hpp"
 
+#include "error_stats.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -20,8 +22,7 @@ double OnlineFixCalibration::inflation() const {
   std::vector<double> d2;
   d2.reserve(whitened_.size());
   for (const auto& w : whitened_) d2.push_back(w.squaredNorm());
-  std::nth_element(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(d2.size() / 2), d2.end());
-  return std::max(1.0, d2[d2.size() / 2] / 1.3862943611198906);
+  return std::max(1.0, upper_median(std::move(d2)) / 1.3862943611198906);
 }
 
 double OnlineFixCalibration::correlation_factor() const {

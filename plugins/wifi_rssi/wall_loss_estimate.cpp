@@ -1,5 +1,7 @@
 #include "wall_loss_estimate.hpp"
 
+#include "error_stats.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -16,13 +18,6 @@ struct Reading {
   double log_distance;  ///< log10 of the model's distance to the fitted AP
   double weight = 1;
 };
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
-  return v[mid];
-}
 
 }  // namespace
 
@@ -42,10 +37,8 @@ WallLossEstimate estimate_wall_loss(const ApMapper& mapper, const RssiModelOptio
       int crossings = 0, defaults = 0;
       const double loss = plan.loss_db(ap.position, at, &crossings, &defaults);
       const double own = loss - defaults * plan.default_loss_db();
-      const double d2 = (at - ap.position).squaredNorm() + model.height_m * model.height_m +
-                        model.min_distance_m * model.min_distance_m;
       g.push_back({r.rssi_dbm - model.cone_dbm(ap.p0_dbm, ap.eta, ap.position, at) + own,
-                   static_cast<double>(defaults), 0.5 * std::log10(d2)});
+                   static_cast<double>(defaults), std::log10(model.distance_m(ap.position, at))});
       k_lo = std::min(k_lo, g.back().crossings);
       k_hi = std::max(k_hi, g.back().crossings);
     }
@@ -93,7 +86,7 @@ WallLossEstimate estimate_wall_loss(const ApMapper& mapper, const RssiModelOptio
     for (size_t a = 0; a < aps.size(); ++a)
       for (size_t i = 0; i < aps[a].size(); ++i)
         abs_e.push_back(std::abs(r_tilde[a][i] - slope * k_tilde[a][i]));
-    const double scale = std::max(1e-6, 1.4826 * median_of(abs_e));
+    const double scale = std::max(1e-6, 1.4826 * upper_median(abs_e));
     size_t i = 0;
     sum_we2 = sum_w = 0;
     for (auto& g : aps)

@@ -286,11 +286,7 @@ class WifiRssiSensor : public Sensor {
     m["warnings.duplicate_bssid"] = static_cast<double>(issues_.duplicates);
     m["warnings.rssi_out_of_range"] = static_cast<double>(issues_.out_of_range);
     m["warnings.time_backwards"] = static_cast<double>(time_backwards_);
-    if (!track_ms_.empty()) {
-      auto v = track_ms_;
-      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-      m["timing.track_ms_median"] = v[v.size() / 2];
-    }
+    if (!track_ms_.empty()) m["timing.track_ms_median"] = wifi::upper_median(track_ms_);
     if (mapper_.aps().size() <= report_aps_) {
       double sum = 0;
       for (const auto& [id, ap] : mapper_.aps()) {
@@ -711,7 +707,7 @@ class WifiRssiSensor : public Sensor {
   wifi::ScanFilter filter_;
   wifi::ApMapper mapper_;
   wifi::Tracker tracker_;
-  bool estimate_wall_loss_ = true;
+  bool estimate_wall_loss_ = false;  // set from the options
   wifi::WallLossEstimate wall_loss_;
   wifi::RadioMap radio_;
   std::mt19937_64 rng_;
