@@ -24,21 +24,30 @@ namespace {
 
 // Standard deviation of the positions along the second principal axis of their planar
 // scatter: near 0 when they lie on a line.
-double planar_spread(const std::vector<Eigen::Vector3d>& points) {
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& p : points) mean += p.head<2>();
-  mean /= static_cast<double>(points.size());
+PlanarSpread spread_of(const std::vector<Eigen::Vector3d>& points) {
+  PlanarSpread out;
+  for (const auto& p : points) out.mean += p.head<2>();
+  out.mean /= static_cast<double>(points.size());
   Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
   for (const auto& p : points) {
-    const Eigen::Vector2d d = p.head<2>() - mean;
+    const Eigen::Vector2d d = p.head<2>() - out.mean;
     scatter += d * d.transpose();
   }
   scatter /= static_cast<double>(points.size());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
-  return std::sqrt(std::max(eig.eigenvalues()(0), 0.0));
+  out.direction = eig.eigenvectors().col(1);
+  out.across_m = std::sqrt(std::max(eig.eigenvalues()(0), 0.0));
+  return out;
 }
 
 }  // namespace
+
+PlanarSpread planar_spread(const std::vector<BufferedReading>& readings) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(readings.size());
+  for (const BufferedReading& r : readings) points.push_back(r.position);
+  return spread_of(points);
+}
 
 std::optional<LandmarkInit> initialise_landmark(const std::vector<BufferedReading>& readings,
                                                 bool rssi, const LandmarkInitOptions& o) {
@@ -63,9 +72,13 @@ std::optional<LandmarkInit> initialise_landmark(const std::vector<BufferedReadin
   // Even a forced initialisation needs some baseline: from one spot only the range is known.
   if ((hi - lo).norm() < o.min_baseline_m) return std::nullopt;
   const bool forced = o.max_buffered > 0 && n >= static_cast<size_t>(o.max_buffered);
+  // The spread is cheap and the trilateration is not: a particle filter asks once per reading
+  // and particle.
+  const bool spread = spread_of(anchors).across_m >= o.min_spread_m;
+  if (!spread && !forced) return std::nullopt;
 
   const TrilaterationResult tri = trilaterate(anchors, ranges, sigmas, o.dim);
-  if (tri.ok && planar_spread(anchors) >= o.min_spread_m) {
+  if (tri.ok && spread) {
     // Dilution of precision: the largest position σ per unit (RMS) range σ.
     double sum_sq = 0;
     for (double s : sigmas) sum_sq += s * s;

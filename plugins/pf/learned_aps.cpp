@@ -1,8 +1,23 @@
 #include "learned_aps.hpp"
 
+#include <algorithm>
+
+#include "splitmix.hpp"
+
 namespace wisp::pf {
 
-LearnedAps::LearnedAps(const PfOptions& o) : slam_(o.ap_slam), eta_(o.eta) {
+namespace {
+// A particle's own buffer of an AP whose readings never spread (heard along one line only) is
+// thinned to its newest half at this many readings, so it cannot grow without bound.
+constexpr int kMaxOwnReadings = 64;
+}  // namespace
+
+LearnedAps::LearnedAps(const PfOptions& o, uint64_t seed)
+    : slam_(o.ap_slam),
+      eta_(o.eta),
+      min_spread_m_(o.slam_min_spread_m),
+      seed_(seed),
+      per_particle_(o.slam_placement == "particle") {
   init_.dim = 2;
   init_.min_observations = o.slam_min_readings;
   init_.path_loss = {o.ap_slam.p0_prior_dbm, o.eta, o.d0_m};
@@ -10,6 +25,8 @@ LearnedAps::LearnedAps(const PfOptions& o) : slam_(o.ap_slam), eta_(o.eta) {
   init_.height_m = o.ap_height_m;
   init_.max_buffered = 0;
   init_.min_spread_m = o.slam_min_spread_m;
+  init_own_ = init_;
+  init_own_.min_spread_m = 0;
 }
 
 void LearnedAps::queue(const std::string& ap_id, double rssi_dbm, double sigma_db) {
@@ -20,6 +37,8 @@ void LearnedAps::queue(const std::string& ap_id, double rssi_dbm, double sigma_d
     waiting_.emplace_back();
   }
   queue_.push_back({it.first->second, rssi_dbm, sigma_db});
+  rssi_min_dbm_ = std::min(rssi_min_dbm_, rssi_dbm);
+  rssi_max_dbm_ = std::max(rssi_max_dbm_, rssi_dbm);
 }
 
 void LearnedAps::wait(const Reading& r, const Eigen::Vector2d& at) {
@@ -27,23 +46,84 @@ void LearnedAps::wait(const Reading& r, const Eigen::Vector2d& at) {
   buffer.push_back({Eigen::Vector3d(at.x(), at.y(), 0.0), r.rssi_dbm, r.sigma_db});
   const std::optional<LandmarkInit> start = initialise_landmark(buffer, true, init_);
   if (!start) return;
-  ApBelief b;
-  b.mean = Eigen::Vector3d(start->position.x(), start->position.y(), slam_.p0_prior_dbm);
-  const double s2 = slam_.init_sigma_m * slam_.init_sigma_m;
-  b.covariance =
-      Eigen::Vector3d(s2, s2, slam_.p0_prior_sigma_db * slam_.p0_prior_sigma_db).asDiagonal();
-  b.readings = int(buffer.size());
-  starts_[r.ap] = std::make_shared<const ApBelief>(b);
+  starts_[r.ap] = start_at(*start, int(buffer.size()));
   buffer.clear();
   buffer.shrink_to_fit();
 }
 
+std::shared_ptr<const ApBelief> LearnedAps::start_at(const LandmarkInit& start,
+                                                     int readings) const {
+  auto b = std::make_shared<ApBelief>();
+  b->mean = Eigen::Vector3d(start.position.x(), start.position.y(), slam_.p0_prior_dbm);
+  const double s2 = slam_.init_sigma_m * slam_.init_sigma_m;
+  b->covariance =
+      Eigen::Vector3d(s2, s2, slam_.p0_prior_sigma_db * slam_.p0_prior_sigma_db).asDiagonal();
+  // A particle's own start may come from readings along one line (a short baseline, a far
+  // AP): as uncertain as that geometry leaves it. A shared start waited for a spread instead.
+  if (per_particle_ && !start.forced)
+    b->covariance.topLeftCorner<2, 2>() += start.covariance.topLeftCorner<2, 2>();
+  b->readings = readings;
+  return b;
+}
+
+double LearnedAps::unmapped_loglik(const Reading& r) const {
+  // N(0, σ²) at its peak against 1 / span: log(√(2π) σ / span), never above 0.
+  const double peak_width = std::sqrt(2.0 * M_PI) * r.sigma_db;
+  return std::log(peak_width / std::max(rssi_max_dbm_ - rssi_min_dbm_, peak_width));
+}
+
+void LearnedAps::wait_own(ParticleState& state, size_t particle, const Reading& r, double x,
+                          double y) const {
+  std::shared_ptr<const OwnReadings>& own = state.waiting[r.ap];
+  auto next = std::make_shared<OwnReadings>();
+  next->reading = {Eigen::Vector3d(x, y, 0.0), r.rssi_dbm, r.sigma_db};
+  next->before = own;
+  next->count = own ? own->count + 1 : 1;
+  own = std::move(next);
+  if (own->count < init_.min_observations) return;
+  std::vector<BufferedReading> buffer;
+  buffer.reserve(size_t(own->count));
+  for (const OwnReadings* n = own.get(); n; n = n->before.get()) buffer.push_back(n->reading);
+  std::reverse(buffer.begin(), buffer.end());
+  if (std::optional<LandmarkInit> start = initialise_landmark(buffer, true, init_own_)) {
+    const PlanarSpread spread = planar_spread(buffer);
+    // From one line the AP and its mirror image across it fit alike: half the particles
+    // take each, and the readings to come weigh them.
+    const uint64_t bit = splitmix(seed_ ^ splitmix(uint64_t(particle) * 0x100000001B3ULL + r.ap));
+    if (spread.across_m < min_spread_m_ && (bit & 1)) {
+      const Eigen::Vector2d d = start->position.head<2>() - spread.mean;
+      const Eigen::Vector2d along = d.dot(spread.direction) * spread.direction;
+      start->position.head<2>() = spread.mean + 2.0 * along - d;
+    }
+    state.beliefs[r.ap] = start_at(*start, int(buffer.size()));
+    own.reset();
+    return;
+  }
+  if (own->count < kMaxOwnReadings) return;
+  std::shared_ptr<const OwnReadings> kept;  // the newest half, oldest first
+  for (size_t k = buffer.size() / 2; k < buffer.size(); ++k) {
+    auto n = std::make_shared<OwnReadings>();
+    n->reading = buffer[k];
+    n->before = kept;
+    n->count = kept ? kept->count + 1 : 1;
+    kept = std::move(n);
+  }
+  own = std::move(kept);
+}
+
 double LearnedAps::weigh(size_t i, double x, double y) {
-  ParticleMap& map = maps_[i];
+  ParticleState& state = maps_[i];
+  ParticleMap& map = state.beliefs;
   if (map.size() < ids_.size()) map.resize(ids_.size());
+  if (per_particle_ && state.waiting.size() < ids_.size()) state.waiting.resize(ids_.size());
   double sum = 0;
   for (const Reading& r : queue_) {
     std::shared_ptr<const ApBelief>& belief = map[r.ap];
+    if (!belief && per_particle_) {
+      wait_own(state, i, r, x, y);
+      sum += unmapped_loglik(r);
+      continue;
+    }
     if (!belief) belief = starts_[r.ap];
     auto next = std::make_shared<ApBelief>();
     sum += update_belief(*belief, x, y, r.rssi_dbm, r.sigma_db, slam_, *next);
@@ -54,7 +134,7 @@ double LearnedAps::weigh(size_t i, double x, double y) {
 
 void LearnedAps::resampled(const std::vector<size_t>& idx) {
   if (maps_.empty()) return;
-  std::vector<ParticleMap> next(idx.size());
+  std::vector<ParticleState> next(idx.size());
   for (size_t m = 0; m < idx.size(); ++m) next[m] = maps_[idx[m]];
   maps_ = std::move(next);
 }
@@ -62,8 +142,9 @@ void LearnedAps::resampled(const std::vector<size_t>& idx) {
 std::vector<LandmarkEstimate> LearnedAps::of_particle(size_t i) const {
   std::vector<LandmarkEstimate> out;
   if (i >= maps_.size()) return out;
-  for (size_t a = 0; a < maps_[i].size(); ++a) {
-    const auto& b = maps_[i][a];
+  const ParticleMap& map = maps_[i].beliefs;
+  for (size_t a = 0; a < map.size(); ++a) {
+    const auto& b = map[a];
     if (!b) continue;
     LandmarkEstimate l;
     l.id = ids_[a];

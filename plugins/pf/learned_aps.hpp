@@ -1,11 +1,14 @@
 #pragma once
 // The survey-free side of the filter (slam.enabled): the APs that are not on the known map,
-// learned by every particle from its own path. A new AP waits until its readings, placed at
-// the filter's mean positions, trilaterate (core's initialise_landmark, as the graph and the
-// EKF do); then each particle starts from that position, spread by slam.init_sigma_m, and
-// updates it along its own path (ap_beliefs.hpp). A range-only EKF started at the receiver
-// would have no direction to learn from.
+// learned by every particle from its own path. A new AP waits until its readings trilaterate
+// (core's initialise_landmark, as the graph and the EKF do), then starts spread by
+// slam.init_sigma_m and is updated along the particle's path (ap_beliefs.hpp). The readings
+// are placed either at the filter's mean positions (one start for all particles) or at each
+// particle's own (each particle its own start). A range-only EKF started at the receiver
+// would have no direction to learn from, hence the trilateration first.
 #include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -21,7 +24,8 @@ namespace wisp::pf {
 
 class LearnedAps {
  public:
-  explicit LearnedAps(const PfOptions& options);
+  /// `seed`: the run's, for the side a particle puts an AP heard from one line only on.
+  LearnedAps(const PfOptions& options, uint64_t seed);
 
   /// Queues one reading of an AP not on the known map, for the scan being weighed.
   void queue(const std::string& ap_id, double rssi_dbm, double sigma_db);
@@ -29,9 +33,10 @@ class LearnedAps {
   /// Serial part of a scan: readings of APs not started yet join their buffers (at
   /// `mean_of()`, the filter's mean position, asked for only then; none while the filter is
   /// not localised, and the reading is unplaced) and may start them. True when some
-  /// queued readings are of started APs, to be weighed.
+  /// queued readings are to be weighed (all of them when each particle places its own).
   template <typename MeanOf>
   bool prepare(const MeanOf& mean_of) {
+    if (per_particle_) return !queue_.empty();
     bool asked = false;
     std::optional<Eigen::Vector2d> mean;
     std::vector<Reading> ready;
@@ -50,7 +55,10 @@ class LearnedAps {
     return !queue_.empty();
   }
   /// The log-likelihood of the queued readings under particle i's map (updating the map).
-  /// Safe to call for different particles concurrently.
+  /// With per-particle placement, a reading of an AP particle i has not started yet joins its
+  /// own buffer at (x, y) and is weighed by the density of a reading of an AP that could be
+  /// anywhere: uniform over the span of the readings seen so far (so that a particle gains
+  /// nothing by having mapped less). Safe to call for different particles concurrently.
   double weigh(size_t i, double x, double y);
   /// Ends a scan.
   void clear_queue() { queue_.clear(); }
@@ -72,16 +80,40 @@ class LearnedAps {
     size_t ap;
     double rssi_dbm, sigma_db;
   };
+  /// A particle's own readings of an AP it has not started, newest first, shared between the
+  /// particles that descend from it (immutable, as the beliefs are).
+  struct OwnReadings {
+    BufferedReading reading;
+    std::shared_ptr<const OwnReadings> before;
+    int count = 1;
+  };
+  struct ParticleState {
+    ParticleMap beliefs;                                      ///< by learned AP index
+    std::vector<std::shared_ptr<const OwnReadings>> waiting;  ///< per-particle placement
+  };
   void wait(const Reading& r, const Eigen::Vector2d& at);
+  /// Per-particle placement: adds the reading at (x, y) to the particle's own buffer of the
+  /// AP and starts the AP when the buffer trilaterates.
+  void wait_own(ParticleState& state, size_t particle, const Reading& r, double x, double y) const;
+  /// Log-density of a reading of an AP no map has, relative to a perfect prediction.
+  double unmapped_loglik(const Reading& r) const;
+  std::shared_ptr<const ApBelief> start_at(const LandmarkInit& start, int readings) const;
 
   ApSlamOptions slam_;
   LandmarkInitOptions init_;
+  /// Per-particle placement: trilateration from positions along one line is allowed, the
+  /// particle then taking one of the two mirror images (slam.min_spread_m decides when).
+  LandmarkInitOptions init_own_;
+  double min_spread_m_ = 0;
+  uint64_t seed_ = 0;
+  double rssi_min_dbm_ = INFINITY, rssi_max_dbm_ = -INFINITY;  ///< of every queued reading
   double eta_;
   std::map<std::string, size_t> index_;
   std::vector<std::string> ids_;
   std::vector<std::shared_ptr<const ApBelief>> starts_;  ///< by learned index; null: waiting
   std::vector<std::vector<BufferedReading>> waiting_;    ///< until it trilaterates
-  std::vector<ParticleMap> maps_;                        ///< by particle
+  std::vector<ParticleState> maps_;                      ///< by particle
+  bool per_particle_ = false;                            ///< slam.placement: particle
   std::vector<Reading> queue_;
   size_t unplaced_ = 0;
 };

@@ -17,6 +17,7 @@
 
 #include "accessibility.hpp"
 #include "learned_aps.hpp"
+#include "splitmix.hpp"
 #include "likelihood.hpp"
 #include "motion_model.hpp"
 #include "particles.hpp"
@@ -33,13 +34,6 @@ namespace {
 
 constexpr size_t kChunk = 256;  // particles drawn from one random stream
 
-uint64_t splitmix(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
 Loss parse_loss(const std::string& s) {
   return s == "none" ? Loss::kNone : s == "huber" ? Loss::kHuber : Loss::kCauchy;
 }
@@ -51,7 +45,7 @@ class PfEstimator : public Estimator {
   static Schema schema() { return pf_schema(); }
 
   explicit PfEstimator(const Config& c)
-      : o_(read_pf_options(c)), seed_(c.seed()), loss_(parse_loss(o_.loss)), learned_(o_) {
+      : o_(read_pf_options(c)), seed_(c.seed()), loss_(parse_loss(o_.loss)), learned_(o_, seed_) {
     radio_.d0_m = o_.d0_m;
     radio_.min_distance_m = o_.min_distance_m;
     radio_.ap_height_m = o_.ap_height_m;
@@ -172,6 +166,7 @@ class PfEstimator : public Estimator {
             {"ess_min", trajectory_.empty() ? 0.0 : ess_min_},
             {"map_landmarks", double(map_.size())},
             {"learned_aps", double(learned_.count())},
+            {"slam_mapped_aps", double(landmarks().size() - map_.size())},
             {"slam_readings_unplaced", double(learned_.unplaced())},
             {"floor_plan_walls", double(access_.wall_count())},
             {"walkable_area_m2", access_.bounded() ? access_.walkable_m2() : 0.0}};

@@ -105,6 +105,13 @@ const OptionBinding<O>& binding() {
               "...and their positions' spread across their main direction (from points near a "
               "line an AP and its mirror image fit alike).",
               [](O& o) -> double& { return o.slam_min_spread_m; })
+      .choice("slam.placement", {"mean", "particle"},
+              "Where a new AP's first readings are placed to trilaterate it: `mean`, at the "
+              "filter's mean position (one start for every particle, only while the 95 % radius "
+              "is within convergence_radius_m), or `particle`, at each particle's own position "
+              "(each particle trilaterates its own start from its own path, as FastSLAM "
+              "initialises a landmark per particle).",
+              [](O& o) -> std::string& { return o.slam_placement; })
       .number("slam.p0_prior_dbm", "dBm", -200, 50, "Prior mean of a learned AP's P(d0).",
               [](O& o) -> double& { return o.ap_slam.p0_prior_dbm; })
       .number("slam.p0_prior_sigma_db", "dB", 0.01, 100, "Prior spread of a learned AP's P(d0).",

@@ -46,6 +46,11 @@ struct PfOptions {
   /// Their positions' spread across their main direction, m: from points near a line, an AP
   /// and its mirror image fit alike.
   double slam_min_spread_m = 3.0;
+  /// Where a new AP's first readings are placed for its trilateration: `mean`, the filter's
+  /// mean position (one start shared by every particle, only while the cloud is converged), or
+  /// `particle`, each particle's own position (each particle trilaterates its own start, as
+  /// FastSLAM initialises a landmark per particle; the map can grow while the cloud is spread).
+  std::string slam_placement = "mean";
   ApSlamOptions ap_slam;
   /// Multi-wall model: the floor plan's walls between AP and particle lower the prediction.
   bool radio_walls = true;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -364,6 +365,83 @@ TEST(PfSlam, ParticlesLearnTheApsOfALoopFromTheirOwnPaths) {
   const auto last = pf->latest_pose();
   ASSERT_TRUE(last);
   EXPECT_LT((last->pose.t.head<2>() - Eigen::Vector2d(truth.x, truth.y)).norm(), 1.0);
+}
+
+// The loop of the test above with odometry, its four APs and a start known only to 3 m: the
+// cloud never comes within convergence_radius_m (odometry cannot tell where the loop is), so a
+// shared start from the filter's mean is never placed; each particle placing its own readings
+// maps all four, in its own frame (a translation of the truth), so their shape is right.
+TEST(PfSlam, ParticlesPlacingTheirOwnReadingsLearnAMapWhoseShapeIsRightWhileTheStartIsUncertain) {
+  const std::vector<std::pair<std::string, Eigen::Vector2d>> aps = {
+      {"a", {5, 25}}, {"b", {25, 5}}, {"c", {-5, 10}}, {"d", {12, -6}}};
+  auto run = [&](const std::string& placement) {
+    auto pf = make_pf("particles: 500\ninit: origin\ninit_sigma_xy_m: 3\n"
+                      "init_sigma_theta_rad: 0.001\nslam: {enabled: true, placement: " +
+                      placement + ", p0_prior_dbm: -40, p0_prior_sigma_db: 2}\n"
+                      "path_loss: {eta: 2.2}\nloss: {kind: none}\n");
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> noise(0, 2.0);
+    Pose2 truth;
+    double t = 0;
+    for (int lap = 0; lap < 3; ++lap)
+      for (int side = 0; side < 4; ++side)
+        for (int k = 0; k < 20; ++k) {
+          RelativePose m = step(t, t + 1, 1.0, 0.02);
+          if (k == 19) m.delta = Pose3::from_pose2(Pose2(1.0, 0, M_PI / 2));
+          m.covariance(5, 5) = 1e-4;
+          pf->add(m);
+          truth = truth.compose(m.delta.to_pose2());
+          t += 1;
+          for (const auto& [id, p] : aps) {
+            const double d = std::sqrt((p - Eigen::Vector2d(truth.x, truth.y)).squaredNorm() + 1.0);
+            pf->add(Rssi{t, id, -40.0 - 22.0 * std::log10(d) + noise(rng), 2.0});
+          }
+          pf->update();
+        }
+    return pf;
+  };
+  auto shared = run("mean");
+  EXPECT_EQ(shared->metrics().at("slam_mapped_aps"), 0);
+  EXPECT_GT(shared->metrics().at("slam_readings_unplaced"), 900);
+
+  auto own = run("particle");
+  EXPECT_EQ(own->metrics().at("slam_mapped_aps"), 4);
+  EXPECT_EQ(own->metrics().at("slam_readings_unplaced"), 0);
+  std::map<std::string, Eigen::Vector2d> learned;
+  for (const auto& l : own->landmarks()) learned[l.id] = l.position.head<2>();
+  ASSERT_EQ(learned.size(), 4u);
+  for (size_t i = 0; i < aps.size(); ++i)
+    for (size_t j = i + 1; j < aps.size(); ++j) {
+      const double truth_m = (aps[i].second - aps[j].second).norm();
+      const double learned_m = (learned[aps[i].first] - learned[aps[j].first]).norm();
+      EXPECT_NEAR(learned_m, truth_m, 2.5) << aps[i].first << "-" << aps[j].first;
+    }
+}
+
+// Driven straight past an AP 6 m off the line, from a known start: from one line the AP and
+// its mirror image fit alike. Each particle trilaterates its own start anyway and takes one of
+// the two sides; where along the line and how far off it is are right either way.
+TEST(PfSlam, AnApHeardFromOneLineOnlyIsPlacedAtTheRightDistanceOnOneSide) {
+  auto pf = make_pf("particles: 400\ninit: origin\ninit_sigma_xy_m: 0.01\n"
+                    "init_sigma_theta_rad: 0.001\nslam: {enabled: true, placement: particle, "
+                    "p0_prior_dbm: -40, p0_prior_sigma_db: 2}\npath_loss: {eta: 2.2}\n"
+                    "loss: {kind: none}\n");
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0, 2.0);
+  const Eigen::Vector2d ap(20, 6);
+  for (int k = 0; k < 40; ++k) {
+    const double t = k + 1;
+    RelativePose m = step(k, t, 1.0, 0.02);
+    m.covariance(5, 5) = 1e-6;
+    pf->add(m);
+    const double d = std::sqrt((ap - Eigen::Vector2d(t, 0)).squaredNorm() + 1.0);
+    pf->add(Rssi{t, "ap", -40.0 - 22.0 * std::log10(d) + noise(rng), 2.0});
+    pf->update();
+  }
+  const auto learned = pf->landmarks();
+  ASSERT_EQ(learned.size(), 1u);
+  EXPECT_NEAR(learned[0].position.x(), ap.x(), 2.0);
+  EXPECT_NEAR(std::abs(learned[0].position.y()), ap.y(), 2.5);
 }
 
 }  // namespace

@@ -45,6 +45,15 @@ struct LandmarkInit {
 void rssi_to_range(double rssi_dbm, double sigma_db, const LandmarkInitOptions& options,
                    double* range_m, double* sigma_m);
 
+/// The horizontal spread of reading positions: their mean, their main direction (unit) and
+/// their standard deviation across it (what LandmarkInitOptions::min_spread_m bounds).
+struct PlanarSpread {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  Eigen::Vector2d direction = Eigen::Vector2d::UnitX();
+  double across_m = 0;
+};
+PlanarSpread planar_spread(const std::vector<BufferedReading>& readings);
+
 /// The initial position when the buffered readings fix the landmark, nullopt to keep waiting.
 std::optional<LandmarkInit> initialise_landmark(const std::vector<BufferedReading>& readings,
                                                 bool rssi, const LandmarkInitOptions& options);
