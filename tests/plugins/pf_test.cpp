@@ -326,14 +326,12 @@ TEST(PfModel, APluginsMeasurementTypeWeighsTheParticles) {
   EXPECT_EQ(pf->metrics().at("ignored.model_measurements"), 1);
 }
 
-TEST(PfSlam, ParticlesLearnTheApsOfALoopFromTheirOwnPaths) {
-  // A 20 m square loop driven with good odometry from a known start; four APs, never given,
-  // heard at the log-distance model (P(d0) -40 dBm, η 2.2) with 2 dB noise.
-  auto pf = make_pf("particles: 500\ninit: origin\ninit_sigma_xy_m: 0.01\n"
-                    "init_sigma_theta_rad: 0.001\nslam: {enabled: true, p0_prior_dbm: -40, "
-                    "p0_prior_sigma_db: 2}\npath_loss: {eta: 2.2}\nloss: {kind: none}\n");
-  const std::vector<std::pair<std::string, Eigen::Vector2d>> aps = {
-      {"a", {5, 25}}, {"b", {25, 5}}, {"c", {-5, 10}}, {"d", {12, -6}}};
+using NamedAps = std::vector<std::pair<std::string, Eigen::Vector2d>>;
+
+// Three laps of a 20 m square driven with good odometry, turning left at each corner; every
+// AP heard each metre at the log-distance model (P(d0) -40 dBm, η 2.2) with 2 dB noise.
+// Returns where the robot ends.
+Pose2 drive_square_loop(Estimator& pf, const NamedAps& aps) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> noise(0, 2.0);
   Pose2 truth;
@@ -341,19 +339,28 @@ TEST(PfSlam, ParticlesLearnTheApsOfALoopFromTheirOwnPaths) {
   for (int lap = 0; lap < 3; ++lap)
     for (int side = 0; side < 4; ++side)
       for (int k = 0; k < 20; ++k) {
-        // One metre ahead, turning left at each corner.
         RelativePose m = step(t, t + 1, 1.0, 0.02);
         if (k == 19) m.delta = Pose3::from_pose2(Pose2(1.0, 0, M_PI / 2));
         m.covariance(5, 5) = 1e-4;
-        pf->add(m);
+        pf.add(m);
         truth = truth.compose(m.delta.to_pose2());
         t += 1;
         for (const auto& [id, p] : aps) {
           const double d = std::sqrt((p - Eigen::Vector2d(truth.x, truth.y)).squaredNorm() + 1.0);
-          pf->add(Rssi{t, id, -40.0 - 22.0 * std::log10(d) + noise(rng), 2.0});
+          pf.add(Rssi{t, id, -40.0 - 22.0 * std::log10(d) + noise(rng), 2.0});
         }
-        pf->update();
+        pf.update();
       }
+  return truth;
+}
+
+TEST(PfSlam, ParticlesLearnTheApsOfALoopFromTheirOwnPaths) {
+  // The square loop from a known start; its four APs are never given.
+  auto pf = make_pf("particles: 500\ninit: origin\ninit_sigma_xy_m: 0.01\n"
+                    "init_sigma_theta_rad: 0.001\nslam: {enabled: true, p0_prior_dbm: -40, "
+                    "p0_prior_sigma_db: 2}\npath_loss: {eta: 2.2}\nloss: {kind: none}\n");
+  const NamedAps aps = {{"a", {5, 25}}, {"b", {25, 5}}, {"c", {-5, 10}}, {"d", {12, -6}}};
+  const Pose2 truth = drive_square_loop(*pf, aps);
   const auto learned = pf->landmarks();
   ASSERT_EQ(learned.size(), 4u);
   for (const auto& l : learned) {
@@ -372,32 +379,13 @@ TEST(PfSlam, ParticlesLearnTheApsOfALoopFromTheirOwnPaths) {
 // shared start from the filter's mean is never placed; each particle placing its own readings
 // maps all four, in its own frame (a translation of the truth), so their shape is right.
 TEST(PfSlam, ParticlesPlacingTheirOwnReadingsLearnAMapWhoseShapeIsRightWhileTheStartIsUncertain) {
-  const std::vector<std::pair<std::string, Eigen::Vector2d>> aps = {
-      {"a", {5, 25}}, {"b", {25, 5}}, {"c", {-5, 10}}, {"d", {12, -6}}};
+  const NamedAps aps = {{"a", {5, 25}}, {"b", {25, 5}}, {"c", {-5, 10}}, {"d", {12, -6}}};
   auto run = [&](const std::string& placement) {
     auto pf = make_pf("particles: 500\ninit: origin\ninit_sigma_xy_m: 3\n"
                       "init_sigma_theta_rad: 0.001\nslam: {enabled: true, placement: " +
                       placement + ", p0_prior_dbm: -40, p0_prior_sigma_db: 2}\n"
                       "path_loss: {eta: 2.2}\nloss: {kind: none}\n");
-    std::mt19937_64 rng(3);
-    std::normal_distribution<double> noise(0, 2.0);
-    Pose2 truth;
-    double t = 0;
-    for (int lap = 0; lap < 3; ++lap)
-      for (int side = 0; side < 4; ++side)
-        for (int k = 0; k < 20; ++k) {
-          RelativePose m = step(t, t + 1, 1.0, 0.02);
-          if (k == 19) m.delta = Pose3::from_pose2(Pose2(1.0, 0, M_PI / 2));
-          m.covariance(5, 5) = 1e-4;
-          pf->add(m);
-          truth = truth.compose(m.delta.to_pose2());
-          t += 1;
-          for (const auto& [id, p] : aps) {
-            const double d = std::sqrt((p - Eigen::Vector2d(truth.x, truth.y)).squaredNorm() + 1.0);
-            pf->add(Rssi{t, id, -40.0 - 22.0 * std::log10(d) + noise(rng), 2.0});
-          }
-          pf->update();
-        }
+    drive_square_loop(*pf, aps);
     return pf;
   };
   auto shared = run("mean");
