@@ -100,6 +100,19 @@ std::shared_ptr<ConfigNode> load_run_config(const std::string& path,
   return root;
 }
 
+std::vector<std::string> plugin_paths(const ConfigNode& root) {
+  std::vector<std::string> out;
+  const ConfigNode* list = root.find("plugin_path");
+  if (!list) return out;
+  for (const auto& item : list->items) {
+    fs::path p(item.scalar);
+    if (p.is_relative() && item.location.line > 0)
+      p = fs::path(item.location.file).parent_path() / p;
+    out.push_back(p.lexically_normal().string());
+  }
+  return out;
+}
+
 namespace {
 
 // The width of the terminal on stderr; $COLUMNS, else 80, when the system cannot say.
@@ -174,19 +187,6 @@ struct Run::Impl {
   explicit Impl(const RunOptions& o)
       : options(o), root(load_run_config(o.config_path, o.overrides)),
         loader(plugin_paths(*root)) {}
-
-  static std::vector<std::string> plugin_paths(const ConfigNode& root) {
-    std::vector<std::string> out;
-    const ConfigNode* list = root.find("plugin_path");
-    if (!list) return out;
-    for (const auto& item : list->items) {
-      fs::path p(item.scalar);
-      if (p.is_relative() && item.location.line > 0)
-        p = fs::path(item.location.file).parent_path() / p;
-      out.push_back(p.lexically_normal().string());
-    }
-    return out;
-  }
 
   // Validates one plugin section and creates its instance; config errors are collected so
   // that one run reports every bad section at once.

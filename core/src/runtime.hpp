@@ -31,6 +31,10 @@ Schema run_schema();
 std::shared_ptr<ConfigNode> load_run_config(const std::string& path,
                                             const std::vector<std::string>& overrides);
 
+/// The run file's `plugin_path:` folders, each relative one resolved against the file that
+/// wrote it (an included file's folder for its own entries).
+std::vector<std::string> plugin_paths(const ConfigNode& root);
+
 class Run {
  public:
   /// Loads the config and every plugin, validates every section against its plugin's schema

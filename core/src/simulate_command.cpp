@@ -46,19 +46,6 @@ ConfigNode scalar(const std::string& text) {
   return n;
 }
 
-// plugin_path entries resolve against the file that wrote them, as in a run.
-std::vector<std::string> plugin_paths(const ConfigNode& root) {
-  std::vector<std::string> out;
-  if (const ConfigNode* list = root.find("plugin_path"))
-    for (const auto& item : list->items) {
-      fs::path p(item.scalar);
-      if (p.is_relative() && item.location.line > 0)
-        p = fs::path(item.location.file).parent_path() / p;
-      out.push_back(p.lexically_normal().string());
-    }
-  return out;
-}
-
 }  // namespace
 
 int simulate_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {

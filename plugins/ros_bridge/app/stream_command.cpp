@@ -138,17 +138,6 @@ StreamArgs parse(const std::vector<std::string>& args, bool& help) {
   return a;
 }
 
-std::vector<std::string> plugin_paths(const ConfigNode& root) {
-  std::vector<std::string> out;
-  if (const ConfigNode* list = root.find("plugin_path"))
-    for (const auto& item : list->items) {
-      fs::path p(item.scalar);
-      if (p.is_relative() && item.location.line > 0)
-        p = fs::path(item.location.file).parent_path() / p;
-      out.push_back(p.lexically_normal().string());
-    }
-  return out;
-}
 
 // A codec plugin made from a few YAML keys, validated against its schema.
 PluginHandle<Codec> make_codec(PluginLoader& loader, const std::string& name,
