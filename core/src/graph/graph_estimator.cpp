@@ -333,29 +333,21 @@ struct GraphEstimator::Impl {
   }
 
   void add(const Range& m) {
-    if (!std::isfinite(m.range_m) || !(m.sigma_m > 0)) {
-      ++dropped;
-      return;
-    }
-    PoseNode* n = node_for(m.t);
-    if (!n) {
-      ++dropped;
-      return;
-    }
-    add_reading(beacons[m.landmark_id], false, {n, m.range_m, m.sigma_m});
+    add_landmark_reading(beacons, m.landmark_id, false, m.t, m.range_m, m.sigma_m);
   }
+  void add(const Rssi& m) { add_landmark_reading(aps, m.ap_id, true, m.t, m.rssi_dbm, m.sigma_db); }
 
-  void add(const Rssi& m) {
-    if (!std::isfinite(m.rssi_dbm) || !(m.sigma_db > 0)) {
-      ++dropped;
-      return;
-    }
-    PoseNode* n = node_for(m.t);
+  // A range or RSSI reading of a landmark, on the node nearest its time; a non-finite value,
+  // a sigma that is not positive or a time with no node drops it (and makes no landmark).
+  template <typename Landmarks>
+  void add_landmark_reading(Landmarks& landmarks, const std::string& id, bool rssi, double t,
+                            double value, double sigma) {
+    PoseNode* n = std::isfinite(value) && sigma > 0 ? node_for(t) : nullptr;
     if (!n) {
       ++dropped;
       return;
     }
-    add_reading(aps[m.ap_id], true, {n, m.rssi_dbm, m.sigma_db});
+    add_reading(landmarks[id], rssi, {n, value, sigma});
   }
 
   // A plugin's measurement type: on the nodes nearest its times, as Range readings attach.
