@@ -9,19 +9,15 @@
 #include <map>
 
 #include "loader.hpp"
+#include "sim_test_support.hpp"
 #include "wisp/source.hpp"
 
 namespace wisp {
 namespace {
 
-namespace fs = std::filesystem;
+using test::make_sim;
 
-PluginHandle<Source> make_sim(PluginLoader& loader, const std::string& yaml, uint64_t seed = 1) {
-  auto root = std::make_shared<ConfigNode>(parse_config_string(yaml, "sim_test.yaml"));
-  const FoundPlugin& p = loader.find("sim", PluginKind::kSource);
-  p.descriptor->schema().validate(*root, "sim");
-  return loader.create<Source>(p, Config(root, root.get(), "sim", seed));
-}
+namespace fs = std::filesystem;
 
 class TempWorld {
  public:

@@ -10,21 +10,16 @@
 #include <sstream>
 
 #include "loader.hpp"
+#include "sim_test_support.hpp"
 #include "wisp/source.hpp"
 
 namespace wisp {
 namespace {
 
+using test::make_sim;
+using test::kWorlds;
+
 namespace fs = std::filesystem;
-
-const std::string kWorlds = std::string(WISP_SOURCE_DIR) + "/config/worlds/";
-
-PluginHandle<Source> make_sim(PluginLoader& loader, const std::string& yaml, uint64_t seed = 1) {
-  auto root = std::make_shared<ConfigNode>(parse_config_string(yaml, "sim_test.yaml"));
-  const FoundPlugin& p = loader.find("sim", PluginKind::kSource);
-  p.descriptor->schema().validate(*root, "sim");
-  return loader.create<Source>(p, Config(root, root.get(), "sim", seed));
-}
 
 RgbdFrame first_frame(Source& sim) {
   while (auto s = sim.next())

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "loader.hpp"
+#include "sim_test_support.hpp"
 #include "wisp/source.hpp"
 
 #if __has_include(<opencv2/features2d.hpp>)
@@ -16,14 +17,8 @@
 namespace wisp {
 namespace {
 
-const std::string kWorlds = std::string(WISP_SOURCE_DIR) + "/config/worlds/";
-
-PluginHandle<Source> make_sim(PluginLoader& loader, const std::string& yaml) {
-  auto root = std::make_shared<ConfigNode>(parse_config_string(yaml, "sim_test.yaml"));
-  const FoundPlugin& p = loader.find("sim", PluginKind::kSource);
-  p.descriptor->schema().validate(*root, "sim");
-  return loader.create<Source>(p, Config(root, root.get(), "sim", 1));
-}
+using test::make_sim;
+using test::kWorlds;
 
 // ORB keypoints (up to 2000) on each frame of the first `seconds` of a path.
 std::vector<size_t> orb_counts(const std::string& world, const std::string& waypoints,

@@ -10,22 +10,17 @@
 #include <set>
 
 #include "loader.hpp"
+#include "sim_test_support.hpp"
 #include "wisp/error.hpp"
 #include "wisp/source.hpp"
 
 namespace wisp {
 namespace {
 
+using test::make_sim;
+using test::kWorlds;
+
 namespace fs = std::filesystem;
-
-const std::string kWorlds = std::string(WISP_SOURCE_DIR) + "/config/worlds/";
-
-PluginHandle<Source> make_sim(PluginLoader& loader, const std::string& yaml, uint64_t seed = 1) {
-  auto root = std::make_shared<ConfigNode>(parse_config_string(yaml, "sim_test.yaml"));
-  const FoundPlugin& p = loader.find("sim", PluginKind::kSource);
-  p.descriptor->schema().validate(*root, "sim");
-  return loader.create<Source>(p, Config(root, root.get(), "sim", seed));
-}
 
 const char* kCorridorLoop = "[[5.2, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8]]";
 
