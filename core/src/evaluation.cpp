@@ -89,17 +89,9 @@ size_t nearest_brute_force(const std::vector<double>& stamps, double x) {
   return best;
 }
 
-// The same answer in O(log n) for non-decreasing stamps: |s - x| falls up to the first
-// s >= x and rises after it, so the candidates are that element and the first element
-// equal to its predecessor; on equal distance the earlier index wins, as argmin's does.
+// The same answer in O(log n) for non-decreasing stamps (kFirstIndex is argmin's tie rule).
 size_t nearest_sorted(const std::vector<double>& stamps, double x) {
-  const auto right = std::lower_bound(stamps.begin(), stamps.end(), x);
-  if (right == stamps.begin()) return 0;
-  const auto left = std::lower_bound(stamps.begin(), right, *(right - 1));
-  const size_t l = static_cast<size_t>(left - stamps.begin());
-  if (right == stamps.end()) return l;
-  return std::abs(*left - x) <= std::abs(*right - x) ? l
-                                                     : static_cast<size_t>(right - stamps.begin());
+  return *nearest_index_in_time(stamps, x, [](double s) { return s; }, TimeTie::kFirstIndex);
 }
 
 std::vector<double> stamps_of(const Trajectory& trajectory, double offset) {

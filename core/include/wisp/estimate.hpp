@@ -1,11 +1,11 @@
 #pragma once
 // What estimators answer: poses over time and landmark (access point) estimates.
-#include <algorithm>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "wisp/geometry.hpp"
+#include "wisp/nearest_in_time.hpp"
 
 namespace wisp {
 
@@ -18,12 +18,7 @@ using Trajectory = std::vector<StampedPose>;
 /// The pose of a time-ordered trajectory nearest in time to t (the later one on a tie),
 /// nullptr when it is empty.
 inline const StampedPose* nearest_in_time(const Trajectory& trajectory, double t) {
-  if (trajectory.empty()) return nullptr;
-  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t,
-                             [](const StampedPose& p, double v) { return p.t < v; });
-  if (it == trajectory.end()) return &trajectory.back();
-  if (it != trajectory.begin() && t - (it - 1)->t < it->t - t) --it;
-  return &*it;
+  return nearest_in_time(trajectory, t, [](const StampedPose& p) { return p.t; }, TimeTie::kLater);
 }
 
 /// A landmark: an access point (with its path-loss parameters) or a range beacon.
