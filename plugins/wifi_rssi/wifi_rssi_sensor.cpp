@@ -26,7 +26,9 @@
 #include "wall_loss_estimate.hpp"
 #include "wifi_rssi_options.hpp"
 #include "wisp/error.hpp"
-#include "wisp/evaluation.hpp"
+#include "wisp/evaluators/planar_truth.hpp"
+#include "wisp/evaluators/position_errors.hpp"
+#include "wisp/evaluators/truth_frame.hpp"
 #include "wisp/sensor.hpp"
 #include "wisp/walkable_area.hpp"
 
@@ -59,7 +61,8 @@ class WifiRssiSensor : public Sensor {
         mapper_(mapper_options(o, model)),
         tracker_(tracker_options(o, model)),
         radio_(o.fingerprint),
-        rng_(c.seed()) {
+        rng_(c.seed()),
+        truth_(o.score_max_dt_s, TimeTie::kLater) {
     calibrate_ = o.calibrate;
     self_calibrate_ = o.self_calibrate;
     from_estimator_ = o.pose_source == "estimator";
@@ -153,7 +156,7 @@ class WifiRssiSensor : public Sensor {
   void process(const Sample& s, const Estimator& estimator, SensorOutput& out) override {
     if (const auto* gt = s.as<GroundTruthSample>()) {
       const Eigen::Vector2d p = gt->pose.t.head<2>();
-      if (s.stream == truth_stream_) truth_.push_back({s.t, p});
+      if (s.stream == truth_stream_) truth_.add(s.t, gt->pose);
       if (s.stream == survey_stream_ && !from_estimator_) survey(s.t, p);
       return;
     }
@@ -193,7 +196,8 @@ class WifiRssiSensor : public Sensor {
   }
 
   void finish(const Estimator& estimator, SensorOutput&) override {
-    if (from_estimator_) align_to_truth(estimator.trajectory());
+    // Fixes mapped from the estimator's poses are in its frame: scoring moves them.
+    if (from_estimator_) score_frame_ = TruthFrame::fit(truth_, estimator.trajectory(), score_dt_);
     mapper_.update(/*force=*/true);
     if (!save_dir_.empty()) wifi::save_map(save_dir_, mapper_.aps(), radio_.entries());
     if (!estimates_file_.empty()) write_estimates();
@@ -302,11 +306,11 @@ class WifiRssiSensor : public Sensor {
       if (truth_ap_ && !mapper_.aps().empty())
         m["ap_error_mean_m"] = sum / static_cast<double>(mapper_.aps().size());
     }
-    wifi::put_error_stats("tracking", errors(tracked_), m);
-    if (score_aligned_) m["tracking_frame_offset_m"] = score_frame_.translation.head<2>().norm();
-    wifi::put_error_stats("baselines.nn", errors(nn_), m);
-    wifi::put_error_stats("baselines.wknn", errors(wknn_), m);
-    wifi::put_error_stats("baselines.hybrid", errors(hybrid_), m);
+    put_position_error_stats("tracking", position_errors(truth_, score_frame_, tracked_), m);
+    if (score_frame_.aligned()) m["tracking_frame_offset_m"] = score_frame_.offset_m();
+    put_position_error_stats("baselines.nn", position_errors(truth_, score_frame_, nn_), m);
+    put_position_error_stats("baselines.wknn", position_errors(truth_, score_frame_, wknn_), m);
+    put_position_error_stats("baselines.hybrid", position_errors(truth_, score_frame_, hybrid_), m);
     return m;
   }
 
@@ -598,55 +602,6 @@ class WifiRssiSensor : public Sensor {
     out.measurements.push_back(fix);
   }
 
-  // Mapping from the estimator's poses builds the AP map, and so the fixes, in the
-  // estimator's frame, which starts where the robot starts, not where the truth's frame
-  // has its origin. Scoring moves them into the truth's frame first, by the SE(3) fit of the
-  // estimated trajectory to the truth that the run's ATE also makes (nothing that the sensor
-  // estimates depends on it).
-  void align_to_truth(const Trajectory& estimated) {
-    if (truth_.empty() || estimated.size() < 3) return;
-    Trajectory reference;
-    reference.reserve(truth_.size());
-    for (const Stamped& s : truth_)
-      reference.push_back({s.t, Pose3(Eigen::Vector3d(s.p.x(), s.p.y(), 0), Eigen::Quaterniond::Identity())});
-    AteOptions o;
-    o.alignment = Alignment::kSE3;
-    o.max_time_diff_s = score_dt_;
-    try {
-      score_frame_ = compute_ate(reference, estimated, o).alignment;
-      score_aligned_ = true;
-    } catch (const DataError&) {
-      // Too few poses matched in time: fixes stay in the estimator's frame.
-    }
-  }
-
-  Eigen::Matrix2d score_rotation() const {
-    return score_aligned_ ? Eigen::Matrix2d(score_frame_.rotation.topLeftCorner<2, 2>())
-                          : Eigen::Matrix2d::Identity();
-  }
-
-  Eigen::Vector2d in_truth_frame(const Eigen::Vector2d& p) const {
-    if (!score_aligned_) return p;
-    return score_frame_.apply(Pose3(Eigen::Vector3d(p.x(), p.y(), 0), Eigen::Quaterniond::Identity()))
-        .t.head<2>();
-  }
-
-  // Errors of time-stamped estimates against the truth stream, nearest in time.
-  std::vector<double> errors(const std::vector<Stamped>& est) const {
-    std::vector<double> e;
-    for (const auto& raw : est) {
-      const Stamped s{raw.t, in_truth_frame(raw.p)};
-      auto it = std::lower_bound(truth_.begin(), truth_.end(), s.t,
-                                 [](const Stamped& a, double t) { return a.t < t; });
-      const Stamped* best = nullptr;
-      if (it != truth_.end()) best = &*it;
-      if (it != truth_.begin() && (!best || s.t - std::prev(it)->t < best->t - s.t))
-        best = &*std::prev(it);
-      if (best && std::abs(best->t - s.t) <= score_dt_) e.push_back((best->p - s.p).norm());
-    }
-    return e;
-  }
-
   // One line per tracked scan: the fix, NN and WKNN (empty when there is none), the WKNN
   // neighbours and the truth nearest in time (scoring only, as in metrics).
   void write_estimates() const {
@@ -662,7 +617,7 @@ class WifiRssiSensor : public Sensor {
     };
     auto scored = [this](const std::optional<Eigen::Vector2d>& p) -> std::optional<Eigen::Vector2d> {
       if (!p) return p;
-      return in_truth_frame(*p);
+      return score_frame_.apply(*p);
     };
     for (const auto& r : estimate_rows_) {
       f << r.t << ',';
@@ -672,29 +627,17 @@ class WifiRssiSensor : public Sensor {
       f << ',';
       xy(scored(r.wknn));
       f << ',' << r.neighbour_t << ',' << r.neighbour_w << ',';
-      xy(truth_at(r.t));
+      xy(truth_.position_at(r.t));
       for (const auto& c : {r.fix_cov, r.wknn_cov}) {
         // In the truth's frame, as the positions (rotated by the score alignment).
         const std::optional<Eigen::Matrix2d> m =
-            c ? std::optional<Eigen::Matrix2d>(score_rotation() * *c * score_rotation().transpose())
-              : std::nullopt;
+            c ? std::optional<Eigen::Matrix2d>(score_frame_.apply_covariance(*c)) : std::nullopt;
         if (m) f << ',' << (*m)(0, 0) << ',' << (*m)(0, 1) << ',' << (*m)(1, 1);
         else f << ",,,";
       }
       f << '\n';
     }
     if (!f) throw DataError("wifi_rssi: cannot write " + estimates_file_);
-  }
-
-  std::optional<Eigen::Vector2d> truth_at(double t) const {
-    auto it = std::lower_bound(truth_.begin(), truth_.end(), t,
-                               [](const Stamped& a, double u) { return a.t < u; });
-    const Stamped* best = nullptr;
-    if (it != truth_.end()) best = &*it;
-    if (it != truth_.begin() && (!best || t - std::prev(it)->t < best->t - t))
-      best = &*std::prev(it);
-    if (best && std::abs(best->t - t) <= score_dt_) return best->p;
-    return std::nullopt;
   }
 
   void warn(const std::string& what) {
@@ -753,8 +696,7 @@ class WifiRssiSensor : public Sensor {
   std::optional<Eigen::Vector2d> truth_ap_;
 
   std::optional<Stamped> survey_, last_truth_;
-  Similarity3 score_frame_;  // estimator frame -> truth frame, for scoring only
-  bool score_aligned_ = false;
+  TruthFrame score_frame_;  // estimator frame -> truth frame, for scoring only
   Eigen::Vector2d drift_offset_ = Eigen::Vector2d::Zero();
   double last_scan_t_ = -std::numeric_limits<double>::infinity();
 
@@ -762,7 +704,8 @@ class WifiRssiSensor : public Sensor {
   size_t scans_ = 0, mapping_scans_ = 0, tracking_scans_ = 0, fixes_ = 0, too_few_ = 0;
   size_t degenerate_ = 0, below_threshold_ = 0, time_backwards_ = 0, warnings_printed_ = 0;
   size_t loaded_aps_ = 0, loaded_fingerprints_ = 0;
-  std::vector<Stamped> truth_, tracked_, nn_, wknn_, hybrid_;
+  PlanarTruth truth_;  ///< scoring only
+  std::vector<StampedPosition2> tracked_, nn_, wknn_, hybrid_;
   std::vector<double> track_ms_;
 };
 
