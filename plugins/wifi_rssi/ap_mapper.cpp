@@ -54,16 +54,59 @@ size_t ApMapper::update(bool force) {
   return solved;
 }
 
-void ApMapper::solve(const std::string& id, const Track& track) {
-  // Initial mean of the poses it was heard from: the anchor of its position prior.
+namespace {
+
+using Readings = std::vector<ApMapper::Reading>;
+
+// The mean of the poses an AP was heard from (weighted by received power when asked): the
+// initial position and the anchor of its position prior.
+Eigen::Vector2d heard_from_mean(const Readings& readings, bool rssi_weighted) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   double wsum = 0;
-  for (const auto& r : track.readings) {
-    const double w = options_.rssi_weighted_init ? std::pow(10.0, r.rssi_dbm / 10.0) : 1.0;
+  for (const auto& r : readings) {
+    const double w = rssi_weighted ? std::pow(10.0, r.rssi_dbm / 10.0) : 1.0;
     mean += w * Eigen::Vector2d(r.x, r.y);
     wsum += w;
   }
-  mean /= wsum;
+  return mean / wsum;
+}
+
+// The fit's position covariance (from the Gauss-Newton Hessian of the 4 unknowns with their
+// priors) and its residual spread, at e's position, P(d0) and η.
+void put_covariance(const Readings& readings, const ApMapperOptions& options, ApEstimate& e) {
+  const double ap[2] = {e.position.x(), e.position.y()};
+  const double pl[2] = {e.p0_dbm, e.eta};
+  Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
+  double ss = 0;
+  const RssiModelOptions& mo = options.model;
+  const double k = 10.0 / std::log(10.0);
+  for (const auto& r : readings) {
+    const double dx = ap[0] - r.x, dy = ap[1] - r.y;
+    const double d2 = dx * dx + dy * dy + mo.height_m * mo.height_m +
+                      mo.min_distance_m * mo.min_distance_m;
+    const double pred = path_loss_dbm(pl[0], pl[1], std::sqrt(d2), mo.d0_m) -
+                        mo.wall_loss_db({ap[0], ap[1]}, {r.x, r.y});
+    ss += (r.rssi_dbm - pred) * (r.rssi_dbm - pred);
+    // d(pred)/d[ax, ay, p0, eta], whitened.
+    Eigen::Vector4d j(-pl[1] * k * dx / d2, -pl[1] * k * dy / d2, 1.0,
+                      -10.0 * std::log10(std::sqrt(d2) / mo.d0_m));
+    j /= mo.sigma_db;
+    H += j * j.transpose();
+  }
+  H(0, 0) += 1.0 / (options.position_prior_sigma_m * options.position_prior_sigma_m);
+  H(1, 1) += 1.0 / (options.position_prior_sigma_m * options.position_prior_sigma_m);
+  H(2, 2) += 1.0 / (options.p0_prior_sigma_db * options.p0_prior_sigma_db);
+  H(3, 3) += 1.0 / (options.eta_prior_sigma * options.eta_prior_sigma);
+  const Eigen::Matrix4d C = H.ldlt().solve(Eigen::Matrix4d::Identity());
+  e.covariance = C.allFinite() ? Eigen::Matrix2d(C.topLeftCorner<2, 2>())
+                               : Eigen::Matrix2d::Identity() * 1e6;
+  e.sigma_db = std::sqrt(ss / static_cast<double>(readings.size()));
+}
+
+}  // namespace
+
+void ApMapper::solve(const std::string& id, const Track& track) {
+  const Eigen::Vector2d mean = heard_from_mean(track.readings, options_.rssi_weighted_init);
 
   auto found = aps_.find(id);
   const bool warm = found != aps_.end();
@@ -121,32 +164,7 @@ void ApMapper::solve(const std::string& id, const Track& track) {
   e.p0_dbm = pl[0];
   e.eta = pl[1];
 
-  // Position covariance from the Gauss-Newton Hessian of the 4 unknowns.
-  Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
-  double ss = 0;
-  const RssiModelOptions& mo = options_.model;
-  const double k = 10.0 / std::log(10.0);
-  for (const auto& r : track.readings) {
-    const double dx = ap[0] - r.x, dy = ap[1] - r.y;
-    const double d2 = dx * dx + dy * dy + mo.height_m * mo.height_m +
-                      mo.min_distance_m * mo.min_distance_m;
-    const double pred = path_loss_dbm(pl[0], pl[1], std::sqrt(d2), mo.d0_m) -
-                        mo.wall_loss_db({ap[0], ap[1]}, {r.x, r.y});
-    ss += (r.rssi_dbm - pred) * (r.rssi_dbm - pred);
-    // d(pred)/d[ax, ay, p0, eta], whitened.
-    Eigen::Vector4d j(-pl[1] * k * dx / d2, -pl[1] * k * dy / d2, 1.0,
-                      -10.0 * std::log10(std::sqrt(d2) / mo.d0_m));
-    j /= mo.sigma_db;
-    H += j * j.transpose();
-  }
-  H(0, 0) += 1.0 / (options_.position_prior_sigma_m * options_.position_prior_sigma_m);
-  H(1, 1) += 1.0 / (options_.position_prior_sigma_m * options_.position_prior_sigma_m);
-  H(2, 2) += 1.0 / (options_.p0_prior_sigma_db * options_.p0_prior_sigma_db);
-  H(3, 3) += 1.0 / (options_.eta_prior_sigma * options_.eta_prior_sigma);
-  const Eigen::Matrix4d C = H.ldlt().solve(Eigen::Matrix4d::Identity());
-  e.covariance = C.allFinite() ? Eigen::Matrix2d(C.topLeftCorner<2, 2>())
-                               : Eigen::Matrix2d::Identity() * 1e6;
-  e.sigma_db = std::sqrt(ss / static_cast<double>(track.readings.size()));
+  put_covariance(track.readings, options_, e);
   aps_[id] = e;
 }
 

@@ -14,6 +14,14 @@ GpLocator::GpLocator(const GpRadioMap& map, const ApMapper& mapper, GpLocatorOpt
                      const std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& floor_box)
     : map_(map), options_(std::move(options)) {
   if (!(options_.grid_m > 0)) options_.grid_m = map_.hyperparameters().length_m / 4.0;
+  if (!set_grid(mapper, floor_box)) return;
+  if (options_.walked_radius_m > 0) allow_walked_cells(mapper);
+  if (options_.walkable && options_.walkable->bounded()) keep_walkable_cells();
+  build_tables(mapper);
+}
+
+bool GpLocator::set_grid(const ApMapper& mapper,
+                         const std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& floor_box) {
   // The mapped area: every reading's position, grown by the margin, within the floor.
   lo_ = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
   hi_ = -lo_;
@@ -24,7 +32,7 @@ GpLocator::GpLocator(const GpRadioMap& map, const ApMapper& mapper, GpLocatorOpt
     }
   if (!lo_.allFinite()) {
     lo_ = hi_ = Eigen::Vector2d::Zero();
-    return;
+    return false;
   }
   lo_.array() -= options_.domain_margin_m;
   hi_.array() += options_.domain_margin_m;
@@ -36,37 +44,44 @@ GpLocator::GpLocator(const GpRadioMap& map, const ApMapper& mapper, GpLocatorOpt
   const double g = options_.grid_m;
   cells_x_ = std::max(1, static_cast<int>(std::ceil((hi_.x() - lo_.x()) / g)));
   cells_y_ = std::max(1, static_cast<int>(std::ceil((hi_.y() - lo_.y()) / g)));
+  return true;
+}
 
-  if (options_.walked_radius_m > 0) {
-    allowed_.assign(static_cast<size_t>(cells_x_) * cells_y_, 0);
-    const int reach = static_cast<int>(std::ceil(options_.walked_radius_m / g));
-    const double r2 = options_.walked_radius_m * options_.walked_radius_m;
-    for (const auto& [id, ap] : mapper.aps())
-      for (const auto& rd : mapper.readings_of(id)) {
-        const int ci = static_cast<int>(std::floor((rd.x - lo_.x()) / g));
-        const int cj = static_cast<int>(std::floor((rd.y - lo_.y()) / g));
-        for (int i = std::max(0, ci - reach); i <= std::min(cells_x_ - 1, ci + reach); ++i)
-          for (int j = std::max(0, cj - reach); j <= std::min(cells_y_ - 1, cj + reach); ++j)
-            if ((centre(i, j) - Eigen::Vector2d(rd.x, rd.y)).squaredNorm() <= r2)
-              allowed_[static_cast<size_t>(i) * cells_y_ + j] = 1;
-      }
-  }
-  if (options_.walkable && options_.walkable->bounded()) {
-    // A corridor narrower than a cell may miss its centre: any of 3 x 3 points will do.
-    if (allowed_.empty()) allowed_.assign(static_cast<size_t>(cells_x_) * cells_y_, 1);
-    for (int i = 0; i < cells_x_; ++i)
-      for (int j = 0; j < cells_y_; ++j) {
-        char& a = allowed_[static_cast<size_t>(i) * cells_y_ + j];
-        if (!a) continue;
-        bool walkable = false;
-        for (int u = 0; u < 3 && !walkable; ++u)
-          for (int v = 0; v < 3 && !walkable; ++v)
-            walkable = options_.walkable->contains(
-                lo_ + g * Eigen::Vector2d(i + (2 * u + 1) / 6.0, j + (2 * v + 1) / 6.0));
-        a = walkable ? 1 : 0;
-      }
-  }
+void GpLocator::allow_walked_cells(const ApMapper& mapper) {
+  const double g = options_.grid_m;
+  allowed_.assign(static_cast<size_t>(cells_x_) * cells_y_, 0);
+  const int reach = static_cast<int>(std::ceil(options_.walked_radius_m / g));
+  const double r2 = options_.walked_radius_m * options_.walked_radius_m;
+  for (const auto& [id, ap] : mapper.aps())
+    for (const auto& rd : mapper.readings_of(id)) {
+      const int ci = static_cast<int>(std::floor((rd.x - lo_.x()) / g));
+      const int cj = static_cast<int>(std::floor((rd.y - lo_.y()) / g));
+      for (int i = std::max(0, ci - reach); i <= std::min(cells_x_ - 1, ci + reach); ++i)
+        for (int j = std::max(0, cj - reach); j <= std::min(cells_y_ - 1, cj + reach); ++j)
+          if ((centre(i, j) - Eigen::Vector2d(rd.x, rd.y)).squaredNorm() <= r2)
+            allowed_[static_cast<size_t>(i) * cells_y_ + j] = 1;
+    }
+}
 
+void GpLocator::keep_walkable_cells() {
+  const double g = options_.grid_m;
+  // A corridor narrower than a cell may miss its centre: any of 3 x 3 points will do.
+  if (allowed_.empty()) allowed_.assign(static_cast<size_t>(cells_x_) * cells_y_, 1);
+  for (int i = 0; i < cells_x_; ++i)
+    for (int j = 0; j < cells_y_; ++j) {
+      char& a = allowed_[static_cast<size_t>(i) * cells_y_ + j];
+      if (!a) continue;
+      bool walkable = false;
+      for (int u = 0; u < 3 && !walkable; ++u)
+        for (int v = 0; v < 3 && !walkable; ++v)
+          walkable = options_.walkable->contains(
+              lo_ + g * Eigen::Vector2d(i + (2 * u + 1) / 6.0, j + (2 * v + 1) / 6.0));
+      a = walkable ? 1 : 0;
+    }
+}
+
+void GpLocator::build_tables(const ApMapper& mapper) {
+  const double g = options_.grid_m;
   for (const auto& [id, ap] : mapper.aps()) {
     if (!map_.has_gp(id)) continue;
     Eigen::Vector2d a, b;

@@ -104,6 +104,16 @@ class GpLocator {
     mutable std::vector<float> wall_loss_db;
   };
   Eigen::Vector2d centre(int i, int j) const;
+  // The constructor's steps, in its order. The grid over the mapped area (within the floor
+  // box): false when nothing was mapped.
+  bool set_grid(const ApMapper& mapper,
+                const std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& floor_box);
+  /// Only cells within walked_radius_m of a reading are allowed.
+  void allow_walked_cells(const ApMapper& mapper);
+  /// Of the allowed cells, only those the walkable area reaches.
+  void keep_walkable_cells();
+  /// Each AP's GP predictions over the cells its support covers.
+  void build_tables(const ApMapper& mapper);
   /// The AP's mean function (path-loss fit less the walls) at a cell outside its table.
   double mean_beyond_table(const Table& t, int i, int j) const;
 

@@ -19,15 +19,11 @@ struct Reading {
   double weight = 1;
 };
 
-}  // namespace
-
-WallLossEstimate estimate_wall_loss(const ApMapper& mapper, const RssiModelOptions& model,
-                                    const WallLossOptions& options) {
-  WallLossEstimate out;
-  if (!model.floor_plan || model.floor_plan->empty()) return out;
-  const FloorPlan& plan = *model.floor_plan;
-
-  // Only an AP whose readings differ in their crossings says anything about L.
+// Each AP's readings, relative to its fit and the walls' own losses, when they differ in
+// their crossings (only such an AP says anything about L); their count added to `readings`.
+std::vector<std::vector<Reading>> readings_across_walls(const ApMapper& mapper,
+                                                        const RssiModelOptions& model,
+                                                        const FloorPlan& plan, size_t& readings) {
   std::vector<std::vector<Reading>> aps;
   for (const auto& [id, ap] : mapper.aps()) {
     std::vector<Reading> g;
@@ -43,10 +39,22 @@ WallLossEstimate estimate_wall_loss(const ApMapper& mapper, const RssiModelOptio
       k_hi = std::max(k_hi, g.back().crossings);
     }
     if (k_hi > k_lo) {
-      out.readings += g.size();
+      readings += g.size();
       aps.push_back(std::move(g));
     }
   }
+  return aps;
+}
+
+}  // namespace
+
+WallLossEstimate estimate_wall_loss(const ApMapper& mapper, const RssiModelOptions& model,
+                                    const WallLossOptions& options) {
+  WallLossEstimate out;
+  if (!model.floor_plan || model.floor_plan->empty()) return out;
+  const FloorPlan& plan = *model.floor_plan;
+
+  std::vector<std::vector<Reading>> aps = readings_across_walls(mapper, model, plan, out.readings);
   out.aps = aps.size();
   if (out.readings < options.min_readings) return out;
 

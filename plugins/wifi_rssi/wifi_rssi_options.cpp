@@ -8,6 +8,7 @@ namespace {
 using O = WifiRssiOptions;
 using Strings = std::vector<std::string>;
 
+// Long by design: the options' table, one binding a key; split, the table would scatter.
 const OptionBinding<O>& binding() {
   static const auto b = OptionBinding<O>()
       .choice("pose_source", {"groundtruth", "estimator"},

@@ -42,6 +42,14 @@ struct Stamped {
   Eigen::Vector2d p;
 };
 
+// One line of tracking.estimates_file: a tracked scan's fix and baselines.
+struct EstimateRow {
+  double t = 0;
+  std::optional<Eigen::Vector2d> fix, nn, wknn;
+  std::string neighbour_t, neighbour_w;
+  std::optional<Eigen::Matrix2d> fix_cov, wknn_cov;  ///< as handed to the estimator
+};
+
 }  // namespace
 
 class WifiRssiSensor : public Sensor {
@@ -252,30 +260,7 @@ class WifiRssiSensor : public Sensor {
       m["tracking.calibration_fixes.model"] = static_cast<double>(inflation_.model_fixes);
       m["tracking.calibration_fixes.wknn"] = static_cast<double>(inflation_.wknn_fixes);
     }
-    if (gp_) {
-      m["tracking.multimodal_scans"] = static_cast<double>(multimodal_);
-      m["tracking.temperature"] = temperature_;
-      if (calibrate_) {
-        m["gp.threshold_dbm"] = gp_calibration_.threshold_dbm;
-        for (const auto& [b, e] : gp_calibration_.threshold_rmse_m)
-          if (std::isfinite(e))
-            m["gp.calibration_rmse_m." + std::to_string(static_cast<int>(std::lround(b)))] = e;
-        m["tracking.covariance_inflation.gp"] = gp_calibration_.inflation;
-        m["tracking.calibration_fixes.gp"] = static_cast<double>(gp_calibration_.fixes);
-      }
-      if (gp_map_) {
-        const auto& h = gp_map_->hyperparameters();
-        m["gp.length_m"] = h.length_m;
-        m["gp.signal_sigma_db"] = h.signal_sigma_db;
-        m["gp.noise_sigma_db"] = h.noise_sigma_db;
-        m["gp.estimation_aps"] = static_cast<double>(h.aps);
-        m["gp.estimation_cells"] = static_cast<double>(h.cells);
-        m["gp.aps"] = static_cast<double>(gp_map_->aps());
-        if (gp_locator_) m["gp.grid_m"] = gp_locator_->cell_m();
-        m["gp.aps_with_gp"] = static_cast<double>(gp_map_->aps_with_gp());
-        m["timing.gp_build_s"] = gp_build_s_;
-      }
-    }
+    if (gp_) put_gp_metrics(m);
     if (self_calibrate_) {
       m["tracking.covariance_inflation.online"] = online_calibration_.inflation();
       m["tracking.correlation_factor.online"] = online_calibration_.correlation_factor();
@@ -291,21 +276,7 @@ class WifiRssiSensor : public Sensor {
     m["warnings.rssi_out_of_range"] = static_cast<double>(issues_.out_of_range);
     m["warnings.time_backwards"] = static_cast<double>(time_backwards_);
     if (!track_ms_.empty()) m["timing.track_ms_median"] = wifi::upper_median(track_ms_);
-    if (mapper_.aps().size() <= report_aps_) {
-      double sum = 0;
-      for (const auto& [id, ap] : mapper_.aps()) {
-        const std::string k = "ap." + id + ".";
-        m[k + "x_m"] = ap.position.x();
-        m[k + "y_m"] = ap.position.y();
-        m[k + "p0_dbm"] = ap.p0_dbm;
-        m[k + "eta"] = ap.eta;
-        m[k + "sigma_db"] = ap.sigma_db;
-        m[k + "observations"] = ap.observations;
-        if (truth_ap_) sum += m[k + "error_m"] = (ap.position - *truth_ap_).norm();
-      }
-      if (truth_ap_ && !mapper_.aps().empty())
-        m["ap_error_mean_m"] = sum / static_cast<double>(mapper_.aps().size());
-    }
+    if (mapper_.aps().size() <= report_aps_) put_ap_metrics(m);
     put_position_error_stats("tracking", position_errors(truth_, score_frame_, tracked_), m);
     if (score_frame_.aligned()) m["tracking_frame_offset_m"] = score_frame_.offset_m();
     put_position_error_stats("baselines.nn", position_errors(truth_, score_frame_, nn_), m);
@@ -315,6 +286,49 @@ class WifiRssiSensor : public Sensor {
   }
 
  private:
+  // The GP model's fit, calibration and timing.
+  void put_gp_metrics(Metrics& m) const {
+    m["tracking.multimodal_scans"] = static_cast<double>(multimodal_);
+    m["tracking.temperature"] = temperature_;
+    if (calibrate_) {
+      m["gp.threshold_dbm"] = gp_calibration_.threshold_dbm;
+      for (const auto& [b, e] : gp_calibration_.threshold_rmse_m)
+        if (std::isfinite(e))
+          m["gp.calibration_rmse_m." + std::to_string(static_cast<int>(std::lround(b)))] = e;
+      m["tracking.covariance_inflation.gp"] = gp_calibration_.inflation;
+      m["tracking.calibration_fixes.gp"] = static_cast<double>(gp_calibration_.fixes);
+    }
+    if (gp_map_) {
+      const auto& h = gp_map_->hyperparameters();
+      m["gp.length_m"] = h.length_m;
+      m["gp.signal_sigma_db"] = h.signal_sigma_db;
+      m["gp.noise_sigma_db"] = h.noise_sigma_db;
+      m["gp.estimation_aps"] = static_cast<double>(h.aps);
+      m["gp.estimation_cells"] = static_cast<double>(h.cells);
+      m["gp.aps"] = static_cast<double>(gp_map_->aps());
+      if (gp_locator_) m["gp.grid_m"] = gp_locator_->cell_m();
+      m["gp.aps_with_gp"] = static_cast<double>(gp_map_->aps_with_gp());
+      m["timing.gp_build_s"] = gp_build_s_;
+    }
+  }
+
+  // Each mapped AP's fit (a small map's: at most report_aps), against truth_ap when given.
+  void put_ap_metrics(Metrics& m) const {
+    double sum = 0;
+    for (const auto& [id, ap] : mapper_.aps()) {
+      const std::string k = "ap." + id + ".";
+      m[k + "x_m"] = ap.position.x();
+      m[k + "y_m"] = ap.position.y();
+      m[k + "p0_dbm"] = ap.p0_dbm;
+      m[k + "eta"] = ap.eta;
+      m[k + "sigma_db"] = ap.sigma_db;
+      m[k + "observations"] = ap.observations;
+      if (truth_ap_) sum += m[k + "error_m"] = (ap.position - *truth_ap_).norm();
+    }
+    if (truth_ap_ && !mapper_.aps().empty())
+      m["ap_error_mean_m"] = sum / static_cast<double>(mapper_.aps().size());
+  }
+
   static wifi::ScanFilterOptions filter_options(const wifi::WifiRssiOptions& o) {
     wifi::ScanFilterOptions f;
     f.key_by_band = o.key_by_band;
@@ -510,31 +524,7 @@ class WifiRssiSensor : public Sensor {
         if (!file.empty()) rows.push_back(row);
       }
     } commit{estimates_file_, estimate_rows_, row};
-    if (fingerprints_ && !radio_.entries().empty()) {
-      const auto query = fingerprint_of(usable);
-      const auto nb = radio_.neighbours(query);
-      if (!nb.empty()) {
-        nn_.push_back({t, radio_.entries()[nb.front().first].position});
-        wknn = radio_.weighted_mean(nb);
-        wknn_.push_back({t, *wknn});
-        const Eigen::Matrix2d wknn_cov = wknn_covariance(radio_.weighted_covariance(nb, *wknn));
-        row.wknn_cov = wknn_cov;
-        if (wknn_fix_) emit_wknn_fix(t, *wknn, wknn_cov, out);
-        if (!estimates_file_.empty()) {
-          std::ostringstream times, weights;
-          times.precision(17);
-          weights.precision(6);
-          for (size_t i = 0; i < nb.size(); ++i) {
-            times << (i ? ";" : "") << radio_.entries()[nb[i].first].t;
-            weights << (i ? ";" : "") << nb[i].second;
-          }
-          row.nn = nn_.back().p;
-          row.wknn = *wknn;
-          row.neighbour_t = times.str();
-          row.neighbour_w = weights.str();
-        }
-      }
-    }
+    if (fingerprints_ && !radio_.entries().empty()) wknn = locate_fingerprint(t, usable, row, out);
     const bool rssi_now = emit_rssi_ && rssi_every_scan_;
     if (rssi_now) emit_readings(t, strong, out);
     const auto t0 = std::chrono::steady_clock::now();
@@ -580,6 +570,35 @@ class WifiRssiSensor : public Sensor {
       out.measurements.push_back(fix);
     }
     if (emit_rssi_ && !rssi_now) emit_readings(t, strong, out);
+  }
+
+  // The NN and WKNN baselines of a scan on the radio map (and the WKNN fix when that is
+  // sent): the WKNN position, none when no fingerprint is a neighbour.
+  std::optional<Eigen::Vector2d> locate_fingerprint(double t,
+                                                    const std::vector<wifi::UsableReading>& usable,
+                                                    EstimateRow& row, SensorOutput& out) {
+    const auto nb = radio_.neighbours(fingerprint_of(usable));
+    if (nb.empty()) return std::nullopt;
+    nn_.push_back({t, radio_.entries()[nb.front().first].position});
+    const Eigen::Vector2d wknn = radio_.weighted_mean(nb);
+    wknn_.push_back({t, wknn});
+    const Eigen::Matrix2d wknn_cov = wknn_covariance(radio_.weighted_covariance(nb, wknn));
+    row.wknn_cov = wknn_cov;
+    if (wknn_fix_) emit_wknn_fix(t, wknn, wknn_cov, out);
+    if (!estimates_file_.empty()) {
+      std::ostringstream times, weights;
+      times.precision(17);
+      weights.precision(6);
+      for (size_t i = 0; i < nb.size(); ++i) {
+        times << (i ? ";" : "") << radio_.entries()[nb[i].first].t;
+        weights << (i ? ";" : "") << nb[i].second;
+      }
+      row.nn = nn_.back().p;
+      row.wknn = wknn;
+      row.neighbour_t = times.str();
+      row.neighbour_w = weights.str();
+    }
+    return wknn;
   }
 
   void emit_readings(double t, const std::vector<wifi::UsableReading>& strong,
@@ -681,12 +700,6 @@ class WifiRssiSensor : public Sensor {
   double wknn_floor_m_ = 0;
   bool fingerprints_ = false, map_stale_ = false;
   std::string survey_stream_, truth_stream_, save_dir_, estimates_file_;
-  struct EstimateRow {
-    double t = 0;
-    std::optional<Eigen::Vector2d> fix, nn, wknn;
-    std::string neighbour_t, neighbour_w;
-    std::optional<Eigen::Matrix2d> fix_cov, wknn_cov;  ///< as handed to the estimator
-  };
   std::vector<EstimateRow> estimate_rows_;
   double survey_max_dt_ = 0, drift_ = 0, white_ = 0, reset_gap_ = 0, beta_ = 0;
   double fp_max_age_ = 0;
