@@ -632,6 +632,7 @@ class SseDecoder {
 
   /// Decodes values into [out, end) 16 nibbles a step while a whole step's stores fit before
   /// `out_end` and the stream lasts; returns where it stopped (the caller does the rest).
+  /// One function by design: its SSE registers stay live across the loop's steps.
   template <bool kSwap>
   WISP_RVL_SSE uint16_t* values_sse(uint16_t* out, uint16_t* const end, uint16_t* const out_end,
                                     uint16_t& prev_io, uint16_t invalid, size_t left_after) {

@@ -5,6 +5,7 @@
 namespace wisp::pdr {
 namespace {
 
+// Long by design: the options' table, one binding a key; split, the table would scatter.
 const OptionBinding<PdrOptions>& binding() {
   static const auto b = OptionBinding<PdrOptions>()
       .choice("stride.model", {"weinberg", "fixed"},

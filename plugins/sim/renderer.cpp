@@ -183,6 +183,8 @@ void Renderer::render(const Pose2& camera, double gain, const std::vector<Placed
     fill<false>(camera, gain, frame_index, rgb, depth);
 }
 
+// Long by design: a column pass and the per-pixel loop share the frame's lighting, range and
+// noise terms, and the pixel loop is the renderer's hot path.
 template <bool kBgr>
 void Renderer::fill(const Pose2& camera, double gain, uint64_t frame_index, uint8_t* rgb,
                     uint16_t* depth) {

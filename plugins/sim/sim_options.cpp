@@ -7,6 +7,7 @@ namespace {
 
 using O = SimOptions;
 
+// Long by design: the options' table, one binding a key; split, the table would scatter.
 const OptionBinding<O>& binding() {
   static const auto b = OptionBinding<O>()
       .structured("world.waypoints", ValueType::kList, "[[0, 0], [20, 0], [20, 10], [0, 10]]",

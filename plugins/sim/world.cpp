@@ -408,25 +408,17 @@ World load_world_file(const std::string& path, uint64_t seed) {
   return load_world(load_config_file(path), path, seed);
 }
 
-World load_world(ConfigNode tree, const std::string& path, uint64_t seed) {
-  if (tree.is_null()) tree.kind = ConfigNode::Kind::kMap;
-  if (!tree.is_map()) throw ConfigError(tree.location.str() + ": " + path + ": expected a map");
-  world_schema().validate(tree, path, {"include", "description"});
-  static const auto featureless_binding = box_binding<BoxItem>("featureless region");
-  validate_items(tree, "textures", texture_binding().schema(), path);
-  validate_items(tree, "walls", wall_binding().schema(), path);
-  validate_items(tree, "lights", light_binding().schema(), path);
-  validate_items(tree, "featureless", featureless_binding.schema(), path);
-  validate_items(tree, "decals", decal_binding().schema(), path);
-  validate_items(tree, "occluders", occluder_binding().schema(), path);
-  validate_items(tree, "aps", ap_binding().schema(), path);
+namespace {
 
-  auto root = std::make_shared<const ConfigNode>(tree);
-  const Config c(root, root.get(), path, seed);
-  const WorldItem top = world_binding().read(c);
-  World w;
-  w.wall_height_m = top.height_m;
+// The steps of load_world, in its order: each reads one list of the world file into `w`.
 
+int texture_ref(const World& w, const Config& where, const std::string& key, const std::string& name) {
+  const int i = w.texture_index(name);
+  if (i < 0) where.fail(key, "no texture named '" + name + "'");
+  return i;
+}
+
+void read_textures(const Config& c, uint64_t seed, World& w) {
   for (const char* name : {"plain", "wall", "floor", "ceiling"})
     w.textures.push_back(builtin_texture(name, seed));
   for (const Config& t : c.items("textures")) {
@@ -446,21 +438,16 @@ World load_world(ConfigNode tree, const std::string& path, uint64_t seed) {
     else
       w.textures.push_back(spec);
   }
-  auto texture_ref = [&](const Config& where, const std::string& key, const std::string& name) {
-    const int i = w.texture_index(name);
-    if (i < 0) where.fail(key, "no texture named '" + name + "'");
-    return i;
-  };
-  w.floor_texture = texture_ref(c, "floor_texture", top.floor_texture);
-  w.ceiling_texture = texture_ref(c, "ceiling_texture", top.ceiling_texture);
+}
 
+void read_walls(const Config& c, World& w) {
   const auto wall_items = c.items("walls");
   for (size_t i = 0; i < wall_items.size(); ++i) {
     const Config& wc = wall_items[i];
     const WallItem item = wall_binding().read(wc);
     auto pts = points_of(wc, "points");
     if (item.closed) pts.push_back(pts.front());
-    const int tex = texture_ref(wc, "texture", item.texture);
+    const int tex = texture_ref(w, wc, "texture", item.texture);
     // Golden-ratio offsets: polylines sharing a texture show different parts of it.
     double s = item.offset_m ? *item.offset_m
                              : std::fmod(0.6180339887 * (i + 1), 1.0) * w.textures[tex].period_m;
@@ -471,23 +458,23 @@ World load_world(ConfigNode tree, const std::string& path, uint64_t seed) {
       s += len;
     }
   }
-  for (const Config& l : c.items("lights")) {
-    const LightItem item = light_binding().read(l);
-    w.lights.push_back({box_of(l, item.box), window_of(item.from_s, item.to_s), item.gain});
-  }
-  for (const Config& f : c.items("featureless"))
-    w.featureless.push_back(box_of(f, featureless_binding.read(f).box));
+}
+
+void read_decals(const Config& c, World& w) {
   for (const Config& d : c.items("decals")) {
     const DecalItem item = decal_binding().read(d);
     Decal decal;
     decal.box = box_of(d, item.box);
-    decal.texture = texture_ref(d, "texture", item.texture);
+    decal.texture = texture_ref(w, d, "texture", item.texture);
     decal.origin = item.origin ? point_of(d, "origin", *item.origin) : decal.box.lo;
     decal.along = point_of(d, "along", item.along);
     if (decal.along.norm() < 1e-9) d.fail("along", "expected a non-zero direction");
     decal.along.normalize();
     w.decals.push_back(decal);
   }
+}
+
+void read_occluders(const Config& c, World& w) {
   for (const Config& o : c.items("occluders")) {
     const OccluderItem item = occluder_binding().read(o);
     Occluder occ;
@@ -501,6 +488,10 @@ World load_world(ConfigNode tree, const std::string& path, uint64_t seed) {
     occ.color = color_of(o, "color", item.color);
     w.occluders.push_back(occ);
   }
+}
+
+// The listed APs, then the generated ones, each named by its index.
+void read_aps(const Config& c, const WorldItem& top, uint64_t seed, World& w) {
   for (const Config& a : c.items("aps")) {
     const ApItem item = ap_binding().read(a);
     AccessPoint ap = item.ap;
@@ -514,9 +505,10 @@ World load_world(ConfigNode tree, const std::string& path, uint64_t seed) {
     w.aps[i].bssid = bssid_of(i);
     if (w.aps[i].ssid.empty()) w.aps[i].ssid = "wisp-" + std::to_string(i);
   }
+}
 
-  // world.yaml: the same world, self-contained (generated APs written out, no generator).
-  ConfigNode out = tree;
+// world.yaml: the same world, self-contained (generated APs written out, no generator).
+std::string self_contained_yaml(ConfigNode out, const World& w) {
   out.erase("include");
   out.erase("ap_field");
   ConfigNode aps;
@@ -531,7 +523,43 @@ World load_world(ConfigNode tree, const std::string& path, uint64_t seed) {
     aps.items.push_back(std::move(n));
   }
   out.set("aps", std::move(aps));
-  w.yaml = to_yaml(out);
+  return to_yaml(out);
+}
+
+}  // namespace
+
+World load_world(ConfigNode tree, const std::string& path, uint64_t seed) {
+  if (tree.is_null()) tree.kind = ConfigNode::Kind::kMap;
+  if (!tree.is_map()) throw ConfigError(tree.location.str() + ": " + path + ": expected a map");
+  world_schema().validate(tree, path, {"include", "description"});
+  static const auto featureless_binding = box_binding<BoxItem>("featureless region");
+  validate_items(tree, "textures", texture_binding().schema(), path);
+  validate_items(tree, "walls", wall_binding().schema(), path);
+  validate_items(tree, "lights", light_binding().schema(), path);
+  validate_items(tree, "featureless", featureless_binding.schema(), path);
+  validate_items(tree, "decals", decal_binding().schema(), path);
+  validate_items(tree, "occluders", occluder_binding().schema(), path);
+  validate_items(tree, "aps", ap_binding().schema(), path);
+
+  auto root = std::make_shared<const ConfigNode>(tree);
+  const Config c(root, root.get(), path, seed);
+  const WorldItem top = world_binding().read(c);
+  World w;
+  w.wall_height_m = top.height_m;
+  read_textures(c, seed, w);
+  w.floor_texture = texture_ref(w, c, "floor_texture", top.floor_texture);
+  w.ceiling_texture = texture_ref(w, c, "ceiling_texture", top.ceiling_texture);
+  read_walls(c, w);
+  for (const Config& l : c.items("lights")) {
+    const LightItem item = light_binding().read(l);
+    w.lights.push_back({box_of(l, item.box), window_of(item.from_s, item.to_s), item.gain});
+  }
+  for (const Config& f : c.items("featureless"))
+    w.featureless.push_back(box_of(f, featureless_binding.read(f).box));
+  read_decals(c, w);
+  read_occluders(c, w);
+  read_aps(c, top, seed, w);
+  w.yaml = self_contained_yaml(tree, w);
   return w;
 }
 
