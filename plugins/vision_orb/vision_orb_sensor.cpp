@@ -22,7 +22,10 @@
 #include "tracker.hpp"
 #include "vision_orb_options.hpp"
 #include "wifi_fingerprint.hpp"
+#include "wisp/evaluators/loop_truth_score.hpp"
+#include "wisp/evaluators/planar_truth.hpp"
 #include "wisp/live_stages.hpp"
+#include "wisp/nearest_in_time.hpp"
 #include "wisp/sensor.hpp"
 
 namespace wisp::vision {
@@ -41,17 +44,8 @@ double p90_of(std::vector<double> v) {
 
 Pose3 to_pose3(const Eigen::Isometry3d& T) { return Pose3::from_isometry(T); }
 
-// The element of a time-sorted container nearest to t (the earlier on a tie), nullptr when
-// none is within max_dt.
-template <typename C, typename TimeOf>
-const typename C::value_type* nearest_in_time(const C& c, double t, double max_dt, TimeOf time_of) {
-  auto it = std::lower_bound(c.begin(), c.end(), t,
-                             [&](const auto& e, double x) { return time_of(e) < x; });
-  const typename C::value_type* best = nullptr;
-  if (it != c.end()) best = &*it;
-  if (it != c.begin() && (!best || t - time_of(*std::prev(it)) <= time_of(*best) - t)) best = &*std::prev(it);
-  return best && std::abs(time_of(*best) - t) <= max_dt ? best : nullptr;
-}
+// Truth samples answer for times this close to their own (scoring only).
+constexpr double kTruthMaxDtS = 0.1;
 
 }  // namespace
 
@@ -62,7 +56,8 @@ class VisionOrbSensor : public Sensor {
   explicit VisionOrbSensor(const Config& c) : VisionOrbSensor(c, read_vision_orb_options(c)) {}
 
   VisionOrbSensor(const Config& c, const VisionOrbOptions& o)
-      : log_(c.log()), opts_(tracker_options(c, o)), tracker_(opts_, log_) {
+      : log_(c.log()), opts_(tracker_options(c, o)), tracker_(opts_, log_),
+        loop_score_(o.true_radius_m) {
     T_bc_ = body_from_camera(c, o);
     if (o.loop) {
       vocabulary_ = std::make_unique<Vocabulary>(load_default_vocabulary(o.vocabulary.value_or("")));
@@ -78,7 +73,6 @@ class VisionOrbSensor : public Sensor {
       fingerprint_top_k_ = o.fingerprint_top_k;
       fingerprint_floor_dbm_ = o.fingerprint_floor_dbm;
       if (o.truth_stream) truth_stream_ = *o.truth_stream;
-      true_radius_m_ = o.true_radius_m;
     }
     emit_frames_ = o.emit != "keyframes";
     emit_keyframes_ = o.emit != "frames";
@@ -105,8 +99,7 @@ class VisionOrbSensor : public Sensor {
 
   void process(const Sample& s, const Estimator& estimator, SensorOutput& out) override {
     if (const auto* gt = s.as<GroundTruthSample>()) {
-      truth_.emplace_back(s.t, gt->pose.t.head<2>());
-      truth_pose_.emplace_back(s.t, gt->pose.to_pose2());
+      truth_.add(s.t, gt->pose);
       return;
     }
     if (const auto* scan = s.as<WifiScan>()) {
@@ -238,37 +231,16 @@ class VisionOrbSensor : public Sensor {
       m["loop.unchecked_no_wifi"] = loops_unchecked_;
       m["loop.detect_ms_median"] = median_of(loop_ms_);
       if (!truth_stream_.empty()) {
-        double counts[2][2] = {{0, 0}, {0, 0}};  // [accepted][true]
-        for (const auto& [ta, tb, accepted] : loop_log_)
-          if (const auto truly = true_loop(ta, tb)) counts[accepted][*truly] += 1;
-        m["loop.accepted_true"] = counts[1][1];
-        m["loop.accepted_false"] = counts[1][0];
-        m["loop.rejected_true"] = counts[0][1];
-        m["loop.rejected_false"] = counts[0][0];
-        // How far apart the radio of true and false loops is: the gate's margin.
-        double true_max = -1, false_min = -1;
-        for (const auto& [ta, tb, db] : fingerprint_log_) {
-          const auto truly = true_loop(ta, tb);
-          if (!truly) continue;
-          if (*truly) true_max = std::max(true_max, db);
-          else false_min = false_min < 0 ? db : std::min(false_min, db);
-        }
-        if (true_max >= 0) m["loop.fingerprint_db_true_max"] = true_max;
+        loop_score_.put_metrics(truth_, "loop.", m);
         // Lost stretches of at least lost.velocity_frames frames against the truth.
-        const auto scored = lost_score_.score(
-            [&](double t) -> std::optional<Pose2> {
-              const auto* e = nearest_in_time(truth_pose_, t, 0.1, [](const auto& x) { return x.first; });
-              if (!e) return std::nullopt;
-              return e->second;
-            },
-            opts_.lost_velocity_frames);
+        const auto scored =
+            lost_score_.score([&](double t) { return truth_.pose_at(t); }, opts_.lost_velocity_frames);
         if (!scored.nees.empty()) {
           m["lost.stretches_scored"] = static_cast<double>(scored.nees.size());
           m["lost.stretch_nees_min"] = *std::min_element(scored.nees.begin(), scored.nees.end());
           m["lost.stretch_nees_max"] = *std::max_element(scored.nees.begin(), scored.nees.end());
           m["lost.stretch_error_max_m"] = *std::max_element(scored.errors_m.begin(), scored.errors_m.end());
         }
-        if (false_min >= 0) m["loop.fingerprint_db_false_min"] = false_min;
       }
       if (!wifi_stream_.empty()) m["loop.rejected_fingerprint"] = loops_rejected_fingerprint_;
     }
@@ -405,7 +377,7 @@ class VisionOrbSensor : public Sensor {
   // One debug line per depth-carried frame: its body motion against the true step length.
   void log_depth_motion(double t, const Eigen::Isometry3d& d_c, const DepthIcpResult* icp) const {
     const Eigen::Isometry3d d_b = T_bc_ * d_c * T_bc_.inverse();
-    const auto a = truth_at(*last_t_), b = truth_at(t);
+    const auto a = truth_.position_at(*last_t_), b = truth_.position_at(t);
     log_.logf(LogLevel::kDebug, "icp t=%.3f ok=%d pts=%d eig=%.3g body dx=%.4f dy=%.4f dyaw=%.3f deg | truth step %.4f",
                  t, icp != nullptr, icp ? icp->points : 0, icp ? icp->min_eigenvalue : 0.0,
                  d_b.translation().x(), d_b.translation().y(),
@@ -481,7 +453,8 @@ class VisionOrbSensor : public Sensor {
   };
 
   const WifiFix* wifi_near(double t) const {
-    return nearest_in_time(wifi_, t, wifi_max_dt_, [](const WifiFix& w) { return w.t; });
+    return nearest_in_time_within(wifi_, t, wifi_max_dt_, [](const WifiFix& w) { return w.t; },
+                                  TimeTie::kEarlier);
   }
 
   // Loops of the newest keyframe: verified by the detector, then gated by WiFi, sent as
@@ -514,7 +487,7 @@ class VisionOrbSensor : public Sensor {
           const double m2 = d.dot(S.ldlt().solve(d));
           if (!(m2 <= wifi_chi2_)) {
             ++loops_rejected_;
-            loop_log_.emplace_back(a.frame.t, q.frame.t, false);
+            loop_score_.add_decision(a.frame.t, q.frame.t, false);
             continue;
           }
         }
@@ -524,15 +497,15 @@ class VisionOrbSensor : public Sensor {
         const auto* fb = fingerprint_near(q.frame.t);
         const double db = fa && fb ? fingerprint_distance_db(fa->second, fb->second, fingerprint_top_k_,
                                                              fingerprint_floor_dbm_) : -1;
-        if (db >= 0) fingerprint_log_.emplace_back(a.frame.t, q.frame.t, db);
+        if (db >= 0) loop_score_.add_fingerprint_distance(a.frame.t, q.frame.t, db);
         if (db > fingerprint_max_db_) {
           ++loops_rejected_fingerprint_;
-          loop_log_.emplace_back(a.frame.t, q.frame.t, false);
+          loop_score_.add_decision(a.frame.t, q.frame.t, false);
           continue;
         }
       }
       ++loops_accepted_;
-      loop_log_.emplace_back(a.frame.t, q.frame.t, true);
+      loop_score_.add_decision(a.frame.t, q.frame.t, true);
       LoopClosure lc;
       lc.t_a = a.frame.t;
       lc.t_b = q.frame.t;
@@ -544,19 +517,9 @@ class VisionOrbSensor : public Sensor {
   }
 
   const std::pair<double, Fingerprint>* fingerprint_near(double t) const {
-    return nearest_in_time(fingerprints_, t, wifi_max_dt_, [](const auto& f) { return f.first; });
-  }
-
-  // Whether keyframes at t_a and t_b truly are one place (scoring only); none without truth.
-  std::optional<bool> true_loop(double t_a, double t_b) const {
-    const auto pa = truth_at(t_a), pb = truth_at(t_b);
-    if (!pa || !pb) return std::nullopt;
-    return (*pa - *pb).norm() <= true_radius_m_;
-  }
-
-  std::optional<Eigen::Vector2d> truth_at(double t) const {
-    const auto* e = nearest_in_time(truth_, t, 0.1, [](const auto& x) { return x.first; });
-    return e ? std::optional<Eigen::Vector2d>(e->second) : std::nullopt;
+    return nearest_in_time_within(fingerprints_, t, wifi_max_dt_,
+                                  [](const std::pair<double, Fingerprint>& f) { return f.first; },
+                                  TimeTie::kEarlier);
   }
 
   CameraIntrinsics intrinsics(const RgbdFrame& f) const {
@@ -642,16 +605,13 @@ class VisionOrbSensor : public Sensor {
   size_t loops_verified_ = 0, loops_accepted_ = 0, loops_rejected_ = 0, loops_unchecked_ = 0;
   std::vector<double> loop_ms_;
   std::string truth_stream_;
-  double true_radius_m_ = 0;
-  std::vector<std::pair<double, Eigen::Vector2d>> truth_;   ///< scoring only
-  std::vector<std::pair<double, Pose2>> truth_pose_;         ///< scoring only
+  PlanarTruth truth_{kTruthMaxDtS, TimeTie::kEarlier};       ///< scoring only
   LostStretchScore lost_score_;                             ///< scoring only
-  std::vector<std::tuple<double, double, bool>> loop_log_;  ///< (t_a, t_b, accepted)
+  LoopTruthScore loop_score_;                               ///< scoring only
   std::string wifi_stream_;
   double fingerprint_max_db_ = 0, fingerprint_floor_dbm_ = 0;
   int fingerprint_top_k_ = 0;
   std::deque<std::pair<double, Fingerprint>> fingerprints_;  ///< every scan's, by time
-  std::vector<std::tuple<double, double, double>> fingerprint_log_;  ///< (t_a, t_b, dB) per verified loop
   size_t loops_rejected_fingerprint_ = 0;
   std::optional<std::pair<double, Eigen::Isometry3d>> last_good_;  ///< last tracked frame
   Eigen::Isometry3d last_delta_c_ = Eigen::Isometry3d::Identity();  ///< last frame-to-frame motion
