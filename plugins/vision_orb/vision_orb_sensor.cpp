@@ -110,32 +110,8 @@ class VisionOrbSensor : public Sensor {
     ++frames_;
     cv::Mat gray, depth;
     const std::string problem = convert(f, gray, depth);
-    TrackResult r;
-    if (!problem.empty()) {
-      ++bad_frames_;
-      last_problem_ = problem;
-      r = tracker_.skip(s.t);
-      guess_error_.add_break();
-    } else {
-      std::optional<Eigen::Isometry3d> anchor;
-      if (tracker_.reinit_due()) anchor = reanchor(estimator, s.t);
-      const std::optional<Eigen::Isometry3d> guess = tracker_.lost_guess();
-      r = tracker_.track(s.t, gray, depth, intrinsics(f), anchor ? &*anchor : nullptr);
-      // The tracked frames say how far the guess carries (guess_error.hpp); kept only when used.
-      const bool tracked = !r.reinitialised && (r.state == TrackState::kOk || r.state == TrackState::kWeak);
-      if (lost_from_tracking_ && tracked)
-        guess_error_.add_tracked(r.T_wc, lost_run_ == 0 && last_t_ ? guess : std::nullopt);
-      else if (lost_from_tracking_)
-        guess_error_.add_break();
-      orb_ms_.push_back(r.timing.orb_ms);
-      track_ms_.push_back(r.timing.track_ms);
-      total_ms_.push_back(r.timing.orb_ms + r.timing.track_ms + r.timing.mapping_ms);
-      if (r.keyframe) mapping_ms_.push_back(r.timing.mapping_ms);
-      // A live run's latency breakdown (nothing is recorded unless a publisher asks).
-      live_stages::mark(s.t, live_stages::kTrackingMs, r.timing.orb_ms + r.timing.track_ms);
-      live_stages::mark(s.t, live_stages::kMappingMs, r.timing.mapping_ms);
-      live_stages::mark(s.t, live_stages::kKeyframe, r.keyframe ? 1 : 0);
-    }
+    const TrackResult r =
+        problem.empty() ? track_frame(s.t, f, gray, depth, estimator) : skip_frame(s.t, problem);
     ++states_[static_cast<int>(r.state)];
     last_state_ = r.state;
     if (log_.enabled(LogLevel::kDebug))
@@ -152,17 +128,7 @@ class VisionOrbSensor : public Sensor {
     lost_run_ = lost ? lost_run_ + 1 : 0;
     if (!lost) lost_score_.end();
     if (!lost) last_good_ = std::pair{s.t, r.T_wc};
-    // The first lost frame: the guess is the tracker's mean motion of its last frames, its
-    // spread what the tracked frames so far say it is.
-    if (lost_run_ == 1) {
-      last_delta_c_ = tracker_.velocity();
-      lost_growth_estimated_ = lost_from_tracking_ && guess_error_.ready();
-      if (lost_growth_estimated_) {
-        guess_growth_ = guess_error_.growth(true);
-        guess_growth_mean_ = guess_error_.growth(false);
-      }
-      guess_confirmed_ = true;
-    }
+    if (lost_run_ == 1) start_lost_stretch();
     // With the depth fallback a lost frame's motion is ICP's (or the guess when ICP fails),
     // chained from the last frame's pose, instead of the tracker's constant-velocity pose.
     const bool depth_carried = icp_enabled_ && r.state == TrackState::kLost && !r.reinitialised;
@@ -202,6 +168,52 @@ class VisionOrbSensor : public Sensor {
     if (last_t_ && !r.reinitialised) last_delta_c_ = last_T_.inverse() * r.T_wc;
     last_t_ = s.t;
     last_T_ = r.T_wc;
+  }
+
+  // A frame that cannot be decoded: the tracker skips it, the guess's record breaks.
+  TrackResult skip_frame(double t, const std::string& problem) {
+    ++bad_frames_;
+    last_problem_ = problem;
+    const TrackResult r = tracker_.skip(t);
+    guess_error_.add_break();
+    return r;
+  }
+
+  // A decoded frame tracked (re-anchored on the estimator when a new segment is due), its
+  // timing recorded.
+  TrackResult track_frame(double t, const RgbdFrame& f, const cv::Mat& gray, const cv::Mat& depth,
+                          const Estimator& estimator) {
+    std::optional<Eigen::Isometry3d> anchor;
+    if (tracker_.reinit_due()) anchor = reanchor(estimator, t);
+    const std::optional<Eigen::Isometry3d> guess = tracker_.lost_guess();
+    const TrackResult r = tracker_.track(t, gray, depth, intrinsics(f), anchor ? &*anchor : nullptr);
+    // The tracked frames say how far the guess carries (guess_error.hpp); kept only when used.
+    const bool tracked = !r.reinitialised && (r.state == TrackState::kOk || r.state == TrackState::kWeak);
+    if (lost_from_tracking_ && tracked)
+      guess_error_.add_tracked(r.T_wc, lost_run_ == 0 && last_t_ ? guess : std::nullopt);
+    else if (lost_from_tracking_)
+      guess_error_.add_break();
+    orb_ms_.push_back(r.timing.orb_ms);
+    track_ms_.push_back(r.timing.track_ms);
+    total_ms_.push_back(r.timing.orb_ms + r.timing.track_ms + r.timing.mapping_ms);
+    if (r.keyframe) mapping_ms_.push_back(r.timing.mapping_ms);
+    // A live run's latency breakdown (nothing is recorded unless a publisher asks).
+    live_stages::mark(t, live_stages::kTrackingMs, r.timing.orb_ms + r.timing.track_ms);
+    live_stages::mark(t, live_stages::kMappingMs, r.timing.mapping_ms);
+    live_stages::mark(t, live_stages::kKeyframe, r.keyframe ? 1 : 0);
+    return r;
+  }
+
+  // The first lost frame: the guess is the tracker's mean motion of its last frames, its
+  // spread what the tracked frames so far say it is.
+  void start_lost_stretch() {
+    last_delta_c_ = tracker_.velocity();
+    lost_growth_estimated_ = lost_from_tracking_ && guess_error_.ready();
+    if (lost_growth_estimated_) {
+      guess_growth_ = guess_error_.growth(true);
+      guess_growth_mean_ = guess_error_.growth(false);
+    }
+    guess_confirmed_ = true;
   }
 
   void observe(const std::string&, const Measurement& m) override {
