@@ -21,6 +21,125 @@ uint64_t next_random(uint64_t& s) { return mix(s++); }
 
 constexpr int kMinRansacInliers = 10;  // a RANSAC pose with fewer is not worth refining
 
+// verify's step 1: the query's keypoint of each of the match's keypoints (with depth, on a
+// level the options scale) by descriptor within shared vocabulary nodes, the best passing the
+// distance and ratio tests; with check_orientation, only pairs of the dominant rotations.
+std::vector<std::pair<int, int>> node_matches(const Frame& q, const Frame& m,
+                                              const FeatureVector& qfv, const FeatureVector& mfv,
+                                              const LoopDetectorOptions& o) {
+  const int levels = static_cast<int>(o.level_scales.size());
+  std::vector<int> owner(m.size(), -1), owner_dist(m.size(), 257);
+  auto qi = qfv.begin();
+  auto mi = mfv.begin();
+  while (qi != qfv.end() && mi != mfv.end()) {
+    if (qi->first < mi->first) { ++qi; continue; }
+    if (mi->first < qi->first) { ++mi; continue; }
+    for (int i : qi->second) {
+      if (q.keypoints[i].octave >= levels) continue;
+      const uchar* d = q.descriptors.ptr<uchar>(i);
+      int best = 257, second = 257, bj = -1;
+      for (int j : mi->second) {
+        const int h = hamming(d, m.descriptors.ptr<uchar>(j));
+        if (h < best) second = best, best = h, bj = j;
+        else if (h < second) second = h;
+      }
+      if (bj < 0 || best > o.max_distance || best >= o.ratio * second) continue;
+      if (!(m.depth[bj] > 0) || m.keypoints[bj].octave >= levels) continue;
+      if (best < owner_dist[bj]) owner[bj] = i, owner_dist[bj] = best;
+    }
+    ++qi, ++mi;
+  }
+  std::vector<std::pair<int, int>> pairs;  // (query keypoint, match keypoint)
+  std::vector<int> rot_bin;
+  for (size_t j = 0; j < m.size(); ++j) {
+    if (owner[j] < 0) continue;
+    pairs.emplace_back(owner[j], static_cast<int>(j));
+    float rot = m.keypoints[j].angle - q.keypoints[owner[j]].angle;
+    if (rot < 0) rot += 360.f;
+    rot_bin.push_back(std::min(29, static_cast<int>(rot / 12.f)));
+  }
+  if (o.check_orientation && !pairs.empty()) {
+    int hist[30] = {0};
+    for (int b : rot_bin) ++hist[b];
+    int top[3] = {-1, -1, -1};
+    for (int b = 0; b < 30; ++b) {
+      if (top[0] < 0 || hist[b] > hist[top[0]]) top[2] = top[1], top[1] = top[0], top[0] = b;
+      else if (top[1] < 0 || hist[b] > hist[top[1]]) top[2] = top[1], top[1] = b;
+      else if (top[2] < 0 || hist[b] > hist[top[2]]) top[2] = b;
+    }
+    std::vector<std::pair<int, int>> keep;
+    for (size_t n = 0; n < pairs.size(); ++n) {
+      const int b = rot_bin[n];
+      const bool ok = b == top[0] || ((b == top[1] || b == top[2]) && hist[b] >= 0.1 * hist[top[0]]);
+      if (ok) keep.push_back(pairs[n]);
+    }
+    pairs.swap(keep);
+  }
+  return pairs;
+}
+
+// verify's step 2: PnP-RANSAC of the match's points P (its camera frame) against the query's
+// pixels of `pairs`; the best pose into best_R, best_t, its inlier count returned.
+int pnp_ransac(const Frame& q, const std::vector<std::pair<int, int>>& pairs,
+               const std::vector<Eigen::Vector3d>& P, const LoopDetectorOptions& o, uint64_t& rng,
+               Eigen::Matrix3d& best_R, Eigen::Vector3d& best_t) {
+  const std::vector<double>& scales = o.level_scales;
+  const int n = static_cast<int>(pairs.size());
+  const cv::Matx33d K(q.k.fx, 0, q.k.cx, 0, q.k.fy, q.k.cy, 0, 0, 1);
+  int best_inliers = 0;
+  int needed = o.iterations;
+  for (int it = 0; it < std::min(needed, o.iterations); ++it) {
+    int s[4];
+    for (int a = 0; a < 4; ++a) {
+      bool fresh;
+      do {
+        s[a] = static_cast<int>(next_random(rng) % static_cast<uint64_t>(n));
+        fresh = true;
+        for (int b = 0; b < a; ++b) fresh = fresh && s[b] != s[a];
+      } while (!fresh);
+    }
+    std::vector<cv::Point3d> obj;
+    std::vector<cv::Point2d> img;
+    for (int a : s) {
+      obj.emplace_back(P[a].x(), P[a].y(), P[a].z());
+      img.emplace_back(q.keypoints[pairs[a].first].pt.x, q.keypoints[pairs[a].first].pt.y);
+    }
+    cv::Mat rvec, tvec;
+    bool ok = false;
+    try {
+      ok = cv::solvePnP(obj, img, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_AP3P);
+    } catch (const cv::Exception&) {
+      ok = false;
+    }
+    if (!ok) continue;
+    cv::Matx33d Rcv;
+    cv::Rodrigues(rvec, Rcv);
+    Eigen::Matrix3d R;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) R(r, c) = Rcv(r, c);
+    const Eigen::Vector3d t(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+    if (!R.allFinite() || !t.allFinite()) continue;
+    int inl = 0;
+    for (int c = 0; c < n; ++c) {
+      const Eigen::Vector3d x = R * P[c] + t;
+      if (x.z() <= 1e-6) continue;
+      const cv::KeyPoint& kp = q.keypoints[pairs[c].first];
+      const double du = q.k.fx * x.x() / x.z() + q.k.cx - kp.pt.x;
+      const double dv = q.k.fy * x.y() / x.z() + q.k.cy - kp.pt.y;
+      const double th = o.threshold_px * scales[kp.octave];
+      inl += du * du + dv * dv <= th * th;
+    }
+    if (inl > best_inliers) {
+      best_inliers = inl, best_R = R, best_t = t;
+      const double w = double(inl) / n;
+      const double p4 = std::pow(w, 4);
+      needed = p4 >= 1.0 ? it + 1
+                         : static_cast<int>(std::ceil(std::log(1 - 0.999) / std::log(1 - p4)));
+    }
+  }
+  return best_inliers;
+}
+
 }  // namespace
 
 LoopDetector::LoopDetector(const Vocabulary& vocabulary, const LoopDetectorOptions& options,
@@ -215,115 +334,18 @@ bool LoopDetector::verify(const KeyFrame& query, const FeatureVector& qfv, const
   if (q.descriptors.empty() || m.descriptors.empty() || m.depth.size() != m.size()) return false;
 
   // 1. Descriptor matches within shared vocabulary nodes; per candidate keypoint the best.
-  std::vector<int> owner(m.size(), -1), owner_dist(m.size(), 257);
-  auto qi = qfv.begin();
-  auto mi = mfv.begin();
-  while (qi != qfv.end() && mi != mfv.end()) {
-    if (qi->first < mi->first) { ++qi; continue; }
-    if (mi->first < qi->first) { ++mi; continue; }
-    for (int i : qi->second) {
-      if (q.keypoints[i].octave >= levels) continue;
-      const uchar* d = q.descriptors.ptr<uchar>(i);
-      int best = 257, second = 257, bj = -1;
-      for (int j : mi->second) {
-        const int h = hamming(d, m.descriptors.ptr<uchar>(j));
-        if (h < best) second = best, best = h, bj = j;
-        else if (h < second) second = h;
-      }
-      if (bj < 0 || best > o_.max_distance || best >= o_.ratio * second) continue;
-      if (!(m.depth[bj] > 0) || m.keypoints[bj].octave >= levels) continue;
-      if (best < owner_dist[bj]) owner[bj] = i, owner_dist[bj] = best;
-    }
-    ++qi, ++mi;
-  }
-  std::vector<std::pair<int, int>> pairs;  // (query keypoint, match keypoint)
-  std::vector<int> rot_bin;
-  for (size_t j = 0; j < m.size(); ++j) {
-    if (owner[j] < 0) continue;
-    pairs.emplace_back(owner[j], static_cast<int>(j));
-    float rot = m.keypoints[j].angle - q.keypoints[owner[j]].angle;
-    if (rot < 0) rot += 360.f;
-    rot_bin.push_back(std::min(29, static_cast<int>(rot / 12.f)));
-  }
-  if (o_.check_orientation && !pairs.empty()) {
-    int hist[30] = {0};
-    for (int b : rot_bin) ++hist[b];
-    int top[3] = {-1, -1, -1};
-    for (int b = 0; b < 30; ++b) {
-      if (top[0] < 0 || hist[b] > hist[top[0]]) top[2] = top[1], top[1] = top[0], top[0] = b;
-      else if (top[1] < 0 || hist[b] > hist[top[1]]) top[2] = top[1], top[1] = b;
-      else if (top[2] < 0 || hist[b] > hist[top[2]]) top[2] = b;
-    }
-    std::vector<std::pair<int, int>> keep;
-    for (size_t n = 0; n < pairs.size(); ++n) {
-      const int b = rot_bin[n];
-      const bool ok = b == top[0] || ((b == top[1] || b == top[2]) && hist[b] >= 0.1 * hist[top[0]]);
-      if (ok) keep.push_back(pairs[n]);
-    }
-    pairs.swap(keep);
-  }
+  const std::vector<std::pair<int, int>> pairs = node_matches(q, m, qfv, mfv, o_);
   const int n = static_cast<int>(pairs.size());
   if (n < std::max(4, o_.min_matches)) return false;
 
   // 2. PnP-RANSAC: the candidate's points (its camera frame) against the query's pixels.
   std::vector<Eigen::Vector3d> P(n);
   for (int c = 0; c < n; ++c) P[c] = m.unproject(pairs[c].second);
-  const cv::Matx33d K(q.k.fx, 0, q.k.cx, 0, q.k.fy, q.k.cy, 0, 0, 1);
   uint64_t rng = mix(seed_ ^ mix(static_cast<uint64_t>(query.id) * 0x100000001b3ull +
                                  static_cast<uint64_t>(match.id)));
   Eigen::Matrix3d best_R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d best_t = Eigen::Vector3d::Zero();
-  int best_inliers = 0;
-  int needed = o_.iterations;
-  for (int it = 0; it < std::min(needed, o_.iterations); ++it) {
-    int s[4];
-    for (int a = 0; a < 4; ++a) {
-      bool fresh;
-      do {
-        s[a] = static_cast<int>(next_random(rng) % static_cast<uint64_t>(n));
-        fresh = true;
-        for (int b = 0; b < a; ++b) fresh = fresh && s[b] != s[a];
-      } while (!fresh);
-    }
-    std::vector<cv::Point3d> obj;
-    std::vector<cv::Point2d> img;
-    for (int a : s) {
-      obj.emplace_back(P[a].x(), P[a].y(), P[a].z());
-      img.emplace_back(q.keypoints[pairs[a].first].pt.x, q.keypoints[pairs[a].first].pt.y);
-    }
-    cv::Mat rvec, tvec;
-    bool ok = false;
-    try {
-      ok = cv::solvePnP(obj, img, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_AP3P);
-    } catch (const cv::Exception&) {
-      ok = false;
-    }
-    if (!ok) continue;
-    cv::Matx33d Rcv;
-    cv::Rodrigues(rvec, Rcv);
-    Eigen::Matrix3d R;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) R(r, c) = Rcv(r, c);
-    const Eigen::Vector3d t(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
-    if (!R.allFinite() || !t.allFinite()) continue;
-    int inl = 0;
-    for (int c = 0; c < n; ++c) {
-      const Eigen::Vector3d x = R * P[c] + t;
-      if (x.z() <= 1e-6) continue;
-      const cv::KeyPoint& kp = q.keypoints[pairs[c].first];
-      const double du = q.k.fx * x.x() / x.z() + q.k.cx - kp.pt.x;
-      const double dv = q.k.fy * x.y() / x.z() + q.k.cy - kp.pt.y;
-      const double th = o_.threshold_px * scales[kp.octave];
-      inl += du * du + dv * dv <= th * th;
-    }
-    if (inl > best_inliers) {
-      best_inliers = inl, best_R = R, best_t = t;
-      const double w = double(inl) / n;
-      const double p4 = std::pow(w, 4);
-      needed = p4 >= 1.0 ? it + 1
-                         : static_cast<int>(std::ceil(std::log(1 - 0.999) / std::log(1 - p4)));
-    }
-  }
+  const int best_inliers = pnp_ransac(q, pairs, P, o_, rng, best_R, best_t);
   if (best_inliers < kMinRansacInliers) return false;
 
   // 3. Refinement with the query's depth; the match camera frame plays the world.
