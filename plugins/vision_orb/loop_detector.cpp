@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <opencv2/calib3d.hpp>
 
@@ -20,6 +21,21 @@ uint64_t mix(uint64_t x) {
 uint64_t next_random(uint64_t& s) { return mix(s++); }
 
 constexpr int kMinRansacInliers = 10;  // a RANSAC pose with fewer is not worth refining
+
+// The squared reprojection error (px²) of x, a point in the query camera's frame, at query
+// keypoint kp, and the threshold² it is held to at kp's level; none behind the camera.
+struct Reprojection {
+  double error2, threshold2;
+};
+std::optional<Reprojection> reprojection(const Frame& q, const cv::KeyPoint& kp,
+                                         const Eigen::Vector3d& x, double threshold_px,
+                                         const std::vector<double>& scales) {
+  if (x.z() <= 1e-6) return std::nullopt;
+  const double du = q.k.fx * x.x() / x.z() + q.k.cx - kp.pt.x;
+  const double dv = q.k.fy * x.y() / x.z() + q.k.cy - kp.pt.y;
+  const double th = threshold_px * scales[kp.octave];
+  return Reprojection{du * du + dv * dv, th * th};
+}
 
 // verify's step 1: the query's keypoint of each of the match's keypoints (with depth, on a
 // level the options scale) by descriptor within shared vocabulary nodes, the best passing the
@@ -122,12 +138,8 @@ int pnp_ransac(const Frame& q, const std::vector<std::pair<int, int>>& pairs,
     int inl = 0;
     for (int c = 0; c < n; ++c) {
       const Eigen::Vector3d x = R * P[c] + t;
-      if (x.z() <= 1e-6) continue;
-      const cv::KeyPoint& kp = q.keypoints[pairs[c].first];
-      const double du = q.k.fx * x.x() / x.z() + q.k.cx - kp.pt.x;
-      const double dv = q.k.fy * x.y() / x.z() + q.k.cy - kp.pt.y;
-      const double th = o.threshold_px * scales[kp.octave];
-      inl += du * du + dv * dv <= th * th;
+      if (const auto e = reprojection(q, q.keypoints[pairs[c].first], x, o.threshold_px, scales))
+        inl += e->error2 <= e->threshold2;
     }
     if (inl > best_inliers) {
       best_inliers = inl, best_R = R, best_t = t;
@@ -358,12 +370,8 @@ bool LoopDetector::verify(const KeyFrame& query, const FeatureVector& qfv, const
   std::vector<char> used(m.size(), 0);
   for (int c = 0; c < n; ++c) {
     const Eigen::Vector3d x = best_R * P[c] + best_t;
-    if (x.z() <= 1e-6) continue;
-    const cv::KeyPoint& kp = q.keypoints[pairs[c].first];
-    const double du = q.k.fx * x.x() / x.z() + q.k.cx - kp.pt.x;
-    const double dv = q.k.fy * x.y() / x.z() + q.k.cy - kp.pt.y;
-    const double th = o_.threshold_px * scales[kp.octave];
-    if (du * du + dv * dv > th * th) continue;
+    const auto e = reprojection(q, q.keypoints[pairs[c].first], x, o_.threshold_px, scales);
+    if (!e || e->error2 > e->threshold2) continue;
     const int i = pairs[c].first, j = pairs[c].second;
     f.matched[i] = 1, f.xw[i] = P[c], f.point[i] = j;
     used[j] = 1;
