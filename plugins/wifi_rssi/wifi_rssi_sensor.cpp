@@ -26,7 +26,9 @@
 #include "wall_loss_estimate.hpp"
 #include "wifi_rssi_options.hpp"
 #include "wisp/error.hpp"
-#include "wisp/evaluation.hpp"
+#include "wisp/evaluators/planar_truth.hpp"
+#include "wisp/evaluators/position_errors.hpp"
+#include "wisp/evaluators/truth_frame.hpp"
 #include "wisp/sensor.hpp"
 #include "wisp/walkable_area.hpp"
 
@@ -38,6 +40,14 @@ std::set<std::string> to_set(const std::vector<std::string>& v) { return {v.begi
 struct Stamped {
   double t;
   Eigen::Vector2d p;
+};
+
+// One line of tracking.estimates_file: a tracked scan's fix and baselines.
+struct EstimateRow {
+  double t = 0;
+  std::optional<Eigen::Vector2d> fix, nn, wknn;
+  std::string neighbour_t, neighbour_w;
+  std::optional<Eigen::Matrix2d> fix_cov, wknn_cov;  ///< as handed to the estimator
 };
 
 }  // namespace
@@ -59,7 +69,8 @@ class WifiRssiSensor : public Sensor {
         mapper_(mapper_options(o, model)),
         tracker_(tracker_options(o, model)),
         radio_(o.fingerprint),
-        rng_(c.seed()) {
+        rng_(c.seed()),
+        truth_(o.score_max_dt_s, TimeTie::kLater) {
     calibrate_ = o.calibrate;
     self_calibrate_ = o.self_calibrate;
     from_estimator_ = o.pose_source == "estimator";
@@ -153,7 +164,7 @@ class WifiRssiSensor : public Sensor {
   void process(const Sample& s, const Estimator& estimator, SensorOutput& out) override {
     if (const auto* gt = s.as<GroundTruthSample>()) {
       const Eigen::Vector2d p = gt->pose.t.head<2>();
-      if (s.stream == truth_stream_) truth_.push_back({s.t, p});
+      if (s.stream == truth_stream_) truth_.add(s.t, gt->pose);
       if (s.stream == survey_stream_ && !from_estimator_) survey(s.t, p);
       return;
     }
@@ -193,7 +204,8 @@ class WifiRssiSensor : public Sensor {
   }
 
   void finish(const Estimator& estimator, SensorOutput&) override {
-    if (from_estimator_) align_to_truth(estimator.trajectory());
+    // Fixes mapped from the estimator's poses are in its frame: scoring moves them.
+    if (from_estimator_) score_frame_ = TruthFrame::fit(truth_, estimator.trajectory(), score_dt_);
     mapper_.update(/*force=*/true);
     if (!save_dir_.empty()) wifi::save_map(save_dir_, mapper_.aps(), radio_.entries());
     if (!estimates_file_.empty()) write_estimates();
@@ -248,30 +260,7 @@ class WifiRssiSensor : public Sensor {
       m["tracking.calibration_fixes.model"] = static_cast<double>(inflation_.model_fixes);
       m["tracking.calibration_fixes.wknn"] = static_cast<double>(inflation_.wknn_fixes);
     }
-    if (gp_) {
-      m["tracking.multimodal_scans"] = static_cast<double>(multimodal_);
-      m["tracking.temperature"] = temperature_;
-      if (calibrate_) {
-        m["gp.threshold_dbm"] = gp_calibration_.threshold_dbm;
-        for (const auto& [b, e] : gp_calibration_.threshold_rmse_m)
-          if (std::isfinite(e))
-            m["gp.calibration_rmse_m." + std::to_string(static_cast<int>(std::lround(b)))] = e;
-        m["tracking.covariance_inflation.gp"] = gp_calibration_.inflation;
-        m["tracking.calibration_fixes.gp"] = static_cast<double>(gp_calibration_.fixes);
-      }
-      if (gp_map_) {
-        const auto& h = gp_map_->hyperparameters();
-        m["gp.length_m"] = h.length_m;
-        m["gp.signal_sigma_db"] = h.signal_sigma_db;
-        m["gp.noise_sigma_db"] = h.noise_sigma_db;
-        m["gp.estimation_aps"] = static_cast<double>(h.aps);
-        m["gp.estimation_cells"] = static_cast<double>(h.cells);
-        m["gp.aps"] = static_cast<double>(gp_map_->aps());
-        if (gp_locator_) m["gp.grid_m"] = gp_locator_->cell_m();
-        m["gp.aps_with_gp"] = static_cast<double>(gp_map_->aps_with_gp());
-        m["timing.gp_build_s"] = gp_build_s_;
-      }
-    }
+    if (gp_) put_gp_metrics(m);
     if (self_calibrate_) {
       m["tracking.covariance_inflation.online"] = online_calibration_.inflation();
       m["tracking.correlation_factor.online"] = online_calibration_.correlation_factor();
@@ -287,30 +276,59 @@ class WifiRssiSensor : public Sensor {
     m["warnings.rssi_out_of_range"] = static_cast<double>(issues_.out_of_range);
     m["warnings.time_backwards"] = static_cast<double>(time_backwards_);
     if (!track_ms_.empty()) m["timing.track_ms_median"] = wifi::upper_median(track_ms_);
-    if (mapper_.aps().size() <= report_aps_) {
-      double sum = 0;
-      for (const auto& [id, ap] : mapper_.aps()) {
-        const std::string k = "ap." + id + ".";
-        m[k + "x_m"] = ap.position.x();
-        m[k + "y_m"] = ap.position.y();
-        m[k + "p0_dbm"] = ap.p0_dbm;
-        m[k + "eta"] = ap.eta;
-        m[k + "sigma_db"] = ap.sigma_db;
-        m[k + "observations"] = ap.observations;
-        if (truth_ap_) sum += m[k + "error_m"] = (ap.position - *truth_ap_).norm();
-      }
-      if (truth_ap_ && !mapper_.aps().empty())
-        m["ap_error_mean_m"] = sum / static_cast<double>(mapper_.aps().size());
-    }
-    wifi::put_error_stats("tracking", errors(tracked_), m);
-    if (score_aligned_) m["tracking_frame_offset_m"] = score_frame_.translation.head<2>().norm();
-    wifi::put_error_stats("baselines.nn", errors(nn_), m);
-    wifi::put_error_stats("baselines.wknn", errors(wknn_), m);
-    wifi::put_error_stats("baselines.hybrid", errors(hybrid_), m);
+    if (mapper_.aps().size() <= report_aps_) put_ap_metrics(m);
+    put_position_error_stats("tracking", position_errors(truth_, score_frame_, tracked_), m);
+    if (score_frame_.aligned()) m["tracking_frame_offset_m"] = score_frame_.offset_m();
+    put_position_error_stats("baselines.nn", position_errors(truth_, score_frame_, nn_), m);
+    put_position_error_stats("baselines.wknn", position_errors(truth_, score_frame_, wknn_), m);
+    put_position_error_stats("baselines.hybrid", position_errors(truth_, score_frame_, hybrid_), m);
     return m;
   }
 
  private:
+  // The GP model's fit, calibration and timing.
+  void put_gp_metrics(Metrics& m) const {
+    m["tracking.multimodal_scans"] = static_cast<double>(multimodal_);
+    m["tracking.temperature"] = temperature_;
+    if (calibrate_) {
+      m["gp.threshold_dbm"] = gp_calibration_.threshold_dbm;
+      for (const auto& [b, e] : gp_calibration_.threshold_rmse_m)
+        if (std::isfinite(e))
+          m["gp.calibration_rmse_m." + std::to_string(static_cast<int>(std::lround(b)))] = e;
+      m["tracking.covariance_inflation.gp"] = gp_calibration_.inflation;
+      m["tracking.calibration_fixes.gp"] = static_cast<double>(gp_calibration_.fixes);
+    }
+    if (gp_map_) {
+      const auto& h = gp_map_->hyperparameters();
+      m["gp.length_m"] = h.length_m;
+      m["gp.signal_sigma_db"] = h.signal_sigma_db;
+      m["gp.noise_sigma_db"] = h.noise_sigma_db;
+      m["gp.estimation_aps"] = static_cast<double>(h.aps);
+      m["gp.estimation_cells"] = static_cast<double>(h.cells);
+      m["gp.aps"] = static_cast<double>(gp_map_->aps());
+      if (gp_locator_) m["gp.grid_m"] = gp_locator_->cell_m();
+      m["gp.aps_with_gp"] = static_cast<double>(gp_map_->aps_with_gp());
+      m["timing.gp_build_s"] = gp_build_s_;
+    }
+  }
+
+  // Each mapped AP's fit (a small map's: at most report_aps), against truth_ap when given.
+  void put_ap_metrics(Metrics& m) const {
+    double sum = 0;
+    for (const auto& [id, ap] : mapper_.aps()) {
+      const std::string k = "ap." + id + ".";
+      m[k + "x_m"] = ap.position.x();
+      m[k + "y_m"] = ap.position.y();
+      m[k + "p0_dbm"] = ap.p0_dbm;
+      m[k + "eta"] = ap.eta;
+      m[k + "sigma_db"] = ap.sigma_db;
+      m[k + "observations"] = ap.observations;
+      if (truth_ap_) sum += m[k + "error_m"] = (ap.position - *truth_ap_).norm();
+    }
+    if (truth_ap_ && !mapper_.aps().empty())
+      m["ap_error_mean_m"] = sum / static_cast<double>(mapper_.aps().size());
+  }
+
   static wifi::ScanFilterOptions filter_options(const wifi::WifiRssiOptions& o) {
     wifi::ScanFilterOptions f;
     f.key_by_band = o.key_by_band;
@@ -506,31 +524,7 @@ class WifiRssiSensor : public Sensor {
         if (!file.empty()) rows.push_back(row);
       }
     } commit{estimates_file_, estimate_rows_, row};
-    if (fingerprints_ && !radio_.entries().empty()) {
-      const auto query = fingerprint_of(usable);
-      const auto nb = radio_.neighbours(query);
-      if (!nb.empty()) {
-        nn_.push_back({t, radio_.entries()[nb.front().first].position});
-        wknn = radio_.weighted_mean(nb);
-        wknn_.push_back({t, *wknn});
-        const Eigen::Matrix2d wknn_cov = wknn_covariance(radio_.weighted_covariance(nb, *wknn));
-        row.wknn_cov = wknn_cov;
-        if (wknn_fix_) emit_wknn_fix(t, *wknn, wknn_cov, out);
-        if (!estimates_file_.empty()) {
-          std::ostringstream times, weights;
-          times.precision(17);
-          weights.precision(6);
-          for (size_t i = 0; i < nb.size(); ++i) {
-            times << (i ? ";" : "") << radio_.entries()[nb[i].first].t;
-            weights << (i ? ";" : "") << nb[i].second;
-          }
-          row.nn = nn_.back().p;
-          row.wknn = *wknn;
-          row.neighbour_t = times.str();
-          row.neighbour_w = weights.str();
-        }
-      }
-    }
+    if (fingerprints_ && !radio_.entries().empty()) wknn = locate_fingerprint(t, usable, row, out);
     const bool rssi_now = emit_rssi_ && rssi_every_scan_;
     if (rssi_now) emit_readings(t, strong, out);
     const auto t0 = std::chrono::steady_clock::now();
@@ -578,6 +572,35 @@ class WifiRssiSensor : public Sensor {
     if (emit_rssi_ && !rssi_now) emit_readings(t, strong, out);
   }
 
+  // The NN and WKNN baselines of a scan on the radio map (and the WKNN fix when that is
+  // sent): the WKNN position, none when no fingerprint is a neighbour.
+  std::optional<Eigen::Vector2d> locate_fingerprint(double t,
+                                                    const std::vector<wifi::UsableReading>& usable,
+                                                    EstimateRow& row, SensorOutput& out) {
+    const auto nb = radio_.neighbours(fingerprint_of(usable));
+    if (nb.empty()) return std::nullopt;
+    nn_.push_back({t, radio_.entries()[nb.front().first].position});
+    const Eigen::Vector2d wknn = radio_.weighted_mean(nb);
+    wknn_.push_back({t, wknn});
+    const Eigen::Matrix2d wknn_cov = wknn_covariance(radio_.weighted_covariance(nb, wknn));
+    row.wknn_cov = wknn_cov;
+    if (wknn_fix_) emit_wknn_fix(t, wknn, wknn_cov, out);
+    if (!estimates_file_.empty()) {
+      std::ostringstream times, weights;
+      times.precision(17);
+      weights.precision(6);
+      for (size_t i = 0; i < nb.size(); ++i) {
+        times << (i ? ";" : "") << radio_.entries()[nb[i].first].t;
+        weights << (i ? ";" : "") << nb[i].second;
+      }
+      row.nn = nn_.back().p;
+      row.wknn = wknn;
+      row.neighbour_t = times.str();
+      row.neighbour_w = weights.str();
+    }
+    return wknn;
+  }
+
   void emit_readings(double t, const std::vector<wifi::UsableReading>& strong,
                      SensorOutput& out) const {
     for (const auto& s : strong) out.measurements.push_back(Rssi{t, s.ap, s.rssi_dbm, sigma_db_});
@@ -598,55 +621,6 @@ class WifiRssiSensor : public Sensor {
     out.measurements.push_back(fix);
   }
 
-  // Mapping from the estimator's poses builds the AP map, and so the fixes, in the
-  // estimator's frame, which starts where the robot starts, not where the truth's frame
-  // has its origin. Scoring moves them into the truth's frame first, by the SE(3) fit of the
-  // estimated trajectory to the truth that the run's ATE also makes (nothing that the sensor
-  // estimates depends on it).
-  void align_to_truth(const Trajectory& estimated) {
-    if (truth_.empty() || estimated.size() < 3) return;
-    Trajectory reference;
-    reference.reserve(truth_.size());
-    for (const Stamped& s : truth_)
-      reference.push_back({s.t, Pose3(Eigen::Vector3d(s.p.x(), s.p.y(), 0), Eigen::Quaterniond::Identity())});
-    AteOptions o;
-    o.alignment = Alignment::kSE3;
-    o.max_time_diff_s = score_dt_;
-    try {
-      score_frame_ = compute_ate(reference, estimated, o).alignment;
-      score_aligned_ = true;
-    } catch (const DataError&) {
-      // Too few poses matched in time: fixes stay in the estimator's frame.
-    }
-  }
-
-  Eigen::Matrix2d score_rotation() const {
-    return score_aligned_ ? Eigen::Matrix2d(score_frame_.rotation.topLeftCorner<2, 2>())
-                          : Eigen::Matrix2d::Identity();
-  }
-
-  Eigen::Vector2d in_truth_frame(const Eigen::Vector2d& p) const {
-    if (!score_aligned_) return p;
-    return score_frame_.apply(Pose3(Eigen::Vector3d(p.x(), p.y(), 0), Eigen::Quaterniond::Identity()))
-        .t.head<2>();
-  }
-
-  // Errors of time-stamped estimates against the truth stream, nearest in time.
-  std::vector<double> errors(const std::vector<Stamped>& est) const {
-    std::vector<double> e;
-    for (const auto& raw : est) {
-      const Stamped s{raw.t, in_truth_frame(raw.p)};
-      auto it = std::lower_bound(truth_.begin(), truth_.end(), s.t,
-                                 [](const Stamped& a, double t) { return a.t < t; });
-      const Stamped* best = nullptr;
-      if (it != truth_.end()) best = &*it;
-      if (it != truth_.begin() && (!best || s.t - std::prev(it)->t < best->t - s.t))
-        best = &*std::prev(it);
-      if (best && std::abs(best->t - s.t) <= score_dt_) e.push_back((best->p - s.p).norm());
-    }
-    return e;
-  }
-
   // One line per tracked scan: the fix, NN and WKNN (empty when there is none), the WKNN
   // neighbours and the truth nearest in time (scoring only, as in metrics).
   void write_estimates() const {
@@ -662,7 +636,7 @@ class WifiRssiSensor : public Sensor {
     };
     auto scored = [this](const std::optional<Eigen::Vector2d>& p) -> std::optional<Eigen::Vector2d> {
       if (!p) return p;
-      return in_truth_frame(*p);
+      return score_frame_.apply(*p);
     };
     for (const auto& r : estimate_rows_) {
       f << r.t << ',';
@@ -672,29 +646,17 @@ class WifiRssiSensor : public Sensor {
       f << ',';
       xy(scored(r.wknn));
       f << ',' << r.neighbour_t << ',' << r.neighbour_w << ',';
-      xy(truth_at(r.t));
+      xy(truth_.position_at(r.t));
       for (const auto& c : {r.fix_cov, r.wknn_cov}) {
         // In the truth's frame, as the positions (rotated by the score alignment).
         const std::optional<Eigen::Matrix2d> m =
-            c ? std::optional<Eigen::Matrix2d>(score_rotation() * *c * score_rotation().transpose())
-              : std::nullopt;
+            c ? std::optional<Eigen::Matrix2d>(score_frame_.apply_covariance(*c)) : std::nullopt;
         if (m) f << ',' << (*m)(0, 0) << ',' << (*m)(0, 1) << ',' << (*m)(1, 1);
         else f << ",,,";
       }
       f << '\n';
     }
     if (!f) throw DataError("wifi_rssi: cannot write " + estimates_file_);
-  }
-
-  std::optional<Eigen::Vector2d> truth_at(double t) const {
-    auto it = std::lower_bound(truth_.begin(), truth_.end(), t,
-                               [](const Stamped& a, double u) { return a.t < u; });
-    const Stamped* best = nullptr;
-    if (it != truth_.end()) best = &*it;
-    if (it != truth_.begin() && (!best || t - std::prev(it)->t < best->t - t))
-      best = &*std::prev(it);
-    if (best && std::abs(best->t - t) <= score_dt_) return best->p;
-    return std::nullopt;
   }
 
   void warn(const std::string& what) {
@@ -738,12 +700,6 @@ class WifiRssiSensor : public Sensor {
   double wknn_floor_m_ = 0;
   bool fingerprints_ = false, map_stale_ = false;
   std::string survey_stream_, truth_stream_, save_dir_, estimates_file_;
-  struct EstimateRow {
-    double t = 0;
-    std::optional<Eigen::Vector2d> fix, nn, wknn;
-    std::string neighbour_t, neighbour_w;
-    std::optional<Eigen::Matrix2d> fix_cov, wknn_cov;  ///< as handed to the estimator
-  };
   std::vector<EstimateRow> estimate_rows_;
   double survey_max_dt_ = 0, drift_ = 0, white_ = 0, reset_gap_ = 0, beta_ = 0;
   double fp_max_age_ = 0;
@@ -753,8 +709,7 @@ class WifiRssiSensor : public Sensor {
   std::optional<Eigen::Vector2d> truth_ap_;
 
   std::optional<Stamped> survey_, last_truth_;
-  Similarity3 score_frame_;  // estimator frame -> truth frame, for scoring only
-  bool score_aligned_ = false;
+  TruthFrame score_frame_;  // estimator frame -> truth frame, for scoring only
   Eigen::Vector2d drift_offset_ = Eigen::Vector2d::Zero();
   double last_scan_t_ = -std::numeric_limits<double>::infinity();
 
@@ -762,7 +717,8 @@ class WifiRssiSensor : public Sensor {
   size_t scans_ = 0, mapping_scans_ = 0, tracking_scans_ = 0, fixes_ = 0, too_few_ = 0;
   size_t degenerate_ = 0, below_threshold_ = 0, time_backwards_ = 0, warnings_printed_ = 0;
   size_t loaded_aps_ = 0, loaded_fingerprints_ = 0;
-  std::vector<Stamped> truth_, tracked_, nn_, wknn_, hybrid_;
+  PlanarTruth truth_;  ///< scoring only
+  std::vector<StampedPosition2> tracked_, nn_, wknn_, hybrid_;
   std::vector<double> track_ms_;
 };
 
