@@ -7,6 +7,7 @@ namespace {
 
 using O = PfOptions;
 
+// Long by design: the options' table, one binding a key; split, the table would scatter.
 const OptionBinding<O>& binding() {
   static const auto b = OptionBinding<O>()
       .integer("particles", "", 1, 1e7, "Particles in the filter.",
