@@ -119,15 +119,20 @@ double depth_bilinear(const cv::Mat& d, double u, double v) {
   return (1 - b) * ((1 - a) * z00 + a * z10) + b * ((1 - a) * z01 + a * z11);
 }
 
+// Rotations counted as the displacement they cause at the points' mean depth `length_m`, so
+// that metres and radians weigh alike: H's coordinates scaled by this.
+Vector6d length_scale(double length_m) {
+  Vector6d scale;
+  scale << 1, 1, 1, 1 / length_m, 1 / length_m, 1 / length_m;
+  return scale;
+}
+
 // Keeps the directions the geometry constrains (eigenvalues of H at least `ratio` of the
 // largest) and drops the rest, whose information is only the depth noise tilting the
 // normals ("solution remapping", Zhang et al., ICRA 2016): along a plain corridor the
 // motion stays the prior's instead of following noise.
-// Rotations are compared as the displacement they cause at the points' mean depth
-// `length_m`, so that metres and radians weigh alike.
 void drop_degenerate(Matrix6d& H, Vector6d& g, double ratio, double length_m) {
-  Vector6d scale;
-  scale << 1, 1, 1, 1 / length_m, 1 / length_m, 1 / length_m;
+  const Vector6d scale = length_scale(length_m);
   const Matrix6d Hs = scale.asDiagonal() * H * scale.asDiagonal();
   const Eigen::SelfAdjointEigenSolver<Matrix6d> es(Hs);
   const Vector6d lambda = es.eigenvalues();
@@ -143,11 +148,91 @@ void drop_degenerate(Matrix6d& H, Vector6d& g, double ratio, double length_m) {
   g = unscale.asDiagonal() * projector * scale.asDiagonal() * g;
 }
 
+// The bin of an eigenvector v (IcpInflation), -1 when weaker than the last decade.
+int bin_of(double lambda, double lambda_max, const Vector6d& v) {
+  if (!(lambda > 0) || !(lambda_max > 0)) return -1;
+  const int d = static_cast<int>(std::floor(-std::log10(std::min(1.0, lambda / lambda_max))));
+  if (d < 0 || d >= IcpInflation::kDecades) return -1;
+  int axis = 0;
+  v.cwiseAbs().maxCoeff(&axis);
+  return IcpInflation::bin(axis, d);
+}
+
+constexpr double kChi2MedianOneDof = 0.45493642311957283;
+
+double median_in_place(std::vector<double>& v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
 }  // namespace
+
+void IcpInflation::apply(Matrix6d& H, double length_m) const {
+  const Vector6d scale = length_scale(length_m);
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> es(scale.asDiagonal() * H * scale.asDiagonal());
+  const Vector6d lambda = es.eigenvalues();
+  Matrix6d kept = Matrix6d::Zero();
+  for (int i = 0; i < 6; ++i) {
+    const Vector6d v = es.eigenvectors().col(i);
+    const int b = bin_of(lambda(i), lambda(5), v);
+    if (b < 0 || !(k[static_cast<size_t>(b)] > 0)) continue;
+    kept += lambda(i) / k[static_cast<size_t>(b)] * v * v.transpose();
+  }
+  const Vector6d unscale = scale.cwiseInverse();
+  H = unscale.asDiagonal() * kept * unscale.asDiagonal();
+}
+
+void IcpCalibration::add(const DepthIcpResult& icp, const Eigen::Isometry3d& reference_motion,
+                         const Matrix6d& reference_covariance) {
+  if (!icp.ok || !(icp.mean_depth_m > 0) || !icp.information.allFinite()) return;
+  const Vector6d scale = length_scale(icp.mean_depth_m);
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> es(scale.asDiagonal() * icp.information * scale.asDiagonal());
+  const Vector6d unscale = scale.cwiseInverse();
+  const Vector6d es_error = unscale.asDiagonal() * right_difference(reference_motion, icp.motion);
+  const Matrix6d Cs = unscale.asDiagonal() * reference_covariance * unscale.asDiagonal();
+  const Vector6d lambda = es.eigenvalues();
+  for (int i = 0; i < 6; ++i) {
+    const Vector6d v = es.eigenvectors().col(i);
+    const int b = bin_of(lambda(i), lambda(5), v);
+    if (b < 0) continue;
+    const double e = v.dot(es_error);
+    const Sample s{lambda(i) * e * e, lambda(i) * v.dot(Cs * v)};
+    if (std::isfinite(s.z2) && std::isfinite(s.reference) && s.reference > 0)
+      bins_[static_cast<size_t>(b)].push_back(s);
+  }
+}
+
+IcpInflation IcpCalibration::inflation() const {
+  IcpInflation out;
+  std::vector<double> ratio;
+  for (size_t b = 0; b < bins_.size(); ++b) {
+    const std::vector<Sample>& s = bins_[b];
+    if (s.size() < min_samples_ || s.empty()) continue;
+    const auto median_at = [&](double k) {
+      ratio.resize(s.size());
+      for (size_t i = 0; i < s.size(); ++i) ratio[i] = s[i].z2 / (k + s[i].reference);
+      return median_in_place(ratio);
+    };
+    ratio.resize(s.size());
+    for (size_t i = 0; i < s.size(); ++i) ratio[i] = s[i].reference;
+    const double floor_k = median_in_place(ratio);  // no better than the reference can check
+    double lo = std::log(floor_k), hi = std::log(floor_k) + 80;
+    if (median_at(floor_k) > kChi2MedianOneDof) {
+      for (int it = 0; it < 100; ++it) {  // the median ratio falls as k grows
+        const double mid = 0.5 * (lo + hi);
+        (median_at(std::exp(mid)) > kChi2MedianOneDof ? lo : hi) = mid;
+      }
+    }
+    out.k[b] = std::exp(lo);
+  }
+  return out;
+}
 
 DepthIcpResult align_depth(const cv::Mat& previous_depth_m, const cv::Mat& current_depth_m,
                            const CameraIntrinsics& k, const Eigen::Isometry3d& guess,
-                           const Matrix6d& prior_information, const DepthIcpOptions& o) {
+                           const Matrix6d& prior_information, const DepthIcpOptions& o,
+                           const IcpInflation* inflation) {
   DepthIcpResult res;
   if (previous_depth_m.type() != CV_32F || current_depth_m.type() != CV_32F ||
       previous_depth_m.size() != current_depth_m.size() || o.stride < 1)
@@ -157,6 +242,7 @@ DepthIcpResult align_depth(const cv::Mat& previous_depth_m, const cv::Mat& curre
   Eigen::Isometry3d T = guess;
   Matrix6d H = Matrix6d::Zero();
   int used = 0;
+  double depth_m = 0;
   for (int it = 0; it < o.iterations; ++it) {
     H.setZero();
     Vector6d g = Vector6d::Zero();
@@ -199,7 +285,8 @@ DepthIcpResult align_depth(const cv::Mat& previous_depth_m, const cv::Mat& curre
       depth_sum += z;
     }
     if (used < o.min_points) return res;
-    drop_degenerate(H, g, o.degenerate_ratio, depth_sum / used);
+    depth_m = depth_sum / used;
+    drop_degenerate(H, g, o.degenerate_ratio, depth_m);
     const Vector6d x = right_difference(guess, T);
     const Vector6d step = -(H + prior_information).ldlt().solve(g + prior_information * x);
     if (!step.allFinite()) return res;
@@ -210,10 +297,15 @@ DepthIcpResult align_depth(const cv::Mat& previous_depth_m, const cv::Mat& curre
     T = T * D;
     if (step.norm() < 1e-7) break;
   }
+  // The solve weighs the geometry by JᵀJ (the inflation's floor, what the reference can check,
+  // is not ICP's precision: against a tight prior it would miss a turn); what goes out is
+  // calibrated.
+  if (inflation && inflation->ready()) inflation->apply(H, depth_m);
   res.ok = true;
   res.motion = T;
   res.information = H;
   res.points = used;
+  res.mean_depth_m = depth_m;
   res.min_eigenvalue = Eigen::SelfAdjointEigenSolver<Matrix6d>(H, Eigen::EigenvaluesOnly).eigenvalues()(0);
   return res;
 }

@@ -195,6 +195,19 @@ const OptionBinding<O>& binding() {
               "Multiplies the ICP information (per-pixel depth noise) before it goes out: "
               "neighbouring residuals are correlated, so their JᵀJ is over-confident.",
               [](O& o) -> double& { return o.icp_information_scale; })
+      .flag("icp.calibrate",
+            "ICP's information is measured against ORB instead of icp.information_scale: on "
+            "every two tracked frames in a row ICP is also run from rest (no motion, no prior) "
+            "and compared with ORB's motion along each eigenvector of JᵀJ (rotations as "
+            "displacement at the points' mean depth). Per kind of direction (the camera axis it "
+            "mostly lies along, and the decade of its eigenvalue's share of the largest) the "
+            "inflation that makes the median squared whitened error that of chi2(1), given "
+            "ORB's own covariance, divides the information sent (never stated better than "
+            "ORB's); a direction the geometry cannot resolve stays near rest and comes out with "
+            "its error. Kinds with fewer than lost.velocity_frames samples are dropped (left to "
+            "the prior); icp.information_scale is used until any kind has them "
+            "(depth_icp.hpp).",
+            [](O& o) -> bool& { return o.icp_calibrate; })
       .flag("loop.enabled",
             "Loop closure: place recognition of each new keyframe against the older ones (bag of "
             "ORB words), geometric verification (PnP-RANSAC with depth), a LoopClosure "

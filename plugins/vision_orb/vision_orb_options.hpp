@@ -38,6 +38,7 @@ struct VisionOrbOptions {
   bool icp = false;
   DepthIcpOptions icp_options;
   double icp_information_scale = 0.01;
+  bool icp_calibrate = false;
   /// Loop closure: the detector, then the WiFi fixes' and fingerprints' gates.
   bool loop = false;
   std::optional<std::string> vocabulary;

@@ -93,6 +93,8 @@ class VisionOrbSensor : public Sensor {
     icp_enabled_ = o.icp;
     icp_ = o.icp_options;
     icp_scale_ = o.icp_information_scale;
+    icp_calibrate_ = o.icp && o.icp_calibrate;
+    icp_calibration_ = IcpCalibration(static_cast<size_t>(o.tracker.lost_velocity_frames));
     if (o.self_test == "pose") self_test_ = self_test_pose(c.seed());
     if (o.self_test == "ba") self_test_ = self_test_ba(c.seed());
   }
@@ -156,6 +158,9 @@ class VisionOrbSensor : public Sensor {
     if (r.state == TrackState::kNoMap) return;
     // A re-initialised segment's first frame measured no motion: the lost covariance.
     const bool lost = r.state == TrackState::kLost || r.reinitialised;
+    // Two tracked frames in a row: ICP's information measured against ORB's motion.
+    if (icp_calibrate_ && !lost && lost_run_ == 0 && last_t_ && problem.empty() && !prev_depth_.empty())
+      calibrate_icp(depth, intrinsics(f), last_T_.inverse() * r.T_wc, covariance(r.pose, false));
     lost_run_ = lost ? lost_run_ + 1 : 0;
     if (!lost) lost_score_.end();
     if (!lost) last_good_ = std::pair{s.t, r.T_wc};
@@ -169,6 +174,7 @@ class VisionOrbSensor : public Sensor {
         guess_growth_mean_ = guess_error_.growth(false);
       }
       guess_confirmed_ = true;
+      if (icp_calibrate_) icp_inflation_ = icp_calibration_.inflation();
     }
     // With the depth fallback a lost frame's motion is ICP's (or the guess when ICP fails),
     // chained from the last frame's pose, instead of the tracker's constant-velocity pose.
@@ -295,6 +301,17 @@ class VisionOrbSensor : public Sensor {
       m["icp.frames"] = icp_frames_;
       m["icp.failed"] = icp_failed_;
       m["icp.min_eigenvalue_median"] = median_of(icp_eigen_);
+      if (icp_calibrate_) {
+        // The inflation of ICP's information per camera axis and decade of strength.
+        const IcpInflation k = icp_calibration_.inflation();
+        m["icp.calibration_frames"] = icp_calibration_frames_;
+        const char* axes[IcpInflation::kAxes] = {"tx", "ty", "tz", "rx", "ry", "rz"};
+        for (int a = 0; a < IcpInflation::kAxes; ++a)
+          for (int d = 0; d < IcpInflation::kDecades; ++d)
+            if (k.k[static_cast<size_t>(IcpInflation::bin(a, d))] > 0)
+              m["icp.inflation_" + std::string(axes[a]) + "_1e-" + std::to_string(d)] =
+                  k.k[static_cast<size_t>(IcpInflation::bin(a, d))];
+      }
     }
     m["frames_bad_input"] = bad_frames_;
     m["state.no_map"] = states_[0];
@@ -376,7 +393,7 @@ class VisionOrbSensor : public Sensor {
     m.t_from = t_from;
     m.t_to = t_to;
     Matrix6d cov = covariance(PoseResult{}, true);
-    if (icp) cov = (icp_scale_ * icp->information + cov.inverse()).inverse();
+    if (icp) cov = (icp_information(*icp) + cov.inverse()).inverse();
     std::tie(m.delta, m.covariance) = to_body(d_c, cov);
     return m;
   }
@@ -424,7 +441,7 @@ class VisionOrbSensor : public Sensor {
     Vector6d nu;
     nu << d.translation(), aa.angle() * aa.axis();
     const Vector6d guess_var = guess_growth_.frame_variance(std::max(1, lost_run_));
-    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(icp_scale_ * icp.information);
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(icp_information(icp));
     double d2 = 0;
     int dof = 0;
     for (int i = 0; i < 6; ++i) {
@@ -440,14 +457,32 @@ class VisionOrbSensor : public Sensor {
 
   std::optional<DepthIcpResult> depth_motion(const cv::Mat& depth, const CameraIntrinsics& k) {
     const Matrix6d prior = covariance(PoseResult{}, true).inverse();
-    DepthIcpResult res = align_depth(prev_depth_, depth, k, last_delta_c_, prior, icp_);
+    DepthIcpResult res = align_depth(prev_depth_, depth, k, last_delta_c_, prior, icp_,
+                                     icp_calibrated() ? &icp_inflation_ : nullptr);
     if (!res.ok) {
       ++icp_failed_;
       return std::nullopt;
     }
     ++icp_frames_;
-    icp_eigen_.push_back(icp_scale_ * res.min_eigenvalue);
+    icp_eigen_.push_back((icp_calibrated() ? 1 : icp_scale_) * res.min_eigenvalue);
     return res;
+  }
+
+  // This lost stretch's ICP information is the calibrated one (else icp.information_scale's).
+  bool icp_calibrated() const { return icp_calibrate_ && icp_inflation_.ready(); }
+  Matrix6d icp_information(const DepthIcpResult& icp) const {
+    return icp_calibrated() ? icp.information : Matrix6d(icp_scale_ * icp.information);
+  }
+
+  // ICP from rest on a tracked frame, against ORB's motion, into the calibration. The prior
+  // only keeps the solve regular: 1 km, 1000 rad.
+  void calibrate_icp(const cv::Mat& depth, const CameraIntrinsics& k,
+                     const Eigen::Isometry3d& orb_motion, const Matrix6d& orb_covariance) {
+    const DepthIcpResult r = align_depth(prev_depth_, depth, k, Eigen::Isometry3d::Identity(),
+                                         Matrix6d::Identity() * 1e-6, icp_);
+    if (!r.ok) return;
+    icp_calibration_.add(r, orb_motion, orb_covariance);
+    ++icp_calibration_frames_;
   }
 
   // A camera motion and its covariance (translation, rotation vector) in the body frame.
@@ -628,6 +663,10 @@ class VisionOrbSensor : public Sensor {
   bool icp_enabled_ = false;
   DepthIcpOptions icp_;
   double icp_scale_ = 0;
+  bool icp_calibrate_ = false;
+  IcpCalibration icp_calibration_;  ///< ICP against ORB on the tracked frames
+  IcpInflation icp_inflation_;      ///< the calibration at this lost stretch's start
+  double icp_calibration_frames_ = 0;
   cv::Mat prev_depth_;             ///< the last decoded depth (metres), for ICP
   int icp_frames_ = 0, icp_failed_ = 0;
   std::vector<double> icp_eigen_;  ///< smallest eigenvalue of each ICP motion's information
