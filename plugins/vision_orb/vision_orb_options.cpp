@@ -176,6 +176,12 @@ const OptionBinding<O>& binding() {
             "motion change. lost_sigma_* and lost_growth stay in use until lost.velocity_frames "
             "frames were tracked.",
             [](O& o) -> bool& { return o.lost_from_tracking; })
+      .flag("covariance.lost_unconfirmed_floor",
+            "With covariance.lost_from_tracking: a lost frame carried by the mean squared error "
+            "(its motion unconfirmed) gets at least lost_sigma_* with lost_growth, the robot's "
+            "dynamics. The mean spread holds only the motion changes the tracked frames saw: "
+            "a run that has only driven straight has seen no set-off after a turn in place.",
+            [](O& o) -> bool& { return o.lost_unconfirmed_floor; })
       .flag("icp.enabled",
             "Depth fallback: a frame the ORB tracker loses is aligned to the previous one by "
             "point-to-plane ICP on the depth images (depth_icp.hpp), pulled toward the "

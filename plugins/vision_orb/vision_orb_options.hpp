@@ -34,6 +34,7 @@ struct VisionOrbOptions {
   double lost_sigma_m = 1, lost_sigma_rad = 1;
   std::string lost_growth = "random_walk";
   bool lost_from_tracking = false;
+  bool lost_unconfirmed_floor = false;
   /// The depth fallback.
   bool icp = false;
   DepthIcpOptions icp_options;

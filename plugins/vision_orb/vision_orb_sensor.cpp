@@ -89,6 +89,7 @@ class VisionOrbSensor : public Sensor {
     lost_var_rad_ = std::pow(o.lost_sigma_rad, 2);
     lost_growth_ = o.lost_growth == "random_walk";
     lost_from_tracking_ = o.lost_from_tracking;
+    unconfirmed_floor_ = o.lost_unconfirmed_floor;
     guess_error_ = GuessError(static_cast<size_t>(o.tracker.lost_velocity_frames));
     icp_enabled_ = o.icp;
     icp_ = o.icp_options;
@@ -181,7 +182,10 @@ class VisionOrbSensor : public Sensor {
     const bool depth_carried = icp_enabled_ && r.state == TrackState::kLost && !r.reinitialised;
     std::optional<DepthIcpResult> icp;
     if (depth_carried && last_t_ && !prev_depth_.empty()) icp = depth_motion(depth, intrinsics(f));
-    if (lost && guess_confirmed_) guess_confirmed_ = icp && motion_kept(*icp);
+    if (lost && guess_confirmed_) {
+      guess_confirmed_ = icp && motion_kept(*icp);
+      if (!guess_confirmed_) unconfirmed_from_ = lost_run_;
+    }
     if (lost && lost_growth_estimated_) ++(guess_confirmed_ ? lost_kept_ : lost_unconfirmed_);
     if (icp_enabled_ && problem.empty()) prev_depth_ = depth;
     if (depth_carried && last_t_) {
@@ -634,13 +638,17 @@ class VisionOrbSensor : public Sensor {
   Matrix6d covariance(const PoseResult& p, bool lost) const {
     Matrix6d c = Matrix6d::Zero();
     if (lost) {
-      if (lost_growth_estimated_)
-        return (guess_confirmed_ ? guess_growth_ : guess_growth_mean_)
-            .frame_variance(std::max(1, lost_run_)).cwiseMax(1e-12).asDiagonal();
       const double k = lost_growth_ ? std::max(1, lost_run_) : 1;
       Vector6d d;
       d << lost_var_m_, lost_var_m_, lost_var_m_, lost_var_rad_, lost_var_rad_, lost_var_rad_;
-      return (k * d).asDiagonal();
+      if (!lost_growth_estimated_) return (k * d).asDiagonal();
+      Vector6d v = (guess_confirmed_ ? guess_growth_ : guess_growth_mean_).frame_variance(std::max(1, lost_run_));
+      // The mean spread holds the motion changes the tracked frames saw; one they did not
+      // (a set-off after a turn, early in a run) is bounded by the hand-set dynamics only,
+      // counted from the frame the motion was no longer confirmed.
+      const double ku = lost_growth_ ? std::max(1, lost_run_ - unconfirmed_from_ + 1) : 1;
+      if (!guess_confirmed_ && unconfirmed_floor_) v = v.cwiseMax(ku * d);
+      return v.cwiseMax(1e-12).asDiagonal();
     }
     if (p.min_eigenvalue > 1e-9) c = cov_scale_ * p.covariance;
     for (int i = 0; i < 3; ++i) c(i, i) += min_var_m_, c(i + 3, i + 3) += min_var_rad_;
@@ -655,10 +663,12 @@ class VisionOrbSensor : public Sensor {
   double cov_scale_ = 0, min_var_m_ = 0, min_var_rad_ = 0, lost_var_m_ = 0, lost_var_rad_ = 0;
   bool lost_growth_ = false;
   bool lost_from_tracking_ = false;
+  bool unconfirmed_floor_ = false;
   GuessError guess_error_;
   bool lost_growth_estimated_ = false;  ///< the current lost stretch's variances are estimated
   GuessGrowth guess_growth_, guess_growth_mean_;  ///< robust and mean spreads of the guess
   bool guess_confirmed_ = true;  ///< every frame of this lost stretch kept the guess's motion
+  int unconfirmed_from_ = 0;     ///< the lost frame (of lost_run_) that did not
   double lost_kept_ = 0, lost_unconfirmed_ = 0;
   bool icp_enabled_ = false;
   DepthIcpOptions icp_;

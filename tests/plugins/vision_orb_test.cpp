@@ -345,16 +345,13 @@ TEST(VisionOrb, ADarkStretchsCovarianceIsItsError) {
 
 // The featureless east leg: the robot turns in place while lost and sets off up the leg with
 // the guess at rest (the corridor's axis unobservable): the covariance must say so, not the
-// spread of a robot that keeps its motion. Disabled because it fails, as measured: NEES 4184
-// and 8.2 m off (hand-set lost_sigma 0.03 m: NEES 1.9, 8.9 m off). After the turn ICP's own
-// information along the axis is no longer cut as degenerate and states millimetres a frame
-// where it finds 2-3 mm and the robot moves 40 mm, and the mean spread of this short drive's
-// 82 tracked (straight) frames is small. Unskip once ICP's information is estimated from data.
+// spread of a robot that keeps its motion. The mean spread of this short drive's tracked
+// (straight) frames has seen no set-off, so it is bounded below by the hand-set dynamics
+// (covariance.lost_unconfirmed_floor; figures in plugins/vision_orb/README.md).
 TEST(VisionOrb, AFeaturelessLegsCovarianceIsNotOverconfident) {
-  GTEST_SKIP() << "known to fail (NEES 4184): covariance.lost_from_tracking, off by default, is "
-                  "overconfident here until ICP's information is estimated from data (issue 18)";
   const auto est = lost_stretch_metrics("corridor_featureless.yaml", 45,
-      "[[30, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8], [5.2, 5.2]]", "{lost_from_tracking: true}");
+      "[[30, 5.2], [36.8, 5.2], [36.8, 15.8], [5.2, 15.8], [5.2, 5.2]]",
+      "{lost_from_tracking: true, lost_unconfirmed_floor: true, lost_sigma_m: 0.03, lost_sigma_rad: 0.02}");
   ASSERT_TRUE(est.contains("lost.stretch_nees_max"));
   std::printf("featureless leg: NEES %.3g (3 if right), error %.3f m, %g of %g lost frames confirmed\n",
               est["lost.stretch_nees_max"].get<double>(), est["lost.stretch_error_max_m"].get<double>(),
