@@ -96,16 +96,6 @@ PointGrid point_grid(const cv::Mat& raw, const CameraIntrinsics& k, const DepthI
   return g;
 }
 
-// The right-perturbation coordinates of `T` around `base`: [translation, rotation vector] of
-// base⁻¹ T (the small-motion approximation the prior needs).
-Vector6d right_difference(const Eigen::Isometry3d& base, const Eigen::Isometry3d& T) {
-  const Eigen::Isometry3d d = base.inverse() * T;
-  const Eigen::AngleAxisd aa(d.rotation());
-  Vector6d x;
-  x << d.translation(), aa.angle() * aa.axis();
-  return x;
-}
-
 // The depth at sub-pixel (u, v) by bilinear interpolation; 0 when a corner has none or they
 // straddle a depth edge.
 double depth_bilinear(const cv::Mat& d, double u, double v) {
@@ -167,6 +157,14 @@ double median_in_place(std::vector<double>& v) {
 }
 
 }  // namespace
+
+Vector6d right_difference(const Eigen::Isometry3d& base, const Eigen::Isometry3d& T) {
+  const Eigen::Isometry3d d = base.inverse() * T;
+  const Eigen::AngleAxisd aa(d.rotation());
+  Vector6d x;
+  x << d.translation(), aa.angle() * aa.axis();
+  return x;
+}
 
 void IcpInflation::apply(Matrix6d& H, double length_m) const {
   const Vector6d scale = length_scale(length_m);

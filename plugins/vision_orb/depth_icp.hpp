@@ -68,6 +68,10 @@ struct IcpInflation {
   void apply(Matrix6d& H, double length_m) const;
 };
 
+/// The right-perturbation coordinates of `T` around `base`: [translation, rotation vector] of
+/// base⁻¹ T (the small-motion approximation the prior needs; an error against a reference).
+Vector6d right_difference(const Eigen::Isometry3d& base, const Eigen::Isometry3d& T);
+
 /// ICP's motions against a reference's (ORB's, of a tracked frame) and the reference's
 /// covariance. ICP is run from rest (identity) with no prior to speak of, so each direction
 /// shows what the geometry alone finds. Were its information right, the error e along each

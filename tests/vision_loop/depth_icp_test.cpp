@@ -97,14 +97,6 @@ cv::Mat noisy(const cv::Mat& d, std::mt19937_64& rng) {
   return out;
 }
 
-Vector6d error_of(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& T) {
-  const Eigen::Isometry3d d = truth.inverse() * T;
-  const Eigen::AngleAxisd aa(d.rotation());
-  Vector6d x;
-  x << d.translation(), aa.angle() * aa.axis();
-  return x;
-}
-
 // A random small motion: N(0, 2 cm) per axis, N(0, 1 degree) per rotation.
 Eigen::Isometry3d random_motion(std::mt19937_64& rng) {
   std::normal_distribution<double> n01(0, 1);
@@ -148,10 +140,10 @@ Calibrated calibrate_in_room(const Eigen::Vector3d& lo, const Eigen::Vector3d& h
     const DepthIcpResult raw = align_depth(d1, d2, kSmall, Eigen::Isometry3d::Identity(), none, o);
     if (!r.ok) continue;
     ++out.ok;
-    const Vector6d e = error_of(truth, r.motion);
+    const Vector6d e = right_difference(truth, r.motion);
     out.nees_mean += e.dot(r.information * e);
     if (raw.ok) {
-      const Vector6d e_raw = error_of(truth, raw.motion);
+      const Vector6d e_raw = right_difference(truth, raw.motion);
       out.nees_raw_mean += e_raw.dot(raw.information * e_raw);
       ++raw_ok;
     }
