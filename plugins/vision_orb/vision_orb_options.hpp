@@ -34,10 +34,12 @@ struct VisionOrbOptions {
   double lost_sigma_m = 1, lost_sigma_rad = 1;
   std::string lost_growth = "random_walk";
   bool lost_from_tracking = false;
+  bool lost_unconfirmed_floor = false;
   /// The depth fallback.
   bool icp = false;
   DepthIcpOptions icp_options;
   double icp_information_scale = 0.01;
+  bool icp_calibrate = false;
   /// Loop closure: the detector, then the WiFi fixes' and fingerprints' gates.
   bool loop = false;
   std::optional<std::string> vocabulary;
