@@ -173,16 +173,10 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0 : s / v.size();
 }
 
-}  // namespace
-
-int stream_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  bool help = false;
-  const StreamArgs a = parse(args, help);
-  if (help) {
-    out << kUsage;
-    return kExitOk;
-  }
-  std::shared_ptr<ConfigNode> root = load_run_config(a.config, a.overrides);
+// The source the run file's sources[a.source] names, validated against its plugin's schema
+// and seeded as a run seeds it; `instance` is its name.
+PluginHandle<Source> make_stream_source(const StreamArgs& a, const std::shared_ptr<ConfigNode>& root,
+                                        PluginLoader& loader, std::string& instance) {
   ConfigNode* sources = root->find("sources");
   if (!sources || static_cast<size_t>(a.source) >= sources->items.size())
     throw ConfigError(a.config + ": sources: no sources[" + std::to_string(a.source) + "]");
@@ -191,16 +185,71 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
   if (!type_node || !type_node->is_scalar())
     throw ConfigError(a.config + ": sources[" + std::to_string(a.source) + "]: no `type:`");
   const std::string type = type_node->scalar;
-
-  PluginLoader loader(plugin_paths(*root));
   const FoundPlugin& plugin = loader.find(type, PluginKind::kSource);
   const std::string path = "sources[" + std::to_string(a.source) + "]";
   plugin.descriptor->schema().validate(section, path + " (" + type + ")", {"type", "name", "inputs"});
   const ConfigNode* name = section.find("name");
-  const std::string instance = name && name->is_scalar() && !name->scalar.empty() ? name->scalar : type;
+  instance = name && name->is_scalar() && !name->scalar.empty() ? name->scalar : type;
   const Config run(root, root.get(), "", 0);
   const uint64_t seed = derive_seed(static_cast<uint64_t>(run.get_int("run.seed")), instance);
-  PluginHandle<Source> source = loader.create<Source>(plugin, Config(root, &section, path, seed));
+  return loader.create<Source>(plugin, Config(root, &section, path, seed));
+}
+
+// Waits up to a.wait_s for a.subscribers on every publisher in `waited`; says which fell short.
+void wait_for_subscribers(const std::vector<ros::Publisher*>& waited, const StreamArgs& a,
+                          std::ostream& err) {
+  const auto deadline = Clock::now() + std::chrono::duration<double>(a.wait_s);
+  auto short_of = [&]() -> ros::Publisher* {
+    for (ros::Publisher* p : waited)
+      if (p->getNumSubscribers() < static_cast<uint32_t>(a.subscribers)) return p;
+    return nullptr;
+  };
+  while (short_of() && Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (ros::Publisher* p = short_of())
+    err << "wisp stream: " << p->getNumSubscribers() << " subscriber(s) to " << p->getTopic()
+        << " after " << a.wait_s << " s, expected " << a.subscribers << "; streaming anyway\n";
+}
+
+// The summary table: frames per second, and per stream its messages, bit rate and encode time.
+void print_stream_stats(std::ostream& out, const std::string& instance, size_t frames,
+                        double seconds, const std::map<std::string, StreamStats>& stats,
+                        const MasterWatchdog* watchdog) {
+  out << "streamed " << frames << " frames from '" << instance << "' in " << std::fixed
+      << std::setprecision(2) << seconds << " s: " << (seconds > 0 ? frames / seconds : 0)
+      << " frames/s\n";
+  out << "  stream          messages    Mbit/s  encode ms (mean / median)\n";
+  double total = 0;
+  for (const auto& [label, st] : stats) {
+    const double mbit = seconds > 0 ? st.bytes * 8.0 / seconds / 1e6 : 0;
+    total += mbit;
+    out << "  " << std::left << std::setw(14) << label << std::right << std::setw(10)
+        << st.messages << std::setw(10) << std::setprecision(2) << mbit;
+    if (!st.encode_ms.empty())
+      out << "  " << std::setprecision(3) << mean(st.encode_ms) << " / " << median(st.encode_ms);
+    out << "\n";
+  }
+  out << "  total                     " << std::setw(10) << std::setprecision(2) << total << "\n";
+  if (watchdog && watchdog->reregistrations() > 0)
+    out << "  topics registered again with a restarted master " << watchdog->reregistrations()
+        << " time(s)\n";
+}
+
+}  // namespace
+
+// Long: the publishers, the bag and the send loop share the node's and the codecs' lifetimes,
+// and the loop's three sample kinds each publish and record through one `send`.
+int stream_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  bool help = false;
+  const StreamArgs a = parse(args, help);
+  if (help) {
+    out << kUsage;
+    return kExitOk;
+  }
+  std::shared_ptr<ConfigNode> root = load_run_config(a.config, a.overrides);
+  PluginLoader loader(plugin_paths(*root));
+  std::string instance;
+  PluginHandle<Source> source = make_stream_source(a, root, loader, instance);
 
   PluginHandle<Codec> color_codec, depth_codec;
   const std::string level = std::to_string(a.png_level);
@@ -240,19 +289,7 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
   if (has_rgbd) waited = {&color_pub, &depth_pub};
   if (has_wifi) waited.push_back(&wifi_pub);
   for (auto& [stream, pub] : pose_pubs) waited.push_back(&pub);
-  if (a.wait_s > 0 && !a.offline) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(a.wait_s);
-    auto short_of = [&]() -> ros::Publisher* {
-      for (ros::Publisher* p : waited)
-        if (p->getNumSubscribers() < static_cast<uint32_t>(a.subscribers)) return p;
-      return nullptr;
-    };
-    while (short_of() && Clock::now() < deadline)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    if (ros::Publisher* p = short_of())
-      err << "wisp stream: " << p->getNumSubscribers() << " subscriber(s) to " << p->getTopic()
-          << " after " << a.wait_s << " s, expected " << a.subscribers << "; streaming anyway\n";
-  }
+  if (a.wait_s > 0 && !a.offline) wait_for_subscribers(waited, a, err);
   std::unique_ptr<rosbag::Bag> bag;
   if (!a.bag.empty()) {
     bag = std::make_unique<rosbag::Bag>();
@@ -340,24 +377,7 @@ int stream_command(const std::vector<std::string>& args, std::ostream& out, std:
   // roscpp sends asynchronously: give the queues time to drain before the node goes away.
   if (!a.offline) std::this_thread::sleep_for(std::chrono::milliseconds(1500));
 
-  out << "streamed " << frames << " frames from '" << instance << "' in " << std::fixed
-      << std::setprecision(2) << seconds << " s: " << (seconds > 0 ? frames / seconds : 0)
-      << " frames/s\n";
-  out << "  stream          messages    Mbit/s  encode ms (mean / median)\n";
-  double total = 0;
-  for (const auto& [label, st] : stats) {
-    const double mbit = seconds > 0 ? st.bytes * 8.0 / seconds / 1e6 : 0;
-    total += mbit;
-    out << "  " << std::left << std::setw(14) << label << std::right << std::setw(10)
-        << st.messages << std::setw(10) << std::setprecision(2) << mbit;
-    if (!st.encode_ms.empty())
-      out << "  " << std::setprecision(3) << mean(st.encode_ms) << " / " << median(st.encode_ms);
-    out << "\n";
-  }
-  out << "  total                     " << std::setw(10) << std::setprecision(2) << total << "\n";
-  if (watchdog && watchdog->reregistrations() > 0)
-    out << "  topics registered again with a restarted master " << watchdog->reregistrations()
-        << " time(s)\n";
+  print_stream_stats(out, instance, frames, seconds, stats, watchdog.get());
   return kExitOk;
 }
 
