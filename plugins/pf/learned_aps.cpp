@@ -15,7 +15,6 @@ constexpr int kMaxOwnReadings = 64;
 LearnedAps::LearnedAps(const PfOptions& o, uint64_t seed)
     : slam_(o.ap_slam),
       eta_(o.eta),
-      min_spread_m_(o.slam_min_spread_m),
       seed_(seed),
       per_particle_(o.slam_placement == "particle") {
   init_.dim = 2;
@@ -90,7 +89,7 @@ void LearnedAps::wait_own(ParticleState& state, size_t particle, const Reading& 
     // From one line the AP and its mirror image across it fit alike: half the particles
     // take each, and the readings to come weigh them.
     const uint64_t bit = splitmix(seed_ ^ splitmix(uint64_t(particle) * 0x100000001B3ULL + r.ap));
-    if (spread.across_m < min_spread_m_ && (bit & 1)) {
+    if (spread.across_m < init_.min_spread_m && (bit & 1)) {
       const Eigen::Vector2d d = start->position.head<2>() - spread.mean;
       const Eigen::Vector2d along = d.dot(spread.direction) * spread.direction;
       start->position.head<2>() = spread.mean + 2.0 * along - d;

@@ -102,9 +102,8 @@ class LearnedAps {
   ApSlamOptions slam_;
   LandmarkInitOptions init_;
   /// Per-particle placement: trilateration from positions along one line is allowed, the
-  /// particle then taking one of the two mirror images (slam.min_spread_m decides when).
+  /// particle then taking one of the two mirror images (init_.min_spread_m decides when).
   LandmarkInitOptions init_own_;
-  double min_spread_m_ = 0;
   uint64_t seed_ = 0;
   double rssi_min_dbm_ = INFINITY, rssi_max_dbm_ = -INFINITY;  ///< of every queued reading
   double eta_;

@@ -148,23 +148,7 @@ int bin_of(double lambda, double lambda_max, const Vector6d& v) {
   return IcpInflation::bin(axis, d);
 }
 
-constexpr double kChi2MedianOneDof = 0.45493642311957283;
-
-double median_in_place(std::vector<double>& v) {
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 }  // namespace
-
-Vector6d right_difference(const Eigen::Isometry3d& base, const Eigen::Isometry3d& T) {
-  const Eigen::Isometry3d d = base.inverse() * T;
-  const Eigen::AngleAxisd aa(d.rotation());
-  Vector6d x;
-  x << d.translation(), aa.angle() * aa.axis();
-  return x;
-}
 
 void IcpInflation::apply(Matrix6d& H, double length_m) const {
   const Vector6d scale = length_scale(length_m);

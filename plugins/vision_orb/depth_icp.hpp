@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "motion_error.hpp"
 #include "wisp/geometry.hpp"
 #include "wisp/sample.hpp"
 
@@ -67,10 +68,6 @@ struct IcpInflation {
   /// H with each direction's information divided by its bin's inflation.
   void apply(Matrix6d& H, double length_m) const;
 };
-
-/// The right-perturbation coordinates of `T` around `base`: [translation, rotation vector] of
-/// base⁻¹ T (the small-motion approximation the prior needs; an error against a reference).
-Vector6d right_difference(const Eigen::Isometry3d& base, const Eigen::Isometry3d& T);
 
 /// ICP's motions against a reference's (ORB's, of a tracked frame) and the reference's
 /// covariance. ICP is run from rest (identity) with no prior to speak of, so each direction

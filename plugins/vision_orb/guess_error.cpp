@@ -1,5 +1,7 @@
 #include "guess_error.hpp"
 
+#include "motion_error.hpp"
+
 #include <algorithm>
 #include <array>
 
@@ -7,15 +9,6 @@
 
 namespace wisp::vision {
 namespace {
-
-constexpr double kChi2MedianOneDof = 0.45493642311957283;
-
-Vector6d log_of(const Eigen::Isometry3d& d) {
-  const Eigen::AngleAxisd aa(d.rotation());
-  Vector6d r;
-  r << d.translation(), aa.angle() * aa.axis();
-  return r;
-}
 
 // Least squares of V(h) ≈ c + a h + b h² in relative terms, every term >= 0: the best of the
 // fits on each subset of the three terms whose coefficients all come out non-negative.
@@ -88,9 +81,7 @@ std::vector<std::pair<int, Vector6d>> GuessError::spread(bool robust) const {
         v(c) = sum / static_cast<double>(sq.size());
         continue;
       }
-      const auto mid = sq.begin() + static_cast<std::ptrdiff_t>(sq.size() / 2);
-      std::nth_element(sq.begin(), mid, sq.end());
-      v(c) = *mid / kChi2MedianOneDof;
+      v(c) = median_in_place(sq) / kChi2MedianOneDof;
     }
     out.emplace_back(horizons[k], v);
   }
