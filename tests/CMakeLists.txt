@@ -71,7 +71,7 @@ endif()
 if(TARGET wisp_vision_orb_loop)
   wisp_add_test_suite(wisp_vision_loop_tests SOURCES vision_loop/vision_loop_test.cpp
                       vision_loop/depth_icp_test.cpp vision_loop/guess_error_test.cpp
-                      vision_loop/wifi_fingerprint_test.cpp
+                      vision_loop/wifi_fingerprint_test.cpp vision_loop/loop_gate_test.cpp
                       LIBRARIES wisp_vision_orb_loop)
   if(TARGET wisp_plugin_sim)
     add_dependencies(wisp_vision_loop_tests wisp_plugin_sim)

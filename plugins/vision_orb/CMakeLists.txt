@@ -1,8 +1,8 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d imgcodecs)
 wisp_add_plugin(vision_orb SOURCES vision_orb_sensor.cpp orb_extractor.cpp frame.cpp map.cpp
                 matcher.cpp pose_optimizer.cpp pnp.cpp local_ba.cpp tracker.cpp self_test.cpp
-                depth_icp.cpp guess_error.cpp lost_stretch_score.cpp wifi_fingerprint.cpp
-                vision_orb_options.cpp
+                depth_icp.cpp depth_fallback.cpp guess_error.cpp lost_stretch_score.cpp
+                wifi_fingerprint.cpp loop_gate.cpp vision_orb_options.cpp
                 LIBRARIES ${OpenCV_LIBS})
 target_include_directories(wisp_plugin_vision_orb PRIVATE ${OpenCV_INCLUDE_DIRS})
 
@@ -14,7 +14,7 @@ target_compile_definitions(wisp_plugin_vision_orb PRIVATE
                            WISP_VISION_ORB_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_library(wisp_vision_orb_loop STATIC vocabulary.cpp loop_detector.cpp frame.cpp
             orb_extractor.cpp map.cpp matcher.cpp pose_optimizer.cpp depth_icp.cpp
-            guess_error.cpp wifi_fingerprint.cpp)
+            guess_error.cpp wifi_fingerprint.cpp loop_gate.cpp depth_fallback.cpp)
 target_link_libraries(wisp_vision_orb_loop PUBLIC wisp_core ${OpenCV_LIBS} ${CMAKE_DL_LIBS})
 target_include_directories(wisp_vision_orb_loop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(wisp_vision_orb_loop PRIVATE

@@ -207,18 +207,26 @@ std::vector<LoopResult> LoopDetector::detect(const KeyFrame& query, const Map& m
     consistent_.clear();
     return finish();
   }
+  const double min_s = std::max(o_.min_score, o_.min_score_ratio * reference_score(query, qbow));
+  std::vector<double> scores;
+  const std::vector<int> scored = scored_candidates(query, qbow, map, min_s, scores);
+  const std::vector<int> to_verify =
+      candidates_to_verify(strong_groups(scored, scores, map), scored, scores);
+  stats_.candidates = static_cast<int>(to_verify.size());
+  for (int id : to_verify) {
+    LoopResult r;
+    r.query_kf = query.id;
+    r.match_kf = id;
+    r.score = scores[id];
+    if (verify(query, qfv, map.keyframes[id], db_[id].fv, r)) out.push_back(r);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const LoopResult& a, const LoopResult& b) {
+    return a.inliers != b.inliers ? a.inliers > b.inliers : a.score > b.score;
+  });
+  return finish();
+}
 
-  auto usable = [&](int id) {
-    return id >= 0 && id < static_cast<int>(map.keyframes.size()) && map.keyframes[id].id == id &&
-           !map.keyframes[id].bad && id < static_cast<int>(db_.size()) && db_[id].present;
-  };
-  auto excluded = [&](int id) {
-    return id == query.id || std::abs(id - query.id) < o_.min_gap_keyframes ||
-           std::abs(db_[id].t - query.frame.t) < o_.min_gap_s || query.covis.count(id) ||
-           !usable(id);
-  };
-
-  // Reference score: the best covisible neighbour, else the newest earlier keyframe.
+double LoopDetector::reference_score(const KeyFrame& query, const BowVector& qbow) const {
   int ref = -1, ref_w = -1;
   for (const auto& [id, w] : query.covis)
     if (w > ref_w && id != query.id && id < static_cast<int>(db_.size()) && db_[id].present)
@@ -229,15 +237,26 @@ std::vector<LoopResult> LoopDetector::detect(const KeyFrame& query, const Map& m
         ref = id;
         break;
       }
-  const double ref_score = ref >= 0 ? Vocabulary::score(qbow, db_[ref].bow) : 0.0;
-  const double min_s = std::max(o_.min_score, o_.min_score_ratio * ref_score);
+  return ref >= 0 ? Vocabulary::score(qbow, db_[ref].bow) : 0.0;
+}
 
-  // Keyframes sharing words with the query (inverted file).
-  std::vector<int> common(db_.size(), 0);
+std::vector<int> LoopDetector::scored_candidates(const KeyFrame& query, const BowVector& qbow,
+                                                 const Map& map, double min_score,
+                                                 std::vector<double>& scores) const {
+  auto usable = [&](int id) {
+    return id >= 0 && id < static_cast<int>(map.keyframes.size()) && map.keyframes[id].id == id &&
+           !map.keyframes[id].bad && id < static_cast<int>(db_.size()) && db_[id].present;
+  };
+  auto excluded = [&](int id) {
+    return id == query.id || std::abs(id - query.id) < o_.min_gap_keyframes ||
+           std::abs(db_[id].t - query.frame.t) < o_.min_gap_s || query.covis.count(id) ||
+           !usable(id);
+  };
+  std::vector<int> common(db_.size(), 0);  // words shared; -1: excluded
   std::vector<int> touched;
   for (const auto& [w, x] : qbow)
     for (const auto& [id, weight] : inverted_[w]) {
-      if (common[id] < 0) continue;  // excluded
+      if (common[id] < 0) continue;
       if (common[id] == 0) {
         if (excluded(id)) {
           common[id] = -1;
@@ -250,27 +269,25 @@ std::vector<LoopResult> LoopDetector::detect(const KeyFrame& query, const Map& m
   int max_common = 0;
   for (int id : touched) max_common = std::max(max_common, common[id]);
   const int min_common = static_cast<int>(std::ceil(o_.min_common_words_ratio * max_common));
-  std::vector<double> scores(db_.size(), -1.0);
+  scores.assign(db_.size(), -1.0);
   std::vector<int> scored;
   for (int id : touched) {
     if (common[id] < min_common) continue;
     const double s = Vocabulary::score(qbow, db_[id].bow);
-    if (s < min_s) continue;
+    if (s < min_score) continue;
     scores[id] = s;
     scored.push_back(id);
   }
   std::sort(scored.begin(), scored.end());  // id order: ties below resolve the same way every run
+  return scored;
+}
 
-  // Group scores: a candidate and its covisible neighbours that scored too.
-  struct Group {
-    int best = -1;
-    double best_score = 0, acc = 0;
-    std::set<int> members;
-  };
-  std::vector<Group> groups;
+std::vector<LoopDetector::CandidateGroup> LoopDetector::strong_groups(
+    const std::vector<int>& scored, const std::vector<double>& scores, const Map& map) const {
+  std::vector<CandidateGroup> groups;
   double best_acc = 0;
   for (int id : scored) {
-    Group g;
+    CandidateGroup g;
     g.best = id, g.best_score = scores[id], g.acc = scores[id];
     g.members.insert(id);
     for (int nb : map.best_covisible(id, static_cast<size_t>(std::max(0, o_.group_neighbours)))) {
@@ -282,38 +299,41 @@ std::vector<LoopResult> LoopDetector::detect(const KeyFrame& query, const Map& m
     best_acc = std::max(best_acc, g.acc);
     groups.push_back(std::move(g));
   }
-  std::vector<const Group*> kept;
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](const CandidateGroup& a, const CandidateGroup& b) { return a.acc > b.acc; });
+  std::vector<CandidateGroup> kept;
   std::set<int> reps;
-  std::vector<const Group*> order;
-  for (const Group& g : groups) order.push_back(&g);
-  std::stable_sort(order.begin(), order.end(),
-                   [](const Group* a, const Group* b) { return a->acc > b->acc; });
-  for (const Group* g : order)
-    if (g->acc >= o_.group_ratio * best_acc && reps.insert(g->best).second) kept.push_back(g);
+  for (CandidateGroup& g : groups)
+    if (g.acc >= o_.group_ratio * best_acc && reps.insert(g.best).second) kept.push_back(std::move(g));
+  return kept;
+}
 
+std::vector<int> LoopDetector::candidates_to_verify(const std::vector<CandidateGroup>& groups,
+                                                    const std::vector<int>& scored,
+                                                    const std::vector<double>& scores) {
   // Consistency over consecutive queries (ORB-SLAM's covisibility consistency).
-  std::vector<const Group*> verify_list;
+  std::vector<const CandidateGroup*> verify_list;
   if (o_.covisibility_consistency > 0) {
     std::vector<std::pair<std::set<int>, int>> now;
-    for (const Group* g : kept) {
+    for (const CandidateGroup& g : groups) {
       int run = 0;
       for (const auto& group : consistent_) {
         // Not a structured binding: C++17 lambdas cannot capture one (clang refuses).
         const std::set<int>& members = group.first;
-        const bool shares = std::any_of(g->members.begin(), g->members.end(),
+        const bool shares = std::any_of(g.members.begin(), g.members.end(),
                                         [&](int m) { return members.count(m) > 0; });
         if (shares) run = std::max(run, group.second);
       }
-      now.emplace_back(g->members, run + 1);
-      if (run + 1 >= o_.covisibility_consistency) verify_list.push_back(g);
+      now.emplace_back(g.members, run + 1);
+      if (run + 1 >= o_.covisibility_consistency) verify_list.push_back(&g);
     }
     consistent_.swap(now);
   } else {
-    verify_list = kept;
+    for (const CandidateGroup& g : groups) verify_list.push_back(&g);
   }
   if (static_cast<int>(verify_list.size()) > o_.max_candidates) verify_list.resize(std::max(0, o_.max_candidates));
   std::vector<int> to_verify;
-  for (const Group* g : verify_list) to_verify.push_back(g->best);
+  for (const CandidateGroup* g : verify_list) to_verify.push_back(g->best);
   // The best-scoring keyframes themselves, whatever their group's score: a keyframe with few
   // covisible neighbours (the first of a run or of a new map segment) loses the group vote to
   // dense clusters of look-alike keyframes, and would never be verified.
@@ -322,19 +342,7 @@ std::vector<LoopResult> LoopDetector::detect(const KeyFrame& query, const Map& m
   const int top = std::min(o_.best_candidates, static_cast<int>(by_score.size()));
   for (int k = 0; k < top; ++k)
     if (std::find(to_verify.begin(), to_verify.end(), by_score[k]) == to_verify.end()) to_verify.push_back(by_score[k]);
-  stats_.candidates = static_cast<int>(to_verify.size());
-
-  for (int id : to_verify) {
-    LoopResult r;
-    r.query_kf = query.id;
-    r.match_kf = id;
-    r.score = scores[id];
-    if (verify(query, qfv, map.keyframes[id], db_[id].fv, r)) out.push_back(r);
-  }
-  std::stable_sort(out.begin(), out.end(), [](const LoopResult& a, const LoopResult& b) {
-    return a.inliers != b.inliers ? a.inliers > b.inliers : a.score > b.score;
-  });
-  return finish();
+  return to_verify;
 }
 
 bool LoopDetector::verify(const KeyFrame& query, const FeatureVector& qfv, const KeyFrame& match,

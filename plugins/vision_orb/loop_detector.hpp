@@ -120,6 +120,29 @@ class LoopDetector {
     BowVector bow;
     FeatureVector fv;
   };
+  /// A candidate and those of its covisible neighbours that scored too.
+  struct CandidateGroup {
+    int best = -1;  ///< the member that scored best
+    double best_score = 0, acc = 0;
+    std::set<int> members;
+  };
+  /// The score a loop must beat: the query's with its best covisible neighbour, else with the
+  /// newest earlier keyframe (0 with neither).
+  double reference_score(const KeyFrame& query, const BowVector& qbow) const;
+  /// Keyframes sharing enough words with the query (inverted file), not too near it, scoring
+  /// at least `min_score`, in id order; `scores` (by id, -1 elsewhere) gets their scores.
+  std::vector<int> scored_candidates(const KeyFrame& query, const BowVector& qbow, const Map& map,
+                                     double min_score, std::vector<double>& scores) const;
+  /// The groups whose accumulated score is within group_ratio of the best, best first, one per
+  /// best member.
+  std::vector<CandidateGroup> strong_groups(const std::vector<int>& scored,
+                                            const std::vector<double>& scores,
+                                            const Map& map) const;
+  /// The groups consistent over consecutive queries (updates that record), at most
+  /// max_candidates, plus the best_candidates best-scoring keyframes themselves.
+  std::vector<int> candidates_to_verify(const std::vector<CandidateGroup>& groups,
+                                        const std::vector<int>& scored,
+                                        const std::vector<double>& scores);
   /// Geometric verification of `query` against `match`; fills `out` and returns true on success.
   bool verify(const KeyFrame& query, const FeatureVector& qfv, const KeyFrame& match,
               const FeatureVector& mfv, LoopResult& out) const;

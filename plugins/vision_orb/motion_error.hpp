@@ -12,6 +12,9 @@ namespace wisp::vision {
 /// Median of χ²(1): a robust variance of a zero-mean Gaussian is median(e²) over this.
 constexpr double kChi2MedianOneDof = 0.45493642311957283;
 
+/// The 99 % quantiles of χ² by degrees of freedom (0 to 6): the gates on a motion's error.
+inline constexpr double kChi2Quantile99[] = {0, 6.635, 9.210, 11.345, 13.277, 15.086, 16.812};
+
 /// [translation, rotation vector] of a small motion `d`.
 inline Vector6d log_of(const Eigen::Isometry3d& d) {
   const Eigen::AngleAxisd aa(d.rotation());

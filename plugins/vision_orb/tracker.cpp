@@ -77,7 +77,6 @@ TrackResult Tracker::track(double t, const cv::Mat& gray, const cv::Mat& depth_m
   t0 = std::chrono::steady_clock::now();
   take_background_ba(false);  // this frame tracks against the adjusted map when it is there
   ++frame_id_;
-  const std::vector<double>& scales = orb_.scales();
 
   int with_depth = 0;
   for (float d : f.depth) with_depth += d > 0;
@@ -88,58 +87,11 @@ TrackResult Tracker::track(double t, const cv::Mat& gray, const cv::Mat& depth_m
       r.timing.track_ms = ms_since(t0);
       return r;
     }
-    // A new segment: its first keyframe at the best pose known, tracked from there on. The
-    // old segments stay in the map (relocalisation only within the current; loops close across).
-    if (reinit) {
-      ++segment_;
-      ++reinitialisations;
-      r.reinitialised = true;
-      f.T_wc = reinit_pose ? *reinit_pose : predict();
-    } else {
-      f.T_wc = has_last_ ? last_.T_wc : Eigen::Isometry3d::Identity();
-    }
-    velocity_ = Eigen::Isometry3d::Identity();
-    recent_.clear();
-    insert_keyframe(f);
-    lost_frames_ = 0;
-    state_ = TrackState::kOk;
-    r.state = state_;
-    r.keyframe = true;
-    r.T_wc = f.T_wc;
-    r.pose.min_eigenvalue = 0;
-    last_ = f;
-    has_last_ = true;
+    start_segment(f, reinit, reinit_pose, r);
     r.timing.track_ms = ms_since(t0);
     return r;
   }
-
-  bool have_pose = false;
-  if (state_ != TrackState::kLost) {
-    f.T_wc = predict();
-    have_pose = track_last_frame(f);
-    if (!have_pose && ref_kf_ >= 0) {
-      ++pnp_fallbacks;
-      have_pose = pnp_against_keyframe(f, map_.keyframes[ref_kf_], map_, scales, o_.matcher, o_.pnp,
-                                       o_.pose, o_.seed, nullptr) > 0;
-    }
-  } else {
-    // Relocalise: the recent keyframe that gives the most PnP inliers.
-    int best = 0;
-    Frame best_f;
-    const int n = static_cast<int>(map_.keyframes.size());
-    for (int i = n - 1; i >= 0 && i >= n - o_.relocalise_keyframes; --i) {
-      if (map_.keyframes[i].segment != segment_) break;
-      Frame g = f;
-      const int inl = pnp_against_keyframe(g, map_.keyframes[i], map_, scales, o_.matcher, o_.pnp,
-                                           o_.pose, o_.seed, nullptr);
-      if (inl > best) best = inl, best_f = std::move(g), ref_kf_ = i;
-    }
-    if (best > 0) {
-      f = std::move(best_f);
-      have_pose = true;
-      ++relocalisations;
-    }
-  }
+  const bool have_pose = state_ != TrackState::kLost ? track_from_last(f) : relocalise(f);
   r.matches_last = static_cast<int>(std::count(f.matched.begin(), f.matched.end(), 1));
 
   int inliers = 0;
@@ -174,6 +126,57 @@ TrackResult Tracker::track(double t, const cv::Mat& gray, const cv::Mat& depth_m
   last_ = std::move(f);
   has_last_ = true;
   return r;
+}
+
+void Tracker::start_segment(Frame& f, bool reinit, const Eigen::Isometry3d* reinit_pose,
+                            TrackResult& r) {
+  // The old segments stay in the map (relocalisation only within the current; loops close
+  // across).
+  if (reinit) {
+    ++segment_;
+    ++reinitialisations;
+    r.reinitialised = true;
+    f.T_wc = reinit_pose ? *reinit_pose : predict();
+  } else {
+    f.T_wc = has_last_ ? last_.T_wc : Eigen::Isometry3d::Identity();
+  }
+  velocity_ = Eigen::Isometry3d::Identity();
+  recent_.clear();
+  insert_keyframe(f);
+  lost_frames_ = 0;
+  state_ = TrackState::kOk;
+  r.state = state_;
+  r.keyframe = true;
+  r.T_wc = f.T_wc;
+  r.pose.min_eigenvalue = 0;
+  last_ = f;
+  has_last_ = true;
+}
+
+bool Tracker::track_from_last(Frame& f) {
+  f.T_wc = predict();
+  if (track_last_frame(f)) return true;
+  if (ref_kf_ < 0) return false;
+  ++pnp_fallbacks;
+  return pnp_against_keyframe(f, map_.keyframes[ref_kf_], map_, orb_.scales(), o_.matcher, o_.pnp,
+                              o_.pose, o_.seed, nullptr) > 0;
+}
+
+bool Tracker::relocalise(Frame& f) {
+  int best = 0;
+  Frame best_f;
+  const int n = static_cast<int>(map_.keyframes.size());
+  for (int i = n - 1; i >= 0 && i >= n - o_.relocalise_keyframes; --i) {
+    if (map_.keyframes[i].segment != segment_) break;
+    Frame g = f;
+    const int inl = pnp_against_keyframe(g, map_.keyframes[i], map_, orb_.scales(), o_.matcher,
+                                         o_.pnp, o_.pose, o_.seed, nullptr);
+    if (inl > best) best = inl, best_f = std::move(g), ref_kf_ = i;
+  }
+  if (best == 0) return false;
+  f = std::move(best_f);
+  ++relocalisations;
+  return true;
 }
 
 bool Tracker::track_last_frame(Frame& f) {

@@ -104,6 +104,13 @@ class Tracker {
   int ba_waited = 0;
 
  private:
+  /// A new map segment (or the first) begins at `f`: its first keyframe at `reinit_pose` (a
+  /// re-initialisation), else at the last frame's pose.
+  void start_segment(Frame& f, bool reinit, const Eigen::Isometry3d* reinit_pose, TrackResult& r);
+  /// The pose of `f` from the last frame (PnP against the reference keyframe if that fails).
+  bool track_from_last(Frame& f);
+  /// Lost: the pose of `f` from the recent keyframe of this segment with most PnP inliers.
+  bool relocalise(Frame& f);
   bool track_last_frame(Frame& f);
   int track_local_map(Frame& f, PoseResult& pose);
   bool need_keyframe(const Frame& f, int inliers) const;

@@ -188,19 +188,19 @@ const OptionBinding<O>& binding() {
             "constant-velocity guess by the lost covariance; its motion goes out with the "
             "information the geometry gives (a plain corridor leaves its axis to the guess). The "
             "frame still reports the lost state and eigenvalue 0.",
-            [](O& o) -> bool& { return o.icp; })
+            [](O& o) -> bool& { return o.depth_fallback.enabled; })
       .integer("icp.stride", "px", 1, 64, "Every stride-th pixel is an ICP point.",
-               [](O& o) -> int& { return o.icp_options.stride; })
+               [](O& o) -> int& { return o.depth_fallback.icp.stride; })
       .integer("icp.iterations", "", 1, 1000, "Gauss-Newton iterations.",
-               [](O& o) -> int& { return o.icp_options.iterations; })
+               [](O& o) -> int& { return o.depth_fallback.icp.iterations; })
       .number("icp.max_depth_m", "m", 0.1, 100, "Points further away are left out.",
-              [](O& o) -> double& { return o.icp_options.max_depth_m; })
+              [](O& o) -> double& { return o.depth_fallback.icp.max_depth_m; })
       .number("icp.max_distance_m", "m", 1e-4, 10, "Associations further apart are rejected.",
-              [](O& o) -> double& { return o.icp_options.max_distance_m; })
+              [](O& o) -> double& { return o.depth_fallback.icp.max_distance_m; })
       .number("icp.information_scale", "", 0, 1e6,
               "Multiplies the ICP information (per-pixel depth noise) before it goes out: "
               "neighbouring residuals are correlated, so their JᵀJ is over-confident.",
-              [](O& o) -> double& { return o.icp_information_scale; })
+              [](O& o) -> double& { return o.depth_fallback.information_scale; })
       .flag("icp.calibrate",
             "ICP's information is measured against ORB instead of icp.information_scale: on "
             "every two tracked frames in a row ICP is also run from rest (no motion, no prior) "
@@ -213,7 +213,7 @@ const OptionBinding<O>& binding() {
             "its error. Kinds with fewer than lost.velocity_frames samples are dropped (left to "
             "the prior); icp.information_scale is used until any kind has them "
             "(depth_icp.hpp).",
-            [](O& o) -> bool& { return o.icp_calibrate; })
+            [](O& o) -> bool& { return o.depth_fallback.calibrate; })
       .flag("loop.enabled",
             "Loop closure: place recognition of each new keyframe against the older ones (bag of "
             "ORB words), geometric verification (PnP-RANSAC with depth), a LoopClosure "
@@ -239,15 +239,15 @@ const OptionBinding<O>& binding() {
             "the loop's own offset has a squared Mahalanobis distance above loop.wifi_chi2 under "
             "the sum of the two fixes' covariances. A keyframe without a fix is not gated (so "
             "without WiFi the plugin is vision-only).",
-            [](O& o) -> bool& { return o.wifi_gate; })
+            [](O& o) -> bool& { return o.loop_gate.wifi_gate; })
       .number("loop.wifi_chi2", "", 0, 1e12,
               "Gate of loop.wifi_gate: 9.21 is the 99 % quantile of χ² with 2 degrees of "
               "freedom, so a true loop is rejected 1 time in 100 when the fixes' covariances are "
               "right.",
-              [](O& o) -> double& { return o.wifi_chi2; })
+              [](O& o) -> double& { return o.loop_gate.wifi_chi2; })
       .number("loop.wifi_max_dt_s", "s", 0, 1e9,
               "A keyframe's WiFi fix is the nearest in time within this.",
-              [](O& o) -> double& { return o.wifi_max_dt_s; })
+              [](O& o) -> double& { return o.loop_gate.max_dt_s; })
       .optional_text("loop.wifi_stream",
                      "Stream of WiFi scans (add it to inputs) whose fingerprints also gate "
                      "loops: a verified loop is rejected when the scans nearest its two "
@@ -256,17 +256,16 @@ const OptionBinding<O>& binding() {
                      "cannot tell places ~15 m apart; their radio can.",
                      [](O& o) -> std::optional<std::string>& { return o.wifi_stream; })
       .number("loop.fingerprint_max_db", "dB", 0, 1e6,
-              "Gate of loop.wifi_stream. On the simulator's look-alike corridor (2 dB noise, 4 "
-              "dB shadowing, APs unheard counted at the floor) true loops differed by at most "
-              "16.6 dB, the false ones (places 16 m apart) by at least 24.5 dB "
-              "(loop.fingerprint_db_true_max / _false_min in metrics).",
-              [](O& o) -> double& { return o.fingerprint_max_db; })
+              "Gate of loop.wifi_stream: the largest RMS difference still called one place. "
+              "With loop.truth_stream, loop.fingerprint_db_true_max / _false_min in metrics "
+              "say where a run's true and false loops fell (the README's figures).",
+              [](O& o) -> double& { return o.loop_gate.fingerprint_max_db; })
       .integer("loop.fingerprint_top_k", "APs", 1, 100000,
                "The strongest APs of each scan that are compared.",
-               [](O& o) -> int& { return o.fingerprint_top_k; })
+               [](O& o) -> int& { return o.loop_gate.fingerprint_top_k; })
       .number("loop.fingerprint_floor_dbm", "dBm", -200, 0,
               "An AP one scan did not hear counts at this level (and no reading below it).",
-              [](O& o) -> double& { return o.fingerprint_floor_dbm; })
+              [](O& o) -> double& { return o.loop_gate.fingerprint_floor_dbm; })
       .optional_text("loop.truth_stream",
                      "Stream of held-out ground truth (add it to inputs), used ONLY to score "
                      "loops into metrics: a loop is true when its keyframes' true positions are "
@@ -291,6 +290,7 @@ VisionOrbOptions read_vision_orb_options(const Config& c) {
   o.tracker.depth.edge_radius_px = o.depth_edge_radius_px;
   o.tracker.background_ba = o.ba_mode == "background";
   o.tracker.seed = c.seed();
+  o.loop_gate.fingerprints = o.wifi_stream && !o.wifi_stream->empty();
   return o;
 }
 

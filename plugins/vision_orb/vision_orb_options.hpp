@@ -6,15 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "depth_icp.hpp"
+#include "depth_fallback.hpp"
 #include "loop_detector.hpp"
+#include "loop_gate.hpp"
 #include "tracker.hpp"
 #include "wisp/config.hpp"
 
 namespace wisp::vision {
-
-/// The 99 % quantiles of χ² by degrees of freedom (0 to 6).
-inline constexpr double kChi2Quantile99[] = {0, 6.635, 9.210, 11.345, 13.277, 15.086, 16.812};
 
 struct VisionOrbOptions {
   /// ORB, depth, matching, tracking, keyframes, map, BA, PnP, relocalisation; its seed is the
@@ -36,21 +34,13 @@ struct VisionOrbOptions {
   bool lost_from_tracking = false;
   bool lost_unconfirmed_floor = false;
   /// The depth fallback.
-  bool icp = false;
-  DepthIcpOptions icp_options;
-  double icp_information_scale = 0.01;
-  bool icp_calibrate = false;
+  DepthFallbackOptions depth_fallback;
   /// Loop closure: the detector, then the WiFi fixes' and fingerprints' gates.
   bool loop = false;
   std::optional<std::string> vocabulary;
   LoopDetectorOptions loop_detector;
-  bool wifi_gate = true;
-  double wifi_chi2 = kChi2Quantile99[2];
-  double wifi_max_dt_s = 1.5;
+  LoopGateOptions loop_gate;  ///< its `fingerprints` is set when wifi_stream is
   std::optional<std::string> wifi_stream;
-  double fingerprint_max_db = 20;
-  int fingerprint_top_k = 10;
-  double fingerprint_floor_dbm = -95;
   std::optional<std::string> truth_stream;  ///< scoring only
   double true_radius_m = 2;
   std::string self_test = "none";

@@ -7,25 +7,23 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <deque>
 #include <memory>
 #include <optional>
 #include <tuple>
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
-#include "depth_icp.hpp"
+#include "depth_fallback.hpp"
 #include "guess_error.hpp"
 #include "lost_stretch_score.hpp"
 #include "loop_detector.hpp"
+#include "loop_gate.hpp"
 #include "self_test.hpp"
 #include "tracker.hpp"
 #include "vision_orb_options.hpp"
-#include "wifi_fingerprint.hpp"
 #include "wisp/evaluators/loop_truth_score.hpp"
 #include "wisp/evaluators/planar_truth.hpp"
 #include "wisp/live_stages.hpp"
-#include "wisp/nearest_in_time.hpp"
 #include "wisp/sensor.hpp"
 
 namespace wisp::vision {
@@ -57,7 +55,8 @@ class VisionOrbSensor : public Sensor {
 
   VisionOrbSensor(const Config& c, const VisionOrbOptions& o)
       : log_(c.log()), opts_(tracker_options(c, o)), tracker_(opts_, log_),
-        loop_score_(o.true_radius_m) {
+        depth_(o.depth_fallback, static_cast<size_t>(o.tracker.lost_velocity_frames)),
+        loop_gate_(o.loop_gate), loop_score_(o.true_radius_m) {
     T_bc_ = body_from_camera(c, o);
     if (o.loop) {
       vocabulary_ = std::make_unique<Vocabulary>(load_default_vocabulary(o.vocabulary.value_or("")));
@@ -65,13 +64,7 @@ class VisionOrbSensor : public Sensor {
       lo.level_scales = tracker_.extractor().scales();
       lo.optimiser.bf = opts_.pose.bf;
       loops_ = std::make_unique<LoopDetector>(*vocabulary_, lo, c.seed());
-      wifi_gate_ = o.wifi_gate;
-      wifi_chi2_ = o.wifi_chi2;
-      wifi_max_dt_ = o.wifi_max_dt_s;
-      if (o.wifi_stream) wifi_stream_ = *o.wifi_stream;
-      fingerprint_max_db_ = o.fingerprint_max_db;
-      fingerprint_top_k_ = o.fingerprint_top_k;
-      fingerprint_floor_dbm_ = o.fingerprint_floor_dbm;
+      if (o.loop_gate.fingerprints) wifi_stream_ = *o.wifi_stream;
       if (o.truth_stream) truth_stream_ = *o.truth_stream;
     }
     emit_frames_ = o.emit != "keyframes";
@@ -85,11 +78,6 @@ class VisionOrbSensor : public Sensor {
     lost_from_tracking_ = o.lost_from_tracking;
     unconfirmed_floor_ = o.lost_unconfirmed_floor;
     guess_error_ = GuessError(static_cast<size_t>(o.tracker.lost_velocity_frames));
-    icp_enabled_ = o.icp;
-    icp_ = o.icp_options;
-    icp_scale_ = o.icp_information_scale;
-    icp_calibrate_ = o.icp && o.icp_calibrate;
-    icp_calibration_ = IcpCalibration(static_cast<size_t>(o.tracker.lost_velocity_frames));
     if (o.self_test == "pose") self_test_ = self_test_pose(c.seed());
     if (o.self_test == "ba") self_test_ = self_test_ba(c.seed());
   }
@@ -106,7 +94,7 @@ class VisionOrbSensor : public Sensor {
       return;
     }
     if (const auto* scan = s.as<WifiScan>()) {
-      fingerprints_.emplace_back(s.t, fingerprint_of(*scan));
+      loop_gate_.add_scan(s.t, *scan);
       return;
     }
     const RgbdFrame& f = *s.as<RgbdFrame>();
@@ -129,23 +117,25 @@ class VisionOrbSensor : public Sensor {
     // A re-initialised segment's first frame measured no motion: the lost covariance.
     const bool lost = r.state == TrackState::kLost || r.reinitialised;
     // Two tracked frames in a row: ICP's information measured against ORB's motion.
-    if (icp_calibrate_ && !lost && lost_run_ == 0 && last_t_ && problem.empty() && !prev_depth_.empty())
-      calibrate_icp(depth, intrinsics(f), last_T_.inverse() * r.T_wc, covariance(r.pose, false));
+    if (depth_.calibrating() && !lost && lost_run_ == 0 && last_t_ && problem.empty() &&
+        depth_.has_previous())
+      depth_.calibrate(depth, intrinsics(f), last_T_.inverse() * r.T_wc, covariance(r.pose, false));
     lost_run_ = lost ? lost_run_ + 1 : 0;
     if (!lost) lost_score_.end();
     if (!lost) last_good_ = std::pair{s.t, r.T_wc};
     if (lost_run_ == 1) start_lost_stretch();
     // With the depth fallback a lost frame's motion is ICP's (or the guess when ICP fails),
     // chained from the last frame's pose, instead of the tracker's constant-velocity pose.
-    const bool depth_carried = icp_enabled_ && r.state == TrackState::kLost && !r.reinitialised;
+    const bool depth_carried = depth_.enabled() && r.state == TrackState::kLost && !r.reinitialised;
     std::optional<DepthIcpResult> icp;
-    if (depth_carried && last_t_ && !prev_depth_.empty()) icp = depth_motion(depth, intrinsics(f));
+    if (depth_carried && last_t_ && depth_.has_previous())
+      icp = depth_.motion(depth, intrinsics(f), last_delta_c_, covariance(PoseResult{}, true).inverse());
     if (lost && guess_confirmed_) {
       guess_confirmed_ = icp && motion_kept(*icp);
       if (!guess_confirmed_) unconfirmed_from_ = lost_run_;
     }
     if (lost && lost_growth_estimated_) ++(guess_confirmed_ ? lost_kept_ : lost_unconfirmed_);
-    if (icp_enabled_ && problem.empty()) prev_depth_ = depth;
+    if (problem.empty()) depth_.remember(depth);
     if (depth_carried && last_t_) {
       const Eigen::Isometry3d d_c = icp ? icp->motion : last_delta_c_;
       if (log_.enabled(LogLevel::kDebug)) log_depth_motion(s.t, d_c, icp ? &*icp : nullptr);
@@ -223,7 +213,7 @@ class VisionOrbSensor : public Sensor {
       guess_growth_mean_ = guess_error_.growth(false);
     }
     guess_confirmed_ = true;
-    if (icp_calibrate_) icp_inflation_ = icp_calibration_.inflation();
+    depth_.start_stretch();
   }
 
   void observe(const std::string&, const Measurement& m) override {
@@ -232,7 +222,7 @@ class VisionOrbSensor : public Sensor {
     // The fix's position block: information over [x, y] (WiFi fixes leave the rest free).
     const Eigen::Matrix2d info = fix->information.topLeftCorner<2, 2>();
     if (!(info.determinant() > 0)) return;
-    wifi_.push_back({fix->t, fix->pose.t.head<2>(), info.inverse()});
+    loop_gate_.add_fix(fix->t, fix->pose.t.head<2>(), info.inverse());
   }
 
   std::string status() const override {
@@ -249,8 +239,7 @@ class VisionOrbSensor : public Sensor {
       m["loop.keyframes"] = loops_->size();
       m["loop.verified"] = loops_verified_;
       m["loop.accepted"] = loops_accepted_;
-      m["loop.rejected_wifi"] = loops_rejected_;
-      m["loop.unchecked_no_wifi"] = loops_unchecked_;
+      loop_gate_.put_metrics(m);
       m["loop.detect_ms_median"] = median_of(loop_ms_);
       if (!truth_stream_.empty()) {
         loop_score_.put_metrics(truth_, "loop.", m);
@@ -264,7 +253,6 @@ class VisionOrbSensor : public Sensor {
           m["lost.stretch_error_max_m"] = *std::max_element(scored.errors_m.begin(), scored.errors_m.end());
         }
       }
-      if (!wifi_stream_.empty()) m["loop.rejected_fingerprint"] = loops_rejected_fingerprint_;
     }
     m["frames"] = frames_;
     if (lost_from_tracking_ && guess_error_.ready()) {
@@ -285,22 +273,7 @@ class VisionOrbSensor : public Sensor {
       m["lost.motion_unconfirmed_frames"] = lost_unconfirmed_;
       m["lost.guess_samples"] = static_cast<double>(guess_error_.samples());
     }
-    if (icp_enabled_) {
-      m["icp.frames"] = icp_frames_;
-      m["icp.failed"] = icp_failed_;
-      m["icp.min_eigenvalue_median"] = median_of(icp_eigen_);
-      if (icp_calibrate_) {
-        // The inflation of ICP's information per camera axis and decade of strength.
-        const IcpInflation k = icp_calibration_.inflation();
-        m["icp.calibration_frames"] = icp_calibration_frames_;
-        const char* axes[IcpInflation::kAxes] = {"tx", "ty", "tz", "rx", "ry", "rz"};
-        for (int a = 0; a < IcpInflation::kAxes; ++a)
-          for (int d = 0; d < IcpInflation::kDecades; ++d)
-            if (k.k[static_cast<size_t>(IcpInflation::bin(a, d))] > 0)
-              m["icp.inflation_" + std::string(axes[a]) + "_1e-" + std::to_string(d)] =
-                  k.k[static_cast<size_t>(IcpInflation::bin(a, d))];
-      }
-    }
+    if (depth_.enabled()) depth_.put_metrics(m);
     m["frames_bad_input"] = bad_frames_;
     m["state.no_map"] = states_[0];
     m["state.ok"] = states_[1];
@@ -381,7 +354,7 @@ class VisionOrbSensor : public Sensor {
     m.t_from = t_from;
     m.t_to = t_to;
     Matrix6d cov = covariance(PoseResult{}, true);
-    if (icp) cov = (icp_information(*icp) + cov.inverse()).inverse();
+    if (icp) cov = (depth_.information(*icp) + cov.inverse()).inverse();
     std::tie(m.delta, m.covariance) = to_body(d_c, cov);
     return m;
   }
@@ -429,7 +402,7 @@ class VisionOrbSensor : public Sensor {
     Vector6d nu;
     nu << d.translation(), aa.angle() * aa.axis();
     const Vector6d guess_var = guess_growth_.frame_variance(std::max(1, lost_run_));
-    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(icp_information(icp));
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(depth_.information(icp));
     double d2 = 0;
     int dof = 0;
     for (int i = 0; i < 6; ++i) {
@@ -441,36 +414,6 @@ class VisionOrbSensor : public Sensor {
       ++dof;
     }
     return dof == 0 || d2 <= kChi2Quantile99[dof];
-  }
-
-  std::optional<DepthIcpResult> depth_motion(const cv::Mat& depth, const CameraIntrinsics& k) {
-    const Matrix6d prior = covariance(PoseResult{}, true).inverse();
-    DepthIcpResult res = align_depth(prev_depth_, depth, k, last_delta_c_, prior, icp_,
-                                     icp_calibrated() ? &icp_inflation_ : nullptr);
-    if (!res.ok) {
-      ++icp_failed_;
-      return std::nullopt;
-    }
-    ++icp_frames_;
-    icp_eigen_.push_back((icp_calibrated() ? 1 : icp_scale_) * res.min_eigenvalue);
-    return res;
-  }
-
-  // This lost stretch's ICP information is the calibrated one (else icp.information_scale's).
-  bool icp_calibrated() const { return icp_calibrate_ && icp_inflation_.ready(); }
-  Matrix6d icp_information(const DepthIcpResult& icp) const {
-    return icp_calibrated() ? icp.information : Matrix6d(icp_scale_ * icp.information);
-  }
-
-  // ICP from rest on a tracked frame, against ORB's motion, into the calibration. The prior
-  // only keeps the solve regular: 1 km, 1000 rad.
-  void calibrate_icp(const cv::Mat& depth, const CameraIntrinsics& k,
-                     const Eigen::Isometry3d& orb_motion, const Matrix6d& orb_covariance) {
-    const DepthIcpResult r = align_depth(prev_depth_, depth, k, Eigen::Isometry3d::Identity(),
-                                         Matrix6d::Identity() * 1e-6, icp_);
-    if (!r.ok) return;
-    icp_calibration_.add(r, orb_motion, orb_covariance);
-    ++icp_calibration_frames_;
   }
 
   // A camera motion and its covariance (translation, rotation vector) in the body frame.
@@ -497,17 +440,6 @@ class VisionOrbSensor : public Sensor {
     return last_good_->second * T_bc_.inverse() * motion_b * T_bc_;
   }
 
-  struct WifiFix {
-    double t;
-    Eigen::Vector2d p;
-    Eigen::Matrix2d cov;
-  };
-
-  const WifiFix* wifi_near(double t) const {
-    return nearest_in_time_within(wifi_, t, wifi_max_dt_, [](const WifiFix& w) { return w.t; },
-                                  TimeTie::kEarlier);
-  }
-
   // Loops of the newest keyframe: verified by the detector, then gated by WiFi, sent as
   // LoopClosure{t_a: older keyframe, t_b: this one, relative: body motion from a to b}.
   void close_loops(const Estimator& estimator, SensorOutput& out) {
@@ -523,37 +455,17 @@ class VisionOrbSensor : public Sensor {
       Matrix6d cov = cov_scale_ * l.covariance;
       for (int i = 0; i < 3; ++i) cov(i, i) += min_var_m_, cov(i + 3, i + 3) += min_var_rad_;
       const auto [delta, delta_cov] = to_body(l.T_match_query, cov);
-      if (wifi_gate_) {
-        const WifiFix* wa = wifi_near(a.frame.t);
-        const WifiFix* wb = wifi_near(q.frame.t);
-        if (!wa || !wb) {
-          ++loops_unchecked_;
-        } else {
-          // Where b should be seen from a: a's heading from the estimator (WiFi has none).
-          const auto pa = estimator.pose_at(a.frame.t);
-          const Eigen::Vector2d offset =
-              pa ? Eigen::Vector2d((pa->q * delta.t).head<2>()) : Eigen::Vector2d::Zero();
-          const Eigen::Vector2d d = wb->p - wa->p - offset;
-          const Eigen::Matrix2d S = wa->cov + wb->cov + delta_cov.topLeftCorner<2, 2>();
-          const double m2 = d.dot(S.ldlt().solve(d));
-          if (!(m2 <= wifi_chi2_)) {
-            ++loops_rejected_;
-            loop_score_.add_decision(a.frame.t, q.frame.t, false);
-            continue;
-          }
-        }
-      }
-      if (!wifi_stream_.empty()) {
-        const auto* fa = fingerprint_near(a.frame.t);
-        const auto* fb = fingerprint_near(q.frame.t);
-        const double db = fa && fb ? fingerprint_distance_db(fa->second, fb->second, fingerprint_top_k_,
-                                                             fingerprint_floor_dbm_) : -1;
-        if (db >= 0) loop_score_.add_fingerprint_distance(a.frame.t, q.frame.t, db);
-        if (db > fingerprint_max_db_) {
-          ++loops_rejected_fingerprint_;
-          loop_score_.add_decision(a.frame.t, q.frame.t, false);
-          continue;
-        }
+      // Where b should be seen from a: a's heading from the estimator (WiFi has none).
+      const auto pa = estimator.pose_at(a.frame.t);
+      const Eigen::Vector2d offset =
+          pa ? Eigen::Vector2d((pa->q * delta.t).head<2>()) : Eigen::Vector2d::Zero();
+      const LoopVerdict verdict =
+          loop_gate_.check(a.frame.t, q.frame.t, offset, delta_cov.topLeftCorner<2, 2>());
+      if (verdict.fingerprint_db)
+        loop_score_.add_fingerprint_distance(a.frame.t, q.frame.t, *verdict.fingerprint_db);
+      if (!verdict.accepted()) {
+        loop_score_.add_decision(a.frame.t, q.frame.t, false);
+        continue;
       }
       ++loops_accepted_;
       loop_score_.add_decision(a.frame.t, q.frame.t, true);
@@ -565,12 +477,6 @@ class VisionOrbSensor : public Sensor {
       out.measurements.push_back(lc);
       break;  // the best verified loop is enough; more would double-count the same evidence
     }
-  }
-
-  const std::pair<double, Fingerprint>* fingerprint_near(double t) const {
-    return nearest_in_time_within(fingerprints_, t, wifi_max_dt_,
-                                  [](const std::pair<double, Fingerprint>& f) { return f.first; },
-                                  TimeTie::kEarlier);
   }
 
   CameraIntrinsics intrinsics(const RgbdFrame& f) const {
@@ -645,35 +551,20 @@ class VisionOrbSensor : public Sensor {
   bool guess_confirmed_ = true;  ///< every frame of this lost stretch kept the guess's motion
   int unconfirmed_from_ = 0;     ///< the lost frame (of lost_run_) that did not
   double lost_kept_ = 0, lost_unconfirmed_ = 0;
-  bool icp_enabled_ = false;
-  DepthIcpOptions icp_;
-  double icp_scale_ = 0;
-  bool icp_calibrate_ = false;
-  IcpCalibration icp_calibration_;  ///< ICP against ORB on the tracked frames
-  IcpInflation icp_inflation_;      ///< the calibration at this lost stretch's start
-  double icp_calibration_frames_ = 0;
-  cv::Mat prev_depth_;             ///< the last decoded depth (metres), for ICP
-  int icp_frames_ = 0, icp_failed_ = 0;
-  std::vector<double> icp_eigen_;  ///< smallest eigenvalue of each ICP motion's information
+  DepthFallback depth_;
   int lost_run_ = 0;  ///< lost frames in a row, this one included
   Metrics self_test_;
   Eigen::Isometry3d T_bc_ = Eigen::Isometry3d::Identity();  ///< camera pose in the body
   std::unique_ptr<Vocabulary> vocabulary_;
   std::unique_ptr<LoopDetector> loops_;
-  bool wifi_gate_ = false;
-  double wifi_chi2_ = 0, wifi_max_dt_ = 0;
-  std::deque<WifiFix> wifi_;  ///< every WiFi fix seen: the keyframes' WiFi poses by time
-  size_t loops_verified_ = 0, loops_accepted_ = 0, loops_rejected_ = 0, loops_unchecked_ = 0;
+  LoopGate loop_gate_;
+  size_t loops_verified_ = 0, loops_accepted_ = 0;
   std::vector<double> loop_ms_;
   std::string truth_stream_;
   PlanarTruth truth_{kTruthMaxDtS, TimeTie::kEarlier};       ///< scoring only
   LostStretchScore lost_score_;                             ///< scoring only
   LoopTruthScore loop_score_;                               ///< scoring only
-  std::string wifi_stream_;
-  double fingerprint_max_db_ = 0, fingerprint_floor_dbm_ = 0;
-  int fingerprint_top_k_ = 0;
-  std::deque<std::pair<double, Fingerprint>> fingerprints_;  ///< every scan's, by time
-  size_t loops_rejected_fingerprint_ = 0;
+  std::string wifi_stream_;  ///< the scans the loop gate's fingerprints come from
   std::optional<std::pair<double, Eigen::Isometry3d>> last_good_;  ///< last tracked frame
   Eigen::Isometry3d last_delta_c_ = Eigen::Isometry3d::Identity();  ///< last frame-to-frame motion
   std::optional<double> last_t_, kf_t_;
