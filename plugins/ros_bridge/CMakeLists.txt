@@ -54,7 +54,7 @@ target_link_libraries(wisp_ros_deps INTERFACE PkgConfig::WISP_ROSCPP ${WISP_ROSB
 target_include_directories(wisp_ros_deps SYSTEM INTERFACE ${WISP_ROS_MSGS_INCLUDE}
                                                           ${_wisp_ros_extra_includes})
 
-add_library(wisp_ros STATIC ros_messages.cpp bag_io.cpp ros_node.cpp master_watchdog.cpp
+add_library(wisp_ros STATIC ros_messages.cpp ros_bridge_options.cpp bag_io.cpp ros_node.cpp master_watchdog.cpp
                             pair_encoder.cpp)
 target_include_directories(wisp_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(wisp_ros PUBLIC wisp_core wisp_ros_deps)

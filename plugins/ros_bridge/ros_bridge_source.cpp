@@ -21,6 +21,7 @@
 #include <optional>
 
 #include "bag_io.hpp"
+#include "ros_bridge_options.hpp"
 #include "ros_messages.hpp"
 #include "master_watchdog.hpp"
 #include "release_order.hpp"
@@ -33,88 +34,31 @@ namespace wisp::ros1 {
 
 class RosBridgeSource : public Source {
  public:
-  static Schema schema() {
-    Schema s;
-    s.add("node_name", ValueType::kString, "wisp_server", "",
-          "Name of this process's ROS node (one node a process).");
-    s.add("master_timeout_s", ValueType::kDouble, "10", "s",
-          "How long start() waits for the master at ROS_MASTER_URI.")
-        .range(0, 1e6);
-    s.add("start_timeout_s", ValueType::kDouble, "60", "s",
-          "How long to wait for the robot's first message; the run ends empty after it.")
-        .range(0, 1e6);
-    s.add("idle_timeout_s", ValueType::kDouble, "5", "s",
-          "The run ends when no message arrived for this long after the first (0: never).")
-        .range(0, 1e6);
-    s.add("end_topic", ValueType::kString, "/wisp/end", "",
-          "std_msgs/String end marker of `wisp stream` (its data: the number of frames sent). "
-          "Empty: no marker; the run ends on idle_timeout_s or max_frames.");
-    s.add("max_frames", ValueType::kInt, "0", "frames", "End after this many frames (0: no limit).")
-        .range(0, 1e9);
-    s.add("queue_size", ValueType::kInt, "2000", "messages",
-          "Subscriber queue of each topic; a full queue drops the oldest (counted as lost by "
-          "the end marker's count).")
-        .range(1, 1e6);
-    s.add("reorder_s", ValueType::kDouble, "0.5", "s",
-          "Deadline of the time ordering, in message time: a sample is released as soon as "
-          "every input with a publisher (colour, each pose topic, WiFi) has delivered something "
-          "as new, or once the newest colour or pose message is this much newer (a silent or slow "
-          "input holds the others at most this long; a WiFi stamp does not set this clock). A sample older than one already released is late: "
-          "a WiFi scan is handed on (the estimators take it out of order), a frame or pose "
-          "dropped; both counted (metrics `late_wifi_passed`, `late_samples`).")
-        .range(0, 60);
-    s.add("rgbd.color_topic", ValueType::kString, "/wisp/color", "",
-          "Colour images; empty: no RGB-D stream.");
-    s.add("rgbd.color_transport", ValueType::kEnum, "compressed", "",
-          "raw (sensor_msgs/Image) or compressed (CompressedImage, jpeg or png).")
-        .one_of({"raw", "compressed"});
-    s.add("rgbd.depth_topic", ValueType::kString, "/wisp/depth", "",
-          "Depth images; empty: colour only.");
-    s.add("rgbd.depth_transport", ValueType::kEnum, "compressedDepth", "",
-          "raw (sensor_msgs/Image 16UC1/32FC1) or compressedDepth (CompressedImage "
-          "\"16UC1; compressedDepth rvl|png\").")
-        .one_of({"raw", "compressedDepth"});
-    s.add("rgbd.stream", ValueType::kString, "rgbd", "", "Name of the RgbdFrame stream.");
-    s.add("rgbd.max_dt_s", ValueType::kDouble, "0.02", "s",
-          "Colour and depth pair when their stamps differ by less than this.")
-        .range(0, 10);
-    s.add("rgbd.depth_unit_m", ValueType::kDouble, "0.001", "m",
-          "Metres per 16-bit depth unit (ROS: millimetres).")
-        .range(1e-9, 10);
-    s.add("rgbd.color_format", ValueType::kEnum, "rgb", "",
-          "Pixel order compressed colour is decoded to: rgb or bgr.")
-        .one_of({"bgr", "rgb"});
-    add_camera_keys(s);
-    s.add("poses", ValueType::kMap, "{groundtruth: /wisp/groundtruth}", "",
-          "Pose streams as `stream: topic` (geometry_msgs/PoseStamped), yielded as "
-          "GroundTruthSample.");
-    s.add("wifi.topic", ValueType::kString, "/wisp/wifi", "",
-          "WiFi scans (std_msgs/String JSON, see README.md); empty: none.");
-    s.add("wifi.stream", ValueType::kString, "wifi", "", "Name of the WifiScan stream.");
-    return s;
-  }
+  static Schema schema() { return ros_bridge_source_schema(); }
 
   explicit RosBridgeSource(const Config& c)
-      : node_name_(c.get_string("node_name")),
-        master_timeout_s_(c.get_double("master_timeout_s")),
-        start_timeout_s_(c.get_double("start_timeout_s")),
-        idle_timeout_s_(c.get_double("idle_timeout_s")),
-        end_topic_(c.get_string("end_topic")),
-        max_frames_(static_cast<size_t>(c.get_int("max_frames"))),
-        queue_size_(static_cast<uint32_t>(c.get_int("queue_size"))),
-        reorder_s_(c.get_double("reorder_s")),
-        color_topic_(c.get_string("rgbd.color_topic")),
-        depth_topic_(c.get_string("rgbd.depth_topic")),
-        color_raw_(c.get_string("rgbd.color_transport") == "raw"),
-        depth_raw_(c.get_string("rgbd.depth_transport") == "raw"),
-        rgbd_stream_(c.get_string("rgbd.stream")),
-        unit_(c.get_double("rgbd.depth_unit_m")),
-        color_format_(c.get_string("rgbd.color_format") == "rgb" ? PixelFormat::kRgb8
-                                                                 : PixelFormat::kBgr8),
-        wifi_topic_(c.get_string("wifi.topic")),
-        wifi_stream_(c.get_string("wifi.stream")),
-        pairer_(c.get_double("rgbd.max_dt_s")) {
-    intr_ = camera_from_config(c);
+      : RosBridgeSource(c, read_ros_bridge_source_options(c)) {}
+
+  RosBridgeSource(const Config& c, const RosBridgeSourceOptions& o)
+      : node_name_(o.node_name),
+        master_timeout_s_(o.master_timeout_s),
+        start_timeout_s_(o.start_timeout_s),
+        idle_timeout_s_(o.idle_timeout_s),
+        end_topic_(o.end_topic),
+        max_frames_(static_cast<size_t>(o.max_frames)),
+        queue_size_(static_cast<uint32_t>(o.queue_size)),
+        reorder_s_(o.reorder_s),
+        color_topic_(o.color_topic),
+        depth_topic_(o.depth_topic),
+        color_raw_(o.color_transport == "raw"),
+        depth_raw_(o.depth_transport == "raw"),
+        rgbd_stream_(o.rgbd_stream),
+        unit_(o.depth_unit_m),
+        color_format_(o.color_format == "rgb" ? PixelFormat::kRgb8 : PixelFormat::kBgr8),
+        wifi_topic_(o.wifi_topic),
+        wifi_stream_(o.wifi_stream),
+        pairer_(o.rgbd_max_dt_s) {
+    intr_ = o.camera.intrinsics();
     color_where_ = "topic " + color_topic_;  // made once: no string a message
     depth_where_ = "topic " + depth_topic_;
     if (color_topic_.empty() && !depth_topic_.empty())

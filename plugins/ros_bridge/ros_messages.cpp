@@ -41,30 +41,6 @@ void png_size(const uint8_t* p, size_t n, size_t offset, int& w, int& h, const s
 
 }  // namespace
 
-void add_camera_keys(Schema& s) {
-  s.add("camera.fx", ValueType::kDouble, "525", "px", "Focal length (ROS default camera).")
-      .range(1e-6, 1e7);
-  s.add("camera.fy", ValueType::kDouble, "525", "px", "Focal length.").range(1e-6, 1e7);
-  s.add("camera.cx", ValueType::kDouble, "319.5", "px", "Principal point.");
-  s.add("camera.cy", ValueType::kDouble, "239.5", "px", "Principal point.");
-  s.add("camera.width", ValueType::kInt, "640", "px",
-        "Image width in the intrinsics when the message does not say (compressed colour).")
-      .range(1, 32768);
-  s.add("camera.height", ValueType::kInt, "480", "px", "Image height, likewise.")
-      .range(1, 32768);
-}
-
-CameraIntrinsics camera_from_config(const Config& c) {
-  CameraIntrinsics k;
-  k.fx = c.get_double("camera.fx");
-  k.fy = c.get_double("camera.fy");
-  k.cx = c.get_double("camera.cx");
-  k.cy = c.get_double("camera.cy");
-  k.width = static_cast<int>(c.get_int("camera.width"));
-  k.height = static_cast<int>(c.get_int("camera.height"));
-  return k;
-}
-
 double to_seconds(const ros::Time& t) { return t.sec + t.nsec * 1e-9; }
 
 ros::Time to_ros_time(double seconds) {

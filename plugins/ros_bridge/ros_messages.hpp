@@ -32,10 +32,6 @@ namespace wisp::ros1 {
 double to_seconds(const ros::Time& t);
 ros::Time to_ros_time(double seconds);
 
-/// The `camera.*` intrinsics keys both ROS sources take (messages carry no CameraInfo here).
-void add_camera_keys(Schema& s);
-CameraIntrinsics camera_from_config(const Config& c);
-
 Pose3 from_pose_msg(const geometry_msgs::Pose& p, const std::string& where);
 geometry_msgs::Pose to_pose_msg(const Pose3& p);
 

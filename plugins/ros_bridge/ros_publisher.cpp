@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "frame_poses.hpp"
+#include "ros_bridge_options.hpp"
 #include "ros_messages.hpp"
 #include "master_watchdog.hpp"
 #include "ros_node.hpp"
@@ -27,56 +28,23 @@ namespace wisp::ros1 {
 
 class RosPublisher : public Sensor {
  public:
-  static Schema schema() {
-    Schema s;
-    s.add("node_name", ValueType::kString, "wisp_server", "",
-          "Name of this process's ROS node (shared with a ros_bridge source in the same run).");
-    s.add("master_timeout_s", ValueType::kDouble, "10", "s",
-          "How long start() waits for the master.")
-        .range(0, 1e6);
-    s.add("pose_topic", ValueType::kString, "/wisp/pose", "",
-          "PoseStamped of each sample's pose, stamped with the sample's time, as soon as the "
-          "sample is processed: every tracked frame's, not only the keyframes the graph keeps.");
-    s.add("stages_topic", ValueType::kString, "", "",
-          "std_msgs/String JSON a frame, right after its pose: the wall-clock stamps of its way "
-          "through the server (read off the socket, paired, released by the ordering, handed "
-          "to the run, estimate updated, pose published) and the tracker's tracking and "
-          "in-line mapping ms, for measuring capture -> pose latency (bench_ros_pose_latency). "
-          "Empty: off, and nothing is recorded.");
-    s.add("wait_subscribers_s", ValueType::kDouble, "0", "s",
-          "start() waits up to this long for a subscriber to pose_topic (and stages_topic when "
-          "set), so a run that starts at once (a bag) loses no pose to a listener still "
-          "connecting; 0: no wait.")
-        .range(0, 1e6);
-    s.add("tracked_sensor", ValueType::kString, "", "",
-          "The sensor instance whose RelativePoses carry the pose from one frame to the next "
-          "between the estimator's own poses (empty: the first that emits one).");
-    s.add("path_topic", ValueType::kString, "/wisp/path", "", "nav_msgs/Path of the trajectory.");
-    s.add("map_topic", ValueType::kString, "/wisp/aps", "",
-          "visualization_msgs/MarkerArray of the landmarks (APs, beacons).");
-    s.add("map_frame", ValueType::kString, "map", "", "Frame of every published pose.");
-    s.add("base_frame", ValueType::kString, "base_link", "", "Child frame of the tf transform.");
-    s.add("tf", ValueType::kBool, "true", "", "Also publish map_frame -> base_frame on /tf.");
-    s.add("path_every", ValueType::kInt, "30", "samples",
-          "Publish the Path and the MarkerArray every this many accepted samples (and at the "
-          "end); the pose and tf go out on every one.")
-        .range(1, 1e9);
-    return s;
-  }
+  static Schema schema() { return ros_publisher_schema(); }
 
-  explicit RosPublisher(const Config& c)
-      : node_name_(c.get_string("node_name")),
-        master_timeout_s_(c.get_double("master_timeout_s")),
-        pose_topic_(c.get_string("pose_topic")),
-        path_topic_(c.get_string("path_topic")),
-        map_topic_(c.get_string("map_topic")),
-        map_frame_(c.get_string("map_frame")),
-        base_frame_(c.get_string("base_frame")),
-        tf_(c.get_bool("tf")),
-        path_every_(static_cast<size_t>(c.get_int("path_every"))),
-        stages_topic_(c.get_string("stages_topic")),
-        wait_subscribers_s_(c.get_double("wait_subscribers_s")),
-        frames_(c.get_string("tracked_sensor")) {}
+  explicit RosPublisher(const Config& c) : RosPublisher(read_ros_publisher_options(c)) {}
+
+  explicit RosPublisher(const RosPublisherOptions& o)
+      : node_name_(o.node_name),
+        master_timeout_s_(o.master_timeout_s),
+        pose_topic_(o.pose_topic),
+        path_topic_(o.path_topic),
+        map_topic_(o.map_topic),
+        map_frame_(o.map_frame),
+        base_frame_(o.base_frame),
+        tf_(o.tf),
+        path_every_(static_cast<size_t>(o.path_every)),
+        stages_topic_(o.stages_topic),
+        wait_subscribers_s_(o.wait_subscribers_s),
+        frames_(o.tracked_sensor) {}
 
   void start() override {
     ensure_node(node_name_, master_timeout_s_);

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "bag_io.hpp"
+#include "ros_bridge_options.hpp"
 #include "ros_messages.hpp"
 #include "wisp/error.hpp"
 #include "wisp/live_stages.hpp"
@@ -24,173 +25,57 @@ namespace wisp::ros1 {
 
 class RosbagSource : public PrecomputedSource {
  public:
-  static Schema schema() {
-    Schema s;
-    s.require("path", ValueType::kPath, "", "The ROS 1 bag (format 2.0) to play.");
-    s.add("time", ValueType::kEnum, "header", "",
-          "Sample time: `header` (the message's header.stamp, as evo and the robot's clock "
-          "say) or `record` (when the bag recorded it). WiFi JSON has no header: `header` takes "
-          "its \"t\" when present, else the record time.")
-        .one_of({"header", "record"});
-    s.add("rgbd.color_topic", ValueType::kString, "\"\"", "",
-          "Colour images: sensor_msgs/Image (rgb8, bgr8, mono8) or CompressedImage (jpeg, "
-          "png). Empty: no RGB-D stream.");
-    s.add("rgbd.depth_topic", ValueType::kString, "\"\"", "",
-          "Depth images: sensor_msgs/Image (16UC1, 32FC1) or CompressedImage "
-          "(\"16UC1; compressedDepth rvl\" or \"... png\"). Empty: colour only.");
-    s.add("rgbd.stream", ValueType::kString, "rgbd", "", "Name of the RgbdFrame stream.");
-    s.add("rgbd.max_dt_s", ValueType::kDouble, "0.02", "s",
-          "Colour and depth are paired when their times differ by less than this (nearest "
-          "first); unpaired images are dropped and counted (metric `unpaired_images`).")
-        .range(0, 10);
-    s.add("rgbd.depth_unit_m", ValueType::kDouble, "0.001", "m",
-          "Metres per 16-bit depth unit (ROS: millimetres). 32FC1 depth is converted to it.")
-        .range(1e-9, 10);
-    s.add("rgbd.color_format", ValueType::kEnum, "bgr", "",
-          "Pixel order compressed colour is decoded to: bgr (kBgr8) or rgb (kRgb8). Raw images "
-          "keep their own.")
-        .one_of({"bgr", "rgb"});
-    add_camera_keys(s);
-    s.add("poses", ValueType::kMap, "{}", "",
-          "Pose streams as `stream: topic` (PoseStamped, PoseWithCovarianceStamped or "
-          "Odometry), yielded as GroundTruthSample; e.g. {groundtruth: /groundtruth}. The run "
-          "evaluates against `evaluation.groundtruth_streams` (default [groundtruth]).");
-    s.add("wifi.topic", ValueType::kString, "\"\"", "",
-          "WiFi scans: std_msgs/String holding the JSON of README.md. Empty: none.");
-    s.add("wifi.stream", ValueType::kString, "wifi", "", "Name of the WifiScan stream.");
-    s.add("speed", ValueType::kDouble, "0", "",
-          "0: samples go as fast as the run takes them. X > 0: a sample is handed out no earlier "
-          "than its time after the first sample's, divided by X, as a robot's stream would "
-          "arrive (1: real rate); with ros_publisher's stages_topic, each frame's stages count "
-          "from when it was due. The results do not depend on it.")
-        .range(0, 1e6);
-    return s;
-  }
+  static Schema schema() { return rosbag_source_schema(); }
 
-  explicit RosbagSource(const Config& c)
-      : file_(c.get_path("path")),
-        header_time_(c.get_string("time") == "header"),
-        rgbd_stream_(c.get_string("rgbd.stream")),
-        wifi_stream_(c.get_string("wifi.stream")),
-        pairer_(c.get_double("rgbd.max_dt_s")),
-        speed_(c.get_double("speed")) {
-    const std::string color_topic = c.get_string("rgbd.color_topic");
-    const std::string depth_topic = c.get_string("rgbd.depth_topic");
-    const std::string wifi_topic = c.get_string("wifi.topic");
-    const double unit = c.get_double("rgbd.depth_unit_m");
-    const PixelFormat color_format =
-        c.get_string("rgbd.color_format") == "rgb" ? PixelFormat::kRgb8 : PixelFormat::kBgr8;
-    intr_ = camera_from_config(c);
+  explicit RosbagSource(const Config& c) : RosbagSource(c, read_rosbag_source_options(c)) {}
+
+  RosbagSource(const Config& c, const RosbagSourceOptions& o)
+      : file_(o.path),
+        header_time_(o.time == "header"),
+        rgbd_stream_(o.rgbd_stream),
+        wifi_stream_(o.wifi_stream),
+        pairer_(o.rgbd_max_dt_s),
+        speed_(o.speed),
+        depth_unit_m_(o.depth_unit_m),
+        color_format_(o.color_format == "rgb" ? PixelFormat::kRgb8 : PixelFormat::kBgr8) {
+    const std::string& color_topic = o.color_topic;
+    const std::string& depth_topic = o.depth_topic;
+    const std::string& wifi_topic = o.wifi_topic;
+    intr_ = o.camera.intrinsics();
     if (color_topic.empty() && !depth_topic.empty())
       c.fail("rgbd.color_topic", "expected a colour topic for the depth topic " + depth_topic +
                                      " (an RgbdFrame needs colour)");
-
-    std::map<std::string, std::string> pose_stream_of;  // normalised topic -> stream
-    std::vector<std::string> topics;
-    const Config poses = c.child("poses");
-    if (const ConfigNode* node = poses.node())
-      for (const auto& [stream, topic] : node->entries) {
-        if (!topic.is_scalar() || topic.scalar.empty())
-          c.fail("poses." + stream, "expected a topic name");
-        pose_stream_of[normalise_topic(topic.scalar)] = stream;
-        pose_streams_.push_back(stream);
-        topics.push_back(topic.scalar);
-      }
+    std::vector<std::string> topics = pose_topics(c);
     for (const auto& t : {color_topic, depth_topic, wifi_topic})
       if (!t.empty()) topics.push_back(t);
     if (topics.empty())
       c.fail("poses", "expected at least one topic to read (rgbd.color_topic, poses, wifi.topic)");
+    color_n_ = normalise_topic(color_topic);
+    depth_n_ = normalise_topic(depth_topic);
+    wifi_n_ = normalise_topic(wifi_topic);
 
     rosbag::Bag bag;
     open_bag(bag, file_);
-    std::vector<BagTopic> present;
-    try {
-      present = bag_topics(bag);
-    } catch (const std::exception& e) {
-      throw DataError(file_ + ": unreadable bag index (" + e.what() + ")");
-    }
-    for (const auto& t : topics) {
-      const bool there = std::any_of(present.begin(), present.end(), [&](const BagTopic& b) {
-        return normalise_topic(b.topic) == normalise_topic(t);
-      });
-      if (!there) {
-        std::string list;
-        for (const auto& b : present) list += (list.empty() ? "" : ", ") + b.topic;
-        throw DataError(file_ + ": no topic '" + t + "'; the bag has: " +
-                        (list.empty() ? "none" : list));
-      }
-    }
-
-    const std::string color_n = normalise_topic(color_topic);
-    const std::string depth_n = normalise_topic(depth_topic);
-    const std::string wifi_n = normalise_topic(wifi_topic);
+    check_topics(bag, topics);
     std::map<std::string, size_t> count;
     for_each_message(bag, file_, topics, [&](const rosbag::MessageInstance& m) {
       const std::string topic = normalise_topic(m.getTopic());
       const std::string where =
           "topic " + m.getTopic() + " message " + std::to_string(count[topic]++);
-      const double record_t = to_seconds(m.getTime());
-      if (!color_n.empty() && (topic == color_n || topic == depth_n)) {
-        const bool depth = topic == depth_n;
-        double t = record_t;
-        Image img;
-        if (auto raw = m.instantiate<sensor_msgs::Image>()) {
-          if (header_time_) t = to_seconds(raw->header.stamp);
-          img = from_image_msg(*raw, unit, where);
-        } else if (auto z = m.instantiate<sensor_msgs::CompressedImage>()) {
-          if (header_time_) t = to_seconds(z->header.stamp);
-          img = from_compressed_msg(*z, color_format, unit, where);
-        } else {
-          throw DataError(where + ": expected sensor_msgs/Image or CompressedImage, found " +
-                          m.getDataType());
-        }
-        if (depth != (img.format == PixelFormat::kDepth16))
-          throw DataError(where + ": expected a " + (depth ? "depth" : "colour") +
-                          " image on this topic, found a " + (depth ? "colour" : "depth") + " one");
-        if (!depth_n.empty()) {
-          (depth ? pairer_.add_depth(t, std::move(img)) : pairer_.add_color(t, std::move(img)));
-          while (auto p = pairer_.pop()) add_frame(std::move(*p));
-        } else {
-          add_frame({t, std::move(img), Image{}});
-        }
-        return;
-      }
-      if (topic == wifi_n) {
-        auto s = m.instantiate<std_msgs::String>();
-        if (!s) throw DataError(where + ": expected std_msgs/String (WiFi JSON), found " + m.getDataType());
-        double t = record_t;
-        WifiScan scan = wifi_from_json(s->data, where, header_time_ ? &t : nullptr);
-        samples_.push_back({t, wifi_stream_, std::move(scan)});
-        ++wifi_scans_;
-        return;
-      }
-      auto it = pose_stream_of.find(topic);
-      if (it == pose_stream_of.end()) return;
-      double t = record_t;
-      Pose3 pose;
-      if (auto ps = m.instantiate<geometry_msgs::PoseStamped>()) {
-        if (header_time_) t = to_seconds(ps->header.stamp);
-        pose = from_pose_msg(ps->pose, where);
-      } else if (auto pc = m.instantiate<geometry_msgs::PoseWithCovarianceStamped>()) {
-        if (header_time_) t = to_seconds(pc->header.stamp);
-        pose = from_pose_msg(pc->pose.pose, where);
-      } else if (auto od = m.instantiate<nav_msgs::Odometry>()) {
-        if (header_time_) t = to_seconds(od->header.stamp);
-        pose = from_pose_msg(od->pose.pose, where);
-      } else {
-        throw DataError(where + ": expected geometry_msgs/PoseStamped, PoseWithCovarianceStamped "
-                                "or nav_msgs/Odometry, found " + m.getDataType());
-      }
-      samples_.push_back({t, it->second, GroundTruthSample{pose}});
-      ++poses_;
+      if (!color_n_.empty() && (topic == color_n_ || topic == depth_n_))
+        add_image(m, where, topic == depth_n_);
+      else if (topic == wifi_n_)
+        add_wifi(m, where);
+      else if (const auto it = pose_stream_of_.find(topic); it != pose_stream_of_.end())
+        add_pose(m, where, it->second);
     });
     while (auto p = pairer_.pop(true)) add_frame(std::move(*p));
     pairer_.flush();
     // Header stamps need not follow record order; a source yields in time order.
     std::stable_sort(samples_.begin(), samples_.end(),
                      [](const Sample& a, const Sample& b) { return a.t < b.t; });
-    has_rgbd_ = !color_n.empty();
-    has_wifi_ = !wifi_n.empty();
+    has_rgbd_ = !color_n_.empty();
+    has_wifi_ = !wifi_n_.empty();
   }
 
   std::vector<StreamInfo> streams() const override {
@@ -234,6 +119,95 @@ class RosbagSource : public PrecomputedSource {
   }
 
  private:
+  // The `poses` map's topics; each one's stream is kept by its normalised topic.
+  std::vector<std::string> pose_topics(const Config& c) {
+    std::vector<std::string> topics;
+    const Config poses = c.child("poses");
+    if (const ConfigNode* node = poses.node())
+      for (const auto& [stream, topic] : node->entries) {
+        if (!topic.is_scalar() || topic.scalar.empty())
+          c.fail("poses." + stream, "expected a topic name");
+        pose_stream_of_[normalise_topic(topic.scalar)] = stream;
+        pose_streams_.push_back(stream);
+        topics.push_back(topic.scalar);
+      }
+    return topics;
+  }
+
+  // Every topic asked for is in the bag, else a DataError listing those it has.
+  void check_topics(rosbag::Bag& bag, const std::vector<std::string>& topics) const {
+    std::vector<BagTopic> present;
+    try {
+      present = bag_topics(bag);
+    } catch (const std::exception& e) {
+      throw DataError(file_ + ": unreadable bag index (" + e.what() + ")");
+    }
+    for (const auto& t : topics) {
+      const bool there = std::any_of(present.begin(), present.end(), [&](const BagTopic& b) {
+        return normalise_topic(b.topic) == normalise_topic(t);
+      });
+      if (there) continue;
+      std::string list;
+      for (const auto& b : present) list += (list.empty() ? "" : ", ") + b.topic;
+      throw DataError(file_ + ": no topic '" + t + "'; the bag has: " + (list.empty() ? "none" : list));
+    }
+  }
+
+  // A colour or depth image, paired with its other half when there is a depth topic.
+  void add_image(const rosbag::MessageInstance& m, const std::string& where, bool depth) {
+    double t = to_seconds(m.getTime());
+    Image img;
+    if (auto raw = m.instantiate<sensor_msgs::Image>()) {
+      if (header_time_) t = to_seconds(raw->header.stamp);
+      img = from_image_msg(*raw, depth_unit_m_, where);
+    } else if (auto z = m.instantiate<sensor_msgs::CompressedImage>()) {
+      if (header_time_) t = to_seconds(z->header.stamp);
+      img = from_compressed_msg(*z, color_format_, depth_unit_m_, where);
+    } else {
+      throw DataError(where + ": expected sensor_msgs/Image or CompressedImage, found " +
+                      m.getDataType());
+    }
+    if (depth != (img.format == PixelFormat::kDepth16))
+      throw DataError(where + ": expected a " + (depth ? "depth" : "colour") +
+                      " image on this topic, found a " + (depth ? "colour" : "depth") + " one");
+    if (depth_n_.empty()) {
+      add_frame({t, std::move(img), Image{}});
+      return;
+    }
+    (depth ? pairer_.add_depth(t, std::move(img)) : pairer_.add_color(t, std::move(img)));
+    while (auto p = pairer_.pop()) add_frame(std::move(*p));
+  }
+
+  void add_wifi(const rosbag::MessageInstance& m, const std::string& where) {
+    auto s = m.instantiate<std_msgs::String>();
+    if (!s) throw DataError(where + ": expected std_msgs/String (WiFi JSON), found " + m.getDataType());
+    double t = to_seconds(m.getTime());
+    WifiScan scan = wifi_from_json(s->data, where, header_time_ ? &t : nullptr);
+    samples_.push_back({t, wifi_stream_, std::move(scan)});
+    ++wifi_scans_;
+  }
+
+  void add_pose(const rosbag::MessageInstance& m, const std::string& where,
+                const std::string& stream) {
+    double t = to_seconds(m.getTime());
+    Pose3 pose;
+    if (auto ps = m.instantiate<geometry_msgs::PoseStamped>()) {
+      if (header_time_) t = to_seconds(ps->header.stamp);
+      pose = from_pose_msg(ps->pose, where);
+    } else if (auto pc = m.instantiate<geometry_msgs::PoseWithCovarianceStamped>()) {
+      if (header_time_) t = to_seconds(pc->header.stamp);
+      pose = from_pose_msg(pc->pose.pose, where);
+    } else if (auto od = m.instantiate<nav_msgs::Odometry>()) {
+      if (header_time_) t = to_seconds(od->header.stamp);
+      pose = from_pose_msg(od->pose.pose, where);
+    } else {
+      throw DataError(where + ": expected geometry_msgs/PoseStamped, PoseWithCovarianceStamped "
+                              "or nav_msgs/Odometry, found " + m.getDataType());
+    }
+    samples_.push_back({t, stream, GroundTruthSample{pose}});
+    ++poses_;
+  }
+
   void add_frame(RgbdPairer::Pair p) {
     RgbdFrame f;
     f.color = std::move(p.color);
@@ -253,6 +227,10 @@ class RosbagSource : public PrecomputedSource {
   bool has_rgbd_ = false, has_wifi_ = false;
   size_t frames_ = 0, poses_ = 0, wifi_scans_ = 0;
   double speed_;
+  double depth_unit_m_;
+  PixelFormat color_format_;
+  std::string color_n_, depth_n_, wifi_n_;  ///< the normalised topics read (empty: none)
+  std::map<std::string, std::string> pose_stream_of_;  ///< normalised topic -> stream
   bool played_ = false;
   std::chrono::steady_clock::time_point play_start_;
   double first_t_ = 0;
