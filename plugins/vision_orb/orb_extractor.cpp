@@ -10,6 +10,73 @@ namespace {
 constexpr int kPatchRadius = 15;  // orientation patch (ORB's 31-pixel patch)
 constexpr int kEdge = 19;         // descriptor patch plus blur margin
 
+using Cells = std::vector<std::vector<cv::KeyPoint>>;
+
+// FAST corners of each cell of a grid over the level (inside the edge margin), strongest first;
+// a cell with none at `threshold` tries `min_threshold`. Empty when the level is too small.
+Cells cell_corners(const cv::Mat& level, int cell_px, int threshold, int min_threshold) {
+  const int x0 = kEdge, y0 = kEdge, x1 = level.cols - kEdge, y1 = level.rows - kEdge;
+  if (x1 - x0 < 8 || y1 - y0 < 8) return {};
+  const int nx = std::max(1, (x1 - x0) / cell_px), ny = std::max(1, (y1 - y0) / cell_px);
+  const double wx = double(x1 - x0) / nx, wy = double(y1 - y0) / ny;
+  Cells cells(nx * ny);
+  for (int cy = 0; cy < ny; ++cy) {
+    for (int cx = 0; cx < nx; ++cx) {
+      // FAST needs 3 pixels around a candidate: detect on the cell grown by 3.
+      const int ax = static_cast<int>(x0 + cx * wx), ay = static_cast<int>(y0 + cy * wy);
+      const int bx = static_cast<int>(x0 + (cx + 1) * wx), by = static_cast<int>(y0 + (cy + 1) * wy);
+      const cv::Rect roi(ax - 3, ay - 3, bx - ax + 6, by - ay + 6);
+      std::vector<cv::KeyPoint>& cell = cells[cy * nx + cx];
+      cv::FAST(level(roi), cell, threshold, true);
+      if (cell.empty()) cv::FAST(level(roi), cell, min_threshold, true);
+      for (auto& k : cell) k.pt += cv::Point2f(roi.x, roi.y);
+      cell.erase(std::remove_if(cell.begin(), cell.end(),
+                                [&](const cv::KeyPoint& k) {
+                                  return k.pt.x < ax || k.pt.x >= bx || k.pt.y < ay || k.pt.y >= by;
+                                }),
+                 cell.end());
+      std::sort(cell.begin(), cell.end(),
+                [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+    }
+  }
+  return cells;
+}
+
+// Round-robin over the cells, best first, until `want` are chosen: spread over the image.
+std::vector<cv::KeyPoint> round_robin(const Cells& cells, int want) {
+  std::vector<cv::KeyPoint> chosen;
+  for (size_t rank = 0; static_cast<int>(chosen.size()) < want; ++rank) {
+    bool any = false;
+    for (const auto& cell : cells) {
+      if (rank >= cell.size()) continue;
+      any = true;
+      chosen.push_back(cell[rank]);
+      if (static_cast<int>(chosen.size()) >= want) break;
+    }
+    if (!any) break;
+  }
+  return chosen;
+}
+
+// The keypoint's orientation (degrees, [0, 360)) by the intensity centroid of the circular
+// patch whose row half-widths are `umax`.
+float orientation(const cv::Mat& level, const cv::KeyPoint& k, const std::vector<int>& umax) {
+  const int u0 = cvRound(k.pt.x), v0 = cvRound(k.pt.y);
+  double m01 = 0, m10 = 0;
+  for (int u = -kPatchRadius; u <= kPatchRadius; ++u) m10 += u * level.at<uchar>(v0, u0 + u);
+  for (int v = 1; v <= kPatchRadius; ++v) {
+    const uchar* up = level.ptr<uchar>(v0 - v);
+    const uchar* dn = level.ptr<uchar>(v0 + v);
+    for (int u = -umax[v]; u <= umax[v]; ++u) {
+      m10 += u * (up[u0 + u] + dn[u0 + u]);
+      m01 += v * (dn[u0 + u] - up[u0 + u]);
+    }
+  }
+  float angle = static_cast<float>(std::atan2(m01, m10) * 180.0 / CV_PI);
+  if (angle < 0) angle += 360.f;
+  return angle;
+}
+
 }  // namespace
 
 OrbExtractor::OrbExtractor(const OrbOptions& o) : o_(o) {
@@ -43,60 +110,11 @@ void OrbExtractor::extract(const cv::Mat& gray, std::vector<cv::KeyPoint>& keypo
                         static_cast<int>(std::lround(gray.rows / scales_[l])));
       cv::resize(gray, level, sz, 0, 0, cv::INTER_LINEAR);
     }
-    const int x0 = kEdge, y0 = kEdge, x1 = level.cols - kEdge, y1 = level.rows - kEdge;
-    if (x1 - x0 < 8 || y1 - y0 < 8) break;
-    const int nx = std::max(1, (x1 - x0) / o_.cell_px), ny = std::max(1, (y1 - y0) / o_.cell_px);
-    const double wx = double(x1 - x0) / nx, wy = double(y1 - y0) / ny;
-    std::vector<std::vector<cv::KeyPoint>> cells(nx * ny);
-    for (int cy = 0; cy < ny; ++cy) {
-      for (int cx = 0; cx < nx; ++cx) {
-        // FAST needs 3 pixels around a candidate: detect on the cell grown by 3.
-        const int ax = static_cast<int>(x0 + cx * wx), ay = static_cast<int>(y0 + cy * wy);
-        const int bx = static_cast<int>(x0 + (cx + 1) * wx), by = static_cast<int>(y0 + (cy + 1) * wy);
-        const cv::Rect roi(ax - 3, ay - 3, bx - ax + 6, by - ay + 6);
-        std::vector<cv::KeyPoint>& cell = cells[cy * nx + cx];
-        cv::FAST(level(roi), cell, o_.fast_threshold, true);
-        if (cell.empty()) cv::FAST(level(roi), cell, o_.fast_min_threshold, true);
-        for (auto& k : cell) k.pt += cv::Point2f(roi.x, roi.y);
-        cell.erase(std::remove_if(cell.begin(), cell.end(),
-                                  [&](const cv::KeyPoint& k) {
-                                    return k.pt.x < ax || k.pt.x >= bx || k.pt.y < ay || k.pt.y >= by;
-                                  }),
-                   cell.end());
-        std::sort(cell.begin(), cell.end(),
-                  [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
-      }
-    }
-    // Round-robin over the cells, best first, until the level's budget is spent.
-    std::vector<cv::KeyPoint> chosen;
-    const int want = per_level_[l];
-    for (size_t rank = 0; static_cast<int>(chosen.size()) < want; ++rank) {
-      bool any = false;
-      for (auto& cell : cells) {
-        if (rank >= cell.size()) continue;
-        any = true;
-        chosen.push_back(cell[rank]);
-        if (static_cast<int>(chosen.size()) >= want) break;
-      }
-      if (!any) break;
-    }
-    // Orientation by the intensity centroid of the circular patch.
+    const Cells cells = cell_corners(level, o_.cell_px, o_.fast_threshold, o_.fast_min_threshold);
+    if (cells.empty()) break;
     const float s = static_cast<float>(scales_[l]);
-    for (cv::KeyPoint& k : chosen) {
-      const int u0 = cvRound(k.pt.x), v0 = cvRound(k.pt.y);
-      double m01 = 0, m10 = 0;
-      for (int u = -kPatchRadius; u <= kPatchRadius; ++u) m10 += u * level.at<uchar>(v0, u0 + u);
-      for (int v = 1; v <= kPatchRadius; ++v) {
-        const uchar* up = level.ptr<uchar>(v0 - v);
-        const uchar* dn = level.ptr<uchar>(v0 + v);
-        for (int u = -umax_[v]; u <= umax_[v]; ++u) {
-          m10 += u * (up[u0 + u] + dn[u0 + u]);
-          m01 += v * (dn[u0 + u] - up[u0 + u]);
-        }
-      }
-      float angle = static_cast<float>(std::atan2(m01, m10) * 180.0 / CV_PI);
-      if (angle < 0) angle += 360.f;
-      k.angle = angle;
+    for (cv::KeyPoint& k : round_robin(cells, per_level_[l])) {
+      k.angle = orientation(level, k, umax_);
       k.octave = l;
       k.size = 31.f * s;
       k.pt *= s;

@@ -8,6 +8,7 @@ namespace {
 using O = VisionOrbOptions;
 using OptionalNumbers = std::optional<std::vector<double>>;
 
+// Long by design: the options' table, one binding a key; split, the table would scatter.
 const OptionBinding<O>& binding() {
   static const auto b = OptionBinding<O>()
       .integer("orb.features", "", 50, 20000, "ORB features per frame (all levels).",

@@ -85,86 +85,97 @@ void majority(const std::vector<const uint8_t*>& d, const std::vector<int>& memb
   throw DataError(path + ": byte " + std::to_string(offset) + ": " + what);
 }
 
+using Centre = std::array<uint8_t, 32>;
+
+Centre centre_of(const uint8_t* desc) {
+  Centre c;
+  std::memcpy(c.data(), desc, 32);
+  return c;
+}
+
+int nearest_centre(const uint8_t* desc, const std::vector<Centre>& centres) {
+  int best = std::numeric_limits<int>::max(), bi = 0;
+  for (size_t c = 0; c < centres.size(); ++c) {
+    const int d = hamming(desc, centres[c].data());
+    if (d < best) best = d, bi = static_cast<int>(c);
+  }
+  return bi;
+}
+
+// Seeded k-means++: k centres among the descriptors, each drawn with probability ∝ its squared
+// distance to the nearest centre so far (fewer when every remaining descriptor is a centre).
+std::vector<Centre> seed_centres(const std::vector<const uint8_t*>& descs, int k, uint64_t& rng) {
+  const size_t n = descs.size();
+  std::vector<Centre> centres;
+  std::vector<double> d2(n, std::numeric_limits<double>::max());
+  auto add_centre = [&](size_t i) {
+    centres.push_back(centre_of(descs[i]));
+    for (size_t j = 0; j < n; ++j) {
+      const double d = hamming(descs[j], centres.back().data());
+      d2[j] = std::min(d2[j], d * d);
+    }
+  };
+  add_centre(next_random(rng) % n);
+  while (static_cast<int>(centres.size()) < k) {
+    double total = 0;
+    for (double v : d2) total += v;
+    if (total <= 0) break;  // every remaining descriptor equals a centre
+    double r = uniform01(rng) * total;
+    size_t pick = n - 1;
+    for (size_t j = 0; j < n; ++j) {
+      r -= d2[j];
+      if (r < 0) {
+        pick = j;
+        break;
+      }
+    }
+    if (d2[pick] <= 0) continue;  // rounding at the end of the range: draw again
+    add_centre(pick);
+  }
+  return centres;
+}
+
+// k-medians (k-majority) iterations from `centres`; `assign` gets each descriptor's final
+// centre. Empty clusters are dropped.
+void k_medians(const std::vector<const uint8_t*>& descs, int max_iterations,
+               std::vector<Centre>& centres, std::vector<int>& assign) {
+  const size_t n = descs.size();
+  std::vector<int> prev(n, -1);
+  for (int it = 0; it < max_iterations; ++it) {
+    for (size_t j = 0; j < n; ++j) assign[j] = nearest_centre(descs[j], centres);
+    if (assign == prev) break;
+    prev = assign;
+    std::vector<std::vector<int>> members(centres.size());
+    for (size_t j = 0; j < n; ++j) members[assign[j]].push_back(static_cast<int>(j));
+    std::vector<Centre> kept;
+    for (size_t c = 0; c < centres.size(); ++c) {
+      if (members[c].empty()) continue;
+      Centre m;
+      majority(descs, members[c], m.data());
+      kept.push_back(m);
+    }
+    centres.swap(kept);
+  }
+  for (size_t j = 0; j < n; ++j) assign[j] = nearest_centre(descs[j], centres);
+}
+
 }  // namespace
 
 void Vocabulary::build_node(uint32_t node, const std::vector<const uint8_t*>& descs, int level,
                             const VocabularyOptions& o, uint64_t& rng) {
   const size_t n = descs.size();
   if (n == 0) return;
-  const int k = o.branching;
-  // Centres: every descriptor when there are no more than k, else seeded k-means++.
-  std::vector<std::array<uint8_t, 32>> centres;
+  // Centres: every descriptor when there are no more than k, else seeded k-means++ refined.
+  std::vector<Centre> centres;
   std::vector<int> assign(n, 0);
-  if (static_cast<int>(n) <= k) {
+  if (static_cast<int>(n) <= o.branching) {
     for (size_t i = 0; i < n; ++i) {
-      std::array<uint8_t, 32> c;
-      std::memcpy(c.data(), descs[i], 32);
-      centres.push_back(c);
+      centres.push_back(centre_of(descs[i]));
       assign[i] = static_cast<int>(i);
     }
   } else {
-    std::vector<double> d2(n, std::numeric_limits<double>::max());
-    size_t first = next_random(rng) % n;
-    auto add_centre = [&](size_t i) {
-      std::array<uint8_t, 32> c;
-      std::memcpy(c.data(), descs[i], 32);
-      centres.push_back(c);
-      for (size_t j = 0; j < n; ++j) {
-        const double d = hamming(descs[j], c.data());
-        d2[j] = std::min(d2[j], d * d);
-      }
-    };
-    add_centre(first);
-    while (static_cast<int>(centres.size()) < k) {
-      double total = 0;
-      for (double v : d2) total += v;
-      if (total <= 0) break;  // every remaining descriptor equals a centre
-      double r = uniform01(rng) * total;
-      size_t pick = n - 1;
-      for (size_t j = 0; j < n; ++j) {
-        r -= d2[j];
-        if (r < 0) {
-          pick = j;
-          break;
-        }
-      }
-      if (d2[pick] <= 0) continue;  // rounding at the end of the range: draw again
-      add_centre(pick);
-    }
-    // k-medians (k-majority) iterations.
-    std::vector<int> prev(n, -1);
-    for (int it = 0; it < o.max_iterations; ++it) {
-      for (size_t j = 0; j < n; ++j) {
-        int best = std::numeric_limits<int>::max(), bi = 0;
-        for (size_t c = 0; c < centres.size(); ++c) {
-          const int d = hamming(descs[j], centres[c].data());
-          if (d < best) best = d, bi = static_cast<int>(c);
-        }
-        assign[j] = bi;
-      }
-      if (assign == prev) break;
-      prev = assign;
-      std::vector<std::vector<int>> members(centres.size());
-      for (size_t j = 0; j < n; ++j) members[assign[j]].push_back(static_cast<int>(j));
-      // Empty clusters are dropped; the assignment is redone below with the survivors.
-      std::vector<std::array<uint8_t, 32>> kept;
-      for (size_t c = 0; c < centres.size(); ++c) {
-        if (members[c].empty()) continue;
-        std::array<uint8_t, 32> m;
-        majority(descs, members[c], m.data());
-        kept.push_back(m);
-      }
-      centres.swap(kept);
-    }
-    // Final assignment to the final centres.
-    for (size_t j = 0; j < n; ++j) {
-      int best = std::numeric_limits<int>::max(), bi = 0;
-      for (size_t c = 0; c < centres.size(); ++c) {
-        const int d = hamming(descs[j], centres[c].data());
-        if (d < best) best = d, bi = static_cast<int>(c);
-      }
-      assign[j] = bi;
-    }
+    centres = seed_centres(descs, o.branching, rng);
+    k_medians(descs, o.max_iterations, centres, assign);
   }
   std::vector<std::vector<const uint8_t*>> groups(centres.size());
   for (size_t j = 0; j < n; ++j) groups[assign[j]].push_back(descs[j]);

@@ -51,12 +51,15 @@ bool parse_int(const std::string& s, long& v) {
   return !s.empty() && end && *end == '\0';
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Args {
   std::string out;
-  long seed = -1, branching = 10, depth = 3, every = 1;
-  std::vector<std::pair<fs::path, long>> dirs;
+  long seed = -1, branching = 10, depth = 3;
+  std::vector<std::pair<fs::path, long>> dirs;  ///< each folder with its --every
+};
+
+// The command line into `args`; a non-empty message when it is not a valid one ("help" for -h).
+std::string parse_args(int argc, char** argv, Args& args) {
+  long every = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](long& v) {
@@ -65,69 +68,85 @@ int main(int argc, char** argv) {
       return true;
     };
     if (a == "--out") {
-      if (i + 1 >= argc) return usage("--out needs a file");
-      out = argv[++i];
+      if (i + 1 >= argc) return "--out needs a file";
+      args.out = argv[++i];
     } else if (a == "--seed") {
-      if (!value(seed) || seed < 0) return usage("--seed needs a non-negative integer");
+      if (!value(args.seed) || args.seed < 0) return "--seed needs a non-negative integer";
     } else if (a == "--branching") {
-      if (!value(branching)) return usage("--branching needs an integer");
+      if (!value(args.branching)) return "--branching needs an integer";
     } else if (a == "--depth") {
-      if (!value(depth)) return usage("--depth needs an integer");
+      if (!value(args.depth)) return "--depth needs an integer";
     } else if (a == "--every") {
-      if (!value(every) || every < 1) return usage("--every needs a positive integer");
+      if (!value(every) || every < 1) return "--every needs a positive integer";
     } else if (a == "-h" || a == "--help") {
-      usage("trains the ORB vocabulary of vision_orb's loop detector");
-      return 0;
+      return "help";
     } else if (!a.empty() && a[0] == '-') {
-      return usage("unknown option " + a);
+      return "unknown option " + a;
     } else {
-      dirs.emplace_back(a, every);
+      args.dirs.emplace_back(a, every);
     }
   }
-  if (out.empty()) return usage("--out is required");
-  if (seed < 0) return usage("--seed is required");
-  if (dirs.empty()) return usage("no IMAGE_DIR given");
+  if (args.out.empty()) return "--out is required";
+  if (args.seed < 0) return "--seed is required";
+  if (args.dirs.empty()) return "no IMAGE_DIR given";
+  return "";
+}
 
+// Every `step`-th image of `dir` (its rgb/ subfolder when there is one) as a document: its ORB
+// descriptors. Returns the number of descriptors added.
+size_t add_documents(fs::path dir, long step, const OrbExtractor& orb, std::vector<cv::Mat>& docs) {
+  if (fs::is_directory(dir / "rgb")) dir /= "rgb";
+  if (!fs::is_directory(dir)) throw wisp::DataError(dir.string() + ": not a folder");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && is_image(e.path())) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  size_t used = 0, descriptors = 0;
+  for (size_t k = 0; k < files.size(); k += static_cast<size_t>(step)) {
+    const cv::Mat gray = cv::imread(files[k].string(), cv::IMREAD_GRAYSCALE);
+    if (gray.empty()) throw wisp::DataError(files[k].string() + ": cannot read the image");
+    std::vector<cv::KeyPoint> kps;
+    cv::Mat d;
+    orb.extract(gray, kps, d);
+    if (d.empty()) continue;
+    descriptors += static_cast<size_t>(d.rows);
+    docs.push_back(d);
+    ++used;
+  }
+  std::cerr << dir.string() << ": " << used << " of " << files.size() << " images (every " << step
+            << ")\n";
+  return descriptors;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  const std::string problem = parse_args(argc, argv, args);
+  if (problem == "help") {
+    usage("trains the ORB vocabulary of vision_orb's loop detector");
+    return 0;
+  }
+  if (!problem.empty()) return usage(problem);
   try {
     const OrbExtractor orb{OrbOptions{}};
     std::vector<cv::Mat> docs;
     size_t descriptors = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    for (auto [dir, step] : dirs) {
-      if (fs::is_directory(dir / "rgb")) dir /= "rgb";
-      if (!fs::is_directory(dir)) throw wisp::DataError(dir.string() + ": not a folder");
-      std::vector<fs::path> files;
-      for (const auto& e : fs::directory_iterator(dir))
-        if (e.is_regular_file() && is_image(e.path())) files.push_back(e.path());
-      std::sort(files.begin(), files.end());
-      size_t used = 0;
-      for (size_t k = 0; k < files.size(); k += static_cast<size_t>(step)) {
-        const cv::Mat gray = cv::imread(files[k].string(), cv::IMREAD_GRAYSCALE);
-        if (gray.empty()) throw wisp::DataError(files[k].string() + ": cannot read the image");
-        std::vector<cv::KeyPoint> kps;
-        cv::Mat d;
-        orb.extract(gray, kps, d);
-        if (d.empty()) continue;
-        descriptors += static_cast<size_t>(d.rows);
-        docs.push_back(d);
-        ++used;
-      }
-      std::cerr << dir.string() << ": " << used << " of " << files.size() << " images (every "
-                << step << ")\n";
-    }
+    for (const auto& [dir, step] : args.dirs) descriptors += add_documents(dir, step, orb, docs);
     const auto t1 = std::chrono::steady_clock::now();
     std::cerr << docs.size() << " images, " << descriptors << " descriptors, ORB "
               << std::chrono::duration<double>(t1 - t0).count() << " s\n";
     VocabularyOptions vo;
-    vo.branching = static_cast<int>(branching);
-    vo.depth = static_cast<int>(depth);
-    const Vocabulary v = Vocabulary::train(docs, vo, static_cast<uint64_t>(seed));
+    vo.branching = static_cast<int>(args.branching);
+    vo.depth = static_cast<int>(args.depth);
+    const Vocabulary v = Vocabulary::train(docs, vo, static_cast<uint64_t>(args.seed));
     const auto t2 = std::chrono::steady_clock::now();
-    v.save(out);
-    std::cerr << out << ": " << v.size() << " words, " << v.nodes() << " nodes (k " << v.branching()
-              << ", depth " << v.depth() << "), trained in "
-              << std::chrono::duration<double>(t2 - t1).count() << " s, " << fs::file_size(out)
-              << " bytes\n";
+    v.save(args.out);
+    std::cerr << args.out << ": " << v.size() << " words, " << v.nodes() << " nodes (k "
+              << v.branching() << ", depth " << v.depth() << "), trained in "
+              << std::chrono::duration<double>(t2 - t1).count() << " s, "
+              << fs::file_size(args.out) << " bytes\n";
   } catch (const wisp::Error& e) {
     std::cerr << "wisp_train_vocabulary: " << e.what() << "\n";
     return e.exit_code();
