@@ -434,38 +434,47 @@ std::vector<std::pair<size_t, size_t>> select_pairs(const Trajectory& estimate,
   return {};
 }
 
+// The names of the options' values, as the CLI and configs spell them (evo's).
+template <typename E>
+using NameTable = std::initializer_list<std::pair<E, const char*>>;
+
+const NameTable<PoseRelation> kPoseRelationNames = {
+    {PoseRelation::kTransPart, "trans_part"}, {PoseRelation::kRotPart, "rot_part"},
+    {PoseRelation::kFull, "full"},            {PoseRelation::kAngleDeg, "angle_deg"},
+    {PoseRelation::kAngleRad, "angle_rad"},   {PoseRelation::kPointDistance, "point_distance"}};
+const NameTable<Alignment> kAlignmentNames = {
+    {Alignment::kNone, "none"},     {Alignment::kSE3, "se3"},   {Alignment::kSim3, "sim3"},
+    {Alignment::kScale, "scale"},   {Alignment::kOrigin, "origin"}, {Alignment::kSE2, "se2"},
+    {Alignment::kSim2, "sim2"}};
+
+template <typename E>
+const char* name_in(const NameTable<E>& names, E value) {
+  for (const auto& [v, name] : names)
+    if (v == value) return name;
+  return "?";
+}
+
+// The value named `text`, else a ConfigError listing the names ("expected <what> of a, b or
+// c, found 'x'").
+template <typename E>
+E value_named(const NameTable<E>& names, const std::string& text, const std::string& what) {
+  std::string list;
+  size_t i = 0;
+  for (const auto& [v, name] : names) {
+    if (text == name) return v;
+    list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + std::string(name);
+    ++i;
+  }
+  throw ConfigError("expected " + what + " of " + list + ", found '" + text + "'");
+}
+
 }  // namespace
 
 PoseRelation parse_pose_relation(const std::string& text) {
-  if (text == "trans_part") return PoseRelation::kTransPart;
-  if (text == "rot_part") return PoseRelation::kRotPart;
-  if (text == "full") return PoseRelation::kFull;
-  if (text == "angle_deg") return PoseRelation::kAngleDeg;
-  if (text == "angle_rad") return PoseRelation::kAngleRad;
-  if (text == "point_distance") return PoseRelation::kPointDistance;
-  throw ConfigError(
-      "expected a pose relation of trans_part, rot_part, full, angle_deg, angle_rad or "
-      "point_distance, found '" +
-      text + "'");
+  return value_named(kPoseRelationNames, text, "a pose relation");
 }
 
-const char* to_string(PoseRelation relation) {
-  switch (relation) {
-    case PoseRelation::kTransPart:
-      return "trans_part";
-    case PoseRelation::kRotPart:
-      return "rot_part";
-    case PoseRelation::kFull:
-      return "full";
-    case PoseRelation::kAngleDeg:
-      return "angle_deg";
-    case PoseRelation::kAngleRad:
-      return "angle_rad";
-    case PoseRelation::kPointDistance:
-      return "point_distance";
-  }
-  return "?";
-}
+const char* to_string(PoseRelation relation) { return name_in(kPoseRelationNames, relation); }
 
 const char* unit_of(PoseRelation relation) {
   switch (relation) {
@@ -498,36 +507,10 @@ double relative_error(const Pose3& qi, const Pose3& qj, const Pose3& pi, const P
 }
 
 Alignment parse_alignment(const std::string& text) {
-  if (text == "none") return Alignment::kNone;
-  if (text == "se3") return Alignment::kSE3;
-  if (text == "sim3") return Alignment::kSim3;
-  if (text == "scale") return Alignment::kScale;
-  if (text == "origin") return Alignment::kOrigin;
-  if (text == "se2") return Alignment::kSE2;
-  if (text == "sim2") return Alignment::kSim2;
-  throw ConfigError("expected an alignment of none, se3, sim3, scale, origin, se2 or sim2, found '" +
-                    text + "'");
+  return value_named(kAlignmentNames, text, "an alignment");
 }
 
-const char* to_string(Alignment alignment) {
-  switch (alignment) {
-    case Alignment::kNone:
-      return "none";
-    case Alignment::kSE3:
-      return "se3";
-    case Alignment::kSim3:
-      return "sim3";
-    case Alignment::kOrigin:
-      return "origin";
-    case Alignment::kSE2:
-      return "se2";
-    case Alignment::kSim2:
-      return "sim2";
-    case Alignment::kScale:
-      return "scale";
-  }
-  return "?";
-}
+const char* to_string(Alignment alignment) { return name_in(kAlignmentNames, alignment); }
 
 DeltaUnit parse_delta_unit(const std::string& text) {
   if (text == "f") return DeltaUnit::kFrames;
