@@ -180,6 +180,33 @@ class OptionBinding {
     return bind(with_default(key, type, default_yaml, unit, doc), [](const Config&, Options&) {});
   }
 
+  /// A key with no default that the plugin reads itself when the user set it (a default that
+  /// depends on other keys, said in its doc).
+  OptionBinding& read_by_plugin(std::string key, ValueType type, std::string unit, std::string doc) {
+    return bind(without_default(key, type, unit, doc), [](const Config&, Options&) {});
+  }
+
+  /// An enum member named by one of `names`: the key's choices are the names, its default the
+  /// name of the struct's value. E is given: `.enumeration<Mode>("mode", {{"a", Mode::kA}}, ...)`.
+  template <typename E>
+  OptionBinding& enumeration(std::string key, std::vector<std::pair<std::string, E>> names,
+                             std::string doc, E& (*field)(Options&)) {
+    Options d;
+    std::string default_name;
+    std::vector<std::string> choices;
+    for (const auto& [name, value] : names) {
+      choices.push_back(name);
+      if (value == field(d)) default_name = name;
+    }
+    KeySpec spec = with_default(key, ValueType::kEnum, default_name, "", doc);
+    spec.one_of(std::move(choices));
+    return bind(std::move(spec), [key, names, field](const Config& c, Options& o) {
+      const std::string name = c.get_string(key);
+      for (const auto& [n, value] : names)
+        if (n == name) field(o) = value;
+    });
+  }
+
   /// The last bound key must be set by the user (it has no default).
   OptionBinding& required() {
     KeySpec& spec = entries_.back().spec;

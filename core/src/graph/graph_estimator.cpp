@@ -108,7 +108,7 @@ struct GraphEstimator::Impl {
     init.path_loss = o.path_loss;
     init.min_distance_m = o.path_loss_min_distance_m;
     init.height_m = o.ap_height_m;
-    if (!o.map_file.empty()) add_known_landmarks(read_landmark_map(o.map_file));
+    if (o.map_file) add_known_landmarks(read_landmark_map(*o.map_file));
   }
 
   GraphOptions opt;

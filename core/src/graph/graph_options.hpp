@@ -1,6 +1,7 @@
 #pragma once
-// Options of the graph backend: one struct with documented defaults, the schema that declares
-// them as YAML keys, and the translation from a validated Config.
+// Options of the graph backend: one struct with documented defaults, bound to their YAML keys
+// once (graph_options.cpp, wisp/option_binding.hpp): the schema and the reading come from it.
+#include <optional>
 #include <string>
 
 #include "wisp/config.hpp"
@@ -75,7 +76,7 @@ struct GraphOptions {
 
   /// Known landmarks (wisp/landmark_map.hpp), held constant: localisation on a given map. An
   /// entry with a path loss is an AP (its P(d0), η fixed too), one without a beacon.
-  std::string map_file;
+  std::optional<std::string> map_file;
 
   /// Ceres threads (solver, covariance, evaluation). 1 keeps runs bit-identical.
   int threads = 1;
