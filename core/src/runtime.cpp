@@ -183,6 +183,7 @@ struct Run::Impl {
   FramePools frame_pools;
   PluginHandle<Estimator> estimator;
   std::string estimator_instance;
+  std::set<std::string> instances_;  ///< every instance name given, for build()'s check
 
   explicit Impl(const RunOptions& o)
       : options(o), root(load_run_config(o.config_path, o.overrides)),
@@ -227,8 +228,8 @@ struct Run::Impl {
     return false;
   }
 
-  void build() {
-    const Config run(root, root.get(), "", 0);
+  // The run's own keys (run.*, evaluation.*, outputs.*) into the record and the run's state.
+  void read_run_settings(const Config& run) {
     record.config_path = options.config_path;
     record.overrides = options.overrides;
     record.command_line = options.command_line;
@@ -257,16 +258,30 @@ struct Run::Impl {
     }
     for (const auto& s : run.get_strings("evaluation.groundtruth_streams"))
       groundtruth_streams.insert(s);
+  }
 
-    std::vector<std::string> errors;
-    std::set<std::string> instances;
-    auto unique_instance = [&](const std::string& instance, const ConfigNode& section,
-                               const std::string& path) {
-      if (!instance.empty() && !instances.insert(instance).second)
-        errors.push_back(section.location.str() + ": " + path + ": instance name '" + instance +
-                         "' is used twice; give one of them another `name:`");
-    };
+  // Records an instance name; a second use of one is an error naming the section.
+  void claim_instance(const std::string& instance, const ConfigNode& section,
+                      const std::string& path, std::vector<std::string>& errors) {
+    if (!instance.empty() && !instances_.insert(instance).second)
+      errors.push_back(section.location.str() + ": " + path + ": instance name '" + instance +
+                       "' is used twice; give one of them another `name:`");
+  }
 
+  // How a source is named in messages: its index, type, file and where it was configured.
+  static std::string origin_of(const ConfigNode& section, const std::string& path) {
+    std::string origin = path;
+    if (const ConfigNode* type = section.find("type"); type && type->is_scalar())
+      origin += " (type " + type->scalar;
+    for (const char* key : {"path", "file"})
+      if (const ConfigNode* file = section.find(key); file && file->is_scalar())
+        origin += std::string(", ") + key + " '" + file->scalar + "'";
+    if (origin != path) origin += ")";
+    if (!section.location.str().empty()) origin += " at " + section.location.str();
+    return origin;
+  }
+
+  void build_sources(std::vector<std::string>& errors) {
     ConfigNode* list = root->find("sources");
     if (list->items.empty())
       errors.push_back(list->location.str() + ": sources: expected at least one source");
@@ -274,30 +289,28 @@ struct Run::Impl {
       const std::string path = "sources[" + std::to_string(i) + "]";
       SourceSlot slot;
       slot.source = make<Source>(list->items[i], path, PluginKind::kSource, slot.instance, errors);
-      unique_instance(slot.instance, list->items[i], path);
-      const ConfigNode& section = list->items[i];
-      slot.origin = path;
-      if (const ConfigNode* type = section.find("type"); type && type->is_scalar())
-        slot.origin += " (type " + type->scalar;
-      for (const char* key : {"path", "file"})
-        if (const ConfigNode* file = section.find(key); file && file->is_scalar())
-          slot.origin += std::string(", ") + key + " '" + file->scalar + "'";
-      if (slot.origin != path) slot.origin += ")";
-      if (!section.location.str().empty()) slot.origin += " at " + section.location.str();
+      claim_instance(slot.instance, list->items[i], path, errors);
+      slot.origin = origin_of(list->items[i], path);
       if (slot.source) sources.push_back(std::move(slot));
     }
-    list = root->find("codecs");
+  }
+
+  void build_codecs(std::vector<std::string>& errors) {
+    ConfigNode* list = root->find("codecs");
     for (size_t i = 0; i < list->items.size(); ++i) {
       const std::string path = "codecs[" + std::to_string(i) + "]";
       CodecSlot slot;
       slot.codec = make<Codec>(list->items[i], path, PluginKind::kCodec, slot.instance, errors);
-      unique_instance(slot.instance, list->items[i], path);
+      claim_instance(slot.instance, list->items[i], path, errors);
       if (slot.codec) {
         codec_by_encoding[slot.codec->encoding()] = slot.codec.get();
         codecs.push_back(std::move(slot));
       }
     }
-    list = root->find("sensors");
+  }
+
+  void build_sensors(std::vector<std::string>& errors) {
+    ConfigNode* list = root->find("sensors");
     for (size_t i = 0; i < list->items.size(); ++i) {
       const std::string path = "sensors[" + std::to_string(i) + "]";
       SensorSlot slot;
@@ -305,7 +318,7 @@ struct Run::Impl {
       if (disabled(section, path, errors)) continue;
       slot.index = i;
       slot.sensor = make<Sensor>(section, path, PluginKind::kSensor, slot.instance, errors);
-      unique_instance(slot.instance, section, path);
+      claim_instance(slot.instance, section, path, errors);
       if (!slot.sensor) continue;
       if (const ConfigNode* inputs = section.find("inputs")) {
         if (inputs->is_scalar()) {
@@ -319,12 +332,23 @@ struct Run::Impl {
       }
       sensors.push_back(std::move(slot));
     }
+  }
+
+  // Every plugin of the config made (each bad section reported at once), the fusion policy
+  // and the streams checked.
+  void build() {
+    const Config run(root, root.get(), "", 0);
+    read_run_settings(run);
+    std::vector<std::string> errors;
+    build_sources(errors);
+    build_codecs(errors);
+    build_sensors(errors);
     std::set<std::string> sensor_names;
     for (const auto& slot : sensors) sensor_names.insert(slot.instance);
     fusion.emplace(run, sensor_names, errors);
     estimator = make<Estimator>(*root->find("estimator"), "estimator", PluginKind::kEstimator,
                                 estimator_instance, errors);
-    unique_instance(estimator_instance, *root->find("estimator"), "estimator");
+    claim_instance(estimator_instance, *root->find("estimator"), "estimator", errors);
     // Stream names can only be checked when every source was created.
     if (sources.size() == root->find("sources")->items.size()) check_streams(errors);
     if (!errors.empty()) {
