@@ -6,6 +6,7 @@
 // recent health report from it), so good vision is never pulled by metre-level WiFi fixes.
 // `tight` keeps the fallback sensors' pose fixes from the estimator and lets their raw
 // measurements (Rssi) through, so one graph weighs every reading against vision.
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -15,6 +16,16 @@
 #include "wisp/plugin.hpp"
 
 namespace wisp {
+
+/// The run's `fusion:` keys (fusion_policy.cpp binds them).
+struct FusionOptions {
+  std::string mode = "all";  ///< all, degeneracy or tight
+  std::optional<std::string> primary;
+  std::vector<std::string> fallback;
+  double threshold = 1000;
+  double max_age_s = 0.5;
+  double fix_information_scale = 1;
+};
 
 class FusionPolicy {
  public:
