@@ -25,66 +25,13 @@
 #include "frame_pools.hpp"
 #include "wisp/codec.hpp"
 #include "wisp/error.hpp"
+#include "run_settings.hpp"
 #include "wisp/estimator.hpp"
 #include "wisp/sensor.hpp"
 #include "wisp/source.hpp"
 
 namespace wisp {
 namespace fs = std::filesystem;
-
-Schema run_schema() {
-  Schema s;
-  s.optional("description", ValueType::kString, "", "What this run is for (free text).");
-  s.optional("run.name", ValueType::kString, "",
-             "Name of the run; default: the config file's name without extension.");
-  s.add("run.seed", ValueType::kInt, "0", "",
-        "Seed of every random choice; each plugin instance gets its own seed derived from it "
-        "and its name.")
-      .range(0, 9.2e18);
-  s.optional("run.output", ValueType::kString, "",
-             "Output folder, relative to the current directory; default out/<run.name>. "
-             "`--output` overrides it.");
-  s.add("run.max_samples", ValueType::kInt, "0", "samples",
-        "Stop after this many samples (0: all).")
-      .range(0, 9.2e18);
-  s.add("run.log_level", ValueType::kEnum, "warning", "",
-        "Messages the plugins' loggers show on standard error: debug, info, warning, error or "
-        "off (each level shows itself and those above it).")
-      .one_of({"debug", "info", "warning", "error", "off"});
-  s.add("plugin_path", ValueType::kStringList, "[]", "",
-        "Extra folders searched first for plugins, relative to this file.");
-  s.require("sources", ValueType::kList, "",
-            "Sources: a list of {type: <plugin>, name: <instance>, ...plugin keys}.");
-  s.add("sensors", ValueType::kList, "[]", "",
-        "Sensors: a list of {type, name, inputs: [streams], ...plugin keys}; without inputs a "
-        "sensor gets every sample it accepts.");
-  s.add("codecs", ValueType::kList, "[]", "",
-        "Codecs that decode encoded image streams: a list of {type, name, ...}.");
-  s.require("estimator", ValueType::kMap, "",
-            "The estimator: {type: graph|<plugin>, ...plugin keys}.");
-  s.add("evaluation.align", ValueType::kEnum, "se3", "",
-        "Alignment of the estimate to ground truth before the ATE.")
-      .one_of({"none", "se3", "sim3", "origin", "se2", "sim2"});
-  s.add("evaluation.max_time_diff_s", ValueType::kDouble, "0.02", "s",
-        "Largest time difference for associating estimate and ground-truth poses.")
-      .range(0, 1e9);
-  s.add("evaluation.groundtruth_streams", ValueType::kStringList, "[groundtruth]", "",
-        "Streams of ground-truth poses the estimate is evaluated against (a source's other "
-        "pose streams, e.g. survey poses used for mapping, are not).");
-  s.add("evaluation.rpe_delta", ValueType::kDouble, "0", "",
-        "RPE pair spacing in rpe_unit (0: no RPE).")
-      .range(0, 1e12);
-  s.add("evaluation.rpe_unit", ValueType::kEnum, "m", "", "Unit of rpe_delta: frames, metres, seconds.")
-      .one_of({"f", "m", "s"});
-  s.add("outputs.plots", ValueType::kBool, "true", "", "Write the SVG plots.");
-  s.add("outputs.formats", ValueType::kStringList, "[]", "",
-        "Trajectory formats written besides TUM (trajectory.tum, always): kitti (the estimate's "
-        "poses matched to the truth and the matched truth, pose i with pose i, as "
-        "trajectory.kitti / groundtruth.kitti with trajectory_kitti_times.txt), euroc "
-        "(trajectory_euroc.csv, groundtruth_euroc.csv).");
-  FusionPolicy::add_schema(s);
-  return s;
-}
 
 std::shared_ptr<ConfigNode> load_run_config(const std::string& path,
                                             const std::vector<std::string>& overrides) {
@@ -229,35 +176,34 @@ struct Run::Impl {
   }
 
   // The run's own keys (run.*, evaluation.*, outputs.*) into the record and the run's state.
-  void read_run_settings(const Config& run) {
+  void apply_run_settings(const Config& run) {
+    const RunSettings rs = read_run_settings(run);
     record.config_path = options.config_path;
     record.overrides = options.overrides;
     record.command_line = options.command_line;
-    record.name = run.has("run.name") ? run.get_string("run.name") : stem_of(options.config_path);
-    record.seed = static_cast<uint64_t>(run.get_int("run.seed"));
-    max_samples = static_cast<size_t>(run.get_int("run.max_samples"));
-    log_level = parse_log_level(run.get_string("run.log_level"));
+    record.name = rs.name ? *rs.name : stem_of(options.config_path);
+    record.seed = static_cast<uint64_t>(rs.seed);
+    max_samples = static_cast<size_t>(rs.max_samples);
+    log_level = parse_log_level(rs.log_level);
     output_dir = choose_output_folder(
-        !options.output_dir.empty()
-            ? options.output_dir
-            : (run.has("run.output") ? run.get_string("run.output") : "out/" + record.name),
+        !options.output_dir.empty() ? options.output_dir
+                                    : (rs.output ? *rs.output : "out/" + record.name),
         /*chosen_by_user=*/!options.output_dir.empty(), options.replace_output);
 
-    record.ate_options.alignment = parse_alignment(run.get_string("evaluation.align"));
-    record.ate_options.max_time_diff_s = run.get_double("evaluation.max_time_diff_s");
-    record.rpe_options.delta = run.get_double("evaluation.rpe_delta");
-    record.rpe_options.unit = parse_delta_unit(run.get_string("evaluation.rpe_unit"));
+    record.ate_options.alignment = parse_alignment(rs.align);
+    record.ate_options.max_time_diff_s = rs.max_time_diff_s;
+    record.rpe_options.delta = rs.rpe_delta;
+    record.rpe_options.unit = parse_delta_unit(rs.rpe_unit);
     record.rpe_options.max_time_diff_s = record.ate_options.max_time_diff_s;
     record.rpe_enabled = record.rpe_options.delta > 0;
-    record.plots = run.get_bool("outputs.plots");
-    for (const auto& f : run.get_strings("outputs.formats")) {
+    record.plots = rs.plots;
+    for (const auto& f : rs.formats) {
       if (f != "kitti" && f != "euroc")
         run.fail("outputs.formats", "expected kitti or euroc (TUM is always written), found '" +
                                         f + "'");
       record.trajectory_formats.push_back(f);
     }
-    for (const auto& s : run.get_strings("evaluation.groundtruth_streams"))
-      groundtruth_streams.insert(s);
+    groundtruth_streams.insert(rs.groundtruth_streams.begin(), rs.groundtruth_streams.end());
   }
 
   // Records an instance name; a second use of one is an error naming the section.
@@ -338,7 +284,7 @@ struct Run::Impl {
   // and the streams checked.
   void build() {
     const Config run(root, root.get(), "", 0);
-    read_run_settings(run);
+    apply_run_settings(run);
     std::vector<std::string> errors;
     build_sources(errors);
     build_codecs(errors);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "run_record.hpp"
+#include "run_settings.hpp"
 #include "wisp/config.hpp"
 
 namespace wisp {
@@ -22,9 +23,6 @@ struct RunOptions {
   bool quiet = false;                  ///< no progress output
   std::string command_line;            ///< for provenance
 };
-
-/// The schema of the run file itself (everything but the plugins' own sections).
-Schema run_schema();
 
 /// Loads, overrides and validates a run configuration: the top level against run_schema().
 /// Plugin sections are validated when the Run loads the plugins.

@@ -111,7 +111,7 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out, st
   const std::string instance =
       name && name->is_scalar() && !name->scalar.empty() ? name->scalar : type;
   const Config run(root, root.get(), "", 0);
-  const uint64_t seed = derive_seed(static_cast<uint64_t>(run.get_int("run.seed")), instance);
+  const uint64_t seed = derive_seed(static_cast<uint64_t>(read_run_settings(run).seed), instance);
 
   const auto start = std::chrono::steady_clock::now();
   PluginHandle<Source> source = loader.create<Source>(plugin, Config(root, &section, path, seed));

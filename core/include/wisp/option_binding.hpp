@@ -68,6 +68,14 @@ class OptionBinding {
     spec.range(lo, hi);
     return bind_value(std::move(spec), field, &Config::get_int);
   }
+  /// A 64-bit integer member (a seed, a count of samples).
+  OptionBinding& integer(std::string key, std::string unit, double lo, double hi, std::string doc,
+                         int64_t& (*field)(Options&)) {
+    Options d;
+    KeySpec spec = with_default(key, ValueType::kInt, std::to_string(field(d)), unit, doc);
+    spec.range(lo, hi);
+    return bind_value(std::move(spec), field, &Config::get_int);
+  }
   /// An integer the user may leave out (then the member stays empty).
   OptionBinding& optional_integer(std::string key, std::string unit, std::string doc,
                                   std::optional<int64_t>& (*field)(Options&)) {
