@@ -7,7 +7,8 @@
 namespace wisp::pf {
 
 double update_belief(const ApBelief& b, double x, double y, double rssi_dbm, double sigma_db,
-                     const ApSlamOptions& o, ApBelief& updated) {
+                     const ApSlamOptions& o, ApBelief& updated, double* predicted_dbm,
+                     double* predicted_var_db2) {
   // h = P(d0) - 10 η log10(d / d0), d = sqrt(|ap - x|² + h_ap² + d_min²): RssiResidual's model.
   auto predict = [&](const Eigen::Vector3d& m, Eigen::RowVector3d& H) {
     const Eigen::Vector2d d_xy(m.x() - x, m.y() - y);
@@ -21,6 +22,8 @@ double update_belief(const ApBelief& b, double x, double y, double rssi_dbm, dou
   Eigen::RowVector3d H;
   const double predicted = predict(b.mean, H);
   const double S = (H * b.covariance * H.transpose())(0, 0) + r2;
+  if (predicted_dbm) *predicted_dbm = predicted;
+  if (predicted_var_db2) *predicted_var_db2 = S;
   const double nu = rssi_dbm - predicted;
   const double m2 = nu * nu / S, gate2 = o.gate_sigma * o.gate_sigma;
   updated = b;

@@ -30,7 +30,10 @@ struct ApSlamOptions {
 
 /// The predictive log-likelihood of a reading under `belief` (normalised to the reading's own
 /// sigma, so particles compare), and the updated belief in `updated` (unchanged when gated).
+/// `predicted_dbm` and `predicted_var_db2`, when given, receive the predictive mean and
+/// variance of the reading (before the update), for a likelihood of the scan's order.
 double update_belief(const ApBelief& belief, double x, double y, double rssi_dbm,
-                     double sigma_db, const ApSlamOptions& o, ApBelief& updated);
+                     double sigma_db, const ApSlamOptions& o, ApBelief& updated,
+                     double* predicted_dbm = nullptr, double* predicted_var_db2 = nullptr);
 
 }  // namespace wisp::pf

@@ -110,7 +110,7 @@ void LearnedAps::wait_own(ParticleState& state, size_t particle, const Reading& 
   own = std::move(kept);
 }
 
-double LearnedAps::weigh(size_t i, double x, double y) {
+double LearnedAps::weigh(size_t i, double x, double y, std::vector<PredictedRss>* predicted) {
   ParticleState& state = maps_[i];
   ParticleMap& map = state.beliefs;
   if (map.size() < ids_.size()) map.resize(ids_.size());
@@ -121,14 +121,38 @@ double LearnedAps::weigh(size_t i, double x, double y) {
     if (!belief && per_particle_) {
       wait_own(state, i, r, x, y);
       sum += unmapped_loglik(r);
+      if (predicted) predicted->push_back(PredictedRss{});
       continue;
     }
     if (!belief) belief = starts_[r.ap];
     auto next = std::make_shared<ApBelief>();
-    sum += update_belief(*belief, x, y, r.rssi_dbm, r.sigma_db, slam_, *next);
+    PredictedRss p;
+    p.mapped = true;
+    sum += update_belief(*belief, x, y, r.rssi_dbm, r.sigma_db, slam_, *next, &p.mean_dbm,
+                         &p.variance_db2);
+    if (predicted) predicted->push_back(p);
     belief = std::move(next);
   }
   return sum;
+}
+
+std::vector<double> LearnedAps::queued_rssi() const {
+  std::vector<double> out;
+  out.reserve(queue_.size());
+  for (const Reading& r : queue_) out.push_back(r.rssi_dbm);
+  return out;
+}
+
+std::optional<size_t> LearnedAps::index_of(const std::string& ap_id) const {
+  const auto it = index_.find(ap_id);
+  return it == index_.end() ? std::nullopt : std::optional<size_t>(it->second);
+}
+
+const Eigen::Vector3d* LearnedAps::belief_mean(size_t i, size_t ap) const {
+  const ApBelief* b = nullptr;
+  if (i < maps_.size() && ap < maps_[i].beliefs.size()) b = maps_[i].beliefs[ap].get();
+  if (!b && !per_particle_ && ap < starts_.size()) b = starts_[ap].get();
+  return b ? &b->mean : nullptr;
 }
 
 void LearnedAps::resampled(const std::vector<size_t>& idx) {

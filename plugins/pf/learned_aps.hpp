@@ -10,12 +10,14 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "ap_beliefs.hpp"
 #include "particles.hpp"
+#include "rank_likelihood.hpp"
 #include "pf_options.hpp"
 #include "wisp/estimate.hpp"
 #include "wisp/landmark_init.hpp"
@@ -59,7 +61,16 @@ class LearnedAps {
   /// own buffer at (x, y) and is weighed by the density of a reading of an AP that could be
   /// anywhere: uniform over the span of the readings seen so far (so that a particle gains
   /// nothing by having mapped less). Safe to call for different particles concurrently.
-  double weigh(size_t i, double x, double y);
+  /// `predicted`, when given, receives the map's prediction of each queued reading, in queue
+  /// order (unmapped where particle i has no such AP), for a likelihood of the scan's order.
+  double weigh(size_t i, double x, double y, std::vector<PredictedRss>* predicted = nullptr);
+  /// The queued readings, dBm, in queue order (after prepare: those weigh() will weigh).
+  std::vector<double> queued_rssi() const;
+  /// The learned index of an AP queued at least once, if it was.
+  std::optional<size_t> index_of(const std::string& ap_id) const;
+  /// Where particle i's map puts learned AP `ap` (the shared start if it has none of its own
+  /// and the readings are placed at the mean), or null when it has not mapped it.
+  const Eigen::Vector3d* belief_mean(size_t i, size_t ap) const;
   /// Ends a scan.
   void clear_queue() { queue_.clear(); }
   /// Sizes the per-particle maps to `n` particles (before a scan is weighed).

@@ -61,7 +61,8 @@ class RssiLikelihood {
       : residual_(m.rssi_dbm, m.sigma_db, model.d0_m, model.min_distance_m, model.ap_height_m),
         ap_{ap.position.x(), ap.position.y()},
         path_loss_{ap.p0_dbm, ap.eta},
-        sigma_db_(m.sigma_db) {}
+        sigma_db_(m.sigma_db),
+        rssi_dbm_(m.rssi_dbm) {}
   /// `wall_loss_db`: the walls between AP and particle (multi-wall model), which lower the
   /// prediction: the residual grows by wall_loss / sigma.
   double operator()(double x, double y, Loss loss, double k, double wall_loss_db = 0.0) const {
@@ -71,10 +72,19 @@ class RssiLikelihood {
     r += wall_loss_db / sigma_db_;
     return -0.5 * robust(r * r, loss, k);
   }
+  /// The model's prediction of the reading at (x, y), walls included, dBm (the residual's).
+  double predicted_dbm(double x, double y, double wall_loss_db = 0.0) const {
+    const double robot[2] = {x, y};
+    double r;
+    residual_(robot, ap_, path_loss_, &r);
+    return rssi_dbm_ - r * sigma_db_ - wall_loss_db;
+  }
+  double rssi_dbm() const { return rssi_dbm_; }
+  double sigma_db() const { return sigma_db_; }
 
  private:
   RssiResidual<2> residual_;
-  double ap_[2], path_loss_[2], sigma_db_;
+  double ap_[2], path_loss_[2], sigma_db_, rssi_dbm_;
 };
 
 /// One range to a known beacon.

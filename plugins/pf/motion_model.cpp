@@ -1,6 +1,7 @@
 #include "motion_model.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 
 #include "wisp/residuals/whitening.hpp"
@@ -40,17 +41,38 @@ void sample_relative(double& x, double& y, double& theta, const Eigen::Vector3d&
   theta = std::remainder(theta + d.z(), 2.0 * M_PI);
 }
 
+namespace {
+
+// The mixture's branch probabilities (left, right, back; ahead is the rest) given the
+// evidence: p_b exp(e_b) / Σ p exp(e), the exponents taken relative to their largest.
+struct TurnOdds {
+  double left, right, back;
+};
+TurnOdds turn_odds(const HumanMotionOptions& o, const TurnEvidence& e) {
+  const double top = std::max(std::max(e.ahead, e.left), std::max(e.right, e.back));
+  const double ahead = (1.0 - o.p_left - o.p_right - o.p_back) * std::exp(e.ahead - top);
+  const double left = o.p_left * std::exp(e.left - top), right = o.p_right * std::exp(e.right - top),
+               back = o.p_back * std::exp(e.back - top);
+  const double sum = ahead + left + right + back;
+  if (!(sum > 0)) return {o.p_left, o.p_right, o.p_back};  // no branch possible: no evidence
+  return {left / sum, right / sum, back / sum};
+}
+
+}  // namespace
+
 void sample_human_step(double& x, double& y, double& theta, double dt,
-                       const HumanMotionOptions& o, std::mt19937_64& rng) {
+                       const HumanMotionOptions& o, std::mt19937_64& rng,
+                       const TurnEvidence* evidence) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> n(0.0, 1.0);
+  const TurnOdds p = evidence ? turn_odds(o, *evidence) : TurnOdds{o.p_left, o.p_right, o.p_back};
   const double pick = u(rng);
   double turn = o.ahead_sigma_rad * n(rng);
-  if (pick < o.p_left)
+  if (pick < p.left)
     turn = M_PI / 2 + o.turn_sigma_rad * n(rng);
-  else if (pick < o.p_left + o.p_right)
+  else if (pick < p.left + p.right)
     turn = -M_PI / 2 + o.turn_sigma_rad * n(rng);
-  else if (pick < o.p_left + o.p_right + o.p_back)
+  else if (pick < p.left + p.right + p.back)
     turn = M_PI + o.turn_sigma_rad * n(rng);
   theta = std::remainder(theta + turn, 2.0 * M_PI);
   const double speed = std::max(0.0, o.speed_mps + o.speed_sigma_mps * n(rng));

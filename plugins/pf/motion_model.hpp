@@ -34,14 +34,27 @@ struct HumanMotionOptions {
   double p_left = 0.06, p_right = 0.06, p_back = 0.02;  ///< the rest goes ahead
   double ahead_sigma_rad = 0.15;  ///< heading change of a step ahead
   double turn_sigma_rad = 0.3;    ///< spread about ±90° and 180°
+  /// Direction of travel from RSS gradients (rss_gradient.hpp): each particle's turn is drawn
+  /// given the trends of the last two scans under its own map.
+  bool rss_gradient = false;
+};
+
+/// Evidence on a sub-step's turn: the log-likelihood of what was observed under each branch of
+/// the heading mixture (rss_gradient.hpp). Each branch is then drawn in proportion to its
+/// probability times exp of its entry; all equal (all zero) leaves the mixture as it is.
+struct TurnEvidence {
+  double ahead = 0, left = 0, right = 0, back = 0;
 };
 
 /// Moves (x, y, θ) by `composed` sampled with `L` (its Cholesky factor): pose ∘ (delta + L n).
 void sample_relative(double& x, double& y, double& theta, const Eigen::Vector3d& delta,
                      const Eigen::Matrix3d& L, std::mt19937_64& rng);
 
-/// Moves (x, y, θ) by the human model over one sub-step of `dt` seconds.
+/// Moves (x, y, θ) by the human model over one sub-step of `dt` seconds, its turn drawn given
+/// `evidence` when there is some (the same draws either way, so a null `evidence` is the model
+/// bit for bit).
 void sample_human_step(double& x, double& y, double& theta, double dt,
-                       const HumanMotionOptions& o, std::mt19937_64& rng);
+                       const HumanMotionOptions& o, std::mt19937_64& rng,
+                       const TurnEvidence* evidence = nullptr);
 
 }  // namespace wisp::pf

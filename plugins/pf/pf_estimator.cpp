@@ -23,6 +23,8 @@
 #include "particles.hpp"
 #include "wall_loss_cache.hpp"
 #include "pf_options.hpp"
+#include "rank_likelihood.hpp"
+#include "rss_gradient.hpp"
 #include "wisp/error.hpp"
 #include "wisp/estimator.hpp"
 #include "wisp/floor_plan.hpp"
@@ -138,6 +140,13 @@ class PfEstimator : public Estimator {
   }
 
   Metrics metrics() const override {
+    Metrics m = base_metrics();
+    if (o_.human.rss_gradient) m["rss_trend_cues"] = double(trend_cues_);
+    return m;
+  }
+
+ private:
+  Metrics base_metrics() const {
     std::vector<double> r = radii_after_;
     double median_after = std::numeric_limits<double>::quiet_NaN();
     if (!r.empty()) {
@@ -172,7 +181,6 @@ class PfEstimator : public Estimator {
             {"walkable_area_m2", access_.bounded() ? access_.walkable_m2() : 0.0}};
   }
 
- private:
   struct TraceRow {
     double t;
     Eigen::Vector3d mean;
@@ -319,6 +327,7 @@ class PfEstimator : public Estimator {
     if (!begin_observation(m.t, nullptr)) return;
     pending_dx_ = late_dx_;  // weighed at the flush, after add() has returned
     pending_dy_ = late_dy_;
+    if (o_.human.rss_gradient) scan_.push_back({m.ap_id, m.rssi_dbm, m.sigma_db});
     if (it != ap_index_.end()) {
       pending_rssi_.push_back({it->second, RssiLikelihood(m, ap_list_[it->second], radio_)});
       return;
@@ -326,9 +335,9 @@ class PfEstimator : public Estimator {
     learned_.queue(m.ap_id, m.rssi_dbm, m.sigma_db);
   }
 
-  // Each particle weighs the scan's unknown APs by its own map and updates it.
-  void weigh_learned() {
-    if (!learned_.queued()) return;
+  // The serial part of the learned APs' scan (learned_.prepare); true when some of the queued
+  // readings are to be weighed, the per-particle maps then sized.
+  bool prepare_learned() {
     // A new AP is placed from the filter's mean positions: only where they mean something
     // (the cloud within convergence_radius_m), not the centre of a cloud spread over the floor.
     const bool ready = learned_.prepare([&]() -> std::optional<Eigen::Vector2d> {
@@ -336,21 +345,23 @@ class PfEstimator : public Estimator {
       if (!(s.radius <= o_.convergence_radius_m)) return std::nullopt;
       return s.mean.head<2>().eval();
     });
-    if (ready) {
-      learned_.resize(particles_.size());
+    if (ready) learned_.resize(particles_.size());
+    return ready;
+  }
+
+  // Each particle weighs the scan's unknown APs by its own map and updates it.
+  void weigh_learned() {
+    if (!learned_.queued()) return;
+    if (prepare_learned())
       weigh([&](size_t i) {
         return learned_.weigh(i, particles_.x[i] - pending_dx_, particles_.y[i] - pending_dy_);
       });
-    }
     learned_.clear_queue();
   }
 
-  void flush_rssi() {
-    weigh_learned();
-    if (pending_rssi_.empty()) {
-      pending_dx_ = pending_dy_ = 0;
-      return;
-    }
+  // The wall losses of the pending readings' APs at every live particle's cell, computed
+  // serially (the cache is filled here, read in parallel); false without the multi-wall model.
+  bool fill_wall_losses() {
     const bool walls = o_.radio_walls && wall_cache_.enabled();
     if (walls)
       for (const PendingRssi& r : pending_rssi_)
@@ -358,6 +369,21 @@ class PfEstimator : public Estimator {
           if (std::isfinite(particles_.log_w[i]))
             wall_cache_.fill(r.ap, ap_list_[r.ap].position, particles_.x[i] - pending_dx_,
                              particles_.y[i] - pending_dy_);
+    return walls;
+  }
+
+  void flush_rssi() {
+    take_trends();
+    if (rank_) {
+      flush_rssi_ranked();
+      return;
+    }
+    weigh_learned();
+    if (pending_rssi_.empty()) {
+      pending_dx_ = pending_dy_ = 0;
+      return;
+    }
+    const bool walls = fill_wall_losses();
     weigh([&](size_t i) {
       const double x = particles_.x[i] - pending_dx_, y = particles_.y[i] - pending_dy_;
       double sum = 0;
@@ -367,6 +393,88 @@ class PfEstimator : public Estimator {
     });
     pending_rssi_.clear();
     pending_dx_ = pending_dy_ = 0;
+  }
+
+  // radio.likelihood: rank. The scan's readings, of learned APs then of known ones, weigh each
+  // particle by their order (rank_likelihood.hpp) under its map; the learned maps are updated
+  // by the readings as with `rss`.
+  void flush_rssi_ranked() {
+    const bool learned = learned_.queued() && prepare_learned();
+    std::vector<double> observed = learned ? learned_.queued_rssi() : std::vector<double>();
+    for (const PendingRssi& r : pending_rssi_) observed.push_back(r.likelihood.rssi_dbm());
+    if (!observed.empty()) {
+      const bool walls = fill_wall_losses();
+      const RankLikelihood rank(observed);
+      weigh([&](size_t i) {
+        thread_local std::vector<PredictedRss> predicted;  // no allocation per particle
+        predicted.clear();
+        const double x = particles_.x[i] - pending_dx_, y = particles_.y[i] - pending_dy_;
+        if (learned) learned_.weigh(i, x, y, &predicted);
+        for (const PendingRssi& r : pending_rssi_) {
+          const double wall = walls ? wall_cache_.loss(r.ap, x, y) : 0.0;
+          const double s = r.likelihood.sigma_db();
+          predicted.push_back({r.likelihood.predicted_dbm(x, y, wall), s * s, true});
+        }
+        return rank(predicted, loss_, o_.loss_scale);
+      });
+    }
+    learned_.clear_queue();
+    pending_rssi_.clear();
+    pending_dx_ = pending_dy_ = 0;
+  }
+
+  // human.rss_gradient: at the end of a scan, the trend of each AP heard in it and in the scan
+  // before (rss_gradient.hpp), for the turn of the walk to the next observation.
+  void take_trends() {
+    if (!o_.human.rss_gradient || scan_.empty()) return;
+    cues_.clear();
+    const double interval = t_ - last_scan_t_;
+    for (const ScanReading& now : scan_) {
+      if (!(interval > 0)) break;  // the first scan (NaN): nothing to compare with
+      const auto before = std::find_if(last_scan_.begin(), last_scan_.end(),
+                                       [&](const ScanReading& b) { return b.ap_id == now.ap_id; });
+      if (before == last_scan_.end()) continue;
+      TrendCue c;
+      // The test's √2 σ is the difference's σ, √(σ_before² + σ_now²).
+      c.sigma_db = std::sqrt(0.5 * (before->sigma_db * before->sigma_db + now.sigma_db * now.sigma_db));
+      c.trend = rss_trend(before->rssi_dbm, now.rssi_dbm, c.sigma_db);
+      const auto known = ap_index_.find(now.ap_id);
+      const std::optional<size_t> learned = learned_.index_of(now.ap_id);
+      if (known != ap_index_.end())
+        c.ap = known->second;
+      else if (learned)
+        c.ap = *learned, c.learned = true;
+      else
+        continue;
+      trend_cues_ += c.trend != RssTrend::kFlat;
+      cues_.push_back(c);
+    }
+    cue_step_m_ = o_.human.speed_mps * (interval > 0 ? interval : 0.0);
+    last_scan_ = std::move(scan_);
+    scan_.clear();
+    last_scan_t_ = t_;
+  }
+
+  // The evidence of the last scans' trends on particle i's next turn, from where its map puts
+  // each AP; false when its map has none of them (no bias).
+  bool turn_evidence(size_t i, TurnEvidence& e) const {
+    const Eigen::Vector2d at(particles_.x[i], particles_.y[i]);
+    bool any = false;
+    for (const TrendCue& c : cues_) {
+      Eigen::Vector2d ap;
+      double eta = o_.eta;
+      if (c.learned) {
+        const Eigen::Vector3d* mean = learned_.belief_mean(i, c.ap);
+        if (!mean) continue;
+        ap = mean->head<2>();
+      } else {
+        ap = ap_list_[c.ap].position;
+        eta = ap_list_[c.ap].eta;
+      }
+      add_turn_evidence(e, c, at, particles_.theta[i], ap, cue_step_m_, eta, radio_);
+      any = true;
+    }
+    return any;
   }
 
   void on(const Range& m) {
@@ -542,12 +650,7 @@ class PfEstimator : public Estimator {
           sample_relative(x, y, th, delta, L, rng);
           dead = access_.blocked(from, Eigen::Vector2d(x, y));
         } else {
-          const int steps = std::max(1, int(std::ceil(dt / o_.human.step_s)));
-          for (int k = 0; k < steps && !dead; ++k) {
-            const Eigen::Vector2d a(x, y);
-            sample_human_step(x, y, th, dt / steps, o_.human, rng);
-            dead = access_.blocked(a, Eigen::Vector2d(x, y));
-          }
+          dead = !walk_human(i, dt, rng);
         }
         if (dead) {
           // A dead particle stays where it last was (it never stands beyond a wall).
@@ -560,6 +663,7 @@ class PfEstimator : public Estimator {
       }
     });
     for (size_t k : killed_in_chunk) killed_ += k;
+    cues_.clear();  // they spoke of the turn of this walk only
     if (particles_.all_dead()) {
       // Every hypothesis walked through a wall: the motion or the map is wrong about where
       // the walker is. Start again from the walkable area (or the last estimate's spread).
@@ -575,6 +679,23 @@ class PfEstimator : public Estimator {
         }
       }
     }
+  }
+
+  // Particle i walked by the human model over dt, in sub-steps of at most human.step_s; false
+  // when a sub-step crosses a wall (the particle is then where that sub-step ended).
+  bool walk_human(size_t i, double dt, std::mt19937_64& rng) {
+    double &x = particles_.x[i], &y = particles_.y[i], &th = particles_.theta[i];
+    const int steps = std::max(1, int(std::ceil(dt / o_.human.step_s)));
+    TurnEvidence evidence;
+    // The trends speak of the heading now: the first turn is drawn given them.
+    const bool cued = !cues_.empty() && turn_evidence(i, evidence);
+    bool dead = false;
+    for (int k = 0; k < steps && !dead; ++k) {
+      const Eigen::Vector2d a(x, y);
+      sample_human_step(x, y, th, dt / steps, o_.human, rng, k == 0 && cued ? &evidence : nullptr);
+      dead = access_.blocked(a, Eigen::Vector2d(x, y));
+    }
+    return !dead;
   }
 
   void resample_particles(const std::vector<double>& w) {
@@ -648,6 +769,18 @@ class PfEstimator : public Estimator {
     RssiLikelihood likelihood;
   };
   std::vector<PendingRssi> pending_rssi_;  ///< the readings of the scan at t_, weighed at once
+  bool rank_ = o_.radio_likelihood == "rank";  ///< radio.likelihood: rank
+  struct ScanReading {
+    std::string ap_id;
+    double rssi_dbm, sigma_db;
+  };
+  /// human.rss_gradient: the scan being read, the one before it (at last_scan_t_), and the
+  /// trends between them for the next walk (each a step of cue_step_m_).
+  std::vector<ScanReading> scan_, last_scan_;
+  double last_scan_t_ = std::numeric_limits<double>::quiet_NaN();
+  std::vector<TrendCue> cues_;
+  double cue_step_m_ = 0;
+  size_t trend_cues_ = 0;  ///< rises and falls seen (metric rss_trend_cues)
   LearnedAps learned_;  ///< APs not on the map, learned per particle (slam.enabled)
 
   ParticleSet particles_;

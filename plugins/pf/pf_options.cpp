@@ -65,6 +65,15 @@ const OptionBinding<O>& binding() {
       .number("human.turn_sigma_rad", "rad", 0, 10,
               "Human model: spread of a turn about ±90° or 180°.",
               [](O& o) -> double& { return o.human.turn_sigma_rad; })
+      .flag("human.rss_gradient",
+            "Human model: direction of travel from RSS gradients (Lim). An AP whose reading "
+            "rose (fell) from one scan to the next by more than √2 σ says the walker came nearer "
+            "to (went away from) where the particle's own map puts it; each particle's next turn "
+            "(ahead, left, right, back) is drawn in proportion to its probability times the "
+            "probability of every such AP's trend (rise, fall or neither) had the walker gone "
+            "that way at human.speed_mps since the last scan (log-distance model, the readings' "
+            "σ). An AP the particle has not mapped gives no bias.",
+            [](O& o) -> bool& { return o.human.rss_gradient; })
       .number("break_sigma_m", "m", 0, 1e9,
               "A relative motion whose position standard deviation exceeds this is a break "
               "(the walker may be anywhere, e.g. pdr's gap between walks): the filter starts "
@@ -124,6 +133,15 @@ const OptionBinding<O>& binding() {
               "A reading this many predicted sigmas off a particle's AP updates nothing and "
               "costs the particle a bounded penalty.",
               [](O& o) -> double& { return o.ap_slam.gate_sigma; })
+      .choice("radio.likelihood", {"rss", "rank"},
+              "How a scan weighs a particle: `rss`, each reading by its whitened residual; or "
+              "`rank` (Lim's ranked radio map), the order of the scan's APs by strength against "
+              "the order the particle's map predicts: the product over neighbours in the "
+              "observed order of Φ((μ_a − μ_b) / √(S_a + S_b)), the map's predictive means and "
+              "variances (½ for a pair with an AP the particle has not mapped), each through "
+              "loss.kind. Blind to an offset common to every reading (a phone's gain). Known "
+              "and learned APs alike; the learned maps are updated as with `rss`.",
+              [](O& o) -> std::string& { return o.radio_likelihood; })
       .flag("radio.walls",
             "Multi-wall model: an RSSI's prediction loses the losses of the floor plan's walls "
             "between AP and particle (Motley-Keenan, as wifi_rssi's model.floor_plan).",

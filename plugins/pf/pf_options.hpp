@@ -52,6 +52,10 @@ struct PfOptions {
   /// FastSLAM initialises a landmark per particle; the map can grow while the cloud is spread).
   std::string slam_placement = "mean";
   ApSlamOptions ap_slam;
+  /// How a scan's readings weigh a particle: `rss`, each by its whitened residual, or `rank`,
+  /// their order by strength against the order the particle's map predicts (Lim's ranked
+  /// radio map, rank_likelihood.hpp).
+  std::string radio_likelihood = "rss";
   /// Multi-wall model: the floor plan's walls between AP and particle lower the prediction.
   bool radio_walls = true;
   double wall_loss_db = 3.0;  ///< loss of a wall whose plan gives none

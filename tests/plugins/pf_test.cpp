@@ -432,5 +432,118 @@ TEST(PfSlam, AnApHeardFromOneLineOnlyIsPlacedAtTheRightDistanceOnOneSide) {
   EXPECT_NEAR(std::abs(learned[0].position.y()), ap.y(), 2.5);
 }
 
+// A walker standing at (5, 5) in a 20 m x 10 m room of five known APs (P(d0) -40 dBm, η 2),
+// scanned ten times with 2 dB noise by a phone that reads every AP 12 dB hotter than the map
+// says. The mirror image across x = 10, (15, 5), hears the APs in the opposite order.
+struct Standing {
+  Eigen::Vector2d mean;  ///< the filter's last
+  double west_weight;    ///< of its cloud's weight, the share on the truth's side (x < 10)
+};
+Standing stand_in_a_room_of_five_aps(const std::string& likelihood) {
+  TempDir dir;
+  const NamedAps aps = {{"a", {2, 2}}, {"b", {10, 8}}, {"c", {18, 3}}, {"d", {6, 9.5}},
+                        {"e", {14, 0.5}}};
+  std::string csv = "id,x,y,z,p0_dbm,eta\n";
+  for (const auto& [id, p] : aps)
+    csv += id + "," + std::to_string(p.x()) + "," + std::to_string(p.y()) + ",0,-40,2\n";
+  auto pf = make_pf("particles: 4000\ninit: uniform\nmotion: human\nhuman: {speed_mps: 0, "
+                    "speed_sigma_mps: 0}\nfloor_plan: {bounds: [0, 0, 20, 10]}\nmap: {file: " +
+                    dir.write("aps.csv", csv) + "}\nradio: {likelihood: " + likelihood +
+                    "}\ncloud_file: " + dir.file("cloud.csv") + "\ncloud_times_s: [9]\n");
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0, 2.0);
+  const Eigen::Vector2d truth(5, 5);
+  for (int k = 0; k < 10; ++k) {
+    for (const auto& [id, p] : aps) {
+      const double d = std::sqrt((p - truth).squaredNorm() + 1.0);
+      pf->add(Rssi{double(k), id, -28.0 - 20.0 * std::log10(d) + noise(rng), 2.0});
+    }
+    pf->update();
+  }
+  pf->finish();
+  std::ifstream in(dir.file("cloud.csv"));
+  std::string line;
+  std::getline(in, line);
+  double west = 0, total = 0;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    double t, x, y, th, w;
+    char c;
+    ss >> t >> c >> x >> c >> y >> c >> th >> c >> w;
+    total += w;
+    west += x < 10 ? w : 0.0;
+  }
+  return {pf->latest_pose()->pose.t.head<2>(), west / total};
+}
+
+TEST(PfRank, ARankedRadioMapPrefersTheTruePositionToItsMirrorImageWhateverThePhonesGain) {
+  const Eigen::Vector2d truth(5, 5);
+  const Standing ranked = stand_in_a_room_of_five_aps("rank");
+  EXPECT_GT(ranked.west_weight, 0.99);
+  // The order of five APs places the walker in a cell of the room, not at a point.
+  EXPECT_LT((ranked.mean - truth).norm(), 3.5) << ranked.mean.transpose();
+  // The levels, 12 dB off the map, fit no position, and pull the mean further off.
+  const Standing levels = stand_in_a_room_of_five_aps("rss");
+  EXPECT_LT((ranked.mean - truth).norm(), (levels.mean - truth).norm())
+      << ranked.mean.transpose() << " / " << levels.mean.transpose();
+}
+
+// A walker going +x at 1 m/s from the origin towards an AP at (10, 0) (P(d0) -40 dBm, η 2),
+// scanned each second without noise (σ 0.5 dB), the particles starting at the origin with any
+// heading. One AP has no order, so the rank likelihood weighs nothing: only the motion moves
+// the cloud. Returns the share of particles heading towards the AP from where they are.
+double share_heading_to_an_approached_ap(bool gradient) {
+  TempDir dir;
+  auto pf = make_pf("particles: 2000\ninit: origin\ninit_sigma_xy_m: 0.01\n"
+                    "init_sigma_theta_rad: 10\nmotion: human\nhuman: {speed_sigma_mps: 0, "
+                    "rss_gradient: " + std::string(gradient ? "true" : "false") + "}\n"
+                    "floor_plan: {bounds: [-50, -50, 50, 50]}\nmap: {file: " +
+                    dir.write("aps.csv", "id,x,y,z,p0_dbm,eta\nap,10,0,0,-40,2\n") +
+                    "}\nradio: {likelihood: rank}\ncloud_file: " + dir.file("cloud.csv") +
+                    "\ncloud_times_s: [6]\n");
+  const Eigen::Vector2d ap(10, 0);
+  for (int k = 0; k <= 6; ++k) {
+    const double d = std::sqrt((ap - Eigen::Vector2d(k, 0)).squaredNorm() + 1.0);
+    pf->add(Rssi{double(k), "ap", -40.0 - 20.0 * std::log10(d), 0.5});
+    pf->update();
+  }
+  pf->finish();
+  if (gradient) {
+    EXPECT_EQ(pf->metrics().at("rss_trend_cues"), 6);  // every second a rise
+  }
+  const auto cloud = cloud_at(dir.file("cloud.csv"));
+  EXPECT_EQ(cloud.size(), 2000u);
+  size_t towards = 0;
+  for (const auto& p : cloud)
+    towards += std::cos(p[2] - std::atan2(ap.y() - p[1], ap.x() - p[0])) > 0;
+  return double(towards) / double(cloud.size());
+}
+
+TEST(PfGradient, ARisingReadingTurnsTheCloudsHeadingTowardTheApApproached) {
+  const double off = share_heading_to_an_approached_ap(false);
+  const double on = share_heading_to_an_approached_ap(true);
+  EXPECT_LT(off, 0.65);  // the human model alone: any heading stays about as likely
+  EXPECT_GT(on, 0.8);
+  EXPECT_GT(on, off + 0.2);
+}
+
+// The square loop from a known start, every AP learned per particle but none ever mapped (no
+// particle has the 10,000 readings a start needs): the trends of the scans then bias no turn,
+// and a filter with human.rss_gradient walks the very particles of one without, bit for bit.
+TEST(PfGradient, WithNoApMappedTheGradientOptionChangesNothing) {
+  const NamedAps aps = {{"a", {5, 25}}, {"b", {25, 5}}, {"c", {-5, 10}}, {"d", {12, -6}}};
+  auto run = [&](const std::string& gradient) {
+    auto pf = make_pf("particles: 300\ninit: origin\ninit_sigma_xy_m: 0.5\nmotion: human\n"
+                      "human: {rss_gradient: " + gradient + "}\nslam: {enabled: true, "
+                      "placement: particle, min_readings: 10000}\npath_loss: {eta: 2.2}\n");
+    drive_square_loop(*pf, aps);
+    EXPECT_EQ(pf->metrics().at("slam_mapped_aps"), 0);
+    return pf->trajectory();
+  };
+  const Trajectory off = run("false"), on = run("true");
+  ASSERT_EQ(off.size(), on.size());
+  for (size_t i = 0; i < off.size(); ++i) EXPECT_EQ(off[i].pose.t, on[i].pose.t) << i;
+}
+
 }  // namespace
 }  // namespace wisp::test
