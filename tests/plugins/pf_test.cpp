@@ -155,17 +155,18 @@ std::string l_shaped_mall(const TempDir& dir, bool shop_covers_all = false) {
     {"geometry": {"type": "Polygon", "coordinates": [)" + shop + "]}}]}");
 }
 
-std::vector<std::array<double, 3>> cloud_at(const std::string& path) {
+// The particles of a cloud_file: x, y, θ and weight.
+std::vector<std::array<double, 4>> cloud_at(const std::string& path) {
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);
-  std::vector<std::array<double, 3>> out;
+  std::vector<std::array<double, 4>> out;
   while (std::getline(in, line)) {
     std::stringstream ss(line);
-    double t, x, y, th;
+    double t, x, y, th, w;
     char c;
-    ss >> t >> c >> x >> c >> y >> c >> th;
-    out.push_back({x, y, th});
+    ss >> t >> c >> x >> c >> y >> c >> th >> c >> w;
+    out.push_back({x, y, th, w});
   }
   return out;
 }
@@ -461,17 +462,10 @@ Standing stand_in_a_room_of_five_aps(const std::string& likelihood) {
     pf->update();
   }
   pf->finish();
-  std::ifstream in(dir.file("cloud.csv"));
-  std::string line;
-  std::getline(in, line);
   double west = 0, total = 0;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    double t, x, y, th, w;
-    char c;
-    ss >> t >> c >> x >> c >> y >> c >> th >> c >> w;
-    total += w;
-    west += x < 10 ? w : 0.0;
+  for (const auto& p : cloud_at(dir.file("cloud.csv"))) {
+    total += p[3];
+    west += p[0] < 10 ? p[3] : 0.0;
   }
   return {pf->latest_pose()->pose.t.head<2>(), west / total};
 }
