@@ -478,6 +478,9 @@ TEST(PfRank, ARankedRadioMapPrefersTheTruePositionToItsMirrorImageWhateverThePho
   EXPECT_LT((ranked.mean - truth).norm(), 3.5) << ranked.mean.transpose();
   // The levels, 12 dB off the map, fit no position, and pull the mean further off.
   const Standing levels = stand_in_a_room_of_five_aps("rss");
+  RecordProperty("rank_error_m", std::to_string((ranked.mean - truth).norm()));
+  RecordProperty("rss_error_m", std::to_string((levels.mean - truth).norm()));
+  RecordProperty("rank_west_weight", std::to_string(ranked.west_weight));
   EXPECT_LT((ranked.mean - truth).norm(), (levels.mean - truth).norm())
       << ranked.mean.transpose() << " / " << levels.mean.transpose();
 }
@@ -516,9 +519,11 @@ double share_heading_to_an_approached_ap(bool gradient) {
 TEST(PfGradient, ARisingReadingTurnsTheCloudsHeadingTowardTheApApproached) {
   const double off = share_heading_to_an_approached_ap(false);
   const double on = share_heading_to_an_approached_ap(true);
-  EXPECT_LT(off, 0.65);  // the human model alone: any heading stays about as likely
-  EXPECT_GT(on, 0.8);
-  EXPECT_GT(on, off + 0.2);
+  RecordProperty("share_towards_off", std::to_string(off));
+  RecordProperty("share_towards_on", std::to_string(on));
+  EXPECT_LT(off, 0.5);  // the human model alone: no more than half, as at the start
+  EXPECT_GT(on, 0.75);
+  EXPECT_GT(on, off + 0.3);
 }
 
 // The square loop from a known start, every AP learned per particle but none ever mapped (no
