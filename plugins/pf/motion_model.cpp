@@ -50,7 +50,8 @@ struct TurnOdds {
 };
 TurnOdds turn_odds(const HumanMotionOptions& o, const TurnEvidence& e) {
   const double top = std::max(std::max(e.ahead, e.left), std::max(e.right, e.back));
-  const double ahead = (1.0 - o.p_left - o.p_right - o.p_back) * std::exp(e.ahead - top);
+  const double ahead =
+      std::max(0.0, 1.0 - o.p_left - o.p_right - o.p_back) * std::exp(e.ahead - top);
   const double left = o.p_left * std::exp(e.left - top), right = o.p_right * std::exp(e.right - top),
                back = o.p_back * std::exp(e.back - top);
   const double sum = ahead + left + right + back;

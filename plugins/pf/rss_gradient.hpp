@@ -7,7 +7,10 @@
 // observed trend had the walker been going that way (the walker keeps a heading from one scan
 // to the next far more often than not, which is the human model's own premise). An AP the
 // particle has not mapped says nothing to it. Nothing is fitted: the test's threshold and the
-// probabilities come from the readings' σ and the path-loss model.
+// probabilities come from the readings' σ and the path-loss model. Approximations: the AP is
+// taken at its map's mean (a learned AP's spread is not carried into the probabilities), the
+// change is the log-distance model's alone (walls the step crosses are not counted), and each
+// AP's trend is taken as independent of the others' and of the weights the same readings give.
 #include <Eigen/Core>
 
 #include "likelihood.hpp"
