@@ -15,42 +15,67 @@
 #include "outputs/write_outputs.hpp"
 #include "runtime.hpp"
 #include "wisp/error.hpp"
+#include "wisp/option_binding.hpp"
 
 namespace wisp {
 namespace fs = std::filesystem;
 
-Schema compare_schema() {
-  Schema s;
-  s.optional("description", ValueType::kString, "", "What this comparison is for.");
-  s.require("base", ValueType::kPath, "", "The run config every variant starts from.");
-  s.add("seeds", ValueType::kIntList, "[1]", "",
-        "run.seed values; every variant runs once per seed, on identical input.");
-  s.require("variants", ValueType::kList, "",
-            "A list of {name, set: [\"key=value\", ...]}: the overrides that make each variant. "
-            "The first is the reference of the ratios.");
-  s.optional("output", ValueType::kString, "",
-             "Output folder (relative to the current directory); default out/<file name>.");
-  s.add("jobs", ValueType::kInt, "0", "", "Runs in parallel; 0: one per core.").range(0, 1024);
-  s.add("set", ValueType::kStringList, "[]", "",
-        "Overrides applied to every variant before its own (e.g. a shorter run for a quick "
-        "look: `--set 'set=[sources.0.robot.max_duration_s=60]'`).");
-  return s;
+namespace {
+
+// A compare file's keys; `variants` is read item by item in load_compare_spec().
+struct CompareKeys {
+  std::optional<std::string> description;
+  std::string base;
+  std::vector<int64_t> seeds = {1};
+  std::optional<std::string> output;
+  int jobs = 0;
+  std::vector<std::string> set;
+};
+
+const OptionBinding<CompareKeys>& compare_binding() {
+  using O = CompareKeys;
+  static const auto b = OptionBinding<O>()
+      .optional_text("description", "What this comparison is for.",
+                     [](O& o) -> std::optional<std::string>& { return o.description; })
+      .path("base", "The run config every variant starts from.",
+            [](O& o) -> std::string& { return o.base; })
+      .required()
+      .integers("seeds", "", "run.seed values; every variant runs once per seed, on identical input.",
+                [](O& o) -> std::vector<int64_t>& { return o.seeds; })
+      .read_by_plugin("variants", ValueType::kList, "",
+                      "A list of {name, set: [\"key=value\", ...]}: the overrides that make each "
+                      "variant. The first is the reference of the ratios.")
+      .required()
+      .optional_text("output",
+                     "Output folder (relative to the current directory); default out/<file name>.",
+                     [](O& o) -> std::optional<std::string>& { return o.output; })
+      .integer("jobs", "", 0, 1024, "Runs in parallel; 0: one per core.",
+               [](O& o) -> int& { return o.jobs; })
+      .strings("set",
+               "Overrides applied to every variant before its own (e.g. a shorter run for a quick "
+               "look: `--set 'set=[sources.0.robot.max_duration_s=60]'`).",
+               [](O& o) -> std::vector<std::string>& { return o.set; });
+  return b;
 }
+
+}  // namespace
+
+Schema compare_schema() { return compare_binding().schema(); }
 
 CompareSpec load_compare_spec(const std::string& path, const std::vector<std::string>& overrides) {
   auto root = std::make_shared<ConfigNode>(load_config_file(path));
   for (const auto& o : overrides) apply_override(*root, o);
   compare_schema().validate(*root, "");
   const Config c(root, root.get(), "", 0);
+  const CompareKeys keys = compare_binding().read(c);
   CompareSpec spec;
   spec.file = path;
-  spec.base_config = c.get_path("base");
-  spec.seeds = c.get_ints("seeds");
+  spec.base_config = keys.base;
+  spec.seeds = keys.seeds;
   if (spec.seeds.empty()) c.fail("seeds", "expected at least one seed");
-  spec.jobs = static_cast<int>(c.get_int("jobs"));
+  spec.jobs = keys.jobs;
   spec.working_directory = fs::current_path().string();
-  spec.output_dir = c.has("output") ? c.get_string("output")
-                                    : "out/" + fs::path(path).stem().string();
+  spec.output_dir = keys.output ? *keys.output : "out/" + fs::path(path).stem().string();
   for (const Config& v : c.items("variants")) {
     const ConfigNode* node = v.node();
     if (!node || !node->is_map())
@@ -62,7 +87,7 @@ CompareSpec load_compare_spec(const std::string& path, const std::vector<std::st
                           ": unknown key; a variant has `name` and `set`");
     CompareVariant variant;
     variant.name = v.get_string("name");
-    variant.overrides = c.get_strings("set");
+    variant.overrides = keys.set;
     if (v.has("set"))
       for (const auto& o : v.get_strings("set")) variant.overrides.push_back(o);
     // The name becomes a folder of the output: one path component, no reserved name.
