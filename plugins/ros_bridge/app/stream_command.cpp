@@ -191,7 +191,7 @@ PluginHandle<Source> make_stream_source(const StreamArgs& a, const std::shared_p
   const ConfigNode* name = section.find("name");
   instance = name && name->is_scalar() && !name->scalar.empty() ? name->scalar : type;
   const Config run(root, root.get(), "", 0);
-  const uint64_t seed = derive_seed(static_cast<uint64_t>(run.get_int("run.seed")), instance);
+  const uint64_t seed = derive_seed(static_cast<uint64_t>(read_run_settings(run).seed), instance);
   return loader.create<Source>(plugin, Config(root, &section, path, seed));
 }
 
