@@ -3,15 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "loop_gate.hpp"
+#include "wifi_scan_support.hpp"
 
 namespace wisp::vision {
 namespace {
 
-WifiScan scan(std::initializer_list<std::pair<const char*, double>> readings) {
-  WifiScan s;
-  for (const auto& [id, rssi] : readings) s.readings.push_back({id, "", rssi, 2412, 0});
-  return s;
-}
+using test::scan;
 
 LoopGateOptions fixes_only() {
   LoopGateOptions o;

@@ -5,15 +5,12 @@
 #include <cmath>
 
 #include "wifi_fingerprint.hpp"
+#include "wifi_scan_support.hpp"
 
 namespace wisp::vision {
 namespace {
 
-WifiScan scan(std::initializer_list<std::pair<const char*, double>> readings) {
-  WifiScan s;
-  for (const auto& [id, rssi] : readings) s.readings.push_back({id, "", rssi, 2412, 0});
-  return s;
-}
+using test::scan;
 
 TEST(WifiFingerprint, SamePlaceIsCloseOtherPlaceIsFar) {
   const Fingerprint here = fingerprint_of(scan({{"a", -50}, {"b", -60}, {"c", -70}}));

@@ -63,18 +63,12 @@ class OptionBinding {
   /// An integer member.
   OptionBinding& integer(std::string key, std::string unit, double lo, double hi, std::string doc,
                          int& (*field)(Options&)) {
-    Options d;
-    KeySpec spec = with_default(key, ValueType::kInt, std::to_string(field(d)), unit, doc);
-    spec.range(lo, hi);
-    return bind_value(std::move(spec), field, &Config::get_int);
+    return bind_integer(key, unit, lo, hi, doc, field);
   }
   /// A 64-bit integer member (a seed, a count of samples).
   OptionBinding& integer(std::string key, std::string unit, double lo, double hi, std::string doc,
                          int64_t& (*field)(Options&)) {
-    Options d;
-    KeySpec spec = with_default(key, ValueType::kInt, std::to_string(field(d)), unit, doc);
-    spec.range(lo, hi);
-    return bind_value(std::move(spec), field, &Config::get_int);
+    return bind_integer(key, unit, lo, hi, doc, field);
   }
   /// An integer the user may leave out (then the member stays empty).
   OptionBinding& optional_integer(std::string key, std::string unit, std::string doc,
@@ -287,6 +281,14 @@ class OptionBinding {
     return bind(std::move(spec), [=](const Config& c, Options& o) {
       field(o) = static_cast<Member>((c.*get)(key));
     });
+  }
+  template <typename Int>
+  OptionBinding& bind_integer(const std::string& key, const std::string& unit, double lo, double hi,
+                              const std::string& doc, Int& (*field)(Options&)) {
+    Options d;
+    KeySpec spec = with_default(key, ValueType::kInt, std::to_string(field(d)), unit, doc);
+    spec.range(lo, hi);
+    return bind_value(std::move(spec), field, &Config::get_int);
   }
   // An optional member, set only when the user set its key.
   template <typename Member>
