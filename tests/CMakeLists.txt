@@ -81,6 +81,7 @@ endif()
 # wifi_rssi's radio map (GP over path-loss residuals, grid locator), linked in.
 if(TARGET wisp_wifi_radio)
   wisp_add_test_suite(wisp_wifi_radio_tests SOURCES wifi_radio/gp_radio_map_test.cpp
+                      wifi_radio/ap_mapper_reanchor_test.cpp
                       wifi_radio/online_fix_calibration_test.cpp
                       wifi_radio/wall_loss_estimate_test.cpp
                       LIBRARIES wisp_wifi_radio)

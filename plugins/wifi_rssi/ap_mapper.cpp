@@ -17,6 +17,39 @@ void ApMapper::add(const std::string& ap, const Eigen::Vector2d& pose, double rs
   ++readings_;
 }
 
+void ApMapper::add_at(double t, const std::string& ap, const Eigen::Vector2d& pose,
+                      double rssi_dbm) {
+  add(ap, pose, rssi_dbm);
+  tracks_[ap].readings.back().t = t;
+}
+
+size_t ApMapper::reanchor(const std::function<std::optional<Eigen::Vector2d>(double)>& pose_at) {
+  size_t moved = 0;
+  for (auto& [id, track] : tracks_) {
+    Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+    size_t n = 0;
+    for (auto& r : track.readings) {
+      if (!std::isfinite(r.t)) continue;
+      const std::optional<Eigen::Vector2d> p = pose_at(r.t);
+      // Exact comparison: any revision counts; a pose that did not move costs no solve.
+      if (!p || (p->x() == r.x && p->y() == r.y)) continue;
+      shift += *p - Eigen::Vector2d(r.x, r.y);
+      ++n;
+      r.x = p->x();
+      r.y = p->y();
+    }
+    if (!n) continue;
+    track.dirty = true;
+    moved += n;
+    // The re-solve starts from the AP moved with its readings: a stretch moved as a whole
+    // moves its AP as much, and a start left behind could settle on the mirror image of a
+    // walk that passed the AP on one side.
+    if (const auto it = aps_.find(id); it != aps_.end())
+      it->second.position += shift / static_cast<double>(track.readings.size());
+  }
+  return moved;
+}
+
 const std::vector<ApMapper::Reading>& ApMapper::readings_of(const std::string& ap) const {
   static const std::vector<Reading> kNone;
   const auto it = tracks_.find(ap);

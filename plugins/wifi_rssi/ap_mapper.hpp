@@ -4,7 +4,10 @@
 // from and refined (position, P(d0), η) by Levenberg-Marquardt with the poses held fixed.
 // Only APs that received readings since the last update are re-solved, from their previous
 // estimate.
+#include <functional>
+#include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +51,13 @@ class ApMapper {
   /// map: they do not by themselves make the AP be re-solved.
   void add(const std::string& ap, const Eigen::Vector2d& pose, double rssi_dbm,
            bool fresh = true);
+  /// As add, remembering the time of the pose so that reanchor can move the reading.
+  void add_at(double t, const std::string& ap, const Eigen::Vector2d& pose, double rssi_dbm);
+  /// Where the pose source now puts each reading added with add_at: an estimator revises
+  /// past poses (a loop closure moves a stretch it had placed metres off), and a map kept
+  /// at the poses of the time keeps their error in every later fix. APs whose readings
+  /// moved are marked for solving; returns how many readings moved.
+  size_t reanchor(const std::function<std::optional<Eigen::Vector2d>(double)>& pose_at);
   /// Marks for solving every candidate that has no estimate yet (after a restore).
   void mark_unsolved();
   /// Re-solves the candidate APs with enough new readings (all with new readings when
@@ -69,6 +79,7 @@ class ApMapper {
   /// One reading, where it was taken.
   struct Reading {
     double x, y, rssi_dbm;
+    double t = std::numeric_limits<double>::quiet_NaN();  ///< the pose's time (add_at), or NaN
   };
   /// The readings of `ap` (empty for an AP never heard), e.g. for a GP over their residuals.
   const std::vector<Reading>& readings_of(const std::string& ap) const;

@@ -128,6 +128,12 @@ const OptionBinding<O>& binding() {
             "at the scan's: a phone reports cached readings taken metres back. A cached copy "
             "of a reading already mapped (same AP, same last-seen time) is not mapped again.",
             [](O& o) -> bool& { return o.map_at_last_seen; })
+      .flag("mapping.follow_estimator",
+            "With pose_source estimator: each reading stays tied to its scan's time and is "
+            "moved to where the estimator now puts that time before every re-solve (every "
+            "mapping.update_every scans), so a stretch the estimator later corrects (a loop "
+            "closure) no longer carries its old error into the map and every fix made on it.",
+            [](O& o) -> bool& { return o.map_follow_estimator; })
       .number("tracking.max_age_s", "s", 0, 1e12,
               "Readings older than this at the scan are left out of its tracking (the walker "
               "has moved on since); mapping and fingerprints keep them.",

@@ -46,6 +46,7 @@ struct WifiRssiOptions {
   std::optional<std::string> walkable_area_file;
   ApMapperOptions mapping;  ///< its model is `model`
   bool map_at_last_seen = false;
+  bool map_follow_estimator = false;  ///< mapping.follow_estimator
   double tracking_max_age_s = 1e9;
   int update_every = 1;
   TrackerOptions tracking;  ///< its model is `model`

@@ -83,6 +83,10 @@ class WifiRssiSensor : public Sensor {
       online_calibration_ = wifi::OnlineFixCalibration(calibration);
     }
     at_last_seen_ = o.map_at_last_seen;
+    follow_estimator_ = o.map_follow_estimator;
+    if (follow_estimator_ && !from_estimator_)
+      c.fail("mapping.follow_estimator", "needs pose_source estimator (a survey's poses are "
+                                         "not revised)");
     estimate_wall_loss_ = o.estimate_wall_loss;
     track_max_age_ = o.tracking_max_age_s;
     gp_ = o.model_kind == "gp";
@@ -200,12 +204,13 @@ class WifiRssiSensor : public Sensor {
       map_stale_ = false;
       track(s.t, usable, strong, out);
     }
-    if (mapping_pose) map(s.t, *mapping_pose, usable, strong);
+    if (mapping_pose) map(s.t, *mapping_pose, usable, strong, &estimator);
   }
 
   void finish(const Estimator& estimator, SensorOutput&) override {
     // Fixes mapped from the estimator's poses are in its frame: scoring moves them.
     if (from_estimator_) score_frame_ = TruthFrame::fit(truth_, estimator.trajectory(), score_dt_);
+    if (follow_estimator_) reanchor(estimator);
     mapper_.update(/*force=*/true);
     if (!save_dir_.empty()) wifi::save_map(save_dir_, mapper_.aps(), radio_.entries());
     if (!estimates_file_.empty()) write_estimates();
@@ -261,6 +266,7 @@ class WifiRssiSensor : public Sensor {
       m["tracking.calibration_fixes.wknn"] = static_cast<double>(inflation_.wknn_fixes);
     }
     if (gp_) put_gp_metrics(m);
+    if (follow_estimator_) m["mapping.readings_moved"] = static_cast<double>(reanchored_);
     if (self_calibrate_) {
       m["tracking.covariance_inflation.online"] = online_calibration_.inflation();
       m["tracking.correlation_factor.online"] = online_calibration_.correlation_factor();
@@ -399,7 +405,7 @@ class WifiRssiSensor : public Sensor {
   }
 
   void map(double t, const Eigen::Vector2d& pose, const std::vector<wifi::UsableReading>& usable,
-           const std::vector<wifi::UsableReading>& strong) {
+           const std::vector<wifi::UsableReading>& strong, const Estimator* estimator = nullptr) {
     ++mapping_scans_;
     map_stale_ = true;
     std::vector<std::pair<wifi::UsableReading, Eigen::Vector2d>> mapped;
@@ -413,7 +419,8 @@ class WifiRssiSensor : public Sensor {
         at = survey_pose_at(seen);
       }
       if (!at) continue;
-      mapper_.add(r.ap, *at, r.rssi_dbm);
+      if (follow_estimator_) mapper_.add_at(t, r.ap, *at, r.rssi_dbm);
+      else mapper_.add(r.ap, *at, r.rssi_dbm);
       if (calibrate_) mapped.emplace_back(r, *at);
     }
     if (fingerprints_) {
@@ -423,7 +430,19 @@ class WifiRssiSensor : public Sensor {
     if (calibrate_)
       calibration_scans_.push_back(
           {t, pose, recent_of(strong), fingerprint_of(usable), std::move(mapped)});
-    if (mapping_scans_ % update_every_ == 0) mapper_.update();
+    if (mapping_scans_ % update_every_ != 0) return;
+    if (follow_estimator_ && estimator && reanchor(*estimator) > 0) mapper_.update(/*force=*/true);
+    else mapper_.update();
+  }
+
+  // The mapping readings moved to the estimator's current poses (mapping.follow_estimator).
+  size_t reanchor(const Estimator& estimator) {
+    const size_t moved = mapper_.reanchor([&estimator](double t) -> std::optional<Eigen::Vector2d> {
+      if (const auto p = estimator.pose_at(t)) return p->t.head<2>();
+      return std::nullopt;
+    });
+    reanchored_ += moved;
+    return moved;
   }
 
   // The floor plan's default wall loss from the mapping readings, the map re-solved at it.
@@ -683,6 +702,8 @@ class WifiRssiSensor : public Sensor {
   std::vector<wifi::CalibrationScan> calibration_scans_;
   wifi::FixInflation inflation_;
   bool gp_ = false, gp_stale_ = true, at_last_seen_ = false, self_calibrate_ = false;
+  bool follow_estimator_ = false;
+  size_t reanchored_ = 0;
   wifi::OnlineFixCalibration online_calibration_;
   size_t uncalibrated_ = 0;
   double track_max_age_ = 0;
