@@ -434,6 +434,19 @@ std::vector<std::pair<size_t, size_t>> select_pairs(const Trajectory& estimate,
   return {};
 }
 
+// The poses of both trajectories matched as `options` (ATE's or RPE's) say, enough of them
+// for its alignment, else a typed error saying why.
+template <typename Options>
+Matched checked_matches(const Trajectory& reference, const Trajectory& estimate,
+                        const Options& options) {
+  if (!options.match_by_index) validate_max_diff(options.max_time_diff_s);
+  Matched m = match_poses(reference, estimate, options.max_time_diff_s, options.match_by_index,
+                          options.time_offset_s);
+  require_matches(m.estimate.size(), options.alignment, options.max_time_diff_s,
+                  options.match_by_index);
+  return m;
+}
+
 // The names of the options' values, as the CLI and configs spell them (evo's).
 template <typename E>
 using NameTable = std::initializer_list<std::pair<E, const char*>>;
@@ -580,12 +593,7 @@ Pose3 Similarity3::apply(const Pose3& p) const {
 
 AteResult compute_ate(const Trajectory& reference, const Trajectory& estimate,
                       const AteOptions& options) {
-  if (!options.match_by_index) validate_max_diff(options.max_time_diff_s);
-  const Matched m =
-      match_poses(reference, estimate, options.max_time_diff_s, options.match_by_index,
-                  options.time_offset_s);
-  require_matches(m.estimate.size(), options.alignment, options.max_time_diff_s,
-                  options.match_by_index);
+  const Matched m = checked_matches(reference, estimate, options);
   AteResult r;
   r.alignment = estimate_alignment(m, options.alignment, options.n_to_align);
   r.reference = m.reference;
@@ -602,12 +610,7 @@ AteResult compute_ate(const Trajectory& reference, const Trajectory& estimate,
 RpeResult compute_rpe(const Trajectory& reference, const Trajectory& estimate,
                       const RpeOptions& options) {
   validate(options);
-  if (!options.match_by_index) validate_max_diff(options.max_time_diff_s);
-  const Matched m =
-      match_poses(reference, estimate, options.max_time_diff_s, options.match_by_index,
-                  options.time_offset_s);
-  require_matches(m.estimate.size(), options.alignment, options.max_time_diff_s,
-                  options.match_by_index);
+  const Matched m = checked_matches(reference, estimate, options);
   const Trajectory& Q = m.reference;
   const Trajectory P =
       aligned(estimate_alignment(m, options.alignment, options.n_to_align), m.estimate);
