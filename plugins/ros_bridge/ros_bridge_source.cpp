@@ -282,14 +282,11 @@ class RosBridgeSource : public Source {
   }
 
   void add_frame(RgbdPairer::Pair p) {
-    RgbdFrame f;
-    f.color = std::move(p.color);
-    f.depth = std::move(p.depth);
-    f.intrinsics = intr_;
-    if (f.color.width > 0) f.intrinsics.width = f.color.width, f.intrinsics.height = f.color.height;
+    const double t = p.t;
+    RgbdFrame f = std::move(p).frame(intr_);
     ++frames_in_;
-    live_stages::mark(p.t, live_stages::kPaired, live_stages::wall_now());
-    hold({p.t, rgbd_stream_, std::move(f)});
+    live_stages::mark(t, live_stages::kPaired, live_stages::wall_now());
+    hold({t, rgbd_stream_, std::move(f)});
   }
 
   // A late WiFi scan goes on at once (the runtime and the estimators take a live source's

@@ -82,6 +82,16 @@ class RgbdPairer {
   struct Pair {
     double t;  ///< the colour image's time
     Image color, depth;
+    /// The frame the pair makes with the camera `k`; its size is the colour image's when
+    /// that says (a decoded or raw one), else `k`'s.
+    RgbdFrame frame(const CameraIntrinsics& k) && {
+      RgbdFrame f;
+      f.color = std::move(color);
+      f.depth = std::move(depth);
+      f.intrinsics = k;
+      if (f.color.width > 0) f.intrinsics.width = f.color.width, f.intrinsics.height = f.color.height;
+      return f;
+    }
   };
   /// The next pair, oldest first, once no closer partner can still arrive; `at_end`: no more
   /// images will come (pair what is there).

@@ -209,12 +209,8 @@ class RosbagSource : public PrecomputedSource {
   }
 
   void add_frame(RgbdPairer::Pair p) {
-    RgbdFrame f;
-    f.color = std::move(p.color);
-    f.depth = std::move(p.depth);
-    f.intrinsics = intr_;
-    if (f.color.width > 0) f.intrinsics.width = f.color.width, f.intrinsics.height = f.color.height;
-    samples_.push_back({p.t, rgbd_stream_, std::move(f)});
+    const double t = p.t;
+    samples_.push_back({t, rgbd_stream_, std::move(p).frame(intr_)});
     ++frames_;
   }
 
