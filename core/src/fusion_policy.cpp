@@ -28,7 +28,7 @@ const OptionBinding<FusionOptions>& binding() {
                [](O& o) -> std::vector<std::string>& { return o.fallback; })
       .number("fusion.threshold", "", 0, 1e300,
               "The primary is degenerate below this smallest eigenvalue of JᵀJ (vision_orb "
-              "reports 0 when lost and ~1e4-1e5 when tracking well).",
+              "reports 0 when lost; the README gives what it reports when tracking well).",
               [](O& o) -> double& { return o.threshold; })
       .number("fusion.max_age_s", "s", 0, 1e9,
               "The primary also counts as degenerate when its last health report is older.",

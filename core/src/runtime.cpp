@@ -130,7 +130,6 @@ struct Run::Impl {
   FramePools frame_pools;
   PluginHandle<Estimator> estimator;
   std::string estimator_instance;
-  std::set<std::string> instances_;  ///< every instance name given, for build()'s check
 
   explicit Impl(const RunOptions& o)
       : options(o), root(load_run_config(o.config_path, o.overrides)),
@@ -207,9 +206,10 @@ struct Run::Impl {
   }
 
   // Records an instance name; a second use of one is an error naming the section.
-  void claim_instance(const std::string& instance, const ConfigNode& section,
-                      const std::string& path, std::vector<std::string>& errors) {
-    if (!instance.empty() && !instances_.insert(instance).second)
+  static void claim_instance(const std::string& instance, const ConfigNode& section,
+                             const std::string& path, std::set<std::string>& instances,
+                             std::vector<std::string>& errors) {
+    if (!instance.empty() && !instances.insert(instance).second)
       errors.push_back(section.location.str() + ": " + path + ": instance name '" + instance +
                        "' is used twice; give one of them another `name:`");
   }
@@ -227,7 +227,7 @@ struct Run::Impl {
     return origin;
   }
 
-  void build_sources(std::vector<std::string>& errors) {
+  void build_sources(std::set<std::string>& instances, std::vector<std::string>& errors) {
     ConfigNode* list = root->find("sources");
     if (list->items.empty())
       errors.push_back(list->location.str() + ": sources: expected at least one source");
@@ -235,19 +235,19 @@ struct Run::Impl {
       const std::string path = "sources[" + std::to_string(i) + "]";
       SourceSlot slot;
       slot.source = make<Source>(list->items[i], path, PluginKind::kSource, slot.instance, errors);
-      claim_instance(slot.instance, list->items[i], path, errors);
+      claim_instance(slot.instance, list->items[i], path, instances, errors);
       slot.origin = origin_of(list->items[i], path);
       if (slot.source) sources.push_back(std::move(slot));
     }
   }
 
-  void build_codecs(std::vector<std::string>& errors) {
+  void build_codecs(std::set<std::string>& instances, std::vector<std::string>& errors) {
     ConfigNode* list = root->find("codecs");
     for (size_t i = 0; i < list->items.size(); ++i) {
       const std::string path = "codecs[" + std::to_string(i) + "]";
       CodecSlot slot;
       slot.codec = make<Codec>(list->items[i], path, PluginKind::kCodec, slot.instance, errors);
-      claim_instance(slot.instance, list->items[i], path, errors);
+      claim_instance(slot.instance, list->items[i], path, instances, errors);
       if (slot.codec) {
         codec_by_encoding[slot.codec->encoding()] = slot.codec.get();
         codecs.push_back(std::move(slot));
@@ -255,7 +255,7 @@ struct Run::Impl {
     }
   }
 
-  void build_sensors(std::vector<std::string>& errors) {
+  void build_sensors(std::set<std::string>& instances, std::vector<std::string>& errors) {
     ConfigNode* list = root->find("sensors");
     for (size_t i = 0; i < list->items.size(); ++i) {
       const std::string path = "sensors[" + std::to_string(i) + "]";
@@ -264,7 +264,7 @@ struct Run::Impl {
       if (disabled(section, path, errors)) continue;
       slot.index = i;
       slot.sensor = make<Sensor>(section, path, PluginKind::kSensor, slot.instance, errors);
-      claim_instance(slot.instance, section, path, errors);
+      claim_instance(slot.instance, section, path, instances, errors);
       if (!slot.sensor) continue;
       if (const ConfigNode* inputs = section.find("inputs")) {
         if (inputs->is_scalar()) {
@@ -286,15 +286,16 @@ struct Run::Impl {
     const Config run(root, root.get(), "", 0);
     apply_run_settings(run);
     std::vector<std::string> errors;
-    build_sources(errors);
-    build_codecs(errors);
-    build_sensors(errors);
+    std::set<std::string> instances;  // every instance name given
+    build_sources(instances, errors);
+    build_codecs(instances, errors);
+    build_sensors(instances, errors);
     std::set<std::string> sensor_names;
     for (const auto& slot : sensors) sensor_names.insert(slot.instance);
     fusion.emplace(run, sensor_names, errors);
     estimator = make<Estimator>(*root->find("estimator"), "estimator", PluginKind::kEstimator,
                                 estimator_instance, errors);
-    claim_instance(estimator_instance, *root->find("estimator"), "estimator", errors);
+    claim_instance(estimator_instance, *root->find("estimator"), "estimator", instances, errors);
     // Stream names can only be checked when every source was created.
     if (sources.size() == root->find("sources")->items.size()) check_streams(errors);
     if (!errors.empty()) {

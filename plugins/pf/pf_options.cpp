@@ -188,6 +188,10 @@ Schema pf_schema() { return binding().schema(); }
 
 PfOptions read_pf_options(const Config& c) {
   PfOptions o = binding().read(c);
+  // The turns' probabilities are a mixture's with "ahead" the rest.
+  if (o.human.p_left + o.human.p_right + o.human.p_back > 1)
+    c.fail("human.p_back", "expected human.p_left + human.p_right + human.p_back <= 1, found " +
+                               std::to_string(o.human.p_left + o.human.p_right + o.human.p_back));
   // The learned APs share the known ones' model.
   o.ap_slam.eta = o.eta;
   o.ap_slam.d0_m = o.d0_m;

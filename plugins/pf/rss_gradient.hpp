@@ -36,7 +36,8 @@ struct TrendCue {
 /// log P(trend) for a walker now at `at` who came `step_m` along heading `psi` (from
 /// at − step_m (cos ψ, sin ψ)), from an AP at `ap` with path-loss exponent `eta` under `model`
 /// (its height and distance floor): the change the log-distance model predicts (P(d0) cancels)
-/// plus the difference's noise √2 σ, tested as rss_trend tests. Finite for any finite input.
+/// plus the difference's noise √2 σ, tested as rss_trend tests. Not finite when a position is
+/// on the AP with no distance floor or height (turn_odds then keeps the prior).
 double log_trend_probability(RssTrend trend, const Eigen::Vector2d& at, double psi,
                              const Eigen::Vector2d& ap, double step_m, double sigma_db,
                              double eta, const RadioModel& model);

@@ -3,7 +3,8 @@
 // only if WiFi does not contradict it. Two checks, each optional: the WiFi fixes nearest the two
 // keyframes must agree with the loop's motion within a χ²(2) gate (metre-level fixes tell
 // places far apart), and the two keyframes' scans must be alike over their strongest APs
-// (places ~15 m apart are beyond what the fixes can tell, not what their radio can).
+// (places too near for the fixes to tell apart are not too near for their radio: path loss is
+// steep near an AP).
 // Without WiFi near a keyframe the fix check is skipped and counted, never failed.
 #include <cstddef>
 #include <deque>

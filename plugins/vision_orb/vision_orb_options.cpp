@@ -253,8 +253,8 @@ const OptionBinding<O>& binding() {
                      "Stream of WiFi scans (add it to inputs) whose fingerprints also gate "
                      "loops: a verified loop is rejected when the scans nearest its two "
                      "keyframes (within loop.wifi_max_dt_s) differ by more than "
-                     "loop.fingerprint_max_db RMS over their strongest APs. Position fixes "
-                     "cannot tell places ~15 m apart; their radio can.",
+                     "loop.fingerprint_max_db RMS over their strongest APs: places too near for "
+                     "the position fixes to tell apart are not too near for their radio.",
                      [](O& o) -> std::optional<std::string>& { return o.wifi_stream; })
       .number("loop.fingerprint_max_db", "dB", 0, 1e6,
               "Gate of loop.wifi_stream: the largest RMS difference still called one place. "

@@ -129,10 +129,14 @@ const OptionBinding<O>& binding() {
             "of a reading already mapped (same AP, same last-seen time) is not mapped again.",
             [](O& o) -> bool& { return o.map_at_last_seen; })
       .flag("mapping.follow_estimator",
-            "With pose_source estimator: each reading stays tied to its scan's time and is "
-            "moved to where the estimator now puts that time before every re-solve (every "
-            "mapping.update_every scans), so a stretch the estimator later corrects (a loop "
-            "closure) no longer carries its old error into the map and every fix made on it.",
+            "With pose_source estimator: each reading stays tied to the time it was taken (its "
+            "scan's, or its last-seen time with mapping.at_last_seen) and is moved to where the "
+            "estimator now puts that time before every re-solve (every mapping.update_every "
+            "scans), so a stretch the estimator later corrects (a loop closure) no longer "
+            "carries its old error into the map and every fix made on it. When any reading "
+            "moved, every AP with new readings is re-solved (mapping.resolve_growth does not "
+            "hold it back), and each re-anchoring asks the estimator for every mapped reading's "
+            "pose: its cost grows with the run.",
             [](O& o) -> bool& { return o.map_follow_estimator; })
       .number("tracking.max_age_s", "s", 0, 1e12,
               "Readings older than this at the scan are left out of its tracking (the walker "

@@ -411,15 +411,17 @@ class WifiRssiSensor : public Sensor {
     std::vector<std::pair<wifi::UsableReading, Eigen::Vector2d>> mapped;
     for (const auto& r : strong) {
       std::optional<Eigen::Vector2d> at = pose;
+      double taken = t;  // when the reading was taken: its pose's time
       if (at_last_seen_ && r.age_s > 0) {
         const double seen = t - r.age_s;
+        taken = seen;
         auto [it, fresh] = last_mapped_.try_emplace(r.ap, seen);
         if (!fresh && std::abs(it->second - seen) < 1e-4) continue;  // a cached copy
         it->second = seen;
         at = survey_pose_at(seen);
       }
       if (!at) continue;
-      if (follow_estimator_) mapper_.add_at(t, r.ap, *at, r.rssi_dbm);
+      if (follow_estimator_) mapper_.add_at(taken, r.ap, *at, r.rssi_dbm);
       else mapper_.add(r.ap, *at, r.rssi_dbm);
       if (calibrate_) mapped.emplace_back(r, *at);
     }

@@ -143,6 +143,19 @@ TEST(PfConfig, AFloorPlanWithNoWalkableAreaIsAConfigErrorNamingTheFile) {
   }
 }
 
+TEST(PfConfig, TurnProbabilitiesThatLeaveAheadNegativeAreAConfigErrorNamingTheKeys) {
+  try {
+    make_pf("init: origin\nhuman: {p_left: 0.6, p_right: 0.5, p_back: 0.1}\n");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("human.p_left + human.p_right + human.p_back <= 1"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("1.2"), std::string::npos) << what;
+  }
+  EXPECT_NO_THROW(make_pf("init: origin\nhuman: {p_left: 0.4, p_right: 0.4, p_back: 0.2}\n"));
+}
+
 // A 20 m x 10 m floor (longitude/latitude 0..2 x 0..1) whose outline is an L (the north-east
 // quarter is off the floor) with a 6 m x 4 m shop in its south-east.
 std::string l_shaped_mall(const TempDir& dir, bool shop_covers_all = false) {

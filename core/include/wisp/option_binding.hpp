@@ -20,6 +20,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -200,6 +201,8 @@ class OptionBinding {
       choices.push_back(name);
       if (value == field(d)) default_name = name;
     }
+    if (default_name.empty())
+      throw std::logic_error("OptionBinding: " + key + ": the struct's default has no name");
     KeySpec spec = with_default(key, ValueType::kEnum, default_name, "", doc);
     spec.one_of(std::move(choices));
     return bind(std::move(spec), [key, names, field](const Config& c, Options& o) {

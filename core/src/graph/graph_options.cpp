@@ -11,8 +11,11 @@ using O = GraphOptions;
 using LossKind = LossOptions::Kind;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-const std::vector<std::pair<std::string, LossKind>> kLossNames = {
-    {"none", LossKind::kNone}, {"huber", LossKind::kHuber}, {"cauchy", LossKind::kCauchy}};
+const std::vector<std::pair<std::string, LossKind>>& loss_names() {
+  static const std::vector<std::pair<std::string, LossKind>> names = {
+      {"none", LossKind::kNone}, {"huber", LossKind::kHuber}, {"cauchy", LossKind::kCauchy}};
+  return names;
+}
 
 // Long by design: the options' table, one binding a key; split, the table would scatter.
 const OptionBinding<O>& binding() {
@@ -51,28 +54,28 @@ const OptionBinding<O>& binding() {
       .number("prior.sigma_theta_rad", "rad", 1e-12, kInf,
               "Prior on the first pose's rotation (every axis in se3).",
               [](O& o) -> double& { return o.prior_sigma_theta_rad; })
-      .enumeration<LossKind>("loss.relative_pose.kind", kLossNames,
+      .enumeration<LossKind>("loss.relative_pose.kind", loss_names(),
                              "Robust loss of relative_pose factors.",
                              [](O& o) -> LossKind& { return o.loss_relative_pose.kind; })
       .number("loss.relative_pose.scale", "sigma", 1e-9, kInf,
               "Scale of the relative_pose loss, in standard deviations.",
               [](O& o) -> double& { return o.loss_relative_pose.scale; })
-      .enumeration<LossKind>("loss.pose_fix.kind", kLossNames, "Robust loss of pose_fix factors.",
+      .enumeration<LossKind>("loss.pose_fix.kind", loss_names(), "Robust loss of pose_fix factors.",
                              [](O& o) -> LossKind& { return o.loss_pose_fix.kind; })
       .number("loss.pose_fix.scale", "sigma", 1e-9, kInf,
               "Scale of the pose_fix loss, in standard deviations.",
               [](O& o) -> double& { return o.loss_pose_fix.scale; })
-      .enumeration<LossKind>("loss.rssi.kind", kLossNames, "Robust loss of rssi factors.",
+      .enumeration<LossKind>("loss.rssi.kind", loss_names(), "Robust loss of rssi factors.",
                              [](O& o) -> LossKind& { return o.loss_rssi.kind; })
       .number("loss.rssi.scale", "sigma", 1e-9, kInf,
               "Scale of the rssi loss, in standard deviations.",
               [](O& o) -> double& { return o.loss_rssi.scale; })
-      .enumeration<LossKind>("loss.range.kind", kLossNames, "Robust loss of range factors.",
+      .enumeration<LossKind>("loss.range.kind", loss_names(), "Robust loss of range factors.",
                              [](O& o) -> LossKind& { return o.loss_range.kind; })
       .number("loss.range.scale", "sigma", 1e-9, kInf,
               "Scale of the range loss, in standard deviations.",
               [](O& o) -> double& { return o.loss_range.scale; })
-      .enumeration<LossKind>("loss.loop_closure.kind", kLossNames,
+      .enumeration<LossKind>("loss.loop_closure.kind", loss_names(),
                              "Robust loss of loop_closure factors.",
                              [](O& o) -> LossKind& { return o.loss_loop_closure.kind; })
       .number("loss.loop_closure.scale", "sigma", 1e-9, kInf,
