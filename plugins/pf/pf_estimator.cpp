@@ -423,37 +423,50 @@ class PfEstimator : public Estimator {
     pending_dx_ = pending_dy_ = 0;
   }
 
+  /// One reading of a scan, as the direction-of-travel cue keeps it.
+  struct ScanReading {
+    std::string ap_id;
+    double rssi_dbm, sigma_db;
+  };
+
   // human.rss_gradient: at the end of a scan, the trend of each AP heard in it and in the scan
   // before (rss_gradient.hpp), for the turn of the walk to the next observation.
   void take_trends() {
     if (!o_.human.rss_gradient || scan_.empty()) return;
     cues_.clear();
-    const double interval = t_ - last_scan_t_;
-    for (const ScanReading& now : scan_) {
-      if (!(interval > 0)) break;  // the first scan (NaN): nothing to compare with
-      const auto before = std::find_if(last_scan_.begin(), last_scan_.end(),
-                                       [&](const ScanReading& b) { return b.ap_id == now.ap_id; });
-      if (before == last_scan_.end()) continue;
-      TrendCue c;
-      // The test's √2 σ is the difference's σ, √(σ_before² + σ_now²).
-      c.sigma_db = std::sqrt(0.5 * (before->sigma_db * before->sigma_db + now.sigma_db * now.sigma_db));
-      c.trend = rss_trend(before->rssi_dbm, now.rssi_dbm, c.sigma_db);
-      const auto known = ap_index_.find(now.ap_id);
-      const std::optional<size_t> learned = learned_.index_of(now.ap_id);
-      if (known != ap_index_.end())
-        c.ap = known->second;
-      else if (learned)
-        c.ap = *learned, c.learned = true;
-      else
-        continue;
-      trend_cues_ += c.trend != RssTrend::kFlat;
-      cues_.push_back(c);
-    }
+    const double interval = t_ - last_scan_t_;  // NaN at the first scan: nothing to compare with
+    if (interval > 0)
+      for (const ScanReading& now : scan_)
+        if (const std::optional<TrendCue> c = trend_cue(now)) {
+          trend_cues_ += c->trend != RssTrend::kFlat;
+          cues_.push_back(*c);
+        }
     cue_step_m_ = o_.human.speed_mps * (interval > 0 ? interval : 0.0);
     last_scan_ = std::move(scan_);
     scan_.clear();
     last_scan_t_ = t_;
   }
+
+  // The trend of `now`'s AP since the last scan, when that scan heard it and some map has it.
+  std::optional<TrendCue> trend_cue(const ScanReading& now) const {
+    const auto before = std::find_if(last_scan_.begin(), last_scan_.end(),
+                                     [&](const ScanReading& b) { return b.ap_id == now.ap_id; });
+    if (before == last_scan_.end()) return std::nullopt;
+    TrendCue c;
+    // The test's √2 σ is the difference's σ, √(σ_before² + σ_now²).
+    c.sigma_db = std::sqrt(0.5 * (before->sigma_db * before->sigma_db + now.sigma_db * now.sigma_db));
+    c.trend = rss_trend(before->rssi_dbm, now.rssi_dbm, c.sigma_db);
+    const auto known = ap_index_.find(now.ap_id);
+    const std::optional<size_t> learned = learned_.index_of(now.ap_id);
+    if (known != ap_index_.end())
+      c.ap = known->second;
+    else if (learned)
+      c.ap = *learned, c.learned = true;
+    else
+      return std::nullopt;
+    return c;
+  }
+
 
   // The evidence of the last scans' trends on particle i's next turn, from where its map puts
   // each AP; false when its map has none of them (no bias).
@@ -770,10 +783,6 @@ class PfEstimator : public Estimator {
   };
   std::vector<PendingRssi> pending_rssi_;  ///< the readings of the scan at t_, weighed at once
   bool rank_ = o_.radio_likelihood == "rank";  ///< radio.likelihood: rank
-  struct ScanReading {
-    std::string ap_id;
-    double rssi_dbm, sigma_db;
-  };
   /// human.rss_gradient: the scan being read, the one before it (at last_scan_t_), and the
   /// trends between them for the next walk (each a step of cue_step_m_).
   std::vector<ScanReading> scan_, last_scan_;

@@ -8,12 +8,15 @@
 namespace wisp::pf {
 namespace {
 
-// RssiResidual's model, P(d0) left out (it cancels in a difference).
+// RssiResidual's prediction, P(d0) 0 (it cancels in a difference): its residual of a 0 dBm
+// reading with σ 1 is minus the predicted level.
 double level_dbm(const Eigen::Vector2d& at, const Eigen::Vector2d& ap, double eta,
                  const RadioModel& m) {
-  const double d2 = (ap - at).squaredNorm() + m.ap_height_m * m.ap_height_m +
-                    m.min_distance_m * m.min_distance_m;
-  return path_loss_dbm(0.0, eta, std::sqrt(d2), m.d0_m);
+  const RssiResidual<2> residual(0.0, 1.0, m.d0_m, m.min_distance_m, m.ap_height_m);
+  const double path_loss[2] = {0.0, eta};
+  double r = 0;
+  residual(at.data(), ap.data(), path_loss, &r);
+  return -r;
 }
 
 // log(Φ(a) − Φ(b)), a > b, without cancelling to log 0 in either tail.

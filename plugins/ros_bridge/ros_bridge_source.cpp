@@ -40,29 +40,16 @@ class RosBridgeSource : public Source {
       : RosBridgeSource(c, read_ros_bridge_source_options(c)) {}
 
   RosBridgeSource(const Config& c, const RosBridgeSourceOptions& o)
-      : node_name_(o.node_name),
-        master_timeout_s_(o.master_timeout_s),
-        start_timeout_s_(o.start_timeout_s),
-        idle_timeout_s_(o.idle_timeout_s),
-        end_topic_(o.end_topic),
-        max_frames_(static_cast<size_t>(o.max_frames)),
-        queue_size_(static_cast<uint32_t>(o.queue_size)),
-        reorder_s_(o.reorder_s),
-        color_topic_(o.color_topic),
-        depth_topic_(o.depth_topic),
+      : o_(o),
         color_raw_(o.color_transport == "raw"),
         depth_raw_(o.depth_transport == "raw"),
-        rgbd_stream_(o.rgbd_stream),
-        unit_(o.depth_unit_m),
         color_format_(o.color_format == "rgb" ? PixelFormat::kRgb8 : PixelFormat::kBgr8),
-        wifi_topic_(o.wifi_topic),
-        wifi_stream_(o.wifi_stream),
         pairer_(o.rgbd_max_dt_s) {
     intr_ = o.camera.intrinsics();
-    color_where_ = "topic " + color_topic_;  // made once: no string a message
-    depth_where_ = "topic " + depth_topic_;
-    if (color_topic_.empty() && !depth_topic_.empty())
-      c.fail("rgbd.color_topic", "expected a colour topic for the depth topic " + depth_topic_);
+    color_where_ = "topic " + o_.color_topic;  // made once: no string a message
+    depth_where_ = "topic " + o_.depth_topic;
+    if (o_.color_topic.empty() && !o_.depth_topic.empty())
+      c.fail("rgbd.color_topic", "expected a colour topic for the depth topic " + o_.depth_topic);
     if (const ConfigNode* node = c.child("poses").node())
       for (const auto& [stream, topic] : node->entries) {
         if (!topic.is_scalar() || topic.scalar.empty())
@@ -72,18 +59,18 @@ class RosBridgeSource : public Source {
     // The inputs the release order waits for: colour (the frames' times), each pose topic,
     // WiFi. Depth is not one: a colour image waiting for its depth holds the order itself.
     size_t inputs = 0;
-    if (!color_topic_.empty()) color_in_ = inputs++;
+    if (!o_.color_topic.empty()) color_in_ = inputs++;
     for (size_t i = 0; i < pose_topics_.size(); ++i) pose_in_.push_back(inputs++);
-    if (!wifi_topic_.empty()) wifi_in_ = inputs++;
-    order_ = ReleaseOrder(inputs, reorder_s_);
-    if (!wifi_topic_.empty()) order_.paces(wifi_in_, false);
+    if (!o_.wifi_topic.empty()) wifi_in_ = inputs++;
+    order_ = ReleaseOrder(inputs, o_.reorder_s);
+    if (!o_.wifi_topic.empty()) order_.paces(wifi_in_, false);
     input_subs_.assign(inputs, std::nullopt);
   }
 
   std::vector<StreamInfo> streams() const override {
     std::vector<StreamInfo> s;
-    if (!color_topic_.empty()) s.push_back({rgbd_stream_, payload_index_of<RgbdFrame>(), 0});
-    if (!wifi_topic_.empty()) s.push_back({wifi_stream_, payload_index_of<WifiScan>(), 0});
+    if (!o_.color_topic.empty()) s.push_back({o_.rgbd_stream, payload_index_of<RgbdFrame>(), 0});
+    if (!o_.wifi_topic.empty()) s.push_back({o_.wifi_stream, payload_index_of<WifiScan>(), 0});
     for (const auto& [stream, topic] : pose_topics_)
       s.push_back({stream, payload_index_of<GroundTruthSample>(), 0});
     return s;
@@ -93,35 +80,35 @@ class RosBridgeSource : public Source {
   bool live() const override { return true; }
 
   void start() override {
-    ensure_node(node_name_, master_timeout_s_);
+    ensure_node(o_.node_name, o_.master_timeout_s);
     nh_ = std::make_unique<ros::NodeHandle>();
     nh_->setCallbackQueue(&queue_);
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-    if (!color_topic_.empty()) {
+    if (!o_.color_topic.empty()) {
       input_subs_[color_in_] = subs_.size();
       if (color_raw_)
         subs_.push_back(subscribe_image<sensor_msgs::Image>(
-            color_topic_, hints, [this](const sensor_msgs::ImageConstPtr& m) {
-              on_image(false, to_seconds(m->header.stamp), from_image_msg(*m, unit_, color_where_));
+            o_.color_topic, hints, [this](const sensor_msgs::ImageConstPtr& m) {
+              on_image(false, to_seconds(m->header.stamp), from_image_msg(*m, o_.depth_unit_m, color_where_));
             }));
       else
         subs_.push_back(subscribe_image<sensor_msgs::CompressedImage>(
-            color_topic_, hints, [this](const sensor_msgs::CompressedImageConstPtr& m) {
+            o_.color_topic, hints, [this](const sensor_msgs::CompressedImageConstPtr& m) {
               on_image(false, to_seconds(m->header.stamp),
-                       from_compressed_msg(m, color_format_, unit_, color_where_));
+                       from_compressed_msg(m, color_format_, o_.depth_unit_m, color_where_));
             }));
     }
-    if (!depth_topic_.empty()) {
+    if (!o_.depth_topic.empty()) {
       if (depth_raw_)
         subs_.push_back(subscribe_image<sensor_msgs::Image>(
-            depth_topic_, hints, [this](const sensor_msgs::ImageConstPtr& m) {
-              on_image(true, to_seconds(m->header.stamp), from_image_msg(*m, unit_, depth_where_));
+            o_.depth_topic, hints, [this](const sensor_msgs::ImageConstPtr& m) {
+              on_image(true, to_seconds(m->header.stamp), from_image_msg(*m, o_.depth_unit_m, depth_where_));
             }));
       else
         subs_.push_back(subscribe_image<sensor_msgs::CompressedImage>(
-            depth_topic_, hints, [this](const sensor_msgs::CompressedImageConstPtr& m) {
+            o_.depth_topic, hints, [this](const sensor_msgs::CompressedImageConstPtr& m) {
               on_image(true, to_seconds(m->header.stamp),
-                       from_compressed_msg(m, color_format_, unit_, depth_where_));
+                       from_compressed_msg(m, color_format_, o_.depth_unit_m, depth_where_));
             }));
     }
     for (size_t i = 0; i < pose_topics_.size(); ++i) {
@@ -129,7 +116,7 @@ class RosBridgeSource : public Source {
       const size_t in = pose_in_[i];
       input_subs_[in] = subs_.size();
       subs_.push_back(nh_->subscribe<geometry_msgs::PoseStamped>(
-          t, queue_size_, [this, s, t, in](const geometry_msgs::PoseStampedConstPtr& m) {
+          t, static_cast<uint32_t>(o_.queue_size), [this, s, t, in](const geometry_msgs::PoseStampedConstPtr& m) {
             guarded(t, [&] {
               const double stamp = to_seconds(m->header.stamp);
               const Pose3 pose = from_pose_msg(m->pose, "topic " + t);
@@ -138,22 +125,22 @@ class RosBridgeSource : public Source {
             });
           }, ros::VoidConstPtr(), hints));
     }
-    if (!wifi_topic_.empty()) {
+    if (!o_.wifi_topic.empty()) {
       input_subs_[wifi_in_] = subs_.size();
       subs_.push_back(nh_->subscribe<std_msgs::String>(
-          wifi_topic_, queue_size_, [this](const std_msgs::StringConstPtr& m) {
-            guarded(wifi_topic_, [&] {
+          o_.wifi_topic, static_cast<uint32_t>(o_.queue_size), [this](const std_msgs::StringConstPtr& m) {
+            guarded(o_.wifi_topic, [&] {
               // String has no header: the scan's time is the "t" of the JSON when present.
               double t = ros::Time::now().toSec();
-              const WifiScan scan = wifi_from_json(m->data, "topic " + wifi_topic_, &t);
+              const WifiScan scan = wifi_from_json(m->data, "topic " + o_.wifi_topic, &t);
               order_.heard(wifi_in_, t);
-              hold({t, wifi_stream_, scan});
+              hold({t, o_.wifi_stream, scan});
             });
           }, ros::VoidConstPtr(), hints));
     }
-    if (!end_topic_.empty())
+    if (!o_.end_topic.empty())
       subs_.push_back(nh_->subscribe<std_msgs::String>(
-          end_topic_, 10, [this](const std_msgs::StringConstPtr& m) {
+          o_.end_topic, 10, [this](const std_msgs::StringConstPtr& m) {
             touch();
             ended_ = true;
             try {
@@ -182,15 +169,15 @@ class RosBridgeSource : public Source {
         return s;
       }
       if (finished_) return std::nullopt;
-      if (max_frames_ && frames_in_ >= max_frames_) {
+      if (o_.max_frames > 0 && frames_in_ >= static_cast<size_t>(o_.max_frames)) {
         finish_input();
         continue;
       }
       queue_.callAvailable(ros::WallDuration(0.02));
       const auto now = Clock::now();
-      const bool idle = any_message_ && idle_timeout_s_ > 0 &&
-                        seconds(now - last_message_) > idle_timeout_s_;
-      const bool never = !any_message_ && seconds(now - started_at_) > start_timeout_s_;
+      const bool idle = any_message_ && o_.idle_timeout_s > 0 &&
+                        seconds(now - last_message_) > o_.idle_timeout_s;
+      const bool never = !any_message_ && seconds(now - started_at_) > o_.start_timeout_s;
       // After the end marker, keep draining until the frames it announced are in (or idle).
       const bool all_in = ended_ && (frames_announced_ < 0 ||
                                      frames_in_ + lost_ + pairer_.dropped() >=
@@ -247,7 +234,7 @@ class RosBridgeSource : public Source {
                                   F convert) {
     using Event = ros::MessageEvent<M const>;
     ros::SubscribeOptions ops;
-    ops.initByFullCallbackType<const Event&>(topic, queue_size_, [this, topic, convert](const Event& ev) {
+    ops.initByFullCallbackType<const Event&>(topic, static_cast<uint32_t>(o_.queue_size), [this, topic, convert](const Event& ev) {
       const auto& m = ev.getConstMessage();
       live_stages::mark(to_seconds(m->header.stamp), live_stages::kReceived, ev.getReceiptTime().toSec());
       guarded(topic, [&] { convert(m); });
@@ -272,7 +259,7 @@ class RosBridgeSource : public Source {
     if (depth != (img.format == PixelFormat::kDepth16))
       throw DataError("expected a " + std::string(depth ? "depth" : "colour") + " image");
     if (!depth) order_.heard(color_in_, t);
-    if (depth_topic_.empty()) {
+    if (o_.depth_topic.empty()) {
       add_frame({t, std::move(img), Image{}});
       return;
     }
@@ -286,7 +273,7 @@ class RosBridgeSource : public Source {
     RgbdFrame f = std::move(p).frame(intr_);
     ++frames_in_;
     live_stages::mark(t, live_stages::kPaired, live_stages::wall_now());
-    hold({t, rgbd_stream_, std::move(f)});
+    hold({t, o_.rgbd_stream, std::move(f)});
   }
 
   // A late WiFi scan goes on at once (the runtime and the estimators take a live source's
@@ -335,18 +322,10 @@ class RosBridgeSource : public Source {
     finished_ = true;
   }
 
-  std::string node_name_;
-  double master_timeout_s_, start_timeout_s_, idle_timeout_s_;
-  std::string end_topic_;
-  size_t max_frames_;
-  uint32_t queue_size_;
-  double reorder_s_;
-  std::string color_topic_, depth_topic_, color_where_, depth_where_;
+  const RosBridgeSourceOptions o_;
+  std::string color_where_, depth_where_;
   bool color_raw_, depth_raw_;
-  std::string rgbd_stream_;
-  double unit_;
   PixelFormat color_format_;
-  std::string wifi_topic_, wifi_stream_;
   std::vector<std::pair<std::string, std::string>> pose_topics_;
   CameraIntrinsics intr_;
   RgbdPairer pairer_;

@@ -32,43 +32,31 @@ class RosPublisher : public Sensor {
 
   explicit RosPublisher(const Config& c) : RosPublisher(read_ros_publisher_options(c)) {}
 
-  explicit RosPublisher(const RosPublisherOptions& o)
-      : node_name_(o.node_name),
-        master_timeout_s_(o.master_timeout_s),
-        pose_topic_(o.pose_topic),
-        path_topic_(o.path_topic),
-        map_topic_(o.map_topic),
-        map_frame_(o.map_frame),
-        base_frame_(o.base_frame),
-        tf_(o.tf),
-        path_every_(static_cast<size_t>(o.path_every)),
-        stages_topic_(o.stages_topic),
-        wait_subscribers_s_(o.wait_subscribers_s),
-        frames_(o.tracked_sensor) {}
+  explicit RosPublisher(const RosPublisherOptions& o) : o_(o), frames_(o.tracked_sensor) {}
 
   void start() override {
-    ensure_node(node_name_, master_timeout_s_);
+    ensure_node(o_.node_name, o_.master_timeout_s);
     nh_ = std::make_unique<ros::NodeHandle>();
-    pose_pub_ = nh_->advertise<geometry_msgs::PoseStamped>(pose_topic_, 100, true);
-    path_pub_ = nh_->advertise<nav_msgs::Path>(path_topic_, 2, true);
-    map_pub_ = nh_->advertise<visualization_msgs::MarkerArray>(map_topic_, 2, true);
-    if (tf_) tf_pub_ = nh_->advertise<tf2_msgs::TFMessage>("/tf", 100);
-    if (!stages_topic_.empty()) {
-      stages_pub_ = nh_->advertise<std_msgs::String>(stages_topic_, 100);
+    pose_pub_ = nh_->advertise<geometry_msgs::PoseStamped>(o_.pose_topic, 100, true);
+    path_pub_ = nh_->advertise<nav_msgs::Path>(o_.path_topic, 2, true);
+    map_pub_ = nh_->advertise<visualization_msgs::MarkerArray>(o_.map_topic, 2, true);
+    if (o_.tf) tf_pub_ = nh_->advertise<tf2_msgs::TFMessage>("/tf", 100);
+    if (!o_.stages_topic.empty()) {
+      stages_pub_ = nh_->advertise<std_msgs::String>(o_.stages_topic, 100);
       live_stages::set_enabled(true);
     }
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                              std::chrono::duration<double>(wait_subscribers_s_));
+                              std::chrono::duration<double>(o_.wait_subscribers_s));
     while (std::chrono::steady_clock::now() < deadline &&
            (pose_pub_.getNumSubscribers() == 0 ||
-            (!stages_topic_.empty() && stages_pub_.getNumSubscribers() == 0)))
+            (!o_.stages_topic.empty() && stages_pub_.getNumSubscribers() == 0)))
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     watchdog_ = std::make_unique<MasterWatchdog>();
   }
 
   void stop() override {
-    if (!stages_topic_.empty()) live_stages::set_enabled(false);
+    if (!o_.stages_topic.empty()) live_stages::set_enabled(false);
     if (watchdog_) reregistrations_ = watchdog_->reregistrations();
     watchdog_.reset();
     nh_.reset();
@@ -88,9 +76,9 @@ class RosPublisher : public Sensor {
     const bool posed = p && p->t != last_t_;
     if (p) publish_pose(*p);
     // When publish() returned: roscpp may have sent the pose, and the listener got it, before.
-    if (!stages_topic_.empty() && sample.as<RgbdFrame>())
+    if (!o_.stages_topic.empty() && sample.as<RgbdFrame>())
       publish_stages(sample.t, posed, updated, live_stages::wall_now());
-    if (++samples_ % path_every_ == 0) publish_path_and_map(estimator);
+    if (++samples_ % static_cast<size_t>(o_.path_every) == 0) publish_path_and_map(estimator);
   }
 
   // Each sample's pose went out in its after_update(): the last Path and map are what is left.
@@ -112,7 +100,7 @@ class RosPublisher : public Sensor {
   }
   void fill(const StampedPose& p, geometry_msgs::PoseStamped& m) const {
     m.header.stamp = to_ros_time(p.t);
-    m.header.frame_id = map_frame_;  // assigning into a kept message reuses its string
+    m.header.frame_id = o_.map_frame;  // assigning into a kept message reuses its string
     m.pose = to_pose_msg(p.pose);
   }
 
@@ -124,12 +112,12 @@ class RosPublisher : public Sensor {
     fill(p, pose_msg_);
     pose_pub_.publish(pose_msg_);
     ++poses_;
-    if (!tf_) return;
+    if (!o_.tf) return;
     if (tf_msg_.transforms.empty()) tf_msg_.transforms.resize(1);
     geometry_msgs::TransformStamped& tf = tf_msg_.transforms[0];
     tf.header.stamp = pose_msg_.header.stamp;
-    tf.header.frame_id = map_frame_;
-    tf.child_frame_id = base_frame_;
+    tf.header.frame_id = o_.map_frame;
+    tf.child_frame_id = o_.base_frame;
     tf.transform.translation.x = p.pose.t.x();
     tf.transform.translation.y = p.pose.t.y();
     tf.transform.translation.z = p.pose.t.z();
@@ -156,7 +144,7 @@ class RosPublisher : public Sensor {
 
   void publish_path_and_map(const Estimator& estimator) {
     nav_msgs::Path path;
-    path.header.frame_id = map_frame_;
+    path.header.frame_id = o_.map_frame;
     for (const auto& p : estimator.trajectory()) path.poses.push_back(stamped(p));
     if (!path.poses.empty()) path.header.stamp = path.poses.back().header.stamp;
     path_pub_.publish(path);
@@ -186,13 +174,7 @@ class RosPublisher : public Sensor {
     map_pub_.publish(markers);
   }
 
-  std::string node_name_;
-  double master_timeout_s_;
-  std::string pose_topic_, path_topic_, map_topic_, map_frame_, base_frame_;
-  bool tf_;
-  size_t path_every_;
-  std::string stages_topic_;
-  double wait_subscribers_s_;
+  const RosPublisherOptions o_;
   std::unique_ptr<ros::NodeHandle> nh_;
   ros::Publisher pose_pub_, path_pub_, map_pub_, tf_pub_, stages_pub_;
   std_msgs::String stages_msg_;

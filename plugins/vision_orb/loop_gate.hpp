@@ -50,6 +50,8 @@ class LoopGate {
   /// A WiFi fix: position [x, y] and its covariance (positive definite).
   void add_fix(double t, const Eigen::Vector2d& p, const Eigen::Matrix2d& covariance);
   void add_scan(double t, const WifiScan& scan);
+  /// The fixes are checked (the offset check() takes is then used).
+  bool checks_fixes() const { return o_.wifi_gate; }
 
   /// The loop from keyframe a (time t_a) to b (t_b): `offset` is b's position seen from a in
   /// the world's axes (the loop's translation turned by a's heading), `offset_covariance` its

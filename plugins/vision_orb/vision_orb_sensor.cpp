@@ -18,6 +18,7 @@
 #include "lost_stretch_score.hpp"
 #include "loop_detector.hpp"
 #include "loop_gate.hpp"
+#include "motion_error.hpp"
 #include "self_test.hpp"
 #include "tracker.hpp"
 #include "vision_orb_options.hpp"
@@ -29,11 +30,7 @@
 namespace wisp::vision {
 namespace {
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+double median_of(std::vector<double> v) { return v.empty() ? 0 : median_in_place(v); }
 double p90_of(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -456,7 +453,7 @@ class VisionOrbSensor : public Sensor {
       for (int i = 0; i < 3; ++i) cov(i, i) += min_var_m_, cov(i + 3, i + 3) += min_var_rad_;
       const auto [delta, delta_cov] = to_body(l.T_match_query, cov);
       // Where b should be seen from a: a's heading from the estimator (WiFi has none).
-      const auto pa = estimator.pose_at(a.frame.t);
+      const auto pa = loop_gate_.checks_fixes() ? estimator.pose_at(a.frame.t) : std::nullopt;
       const Eigen::Vector2d offset =
           pa ? Eigen::Vector2d((pa->q * delta.t).head<2>()) : Eigen::Vector2d::Zero();
       const LoopVerdict verdict =

@@ -9,18 +9,21 @@
 
 namespace wisp::wifi {
 
-void ApMapper::add(const std::string& ap, const Eigen::Vector2d& pose, double rssi_dbm,
-                   bool fresh) {
+void ApMapper::append(const std::string& ap, const Reading& r, bool fresh) {
   Track& t = tracks_[ap];
-  t.readings.push_back({pose.x(), pose.y(), rssi_dbm});
+  t.readings.push_back(r);
   t.dirty = t.dirty || fresh;
   ++readings_;
 }
 
+void ApMapper::add(const std::string& ap, const Eigen::Vector2d& pose, double rssi_dbm,
+                   bool fresh) {
+  append(ap, {pose.x(), pose.y(), rssi_dbm}, fresh);
+}
+
 void ApMapper::add_at(double t, const std::string& ap, const Eigen::Vector2d& pose,
                       double rssi_dbm) {
-  add(ap, pose, rssi_dbm);
-  tracks_[ap].readings.back().t = t;
+  append(ap, {pose.x(), pose.y(), rssi_dbm, t}, true);
 }
 
 size_t ApMapper::reanchor(const std::function<std::optional<Eigen::Vector2d>(double)>& pose_at) {

@@ -91,6 +91,7 @@ class ApMapper {
     size_t solved_with = 0;  ///< readings at its last solve
   };
   void solve(const std::string& id, const Track& track);
+  void append(const std::string& ap, const Reading& r, bool fresh);
 
   ApMapperOptions options_;
   std::map<std::string, Track> tracks_;
