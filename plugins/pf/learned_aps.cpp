@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "splitmix.hpp"
+#include "wisp/splitmix.hpp"
 
 namespace wisp::pf {
 
@@ -88,7 +88,7 @@ void LearnedAps::wait_own(ParticleState& state, size_t particle, const Reading& 
     const PlanarSpread spread = planar_spread(buffer);
     // From one line the AP and its mirror image across it fit alike: half the particles
     // take each, and the readings to come weigh them.
-    const uint64_t bit = splitmix(seed_ ^ splitmix(uint64_t(particle) * 0x100000001B3ULL + r.ap));
+    const uint64_t bit = splitmix64(seed_ ^ splitmix64(uint64_t(particle) * 0x100000001B3ULL + r.ap));
     if (spread.across_m < init_.min_spread_m && (bit & 1)) {
       const Eigen::Vector2d d = start->position.head<2>() - spread.mean;
       const Eigen::Vector2d along = d.dot(spread.direction) * spread.direction;

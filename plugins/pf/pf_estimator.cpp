@@ -17,7 +17,7 @@
 
 #include "accessibility.hpp"
 #include "learned_aps.hpp"
-#include "splitmix.hpp"
+#include "wisp/splitmix.hpp"
 #include "likelihood.hpp"
 #include "motion_model.hpp"
 #include "particles.hpp"
@@ -557,7 +557,7 @@ class PfEstimator : public Estimator {
   // --- the filter ------------------------------------------------------------------------
 
   std::mt19937_64 stream(size_t chunk) const {
-    return std::mt19937_64(splitmix(splitmix(seed_ ^ splitmix(step_)) + chunk));
+    return std::mt19937_64(splitmix64(splitmix64(seed_ ^ splitmix64(step_)) + chunk));
   }
 
   // Runs fn(begin, end, rng) over the particles in chunks, on o_.threads threads; the chunks

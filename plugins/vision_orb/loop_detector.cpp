@@ -8,17 +8,12 @@
 #include <opencv2/calib3d.hpp>
 
 #include "matcher.hpp"
+#include "wisp/splitmix.hpp"
 
 namespace wisp::vision {
 namespace {
 
-uint64_t mix(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-uint64_t next_random(uint64_t& s) { return mix(s++); }
+uint64_t next_random(uint64_t& s) { return splitmix64(s++); }
 
 constexpr int kMinRansacInliers = 10;  // a RANSAC pose with fewer is not worth refining
 
@@ -361,8 +356,8 @@ bool LoopDetector::verify(const KeyFrame& query, const FeatureVector& qfv, const
   // 2. PnP-RANSAC: the candidate's points (its camera frame) against the query's pixels.
   std::vector<Eigen::Vector3d> P(n);
   for (int c = 0; c < n; ++c) P[c] = m.unproject(pairs[c].second);
-  uint64_t rng = mix(seed_ ^ mix(static_cast<uint64_t>(query.id) * 0x100000001b3ull +
-                                 static_cast<uint64_t>(match.id)));
+  uint64_t rng = splitmix64(seed_ ^ splitmix64(static_cast<uint64_t>(query.id) * 0x100000001b3ull +
+                                               static_cast<uint64_t>(match.id)));
   Eigen::Matrix3d best_R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d best_t = Eigen::Vector3d::Zero();
   const int best_inliers = pnp_ransac(q, pairs, P, o_, rng, best_R, best_t);

@@ -14,6 +14,7 @@
 #include "frame.hpp"
 #include "wisp/error.hpp"
 #include "wisp/limits.hpp"
+#include "wisp/splitmix.hpp"
 
 namespace wisp::vision {
 namespace {
@@ -24,14 +25,7 @@ constexpr size_t kHeaderBytes = 8 + 5 * 4;
 constexpr size_t kNodeBytes = 4 + 1 + 32 + 4;
 constexpr size_t kMaxNodes = 20'000'000;  // far above any sane vocabulary (10^6 words)
 
-// splitmix64: a small, portable generator (the same numbers on every standard library).
-uint64_t next_random(uint64_t& s) {
-  uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-double uniform01(uint64_t& s) { return (next_random(s) >> 11) * (1.0 / 9007199254740992.0); }
+double uniform01(uint64_t& s) { return (splitmix64_next(s) >> 11) * (1.0 / 9007199254740992.0); }
 
 uint64_t fnv1a(const uint8_t* p, size_t n) {
   uint64_t h = 0xcbf29ce484222325ull;
@@ -115,7 +109,7 @@ std::vector<Centre> seed_centres(const std::vector<const uint8_t*>& descs, int k
       d2[j] = std::min(d2[j], d * d);
     }
   };
-  add_centre(next_random(rng) % n);
+  add_centre(splitmix64_next(rng) % n);
   while (static_cast<int>(centres.size()) < k) {
     double total = 0;
     for (double v : d2) total += v;
