@@ -15,6 +15,7 @@
 
 #include "wisp/error.hpp"
 #include "wisp/limits.hpp"
+#include "wisp/splitmix.hpp"
 
 namespace fs = std::filesystem;
 
@@ -446,6 +447,14 @@ ConfigNode& ConfigNode::set(const std::string& key, ConfigNode value) {
   return entries.back().second;
 }
 
+ConfigNode& ConfigNode::find_or_add_map(const std::string& key, const SourceLocation& location) {
+  if (ConfigNode* existing = find(key)) return *existing;
+  ConfigNode map;
+  map.kind = Kind::kMap;
+  map.location = location;
+  return set(key, std::move(map));
+}
+
 bool ConfigNode::erase(const std::string& key) {
   if (kind != Kind::kMap) return false;
   auto it = std::find_if(entries.begin(), entries.end(),
@@ -526,14 +535,7 @@ void apply_override(ConfigNode& root, const std::string& assignment) {
       node->set(part, std::move(value));
       return;
     }
-    ConfigNode* child = node->find(part);
-    if (child == nullptr) {
-      ConfigNode map;
-      map.kind = ConfigNode::Kind::kMap;
-      map.location = location;
-      child = &node->set(part, std::move(map));
-    }
-    node = child;
+    node = &node->find_or_add_map(part, location);
   }
 }
 
@@ -782,13 +784,6 @@ void Config::fail(const std::string& key, const std::string& message) const {
 // Seeds, suggestions, names
 
 namespace {
-
-uint64_t splitmix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 uint64_t fnv1a64(const std::string& text) {
   uint64_t hash = 0xCBF29CE484222325ull;

@@ -392,13 +392,8 @@ void insert_default(ConfigNode& section, const KeySpec& spec) {
       if (node->find(part) == nullptr) node->set(part, default_node(spec));
       return;
     }
-    ConfigNode* child = node->find(part);
-    if (child == nullptr) {
-      ConfigNode map;
-      map.kind = ConfigNode::Kind::kMap;
-      map.location = kDefaultLocation;
-      child = &node->set(part, std::move(map));
-    } else if (child->is_null()) {
+    ConfigNode* child = &node->find_or_add_map(part, kDefaultLocation);
+    if (child->is_null()) {
       child->kind = ConfigNode::Kind::kMap;  // "noise:" with nothing under it
     } else if (!child->is_map()) {
       return;  // already reported; validation threw before we got here

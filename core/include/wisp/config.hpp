@@ -40,6 +40,8 @@ struct ConfigNode {
   ConfigNode* find(const std::string& key);
   /// Sets (or replaces, keeping its position) the child under `key`; makes this a map if null.
   ConfigNode& set(const std::string& key, ConfigNode value);
+  /// The child under `key`, first added as an empty map starting at `location` when absent.
+  ConfigNode& find_or_add_map(const std::string& key, const SourceLocation& location);
   /// Removes the child under `key`; returns whether it was there.
   bool erase(const std::string& key);
 };
