@@ -446,16 +446,27 @@ std::string no_data_svg(const std::string& title) {
 
 Plot::Plot(PlotOptions options) : options_(std::move(options)) {}
 
+namespace {
+
+// A series of `kind` with the first points of x and y: as many as the shorter has, at most n.
+PlotSeries points_series(Kind kind, const std::string& label, const std::vector<double>& x,
+                         const std::vector<double>& y, size_t n) {
+  PlotSeries s;
+  s.kind = kind;
+  s.label = label;
+  n = std::min({n, x.size(), y.size()});
+  s.x.assign(x.begin(), x.begin() + n);
+  s.y.assign(y.begin(), y.begin() + n);
+  return s;
+}
+
+}  // namespace
+
 std::string Plot::next_colour() { return palette_colour(colours_used_++); }
 
 void Plot::add_line(const std::string& label, const std::vector<double>& x,
                     const std::vector<double>& y, LineStyle style) {
-  PlotSeries s;
-  s.kind = Kind::kLine;
-  s.label = label;
-  const size_t n = std::min(x.size(), y.size());
-  s.x.assign(x.begin(), x.begin() + n);
-  s.y.assign(y.begin(), y.begin() + n);
+  PlotSeries s = points_series(Kind::kLine, label, x, y, x.size());
   s.line = std::move(style);
   if (s.line.colour.empty()) s.line.colour = next_colour();
   series_.push_back(std::move(s));
@@ -464,15 +475,10 @@ void Plot::add_line(const std::string& label, const std::vector<double>& x,
 void Plot::add_markers(const std::string& label, const std::vector<double>& x,
                        const std::vector<double>& y, MarkerStyle style,
                        const std::vector<std::string>& point_labels) {
-  PlotSeries s;
-  s.kind = Kind::kMarkers;
-  s.label = label;
-  const size_t n = std::min(x.size(), y.size());
-  s.x.assign(x.begin(), x.begin() + n);
-  s.y.assign(y.begin(), y.begin() + n);
+  PlotSeries s = points_series(Kind::kMarkers, label, x, y, x.size());
   if (!point_labels.empty()) {
     s.point_labels = point_labels;
-    s.point_labels.resize(n);
+    s.point_labels.resize(s.x.size());
   }
   s.marker = std::move(style);
   if (s.marker.colour.empty()) s.marker.colour = next_colour();
@@ -482,13 +488,8 @@ void Plot::add_markers(const std::string& label, const std::vector<double>& x,
 void Plot::add_coloured_line(const std::string& label, const std::vector<double>& x,
                              const std::vector<double>& y, const std::vector<double>& values,
                              const std::string& value_label, double width) {
-  PlotSeries s;
-  s.kind = Kind::kColouredLine;
-  s.label = label;
-  const size_t n = std::min({x.size(), y.size(), values.size()});
-  s.x.assign(x.begin(), x.begin() + n);
-  s.y.assign(y.begin(), y.begin() + n);
-  s.values.assign(values.begin(), values.begin() + n);
+  PlotSeries s = points_series(Kind::kColouredLine, label, x, y, values.size());
+  s.values.assign(values.begin(), values.begin() + s.x.size());
   s.line.width = width;
   colour_bar_label_ = value_label;
   series_.push_back(std::move(s));
