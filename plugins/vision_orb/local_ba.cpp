@@ -8,6 +8,7 @@
 
 #include <set>
 
+#include "wisp/residuals/quiet_solve.hpp"
 #include "wisp/residuals/reprojection.hpp"
 
 namespace wisp::vision {
@@ -99,11 +100,7 @@ void solve(LocalBaJob& job) {
   job.remove.assign(obs.size(), 0);
   if (obs.empty()) return;
 
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::SPARSE_SCHUR;
-  so.max_num_iterations = o.iterations;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
+  const ceres::Solver::Options so = quiet_solver_options(ceres::SPARSE_SCHUR, o.iterations);
   ceres::Solver::Summary summary;
   auto chi2_of = [&](const Obs& ob) {
     double r[3];

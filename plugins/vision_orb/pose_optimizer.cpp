@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <memory>
 
+#include "wisp/residuals/quiet_solve.hpp"
 #include "wisp/residuals/reprojection.hpp"
 
 namespace wisp::vision {
@@ -72,12 +73,6 @@ using Costs = std::vector<std::unique_ptr<ceres::CostFunction>>;
 // by then); false when fewer than 6 are left.
 bool solve_round(Frame& f, const std::vector<int>& idx, const Costs& costs, bool robust,
                  const PoseOptimizerOptions& o, Eigen::Isometry3d& T) {
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.iterations;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
   double delta[6] = {0, 0, 0, 0, 0, 0};
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -92,8 +87,7 @@ bool solve_round(Frame& f, const std::vector<int>& idx, const Costs& costs, bool
     ++used;
   }
   if (used < 6) return false;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  solve_quietly(problem, ceres::DENSE_QR, o.iterations);
   apply_increment(T, delta);
   return true;
 }

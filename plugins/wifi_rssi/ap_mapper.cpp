@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "wisp/residuals/priors.hpp"
+#include "wisp/residuals/quiet_solve.hpp"
 
 namespace wisp::wifi {
 
@@ -178,13 +179,7 @@ void ApMapper::solve(const std::string& id, const Track& track) {
   problem.SetParameterLowerBound(pl, 1, 0.5);
   problem.SetParameterUpperBound(pl, 1, 6.0);
 
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options_.max_iterations;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  solve_quietly(problem, ceres::DENSE_QR, options_.max_iterations);
 
   ApEstimate e;
   e.id = id;

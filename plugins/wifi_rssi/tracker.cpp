@@ -7,6 +7,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "wisp/residuals/quiet_solve.hpp"
+
 namespace wisp::wifi {
 namespace {
 
@@ -28,14 +30,7 @@ double solve_from(const TrackerOptions& o, const std::vector<Observed>& obs, dou
                                                       ob.ap->eta)),
                              loss, xy);
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  return summary.final_cost;
+  return solve_quietly(problem, ceres::DENSE_QR, o.max_iterations);
 }
 
 // With walls the cost has a step at each wall, and a local solve does not leave the room it
