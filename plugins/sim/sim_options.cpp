@@ -66,6 +66,13 @@ const OptionBinding<O>& binding() {
               [](O& o) -> double& { return o.groundtruth_rate_hz; })
       .flag("groundtruth.at_frames", "Also yield ground truth at every camera frame time.",
             [](O& o) -> bool& { return o.groundtruth_at_frames; })
+      .integer("groundtruth.survey_laps", "laps", 0, 1000,
+               "A site survey: the ground truth of the first this many laps (at the odometry "
+               "times of groundtruth.rate_hz) is also yielded on stream `survey_pose`, so that "
+               "wifi_rssi with pose_source groundtruth and survey_stream survey_pose maps the "
+               "scans of those laps from true poses and tracks the rest. 0: no such stream. "
+               "At most robot.laps.",
+               [](O& o) -> int& { return o.survey_laps; })
       .flag("wifi.enabled", "Yield the `wifi` stream (WifiScan).",
             [](O& o) -> bool& { return o.wifi; })
       .number("wifi.rate_hz", "Hz", 0.01, 100, "Scan rate.",

@@ -32,6 +32,8 @@ struct SimOptions {
   double range_dropout = 0;
   double groundtruth_rate_hz = 50;
   bool groundtruth_at_frames = true;
+  /// The first this many laps' ground truth also goes to stream `survey_pose`.
+  int survey_laps = 0;
   bool wifi = false;
   double wifi_rate_hz = 1;
   double wifi_latency_s = 0.3;

@@ -39,6 +39,7 @@ class SimSource : public Source {
     odom_stream_ = prefix + "odom";
     range_stream_ = prefix + "range";
     gt_stream_ = prefix + "groundtruth";
+    survey_stream_ = prefix + "survey_pose";
     wifi_stream_ = prefix + "wifi";
     rgbd_stream_ = prefix + "rgbd";
     odom_rate_ = o.odometry_rate_hz;
@@ -57,6 +58,15 @@ class SimSource : public Source {
     path_ = std::make_unique<PathModel>(path);
     end_t_ = path_->duration();
     if (o.max_duration_s > 0) end_t_ = std::min(end_t_, o.max_duration_s);
+    if (o.survey_laps > o.laps)
+      config.fail("groundtruth.survey_laps", "expected at most robot.laps (" +
+                                                 std::to_string(o.laps) + "), found " +
+                                                 std::to_string(o.survey_laps));
+    if (o.survey_laps > 0) {
+      WaypointPath survey = path;
+      survey.laps = o.survey_laps;
+      survey_end_t_ = PathModel(survey).duration();
+    }
 
     place_beacons(config, o, path.waypoints);
     std::vector<Pose2> truth = sample_path(path, 1.0 / odom_rate_);
@@ -80,6 +90,8 @@ class SimSource : public Source {
     std::vector<StreamInfo> out{{odom_stream_, payload_index_of<OdometrySample>(), odom_rate_}};
     if (range_on_) out.push_back({range_stream_, payload_index_of<RangeScan>(), range_rate_});
     out.push_back({gt_stream_, payload_index_of<GroundTruthSample>(), gt_rate_});
+    if (survey_end_t_ > 0)
+      out.push_back({survey_stream_, payload_index_of<GroundTruthSample>(), gt_rate_});
     if (wifi_on_) out.push_back({wifi_stream_, payload_index_of<WifiScan>(), wifi_rate_});
     if (camera_on_) out.push_back({rgbd_stream_, payload_index_of<RgbdFrame>(), camera_rate_});
     return out;
@@ -95,10 +107,10 @@ class SimSource : public Source {
     else if (next_light_ < light_.size())
       s = light_[next_light_++];
     if (exporter_) {
-      if (s)
-        exporter_->write(*s);
-      else
+      if (!s)
         exporter_->finish();
+      else if (s->stream != survey_stream_)  // groundtruth.txt has those poses already
+        exporter_->write(*s);
     }
     return s;
   }
@@ -221,6 +233,8 @@ class SimSource : public Source {
       light_.push_back({t, odom_stream_, OdometrySample{Pose3::from_pose2(odom.pose())}});
       if (t + 1e-9 >= next_gt / gt_rate_) {
         light_.push_back({t, gt_stream_, GroundTruthSample{Pose3::from_pose2(truth[k])}});
+        if (survey_end_t_ > 0 && t <= survey_end_t_ + 1e-9)
+          light_.push_back({t, survey_stream_, GroundTruthSample{Pose3::from_pose2(truth[k])}});
         gt_times_.push_back(t);
         ++next_gt;
       }
@@ -308,7 +322,7 @@ class SimSource : public Source {
   }
 
   std::mt19937_64 rng_;  // odometry, beacons and ranges: the 2-D simulator's draws
-  std::string odom_stream_, range_stream_, gt_stream_, wifi_stream_, rgbd_stream_;
+  std::string odom_stream_, range_stream_, gt_stream_, survey_stream_, wifi_stream_, rgbd_stream_;
   // Set from the options in the constructor.
   double odom_rate_ = 0, range_rate_ = 0, gt_rate_ = 0, wifi_rate_ = 0, camera_rate_ = 0;
   bool range_on_ = false, wifi_on_ = false, camera_on_ = false;
@@ -318,6 +332,7 @@ class SimSource : public Source {
   std::unique_ptr<Exporter> exporter_;
   std::shared_ptr<std::vector<uint8_t>> rgb_buf_, depth_buf_;
   double end_t_ = 0;
+  double survey_end_t_ = 0;  ///< when the survey laps end; 0: no survey
   std::vector<std::pair<std::string, Eigen::Vector2d>> beacons_;
   std::vector<Sample> light_;       // everything but frames, in time order
   std::vector<double> gt_times_;

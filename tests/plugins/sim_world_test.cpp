@@ -3,6 +3,8 @@
 // odometry, and the same seed gives the same samples.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -105,6 +107,42 @@ TEST(SimWorld, OdometryBiasMakesTheOdometryDriftOneWay) {
       }
     // Driving straight at 1 m/s for t_last s: the odometry reports (1 + bias) of it.
     EXPECT_NEAR(last.t.x(), t_last * (1 + bias), 1e-6) << bias;
+  }
+}
+
+TEST(SimWorld, SurveyLapsRepeatTheFirstLapsGroundTruthOnSurveyPoseAndNoLater) {
+  PluginLoader loader({WISP_BUILD_PLUGIN_DIR});
+  const std::string base = "world: {waypoints: [[0, 0], [50, 0]]}\nrobot: {laps: 2, speed_mps: 1}\n"
+                           "groundtruth: {rate_hz: 10";
+  auto sim = make_sim(loader, base + ", survey_laps: 1}\n");
+  const auto streams = sim->streams();
+  EXPECT_TRUE(std::any_of(streams.begin(), streams.end(),
+                          [](const StreamInfo& i) { return i.name == "survey_pose"; }));
+  std::map<double, Pose3> truth, survey;
+  while (auto s = sim->next())
+    if (const auto* g = s->as<GroundTruthSample>())
+      (s->stream == "survey_pose" ? survey : truth)[s->t] = g->pose;
+  ASSERT_FALSE(survey.empty());
+  // 100 m at 1 m/s a lap, a half turn at 0.5 rad/s (2π s) at the far end and, between laps,
+  // one at the start: the first lap ends back at the start at 100 + 2π s, the run at
+  // 200 + 3·2π s.
+  const double lap_s = 100 + 2 * M_PI;
+  EXPECT_NEAR(survey.rbegin()->first, lap_s, 0.1 + 1e-9);
+  EXPECT_NEAR(truth.rbegin()->first, 200 + 6 * M_PI, 0.1 + 1e-9);
+  EXPECT_NEAR(static_cast<double>(survey.size()), lap_s * 10, 2);
+  for (const auto& [t, pose] : survey) {
+    ASSERT_TRUE(truth.count(t)) << t;
+    EXPECT_EQ(pose.t, truth.at(t).t) << t;
+  }
+
+  auto none = make_sim(loader, base + "}\n");
+  for (const StreamInfo& i : none->streams()) EXPECT_NE(i.name, "survey_pose");
+  try {
+    make_sim(loader, base + ", survey_laps: 3}\n");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("groundtruth.survey_laps: expected at most robot.laps (2)"),
+              std::string::npos) << e.what();
   }
 }
 
