@@ -8,13 +8,21 @@ precision against ground truth. "wifi only" is the error of the paper run's own 
 to the truth as the ATE does).
 
   /usr/bin/python3 bench/challenges.py [--wisp build/wisp] [--out out/challenges] [--seeds 1,2,3]
-                                        [--scenarios corridor,dark,...] [--odometry] [--reuse]
+                                        [--scenarios corridor,dark,...] [--odometry|--weights|--survey] [--reuse]
                                         [--executor local|slurm|print] [--compare-arg ARG]...
 
 --weights prints the table of the fixes' weight instead: vision with its depth fallback (no
 WiFi), paper-mode fusion with the fixes weighed by their own self-calibrated covariance
 (fusion.fix_information_scale 1, tracking.information_scale 1, tracking.self_calibrate) and
 paper-mode fusion with the hand-set weights (0.003 on 0.1).
+
+--survey prints the table of fixes made on a site survey's map instead of the online one: three
+laps each, the first driven as a survey (groundtruth.survey_laps 1: wifi_rssi maps that lap's
+scans at the true poses and tracks the later laps; no estimator prior holds the frame, as the
+survey's does), fixes weighed by their own covariance calibrated on the survey
+(tracking.calibrate, scale 1), against vision with its depth fallback over the same three laps;
+each with vision's lost frames stated from its tracked frames (covariance.lost_from_tracking,
+icp.calibrate) as well, and the survey's map as a GP.
 
 --odometry prints the second table instead: the same scenarios with wheel odometry added
 (the sensor config/challenges/common.yaml declares, off in the main table) to vision (ORB with
@@ -49,6 +57,22 @@ WEIGHT_VARIANTS = (
     "sensors.1.tracking.self_calibrate=true]}, "
     "{name: paper_hand_set, set: [fusion.fix_information_scale=0.003, sensors.1.tracking.information_scale=0.1, "
     "sensors.1.tracking.self_calibrate=false]}]")
+# The --survey table: fixes on a site survey's map (the first of three laps) at scale 1.
+SURVEY_KEYS = ("sources.0.groundtruth.survey_laps=1, sensors.1.pose_source=groundtruth, "
+               "sensors.1.survey_stream=survey_pose, \"sensors.1.inputs=[wifi, groundtruth, survey_pose]\", "
+               "estimator.prior.sigma_xy_m=1000, estimator.prior.sigma_theta_rad=1000, "
+               "fusion.fix_information_scale=1, sensors.1.tracking.information_scale=1, "
+               "sensors.1.tracking.calibrate=true")
+VISION_DEPTH_KEYS = "sensors.1.enabled=false, fusion.mode=all, \"sensors.0.loop.wifi_stream=''\""
+LOST_FROM_TRACKING_KEYS = "sensors.0.covariance.lost_from_tracking=true, sensors.0.icp.calibrate=true"
+SURVEY_VARIANTS = (
+    "variants=["
+    f"{{name: vision_depth, set: [{VISION_DEPTH_KEYS}]}}, "
+    f"{{name: vision_depth_lost_from_tracking, set: [{VISION_DEPTH_KEYS}, {LOST_FROM_TRACKING_KEYS}]}}, "
+    f"{{name: paper_survey, set: [{SURVEY_KEYS}]}}, "
+    f"{{name: paper_survey_lost_from_tracking, set: [{SURVEY_KEYS}, {LOST_FROM_TRACKING_KEYS}]}}, "
+    f"{{name: paper_survey_gp, set: [{SURVEY_KEYS}, sensors.1.model.kind=gp]}}]")
+SURVEY_LAPS = "sources.0.robot.laps=3"
 # Not the EKF: it takes every RelativePose as its motion step, so vision's and the wheels'
 # would both move it (the graph places each between its own two poses).
 
@@ -85,6 +109,8 @@ def main():
     ap.add_argument("--odometry", action="store_true", help="the second table: with wheel odometry")
     ap.add_argument("--weights", action="store_true",
                     help="the fixes' own covariance against the hand-set weights")
+    ap.add_argument("--survey", action="store_true",
+                    help="fixes on a site survey's map (three laps, the first a survey)")
     ap.add_argument("--reuse", action="store_true")
     ap.add_argument("--executor", default="local", choices=["local", "slurm", "print"])
     ap.add_argument("--compare-arg", action="append", default=[],
@@ -94,6 +120,10 @@ def main():
         a.out = "out/challenges_odometry"
     if a.weights and a.out == "out/challenges":
         a.out = "out/challenges_weights"
+    if a.survey:
+        a.set = [SURVEY_LAPS] + a.set
+        if a.out == "out/challenges":
+            a.out = "out/challenges_survey"
     rows = []
     for name in a.scenarios.split(","):
         out = os.path.join(a.out, name)
@@ -107,6 +137,8 @@ def main():
                 cmd += ["--set", ODOMETRY_VARIANTS]
             if a.weights:
                 cmd += ["--set", WEIGHT_VARIANTS]
+            if a.survey:
+                cmd += ["--set", SURVEY_VARIANTS]
             cmd += ["--executor", a.executor] + a.compare_arg
             print("$", " ".join(cmd), file=sys.stderr, flush=True)
             subprocess.run(cmd, check=True)
@@ -118,11 +150,13 @@ def main():
             tot = {k: sum(l.get(k, 0) for l in loops) for k in loops[0]} if loops else {}
             rows.append((name, v["name"], v["mean"]["ate_rmse_m"], v["mean"]["ate_max_m"],
                          len(v["runs"]), tot))
-            if v["name"] in ("paper", "paper_odometry", "paper_self_calibrated"):
+            if v["name"] in ("paper", "paper_odometry", "paper_self_calibrated", "paper_survey",
+                             "paper_survey_gp"):
                 fixes = [wifi_only(os.path.join(out, v["name"], f"seed_{r['seed']}")) for r in v["runs"]]
                 fixes = [f for f in fixes if f]
                 if fixes:
-                    rows.append((name, "wifi only (paper run's fixes)",
+                    rows.append((name, "wifi only (paper run's fixes)" if not v["name"].startswith("paper_survey")
+                                 else f"wifi only ({v['name']} run's fixes)",
                                  sum(f[0] for f in fixes) / len(fixes),
                                  sum(f[1] for f in fixes) / len(fixes), len(fixes), {}))
     if not a.reuse and a.executor != "local":
@@ -135,7 +169,8 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|")
     for name, var, rmse, mx, n, t in rows:
         tf = f"{t.get('accepted_true', 0):.0f}/{t.get('accepted_false', 0):.0f}"
-        print(f"| {name} | {var} | {rmse:.3f} | {mx:.3f} | {n} | {t.get('lost', 0):.0f} |"
+        rmse, mx = ("-" if x is None else f"{x:.3f}" for x in (rmse, mx))  # no ATE: a run too short
+        print(f"| {name} | {var} | {rmse} | {mx} | {n} | {t.get('lost', 0):.0f} |"
               f" {t.get('verified', 0):.0f} | {t.get('accepted', 0):.0f} ({tf}) |"
               f" {t.get('rejected_wifi', 0):.0f} ({t.get('rejected_true', 0):.0f}/{t.get('rejected_false', 0):.0f}) |")
 
