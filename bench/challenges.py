@@ -8,7 +8,7 @@ precision against ground truth. "wifi only" is the error of the paper run's own 
 to the truth as the ATE does).
 
   /usr/bin/python3 bench/challenges.py [--wisp build/wisp] [--out out/challenges] [--seeds 1,2,3]
-                                        [--scenarios corridor,dark,...] [--odometry|--weights|--survey] [--reuse]
+                                        [--scenarios corridor,dark,...] [--odometry|--weights|--survey [--laps 3]] [--reuse]
                                         [--executor local|slurm|print] [--compare-arg ARG]...
 
 --weights prints the table of the fixes' weight instead: vision with its depth fallback (no
@@ -17,7 +17,7 @@ WiFi), paper-mode fusion with the fixes weighed by their own self-calibrated cov
 paper-mode fusion with the hand-set weights (0.003 on 0.1).
 
 --survey prints the table of fixes made on a site survey's map instead of the online one: three
-laps each, the first driven as a survey (groundtruth.survey_laps 1: wifi_rssi maps that lap's
+laps each (--laps), the first driven as a survey (groundtruth.survey_laps 1: wifi_rssi maps that lap's
 scans at the true poses and tracks the later laps; no estimator prior holds the frame, as the
 survey's does), fixes weighed by their own covariance calibrated on the survey
 (tracking.calibrate, scale 1), against vision with its depth fallback over the same three laps;
@@ -72,7 +72,6 @@ SURVEY_VARIANTS = (
     f"{{name: paper_survey, set: [{SURVEY_KEYS}]}}, "
     f"{{name: paper_survey_lost_from_tracking, set: [{SURVEY_KEYS}, {LOST_FROM_TRACKING_KEYS}]}}, "
     f"{{name: paper_survey_gp, set: [{SURVEY_KEYS}, sensors.1.model.kind=gp]}}]")
-SURVEY_LAPS = "sources.0.robot.laps=3"
 # Not the EKF: it takes every RelativePose as its motion step, so vision's and the wheels'
 # would both move it (the graph places each between its own two poses).
 
@@ -110,7 +109,8 @@ def main():
     ap.add_argument("--weights", action="store_true",
                     help="the fixes' own covariance against the hand-set weights")
     ap.add_argument("--survey", action="store_true",
-                    help="fixes on a site survey's map (three laps, the first a survey)")
+                    help="fixes on a site survey's map (the first lap a survey)")
+    ap.add_argument("--laps", type=int, default=3, help="with --survey: laps in all, the survey's included")
     ap.add_argument("--reuse", action="store_true")
     ap.add_argument("--executor", default="local", choices=["local", "slurm", "print"])
     ap.add_argument("--compare-arg", action="append", default=[],
@@ -121,7 +121,7 @@ def main():
     if a.weights and a.out == "out/challenges":
         a.out = "out/challenges_weights"
     if a.survey:
-        a.set = [SURVEY_LAPS] + a.set
+        a.set = [f"sources.0.robot.laps={a.laps}"] + a.set
         if a.out == "out/challenges":
             a.out = "out/challenges_survey"
     rows = []
