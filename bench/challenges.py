@@ -42,17 +42,19 @@ import sys
 
 SCENARIOS = ["corridor", "dark", "occlusion", "featureless", "lookalike"]
 
+# Vision with its depth fallback alone: no WiFi sensor, every measurement fused, no WiFi loop gate.
+VISION_DEPTH_KEYS = "sensors.1.enabled=false, fusion.mode=all, \"sensors.0.loop.wifi_stream=''\""
 # The second table's variants, the same for every scenario (they replace the compare file's).
 ODOMETRY_VARIANTS = (
     "variants=["
-    "{name: vision_odometry, set: [sensors.1.enabled=false, fusion.mode=all, \"sensors.0.loop.wifi_stream=''\", sensors.2.enabled=true]}, "
+    f"{{name: vision_odometry, set: [{VISION_DEPTH_KEYS}, sensors.2.enabled=true]}}, "
     "{name: paper_odometry, set: [sensors.2.enabled=true]}, "
     "{name: tight_odometry, set: [fusion.mode=tight, sensors.1.emit_rssi=true, "
     "estimator.path_loss.estimate=true, sensors.2.enabled=true]}]")
 # The --weights table: the fixes weighed by their own covariance against the hand-set weights.
 WEIGHT_VARIANTS = (
     "variants=["
-    "{name: vision_depth, set: [sensors.1.enabled=false, fusion.mode=all, \"sensors.0.loop.wifi_stream=''\"]}, "
+    f"{{name: vision_depth, set: [{VISION_DEPTH_KEYS}]}}, "
     "{name: paper_self_calibrated, set: [fusion.fix_information_scale=1, sensors.1.tracking.information_scale=1, "
     "sensors.1.tracking.self_calibrate=true]}, "
     "{name: paper_hand_set, set: [fusion.fix_information_scale=0.003, sensors.1.tracking.information_scale=0.1, "
@@ -63,7 +65,6 @@ SURVEY_KEYS = ("sources.0.groundtruth.survey_laps=1, sensors.1.pose_source=groun
                "estimator.prior.sigma_xy_m=1000, estimator.prior.sigma_theta_rad=1000, "
                "fusion.fix_information_scale=1, sensors.1.tracking.information_scale=1, "
                "sensors.1.tracking.calibrate=true")
-VISION_DEPTH_KEYS = "sensors.1.enabled=false, fusion.mode=all, \"sensors.0.loop.wifi_stream=''\""
 LOST_FROM_TRACKING_KEYS = "sensors.0.covariance.lost_from_tracking=true, sensors.0.icp.calibrate=true"
 SURVEY_VARIANTS = (
     "variants=["
@@ -150,13 +151,12 @@ def main():
             tot = {k: sum(l.get(k, 0) for l in loops) for k in loops[0]} if loops else {}
             rows.append((name, v["name"], v["mean"]["ate_rmse_m"], v["mean"]["ate_max_m"],
                          len(v["runs"]), tot))
-            if v["name"] in ("paper", "paper_odometry", "paper_self_calibrated", "paper_survey",
-                             "paper_survey_gp"):
+            survey = v["name"].startswith("paper_survey")
+            if v["name"] in ("paper", "paper_odometry", "paper_self_calibrated") or survey:
                 fixes = [wifi_only(os.path.join(out, v["name"], f"seed_{r['seed']}")) for r in v["runs"]]
                 fixes = [f for f in fixes if f]
                 if fixes:
-                    rows.append((name, "wifi only (paper run's fixes)" if not v["name"].startswith("paper_survey")
-                                 else f"wifi only ({v['name']} run's fixes)",
+                    rows.append((name, f"wifi only ({v['name'] if survey else 'paper'} run's fixes)",
                                  sum(f[0] for f in fixes) / len(fixes),
                                  sum(f[1] for f in fixes) / len(fixes), len(fixes), {}))
     if not a.reuse and a.executor != "local":

@@ -17,7 +17,6 @@
 
 #include "accessibility.hpp"
 #include "learned_aps.hpp"
-#include "wisp/splitmix.hpp"
 #include "likelihood.hpp"
 #include "motion_model.hpp"
 #include "particles.hpp"
@@ -28,6 +27,7 @@
 #include "wisp/error.hpp"
 #include "wisp/estimator.hpp"
 #include "wisp/floor_plan.hpp"
+#include "wisp/splitmix.hpp"
 #include "wisp/walkable_area.hpp"
 #include "wisp/landmark_map.hpp"
 
@@ -466,7 +466,6 @@ class PfEstimator : public Estimator {
       return std::nullopt;
     return c;
   }
-
 
   // The evidence of the last scans' trends on particle i's next turn, from where its map puts
   // each AP; false when its map has none of them (no bias).

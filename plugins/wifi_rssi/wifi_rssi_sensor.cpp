@@ -204,7 +204,7 @@ class WifiRssiSensor : public Sensor {
       map_stale_ = false;
       track(s.t, usable, strong, out);
     }
-    if (mapping_pose) map(s.t, *mapping_pose, usable, strong, &estimator);
+    if (mapping_pose) map(s.t, *mapping_pose, usable, strong, estimator);
   }
 
   void finish(const Estimator& estimator, SensorOutput&) override {
@@ -405,7 +405,7 @@ class WifiRssiSensor : public Sensor {
   }
 
   void map(double t, const Eigen::Vector2d& pose, const std::vector<wifi::UsableReading>& usable,
-           const std::vector<wifi::UsableReading>& strong, const Estimator* estimator = nullptr) {
+           const std::vector<wifi::UsableReading>& strong, const Estimator& estimator) {
     ++mapping_scans_;
     map_stale_ = true;
     std::vector<std::pair<wifi::UsableReading, Eigen::Vector2d>> mapped;
@@ -433,7 +433,7 @@ class WifiRssiSensor : public Sensor {
       calibration_scans_.push_back(
           {t, pose, recent_of(strong), fingerprint_of(usable), std::move(mapped)});
     if (mapping_scans_ % update_every_ != 0) return;
-    if (follow_estimator_ && estimator && reanchor(*estimator) > 0) mapper_.update(/*force=*/true);
+    if (follow_estimator_ && reanchor(estimator) > 0) mapper_.update(/*force=*/true);
     else mapper_.update();
   }
 
